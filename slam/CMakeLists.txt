@@ -1,0 +1,21 @@
+# ratslam: the SLAM core. Depends on Eigen and OpenCV core/imgproc only: no simulator, no parser.
+add_library(ratslam
+  src/experience_map.cpp
+  src/image.cpp
+  src/params.cpp
+  src/pipeline.cpp
+  src/pose_cells.cpp
+  src/sad.cpp
+  src/view_templates.cpp
+  src/visual_odometry.cpp
+)
+add_library(ratsim::ratslam ALIAS ratslam)
+target_include_directories(ratslam PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(ratslam PUBLIC opencv_core opencv_imgproc)
+ratsim_target_options(ratslam)
+
+# ratslam_io: parameters as JSON (load, save, print) through the structs' single field list.
+add_library(ratslam_io src/io/params_json.cpp)
+add_library(ratsim::ratslam_io ALIAS ratslam_io)
+target_link_libraries(ratslam_io PUBLIC ratslam nlohmann_json::nlohmann_json)
+ratsim_target_options(ratslam_io)

@@ -1,0 +1,70 @@
+// Experience map: a graph of experiences (pose cell pose + local view cell + map pose) joined by
+// links that store the odometric displacement between them, relaxed every frame so that the map
+// poses agree with the link measurements.
+#pragma once
+
+#include <vector>
+
+#include "ratslam/params.h"
+#include "ratslam/pose_cells.h"
+#include "ratslam/serialization.h"
+
+namespace ratslam {
+
+struct Experience {
+  double x_m = 0, y_m = 0, th_rad = 0;  // map pose
+  PoseCellPose pose_cells;              // pose cell state when the experience was made
+  int template_id = -1;                 // local view cell
+  std::vector<int> links;               // indices into ExperienceMap::links() touching it
+};
+
+// Link from -> to, measured in the frame of `from`.
+struct Link {
+  int from = -1, to = -1;
+  double distance_m = 0;
+  double heading_rad = 0;  // direction of `to` seen from `from`, relative to from's heading
+  double facing_rad = 0;   // heading of `to` relative to from's heading
+};
+
+class ExperienceMap {
+ public:
+  explicit ExperienceMap(const ExperienceMapParams& params);
+
+  // Dead reckoning since the current experience.
+  void Integrate(double translation_m, double rotation_rad);
+  // New experience at the dead-reckoned pose, linked from the current one; becomes current.
+  int Create(const PoseCellPose& pose_cells, int template_id);
+  // Links the current experience to an existing one (a loop closure or a revisit) unless
+  // already linked, and makes it current.
+  void MoveTo(int id);
+  // Graph relaxation: `loops` passes over every link, each moving both ends toward agreement.
+  void Relax(int loops);
+
+  int current() const { return current_; }
+  int size() const { return static_cast<int>(experiences_.size()); }
+  const Experience& experience(int id) const { return experiences_.at(id); }
+  const std::vector<Experience>& experiences() const { return experiences_; }
+  const std::vector<Link>& links() const { return links_; }
+  // Pose the vehicle is at now: current experience plus dead reckoning.
+  void CurrentPose(double* x_m, double* y_m, double* th_rad) const;
+  const ExperienceMapParams& params() const { return params_; }
+
+  void Save(BinaryWriter& w) const;
+  void Load(BinaryReader& r);
+
+ private:
+  bool Linked(int a, int b) const;
+  void AddLink(int from, int to);
+
+  ExperienceMapParams params_;
+  std::vector<Experience> experiences_;
+  std::vector<Link> links_;
+  int current_ = -1;
+  // Map-frame displacement and heading since the current experience.
+  double dx_m_ = 0, dy_m_ = 0, heading_rad_ = 0;
+};
+
+// Wraps an angle to (-pi, pi].
+double WrapPi(double a);
+
+}  // namespace ratslam

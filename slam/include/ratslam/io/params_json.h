@@ -1,0 +1,25 @@
+// Parameters <-> JSON, and a printable listing, all driven by the structs' Visit() field lists.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "ratslam/params.h"
+
+namespace ratslam {
+
+// Every field, defaults included, grouped as in the structs.
+nlohmann::json ToJson(const PipelineParams& params);
+
+// Overrides fields of `params` with those present in `j` (a partial object is fine). A key
+// "preset" first resets everything to that preset. Unknown keys, wrong types and values out of
+// range throw std::invalid_argument naming the field, prefixed with `source` (e.g. a file name).
+void ApplyJson(const nlohmann::json& j, PipelineParams* params, const std::string& source);
+
+// Applies "group.field=value" (value parsed as JSON, or taken as a string if that fails).
+void ApplyOverride(const std::string& assignment, PipelineParams* params);
+
+// One line per field: "templates.subframe_px = 24    # s: template sub frame size".
+std::string ToText(const PipelineParams& params);
+
+}  // namespace ratslam

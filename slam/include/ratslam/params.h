@@ -1,0 +1,160 @@
+// Parameter structs of the RatSLAM stack. Defaults come from the seeds' tables (seed 000 = aerial,
+// seed 001 = road) and, where the papers defer to earlier RatSLAM work, from OpenRatSLAM's
+// published defaults. Each struct lists its fields once in Visit(): that single list drives
+// loading, saving and printing (see ratslam/io/params_json.h), so a new field touches one place.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace ratslam {
+
+// Visual odometry by two-patch tracking (seed 000 eq. 1-4, seed 001 sec. 4.1).
+struct VisualOdometryParams {
+  int image_width_px = 240;   // frames are resized to this before patch tracking
+  int image_height_px = 200;
+  int patch_size_px = 32;     // r
+  int offset_range_px = 10;   // rho
+  double yaw_gain_deg_per_px = 0.67;  // zeta
+  double speed_gain_m_per_px = 0.05;  // v
+  // Patch centres as fractions of the image size. A (yaw) looks at the far scene near the
+  // horizon, B (speed) at the ground flowing under the vehicle.
+  double patch_a_center_x = 0.5;
+  double patch_a_center_y = 0.3;
+  double patch_b_center_x = 0.5;
+  double patch_b_center_y = 0.75;
+
+  template <class V>
+  void Visit(V&& v) {
+    v("image_width_px", image_width_px, "width of the odometry image");
+    v("image_height_px", image_height_px, "height of the odometry image");
+    v("patch_size_px", patch_size_px, "r: odometry patch size");
+    v("offset_range_px", offset_range_px, "rho: patch offset range");
+    v("yaw_gain_deg_per_px", yaw_gain_deg_per_px, "zeta: yaw gain");
+    v("speed_gain_m_per_px", speed_gain_m_per_px, "v: translational speed gain");
+    v("patch_a_center_x", patch_a_center_x, "yaw patch centre, fraction of width");
+    v("patch_a_center_y", patch_a_center_y, "yaw patch centre, fraction of height");
+    v("patch_b_center_x", patch_b_center_x, "speed patch centre, fraction of width");
+    v("patch_b_center_y", patch_b_center_y, "speed patch centre, fraction of height");
+  }
+};
+
+// Visual templates, local view cells and visual expectation (seed 000 eq. 5-8).
+struct ViewTemplateParams {
+  int template_size_px = 32;       // templates are template_size_px^2
+  int subframe_px = 24;            // s
+  int offset_range_px = 4;         // sigma
+  double blur_radius_px = 5;       // Gaussian blur radius, applied at the odometry resolution
+  double default_threshold = 0.06; // T_D (seed 000 sweeps 0.03 - 0.15)
+  double max_threshold_factor = 2; // T_M = factor * T_D
+  bool expectation = true;
+  int expectation_range = 5;       // mu
+  double expectation_increment = 0.1;  // psi
+  // false: psi is added to T as is (the papers' text); true: psi * T_D is added.
+  bool expectation_increment_relative = false;
+  double threshold_decay = 0.02;   // alpha, per frame
+  // Corrupted-frame gate: a frame is corrupted when its contrast is too low (black, white,
+  // uniform) or it differs by more than corrupt_threshold both from the previous frame and from
+  // the last accepted one (so one bad frame does not also reject the good frame after it).
+  bool corrupted_gate = true;
+  double corrupt_threshold = 0.2;
+  double min_contrast = 0.02;      // std of the blurred 32x32 image, intensities in [0, 1]
+
+  template <class V>
+  void Visit(V&& v) {
+    v("template_size_px", template_size_px, "template side length");
+    v("subframe_px", subframe_px, "s: template sub frame size");
+    v("offset_range_px", offset_range_px, "sigma: template offset range");
+    v("blur_radius_px", blur_radius_px, "Gaussian blur radius at odometry resolution");
+    v("default_threshold", default_threshold, "T_D: default recognition threshold");
+    v("max_threshold_factor", max_threshold_factor, "T_M / T_D");
+    v("expectation", expectation, "visual expectation on/off");
+    v("expectation_range", expectation_range, "mu: expectation range, templates");
+    v("expectation_increment", expectation_increment, "psi: expectation increment per frame");
+    v("expectation_increment_relative", expectation_increment_relative,
+      "psi is relative to T_D");
+    v("threshold_decay", threshold_decay, "alpha: per-frame threshold decay");
+    v("corrupted_gate", corrupted_gate, "reject corrupted frames");
+    v("corrupt_threshold", corrupt_threshold, "frame-to-frame difference that flags corruption");
+    v("min_contrast", min_contrast, "minimum intensity std of an accepted frame");
+  }
+};
+
+// Pose cell attractor network (OpenRatSLAM defaults).
+struct PoseCellParams {
+  int dim_xy = 21;
+  int dim_th = 36;
+  double cell_size_m = 1.0;         // metres of travel per x'/y' cell
+  int excite_dim = 7;               // excitatory kernel side, cells
+  int inhibit_dim = 5;              // inhibitory kernel side, cells
+  double excite_sigma_cells = 1.0;
+  double inhibit_sigma_cells = 2.0;
+  double global_inhibition = 0.00002;
+  double inject_energy = 0.15;
+  double view_active_decay = 1.0;   // decay added to a view cell each time it is re-activated
+  double view_restore = 0.05;       // per-frame restore of that decay
+  int inject_min_template_age = 10; // templates younger than this many templates do not inject
+  int decode_radius_cells = 3;      // window of the circular-mean decoding around the peak
+
+  template <class V>
+  void Visit(V&& v) {
+    v("dim_xy", dim_xy, "cells along x' and y'");
+    v("dim_th", dim_th, "cells along theta'");
+    v("cell_size_m", cell_size_m, "metres per x'/y' cell");
+    v("excite_dim", excite_dim, "excitatory kernel size, cells");
+    v("inhibit_dim", inhibit_dim, "inhibitory kernel size, cells");
+    v("excite_sigma_cells", excite_sigma_cells, "excitatory Gaussian sigma, cells");
+    v("inhibit_sigma_cells", inhibit_sigma_cells, "inhibitory Gaussian sigma, cells");
+    v("global_inhibition", global_inhibition, "global inhibition per step");
+    v("inject_energy", inject_energy, "energy injected by an active view cell");
+    v("view_active_decay", view_active_decay, "view cell decay increment on re-activation");
+    v("view_restore", view_restore, "view cell decay restore per frame");
+    v("inject_min_template_age", inject_min_template_age,
+      "templates younger than this many templates do not inject");
+    v("decode_radius_cells", decode_radius_cells, "best-pose decoding window radius, cells");
+  }
+};
+
+// Experience map (OpenRatSLAM defaults).
+struct ExperienceMapParams {
+  double delta_pc_threshold = 2.0;  // pose cell distance that makes a new experience, cells
+  double correction = 0.5;          // relaxation gain per link
+  int loops = 10;                   // relaxation iterations per frame
+
+  template <class V>
+  void Visit(V&& v) {
+    v("delta_pc_threshold", delta_pc_threshold, "pose cell distance for a new experience");
+    v("correction", correction, "graph relaxation correction gain");
+    v("loops", loops, "graph relaxation iterations per frame");
+  }
+};
+
+struct PipelineParams {
+  std::string preset = "aerial";
+  VisualOdometryParams odometry;
+  ViewTemplateParams templates;
+  PoseCellParams pose_cells;
+  ExperienceMapParams experience_map;
+
+  template <class V>
+  void Visit(V&& v) {
+    v("preset", preset, "preset the defaults came from");
+    v.Group("odometry", odometry);
+    v.Group("templates", templates);
+    v.Group("pose_cells", pose_cells);
+    v.Group("experience_map", experience_map);
+  }
+};
+
+// Seed 000 (quadrotor, 240x200, 5 loops).
+PipelineParams AerialPreset();
+// Seed 001 (car windshield camera, 320x240) with OpenRatSLAM's St Lucia back end settings.
+PipelineParams RoadPreset();
+// By name: "aerial" or "road". Throws std::invalid_argument naming the preset otherwise.
+PipelineParams PresetByName(const std::string& name);
+std::vector<std::string> PresetNames();
+
+// Throws std::invalid_argument naming the first field out of range ("templates.subframe_px ...").
+void Validate(const PipelineParams& params);
+
+}  // namespace ratslam

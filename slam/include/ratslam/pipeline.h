@@ -1,0 +1,90 @@
+// The RatSLAM stack, one frame at a time: visual templates (local view cells) with expectation,
+// visual or external odometry, pose cells and the experience map.
+//
+// Results depend only on the sequence of inputs, never on wall-clock time or on how fast frames
+// arrive: each Process() call runs every stage to completion, and odometry is per frame, not a
+// rate integrated over timestamps.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "ratslam/experience_map.h"
+#include "ratslam/params.h"
+#include "ratslam/pose_cells.h"
+#include "ratslam/view_templates.h"
+#include "ratslam/visual_odometry.h"
+
+namespace ratslam {
+
+struct FrameInput {
+  double timestamp_s = 0;            // carried through to the result, never used to compute
+  cv::Mat image;                     // 8-bit gray, BGR or BGRA, any size
+  std::optional<Odometry> odometry;  // replaces visual odometry when given (motion since last frame)
+};
+
+struct FrameResult {
+  int64_t frame = 0;
+  double timestamp_s = 0;
+  bool corrupted = false;
+  double frame_difference = std::numeric_limits<double>::quiet_NaN();
+  // Visual odometry estimate (zero and invalid on the first frame and on corrupted frames).
+  bool vo_valid = false;
+  Odometry vo;
+  Odometry odometry;        // what drove pose cells and map: external if given, else vo
+  bool external_odometry = false;
+  TemplateMatch view;       // recalled or learnt template, its score and threshold
+  PoseCellPose pose_cells;  // decoded best pose, in cells
+  int experience_id = -1;
+  bool experience_created = false;
+  double map_x_m = 0, map_y_m = 0, map_th_rad = 0;  // current experience-map pose estimate
+  int templates = 0, experiences = 0, links = 0;    // sizes after this frame
+};
+
+// Per local view cell: where in pose-cell space it was learnt and which experiences use it.
+struct ViewCell {
+  PoseCellPose pose;
+  double decay = 0;
+  std::vector<int> experiences;
+};
+
+class Pipeline {
+ public:
+  explicit Pipeline(const PipelineParams& params);
+
+  // Throws std::invalid_argument on an empty or unsupported image, or non-finite odometry.
+  FrameResult Process(const FrameInput& input);
+
+  // Whole state: parameters, templates with thresholds, view cells, pose cells, experiences,
+  // links, odometry memory. Load(Save(x)) continues bit-identically.
+  void Save(std::ostream& out) const;
+  static Pipeline Load(std::istream& in);
+
+  const PipelineParams& params() const { return params_; }
+  const ViewTemplates& templates() const { return templates_; }
+  const std::vector<ViewCell>& view_cells() const { return view_cells_; }
+  const PoseCellNetwork& pose_cells() const { return pose_cells_; }
+  const ExperienceMap& experience_map() const { return map_; }
+  int64_t frames() const { return frame_; }
+
+ private:
+  void InjectView(int template_id);
+  // RatSLAM's choice of experience after a view: stay, move to a matching one, or create one.
+  void UpdateExperience(int template_id, const PoseCellPose& best, FrameResult* result);
+
+  PipelineParams params_;
+  ViewTemplates templates_;
+  VisualOdometry vo_;
+  PoseCellNetwork pose_cells_;
+  ExperienceMap map_;
+  std::vector<ViewCell> view_cells_;
+  int64_t frame_ = 0;
+  int current_view_ = -1;  // template of the last accepted frame
+};
+
+}  // namespace ratslam

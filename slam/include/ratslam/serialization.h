@@ -1,0 +1,89 @@
+// Little-endian binary archive for map state. Doubles are stored as their bit patterns, so a
+// loaded map continues bit-identically.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace ratslam {
+
+class BinaryWriter {
+ public:
+  explicit BinaryWriter(std::ostream& out) : out_(out) {}
+
+  template <class T>
+  void Write(const T& value) {
+    static_assert(std::is_arithmetic_v<T>, "arithmetic types only");
+    out_.write(reinterpret_cast<const char*>(&value), sizeof(T));
+  }
+  void WriteString(const std::string& s) {
+    Write<uint64_t>(s.size());
+    out_.write(s.data(), static_cast<std::streamsize>(s.size()));
+  }
+  template <class T>
+  void WriteVector(const std::vector<T>& v) {
+    static_assert(std::is_arithmetic_v<T>, "arithmetic types only");
+    Write<uint64_t>(v.size());
+    out_.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+  }
+  void Tag(const char* tag) { out_.write(tag, static_cast<std::streamsize>(std::strlen(tag))); }
+  bool ok() const { return static_cast<bool>(out_); }
+
+ private:
+  std::ostream& out_;
+};
+
+class BinaryReader {
+ public:
+  explicit BinaryReader(std::istream& in) : in_(in) {}
+
+  template <class T>
+  T Read() {
+    static_assert(std::is_arithmetic_v<T>, "arithmetic types only");
+    T value{};
+    in_.read(reinterpret_cast<char*>(&value), sizeof(T));
+    if (!in_) throw std::runtime_error("map state truncated");
+    return value;
+  }
+  template <class T>
+  void Read(T& value) { value = Read<T>(); }
+  std::string ReadString() {
+    const uint64_t n = Count(1);
+    std::string s(n, '\0');
+    in_.read(s.data(), static_cast<std::streamsize>(n));
+    if (!in_) throw std::runtime_error("map state truncated");
+    return s;
+  }
+  template <class T>
+  std::vector<T> ReadVector() {
+    const uint64_t n = Count(sizeof(T));
+    std::vector<T> v(n);
+    in_.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+    if (!in_) throw std::runtime_error("map state truncated");
+    return v;
+  }
+  // Reads a length and rejects absurd ones, so a corrupt file cannot ask for terabytes.
+  uint64_t Count(size_t element_bytes) {
+    const uint64_t n = Read<uint64_t>();
+    if (n > (uint64_t{1} << 34) / element_bytes) throw std::runtime_error("map state corrupt: bad length");
+    return n;
+  }
+  void ExpectTag(const char* tag) {
+    std::string got(std::strlen(tag), '\0');
+    in_.read(got.data(), static_cast<std::streamsize>(got.size()));
+    if (!in_ || got != tag) {
+      throw std::runtime_error(std::string("map state corrupt: expected section '") + tag + "'");
+    }
+  }
+
+ private:
+  std::istream& in_;
+};
+
+}  // namespace ratslam

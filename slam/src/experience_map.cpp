@@ -1,0 +1,146 @@
+#include "ratslam/experience_map.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace ratslam {
+
+double WrapPi(double a) {
+  a = std::fmod(a, 2 * M_PI);
+  if (a <= -M_PI) a += 2 * M_PI;
+  if (a > M_PI) a -= 2 * M_PI;
+  return a;
+}
+
+ExperienceMap::ExperienceMap(const ExperienceMapParams& params) : params_(params) {}
+
+void ExperienceMap::Integrate(double translation_m, double rotation_rad) {
+  // Turn, then move along the new heading: the order the odometry model of RatSLAM uses.
+  heading_rad_ = WrapPi(heading_rad_ + rotation_rad);
+  dx_m_ += translation_m * std::cos(heading_rad_);
+  dy_m_ += translation_m * std::sin(heading_rad_);
+}
+
+void ExperienceMap::CurrentPose(double* x_m, double* y_m, double* th_rad) const {
+  if (current_ < 0) {
+    *x_m = dx_m_;
+    *y_m = dy_m_;
+  } else {
+    *x_m = experiences_[current_].x_m + dx_m_;
+    *y_m = experiences_[current_].y_m + dy_m_;
+  }
+  *th_rad = heading_rad_;
+}
+
+int ExperienceMap::Create(const PoseCellPose& pose_cells, int template_id) {
+  Experience e;
+  CurrentPose(&e.x_m, &e.y_m, &e.th_rad);
+  e.pose_cells = pose_cells;
+  e.template_id = template_id;
+  experiences_.push_back(e);
+  const int id = size() - 1;
+  if (current_ >= 0) AddLink(current_, id);
+  current_ = id;
+  dx_m_ = dy_m_ = 0;
+  heading_rad_ = experiences_[id].th_rad;
+  return id;
+}
+
+void ExperienceMap::MoveTo(int id) {
+  if (id < 0 || id >= size()) throw std::out_of_range("experience id");
+  if (id == current_) return;
+  if (current_ >= 0 && !Linked(current_, id)) AddLink(current_, id);
+  current_ = id;
+  dx_m_ = dy_m_ = 0;
+  heading_rad_ = experiences_[id].th_rad;
+}
+
+bool ExperienceMap::Linked(int a, int b) const {
+  for (int l : experiences_[a].links) {
+    if ((links_[l].from == a && links_[l].to == b) || (links_[l].from == b && links_[l].to == a)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+void ExperienceMap::AddLink(int from, int to) {
+  // The measurement is the dead reckoning since `from` was current, in from's frame.
+  const Experience& f = experiences_[from];
+  Link l;
+  l.from = from;
+  l.to = to;
+  l.distance_m = std::hypot(dx_m_, dy_m_);
+  l.heading_rad = l.distance_m > 0 ? WrapPi(std::atan2(dy_m_, dx_m_) - f.th_rad) : 0.0;
+  l.facing_rad = WrapPi(heading_rad_ - f.th_rad);
+  links_.push_back(l);
+  const int id = static_cast<int>(links_.size()) - 1;
+  experiences_[from].links.push_back(id);
+  experiences_[to].links.push_back(id);
+}
+
+void ExperienceMap::Relax(int loops) {
+  const double c = params_.correction;
+  for (int loop = 0; loop < loops; ++loop) {
+    for (const Link& l : links_) {
+      Experience& a = experiences_[l.from];
+      Experience& b = experiences_[l.to];
+      // Where the link says b should be, and how far b is from it.
+      const double px = a.x_m + l.distance_m * std::cos(a.th_rad + l.heading_rad);
+      const double py = a.y_m + l.distance_m * std::sin(a.th_rad + l.heading_rad);
+      const double ex = (b.x_m - px) * c, ey = (b.y_m - py) * c;
+      a.x_m += ex;
+      a.y_m += ey;
+      b.x_m -= ex;
+      b.y_m -= ey;
+      const double eth = WrapPi(b.th_rad - (a.th_rad + l.facing_rad)) * c;
+      a.th_rad = WrapPi(a.th_rad + eth);
+      b.th_rad = WrapPi(b.th_rad - eth);
+    }
+  }
+}
+
+void ExperienceMap::Save(BinaryWriter& w) const {
+  w.Tag("EM01");
+  w.Write<uint64_t>(experiences_.size());
+  for (const Experience& e : experiences_) {
+    w.Write(e.x_m); w.Write(e.y_m); w.Write(e.th_rad);
+    w.Write(e.pose_cells.x); w.Write(e.pose_cells.y); w.Write(e.pose_cells.th);
+    w.Write<int32_t>(e.template_id);
+  }
+  w.Write<uint64_t>(links_.size());
+  for (const Link& l : links_) {
+    w.Write<int32_t>(l.from); w.Write<int32_t>(l.to);
+    w.Write(l.distance_m); w.Write(l.heading_rad); w.Write(l.facing_rad);
+  }
+  w.Write<int32_t>(current_);
+  w.Write(dx_m_); w.Write(dy_m_); w.Write(heading_rad_);
+}
+
+void ExperienceMap::Load(BinaryReader& r) {
+  r.ExpectTag("EM01");
+  experiences_.assign(r.Count(64), Experience{});
+  for (Experience& e : experiences_) {
+    r.Read(e.x_m); r.Read(e.y_m); r.Read(e.th_rad);
+    r.Read(e.pose_cells.x); r.Read(e.pose_cells.y); r.Read(e.pose_cells.th);
+    e.template_id = r.Read<int32_t>();
+  }
+  links_.assign(r.Count(32), Link{});
+  const int n = size();
+  for (Link& l : links_) {
+    l.from = r.Read<int32_t>(); l.to = r.Read<int32_t>();
+    r.Read(l.distance_m); r.Read(l.heading_rad); r.Read(l.facing_rad);
+    if (l.from < 0 || l.from >= n || l.to < 0 || l.to >= n) {
+      throw std::runtime_error("map state corrupt: link to a missing experience");
+    }
+  }
+  for (size_t i = 0; i < links_.size(); ++i) {
+    experiences_[links_[i].from].links.push_back(static_cast<int>(i));
+    experiences_[links_[i].to].links.push_back(static_cast<int>(i));
+  }
+  current_ = r.Read<int32_t>();
+  if (current_ < -1 || current_ >= n) throw std::runtime_error("map state corrupt: current experience");
+  r.Read(dx_m_); r.Read(dy_m_); r.Read(heading_rad_);
+}
+
+}  // namespace ratslam

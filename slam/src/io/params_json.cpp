@@ -1,0 +1,169 @@
+#include "ratslam/io/params_json.h"
+
+#include <iomanip>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace ratslam {
+namespace {
+
+using nlohmann::json;
+
+class ToJsonVisitor {
+ public:
+  explicit ToJsonVisitor(json* out) : out_(out) {}
+  template <class T>
+  void operator()(const char* name, T& value, const char*) {
+    (*out_)[name] = value;
+  }
+  template <class S>
+  void Group(const char* name, S& s) {
+    ToJsonVisitor sub(&(*out_)[name]);
+    s.Visit(sub);
+  }
+
+ private:
+  json* out_;
+};
+
+class FromJsonVisitor {
+ public:
+  FromJsonVisitor(const json& in, std::string path, std::string source)
+      : in_(in), path_(std::move(path)), source_(std::move(source)) {}
+
+  template <class T>
+  void operator()(const char* name, T& value, const char*) {
+    known_.insert(name);
+    auto it = in_.find(name);
+    if (it == in_.end()) return;
+    const std::string field = path_ + name;
+    if constexpr (std::is_same_v<T, bool>) {
+      if (!it->is_boolean()) Fail(field, "must be true or false");
+      value = it->template get<bool>();
+    } else if constexpr (std::is_integral_v<T>) {
+      if (!it->is_number_integer()) Fail(field, "must be an integer");
+      value = it->template get<T>();
+    } else if constexpr (std::is_floating_point_v<T>) {
+      if (!it->is_number()) Fail(field, "must be a number");
+      value = it->template get<T>();
+    } else {
+      if (!it->is_string()) Fail(field, "must be a string");
+      value = it->template get<std::string>();
+    }
+  }
+  template <class S>
+  void Group(const char* name, S& s) {
+    known_.insert(name);
+    auto it = in_.find(name);
+    if (it == in_.end()) return;
+    if (!it->is_object()) Fail(path_ + name, "must be an object");
+    FromJsonVisitor sub(*it, path_ + name + ".", source_);
+    s.Visit(sub);
+    sub.RejectUnknown();
+  }
+  void RejectUnknown() const {
+    for (auto it = in_.begin(); it != in_.end(); ++it) {
+      if (!known_.count(it.key())) Fail(path_ + it.key(), "is not a known parameter");
+    }
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& field, const std::string& problem) const {
+    throw std::invalid_argument(source_ + ": " + field + " " + problem);
+  }
+  const json& in_;
+  std::string path_, source_;
+  std::set<std::string> known_;
+};
+
+class TextVisitor {
+ public:
+  explicit TextVisitor(std::ostringstream* out) : out_(out) {}
+  template <class T>
+  void operator()(const char* name, T& value, const char* doc) {
+    std::ostringstream line;
+    line << prefix_ << name << " = ";
+    if constexpr (std::is_same_v<T, bool>) {
+      line << (value ? "true" : "false");
+    } else if constexpr (std::is_floating_point_v<T>) {
+      line << std::setprecision(10) << value;
+    } else {
+      line << value;
+    }
+    *out_ << std::left << std::setw(48) << line.str() << " # " << doc << "\n";
+  }
+  template <class S>
+  void Group(const char* name, S& s) {
+    const std::string saved = prefix_;
+    prefix_ += std::string(name) + ".";
+    s.Visit(*this);
+    prefix_ = saved;
+  }
+
+ private:
+  std::ostringstream* out_;
+  std::string prefix_;
+};
+
+}  // namespace
+
+json ToJson(const PipelineParams& params) {
+  PipelineParams p = params;
+  json out = json::object();
+  ToJsonVisitor v(&out);
+  p.Visit(v);
+  return out;
+}
+
+void ApplyJson(const json& j, PipelineParams* params, const std::string& source) {
+  if (!j.is_object()) throw std::invalid_argument(source + ": parameters must be a JSON object");
+  PipelineParams p = *params;
+  if (auto it = j.find("preset"); it != j.end()) {
+    if (!it->is_string()) throw std::invalid_argument(source + ": preset must be a string");
+    try {
+      p = PresetByName(it->get<std::string>());
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(source + ": " + e.what());
+    }
+  }
+  FromJsonVisitor v(j, "", source);
+  p.Visit(v);
+  v.RejectUnknown();
+  try {
+    Validate(p);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+  *params = p;
+}
+
+void ApplyOverride(const std::string& assignment, PipelineParams* params) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw std::invalid_argument("--set " + assignment + ": expected group.field=value");
+  }
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (value.is_discarded()) value = text;
+  json j = json::object();
+  json* node = &j;
+  std::stringstream parts(key);
+  std::string part, last;
+  std::vector<std::string> names;
+  while (std::getline(parts, part, '.')) names.push_back(part);
+  for (size_t i = 0; i + 1 < names.size(); ++i) node = &(*node)[names[i]];
+  (*node)[names.back()] = value;
+  ApplyJson(j, params, "--set " + assignment);
+}
+
+std::string ToText(const PipelineParams& params) {
+  PipelineParams p = params;
+  std::ostringstream out;
+  TextVisitor v(&out);
+  p.Visit(v);
+  return out.str();
+}
+
+}  // namespace ratslam

@@ -1,0 +1,128 @@
+#include "ratslam/params.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace ratslam {
+
+PipelineParams AerialPreset() {
+  PipelineParams p;  // the struct defaults are seed 000's Table I
+  p.preset = "aerial";
+  return p;
+}
+
+PipelineParams RoadPreset() {
+  PipelineParams p;
+  p.preset = "road";
+  // Seed 001 Table 1.
+  p.odometry.image_width_px = 320;
+  p.odometry.image_height_px = 240;
+  p.odometry.yaw_gain_deg_per_px = 0.19;
+  p.odometry.speed_gain_m_per_px = 0.21;
+  p.templates.subframe_px = 30;
+  p.templates.offset_range_px = 1;
+  p.templates.expectation_range = 20;
+  p.templates.default_threshold = 0.045;  // the operating point of seed 001's headline result
+  // OpenRatSLAM's St Lucia (suburban road) settings for the back end.
+  p.pose_cells.dim_xy = 30;
+  p.pose_cells.cell_size_m = 2.0;
+  p.pose_cells.view_restore = 0.04;
+  p.experience_map.delta_pc_threshold = 1.0;
+  p.experience_map.loops = 20;
+  return p;
+}
+
+std::vector<std::string> PresetNames() { return {"aerial", "road"}; }
+
+PipelineParams PresetByName(const std::string& name) {
+  if (name == "aerial") return AerialPreset();
+  if (name == "road") return RoadPreset();
+  throw std::invalid_argument("unknown preset '" + name + "' (known: aerial, road)");
+}
+
+namespace {
+
+// Collects the first violated constraint as "group.field: problem".
+class Checker {
+ public:
+  template <class T>
+  void operator()(const char* name, T& value, const char*) {
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(value)) Fail(name, "is not finite");
+    }
+  }
+  template <class S>
+  void Group(const char*, S& s) { s.Visit(*this); }
+  void Fail(const std::string& field, const std::string& problem) {
+    if (error.empty()) error = field + " " + problem;
+  }
+  std::string error;
+};
+
+template <class T>
+std::string Str(T v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+void Validate(const PipelineParams& params) {
+  PipelineParams p = params;
+  Checker c;
+  p.Visit(c);
+  auto require = [&](bool ok, const std::string& field, const std::string& problem) {
+    if (!ok) c.Fail(field, problem);
+  };
+  const auto& o = p.odometry;
+  require(o.image_width_px >= 16 && o.image_height_px >= 16, "odometry.image_width_px/height_px",
+          "must be >= 16");
+  require(o.patch_size_px >= 4, "odometry.patch_size_px", "must be >= 4");
+  require(o.offset_range_px >= 0, "odometry.offset_range_px", "must be >= 0");
+  require(o.patch_size_px + 2 * o.offset_range_px <= std::min(o.image_width_px, o.image_height_px),
+          "odometry.patch_size_px", "plus 2 * offset_range_px must fit in the odometry image");
+  for (double f : {o.patch_a_center_x, o.patch_a_center_y, o.patch_b_center_x, o.patch_b_center_y}) {
+    require(f >= 0 && f <= 1, "odometry.patch_*_center_*", "must lie in [0, 1]");
+  }
+  const auto& t = p.templates;
+  require(t.template_size_px >= 4 && t.template_size_px <= 256, "templates.template_size_px",
+          "must be in [4, 256]");
+  require(t.subframe_px >= 1 && t.offset_range_px >= 0, "templates.subframe_px",
+          "and offset_range_px must be positive");
+  require(t.subframe_px + 2 * t.offset_range_px <= t.template_size_px, "templates.subframe_px",
+          "+ 2 * offset_range_px = " + Str(t.subframe_px + 2 * t.offset_range_px) +
+              " exceeds template_size_px " + Str(t.template_size_px));
+  require(t.blur_radius_px >= 0, "templates.blur_radius_px", "must be >= 0");
+  require(t.default_threshold > 0 && t.default_threshold <= 1, "templates.default_threshold",
+          "must be in (0, 1]");
+  require(t.max_threshold_factor >= 1, "templates.max_threshold_factor", "must be >= 1");
+  require(t.expectation_range >= 0, "templates.expectation_range", "must be >= 0");
+  require(t.expectation_increment >= 0, "templates.expectation_increment", "must be >= 0");
+  require(t.threshold_decay >= 0 && t.threshold_decay <= 1, "templates.threshold_decay",
+          "must be in [0, 1]");
+  require(t.corrupt_threshold > 0, "templates.corrupt_threshold", "must be > 0");
+  require(t.min_contrast >= 0, "templates.min_contrast", "must be >= 0");
+  const auto& pc = p.pose_cells;
+  require(pc.dim_xy >= 3 && pc.dim_th >= 3, "pose_cells.dim_xy/dim_th", "must be >= 3");
+  require(pc.excite_dim % 2 == 1 && pc.excite_dim <= pc.dim_xy && pc.excite_dim <= pc.dim_th,
+          "pose_cells.excite_dim", "must be odd and no larger than the network");
+  require(pc.inhibit_dim % 2 == 1 && pc.inhibit_dim <= pc.dim_xy && pc.inhibit_dim <= pc.dim_th,
+          "pose_cells.inhibit_dim", "must be odd and no larger than the network");
+  require(pc.excite_sigma_cells > 0 && pc.inhibit_sigma_cells > 0, "pose_cells.*_sigma_cells",
+          "must be > 0");
+  require(pc.cell_size_m > 0, "pose_cells.cell_size_m", "must be > 0");
+  require(pc.global_inhibition >= 0, "pose_cells.global_inhibition", "must be >= 0");
+  require(pc.inject_energy >= 0, "pose_cells.inject_energy", "must be >= 0");
+  require(pc.decode_radius_cells >= 0 && 2 * pc.decode_radius_cells + 1 <= pc.dim_xy,
+          "pose_cells.decode_radius_cells", "window must fit in the network");
+  const auto& em = p.experience_map;
+  require(em.delta_pc_threshold > 0, "experience_map.delta_pc_threshold", "must be > 0");
+  require(em.correction >= 0 && em.correction <= 0.5, "experience_map.correction",
+          "must be in [0, 0.5]");
+  require(em.loops >= 0, "experience_map.loops", "must be >= 0");
+  if (!c.error.empty()) throw std::invalid_argument(c.error);
+}
+
+}  // namespace ratslam

@@ -1,0 +1,178 @@
+#include "ratslam/pipeline.h"
+
+#include <cmath>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
+#include "ratslam/image.h"
+#include "params_binary.h"
+
+namespace ratslam {
+
+Pipeline::Pipeline(const PipelineParams& params)
+    : params_((Validate(params), params)),
+      templates_(params.templates),
+      vo_(params.odometry),
+      pose_cells_(params.pose_cells),
+      map_(params.experience_map) {}
+
+FrameResult Pipeline::Process(const FrameInput& input) {
+  if (input.odometry && (!std::isfinite(input.odometry->translation_m) ||
+                         !std::isfinite(input.odometry->rotation_rad))) {
+    throw std::invalid_argument("odometry is not finite");
+  }
+  FrameResult r;
+  r.frame = frame_;
+  r.timestamp_s = input.timestamp_s;
+
+  // 1. Local view: gate, recall or learn.
+  const cv::Mat gray =
+      ToGray(input.image, params_.odometry.image_width_px, params_.odometry.image_height_px);
+  r.view = templates_.Process(templates_.Prepare(gray), frame_);
+  r.corrupted = r.view.corrupted;
+  r.frame_difference = r.view.frame_difference;
+
+  // 2. Self-motion. A corrupted frame is not shown to visual odometry, so the next good frame
+  // is compared with the last good one.
+  if (!r.corrupted) {
+    const VisualOdometryResult vo = vo_.Process(gray);
+    r.vo_valid = vo.valid;
+    r.vo = vo.odometry;
+  }
+  r.external_odometry = input.odometry.has_value();
+  r.odometry = r.external_odometry ? *input.odometry : r.vo;
+
+  // 3. Pose cells: view injection, attractor dynamics, path integration, decoding.
+  for (ViewCell& cell : view_cells_) {
+    cell.decay = std::max(params_.pose_cells.view_active_decay,
+                          cell.decay - params_.pose_cells.view_restore);
+  }
+  if (!r.corrupted && !r.view.learnt) InjectView(r.view.id);
+  pose_cells_.Step();
+  pose_cells_.PathIntegrate(r.odometry.translation_m, r.odometry.rotation_rad);
+  r.pose_cells = pose_cells_.BestPose();
+
+  // 4. Experience map.
+  map_.Integrate(r.odometry.translation_m, r.odometry.rotation_rad);
+  if (!r.corrupted) {
+    if (r.view.learnt) {
+      view_cells_.push_back({r.pose_cells, params_.pose_cells.view_active_decay, {}});
+    }
+    UpdateExperience(r.view.id, r.pose_cells, &r);
+    current_view_ = r.view.id;
+  }
+  map_.Relax(params_.experience_map.loops);
+
+  r.experience_id = map_.current();
+  map_.CurrentPose(&r.map_x_m, &r.map_y_m, &r.map_th_rad);
+  r.templates = templates_.size();
+  r.experiences = map_.size();
+  r.links = static_cast<int>(map_.links().size());
+  ++frame_;
+  return r;
+}
+
+void Pipeline::InjectView(int template_id) {
+  // Recently learnt templates do not inject: their pose-cell link is what the packet already
+  // says. A view that stays active fades (OpenRatSLAM's decay), so a robot parked in front of
+  // one scene does not pin the packet forever.
+  if (template_id >= templates_.size() - params_.pose_cells.inject_min_template_age) return;
+  ViewCell& cell = view_cells_[template_id];
+  if (template_id == current_view_) cell.decay += params_.pose_cells.view_active_decay;
+  const double energy =
+      params_.pose_cells.inject_energy * (30.0 - std::exp(1.2 * cell.decay)) / 30.0;
+  if (energy > 0) pose_cells_.Inject(cell.pose, energy);
+}
+
+void Pipeline::UpdateExperience(int template_id, const PoseCellPose& best, FrameResult* r) {
+  ViewCell& cell = view_cells_[template_id];
+  const double threshold = params_.experience_map.delta_pc_threshold;
+  auto create = [&] {
+    const int id = map_.Create(best, template_id);
+    cell.experiences.push_back(id);
+    r->experience_created = true;
+  };
+  if (map_.current() < 0 || cell.experiences.empty()) {
+    create();
+    return;
+  }
+  const Experience& current = map_.experience(map_.current());
+  if (template_id == current_view_ && pose_cells_.Distance(best, current.pose_cells) <= threshold) {
+    return;  // same view, same place: stay
+  }
+  // Closest experience of this view in pose-cell space, other than the current one.
+  int closest = -1;
+  double closest_distance = std::numeric_limits<double>::infinity();
+  for (int id : cell.experiences) {
+    if (id == map_.current()) continue;
+    const double d = pose_cells_.Distance(best, map_.experience(id).pose_cells);
+    if (d < closest_distance) {
+      closest_distance = d;
+      closest = id;
+    }
+  }
+  if (closest >= 0 && closest_distance < threshold) {
+    map_.MoveTo(closest);
+  } else {
+    create();
+  }
+}
+
+namespace {
+constexpr char kMagic[] = "RATSLAM-STATE-1\n";
+}
+
+void Pipeline::Save(std::ostream& out) const {
+  BinaryWriter w(out);
+  w.Tag(kMagic);
+  PipelineParams p = params_;
+  WriteParams(w, p);
+  w.Write(frame_);
+  w.Write<int32_t>(current_view_);
+  templates_.Save(w);
+  w.Write<uint64_t>(view_cells_.size());
+  for (const ViewCell& c : view_cells_) {
+    w.Write(c.pose.x); w.Write(c.pose.y); w.Write(c.pose.th); w.Write(c.decay);
+    std::vector<int32_t> ids(c.experiences.begin(), c.experiences.end());
+    w.WriteVector(ids);
+  }
+  vo_.Save(w);
+  pose_cells_.Save(w);
+  map_.Save(w);
+  w.Tag("END\n");
+  if (!w.ok()) throw std::runtime_error("could not write map state");
+}
+
+Pipeline Pipeline::Load(std::istream& in) {
+  BinaryReader r(in);
+  r.ExpectTag(kMagic);
+  PipelineParams params;
+  ReadParams(r, params);
+  Pipeline p(params);
+  r.Read(p.frame_);
+  p.current_view_ = r.Read<int32_t>();
+  p.templates_.Load(r);
+  p.view_cells_.assign(r.Count(32), ViewCell{});
+  for (ViewCell& c : p.view_cells_) {
+    r.Read(c.pose.x); r.Read(c.pose.y); r.Read(c.pose.th); r.Read(c.decay);
+    const std::vector<int32_t> ids = r.ReadVector<int32_t>();
+    c.experiences.assign(ids.begin(), ids.end());
+  }
+  p.vo_.Load(r);
+  p.pose_cells_.Load(r);
+  p.map_.Load(r);
+  r.ExpectTag("END\n");
+  if (static_cast<int>(p.view_cells_.size()) != p.templates_.size() ||
+      p.current_view_ >= p.templates_.size()) {
+    throw std::runtime_error("map state corrupt: view cells disagree with templates");
+  }
+  for (const ViewCell& c : p.view_cells_) {
+    for (int id : c.experiences) {
+      if (id < 0 || id >= p.map_.size()) throw std::runtime_error("map state corrupt: experience id");
+    }
+  }
+  return p;
+}
+
+}  // namespace ratslam

@@ -1,0 +1,238 @@
+#include "ratslam/pose_cells.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace ratslam {
+namespace {
+
+int Wrap(int i, int n) {
+  const int m = i % n;
+  return m < 0 ? m + n : m;
+}
+
+double WrapReal(double v, double n) {
+  double m = std::fmod(v, n);
+  if (m < 0) m += n;
+  return m >= n ? 0.0 : m;  // fmod of a tiny negative can round up to n
+}
+
+// Normalised 1-D Gaussian of odd size. The 3-D kernel of RatSLAM is the product of three of
+// these (an isotropic Gaussian on a cube is separable), so a 7^3 kernel costs 3 x 7 taps.
+std::vector<double> Gaussian(int size, double sigma) {
+  std::vector<double> k(size);
+  const int c = size / 2;
+  for (int i = 0; i < size; ++i) k[i] = std::exp(-double((i - c) * (i - c)) / (2 * sigma * sigma));
+  const double sum = std::accumulate(k.begin(), k.end(), 0.0);
+  for (double& v : k) v /= sum;
+  return k;
+}
+
+// Circular mean of a coordinate on a ring of n cells, weighted by w.
+double CircularMean(double sum_sin, double sum_cos, int n) {
+  double a = std::atan2(sum_sin, sum_cos);
+  if (a < 0) a += 2 * M_PI;
+  return WrapReal(a * n / (2 * M_PI), n);
+}
+
+}  // namespace
+
+PoseCellNetwork::PoseCellNetwork(const PoseCellParams& params) : params_(params) {
+  if (params_.dim_xy < 3 || params_.dim_th < 3 || params_.excite_dim % 2 == 0 ||
+      params_.inhibit_dim % 2 == 0) {
+    throw std::invalid_argument("pose cells: dims must be >= 3 and kernel sizes odd");
+  }
+  const size_t n = static_cast<size_t>(params_.dim_xy) * params_.dim_xy * params_.dim_th;
+  cells_.assign(n, 0.0);
+  buffer_a_.assign(n, 0.0);
+  buffer_b_.assign(n, 0.0);
+  buffer_c_.assign(n, 0.0);
+  excite_kernel_ = Gaussian(params_.excite_dim, params_.excite_sigma_cells);
+  inhibit_kernel_ = Gaussian(params_.inhibit_dim, params_.inhibit_sigma_cells);
+  Reset({std::floor(params_.dim_xy / 2.0), std::floor(params_.dim_xy / 2.0),
+         std::floor(params_.dim_th / 2.0)});
+}
+
+void PoseCellNetwork::Reset(const PoseCellPose& pose) {
+  std::fill(cells_.begin(), cells_.end(), 0.0);
+  Inject(pose, 1.0);
+}
+
+void PoseCellNetwork::Inject(const PoseCellPose& pose, double energy) {
+  const int x = Wrap(static_cast<int>(std::lround(pose.x)), params_.dim_xy);
+  const int y = Wrap(static_cast<int>(std::lround(pose.y)), params_.dim_xy);
+  const int th = Wrap(static_cast<int>(std::lround(pose.th)), params_.dim_th);
+  cells_[Index(x, y, th)] += energy;
+}
+
+void PoseCellNetwork::Convolve(const std::vector<double>& src, const std::vector<double>& kernel,
+                               std::vector<double>* dst) {
+  const int nx = params_.dim_xy, ny = params_.dim_xy, nt = params_.dim_th;
+  const int half = static_cast<int>(kernel.size()) / 2;
+  const int taps = static_cast<int>(kernel.size());
+  std::vector<double>& tmp = buffer_c_;
+  // x: rows are contiguous.
+  for (int t = 0; t < nt; ++t) {
+    for (int y = 0; y < ny; ++y) {
+      const double* in = &src[Index(0, y, t)];
+      double* out = &(*dst)[Index(0, y, t)];
+      for (int x = 0; x < nx; ++x) {
+        double acc = 0;
+        for (int k = 0; k < taps; ++k) acc += kernel[k] * in[Wrap(x + k - half, nx)];
+        out[x] = acc;
+      }
+    }
+  }
+  // y: whole rows at a time, so the inner loop runs over contiguous x.
+  for (int t = 0; t < nt; ++t) {
+    for (int y = 0; y < ny; ++y) {
+      double* out = &tmp[Index(0, y, t)];
+      std::fill(out, out + nx, 0.0);
+      for (int k = 0; k < taps; ++k) {
+        const double* in = &(*dst)[Index(0, Wrap(y + k - half, ny), t)];
+        const double w = kernel[k];
+        for (int x = 0; x < nx; ++x) out[x] += w * in[x];
+      }
+    }
+  }
+  // theta: whole planes at a time.
+  const size_t plane = static_cast<size_t>(nx) * ny;
+  for (int t = 0; t < nt; ++t) {
+    double* out = &(*dst)[t * plane];
+    std::fill(out, out + plane, 0.0);
+    for (int k = 0; k < taps; ++k) {
+      const double* in = &tmp[Wrap(t + k - half, nt) * plane];
+      const double w = kernel[k];
+      for (size_t i = 0; i < plane; ++i) out[i] += w * in[i];
+    }
+  }
+}
+
+void PoseCellNetwork::Step() {
+  // Local excitation, then local inhibition of the excited state by a wider Gaussian of itself,
+  // then global inhibition; negative activity is clamped to zero.
+  Convolve(cells_, excite_kernel_, &buffer_a_);
+  Convolve(buffer_a_, inhibit_kernel_, &buffer_b_);
+  const double g = params_.global_inhibition;
+  for (size_t i = 0; i < cells_.size(); ++i) {
+    cells_[i] = std::max(0.0, buffer_a_[i] - buffer_b_[i] - g);
+  }
+  Normalise();
+}
+
+void PoseCellNetwork::Normalise() {
+  const double sum = Sum();
+  if (sum <= 0 || !std::isfinite(sum)) {
+    // The packet died (e.g. a flat state fully inhibited): restart it where it was best.
+    const PoseCellPose keep = BestPose();
+    Reset(keep);
+    return;
+  }
+  for (double& v : cells_) v /= sum;
+}
+
+double PoseCellNetwork::Sum() const { return std::accumulate(cells_.begin(), cells_.end(), 0.0); }
+
+void PoseCellNetwork::PathIntegrate(double translation_m, double rotation_rad) {
+  const int nx = params_.dim_xy, nt = params_.dim_th;
+  const size_t plane = static_cast<size_t>(nx) * nx;
+  const double d = translation_m / params_.cell_size_m;
+  if (d != 0.0) {
+    for (int t = 0; t < nt; ++t) {
+      const double heading = HeadingRad(t);
+      const double sx = d * std::cos(heading), sy = d * std::sin(heading);
+      // Activity moves by (sx, sy): out(x, y) = sum over the 4 source cells around
+      // (x - sx, y - sy) with bilinear weights.
+      const double fx = std::floor(sx), fy = std::floor(sy);
+      const double ax = sx - fx, ay = sy - fy;
+      const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+      const double w00 = (1 - ax) * (1 - ay), w10 = ax * (1 - ay), w01 = (1 - ax) * ay,
+                   w11 = ax * ay;
+      const double* in = &cells_[t * plane];
+      double* out = &buffer_a_[t * plane];
+      for (int y = 0; y < nx; ++y) {
+        const int y0 = Wrap(y - iy, nx), y1 = Wrap(y - iy - 1, nx);
+        for (int x = 0; x < nx; ++x) {
+          const int x0 = Wrap(x - ix, nx), x1 = Wrap(x - ix - 1, nx);
+          out[y * nx + x] = w00 * in[y0 * nx + x0] + w10 * in[y0 * nx + x1] +
+                            w01 * in[y1 * nx + x0] + w11 * in[y1 * nx + x1];
+        }
+      }
+    }
+    cells_.swap(buffer_a_);
+  }
+  const double r = rotation_rad / (2 * M_PI) * nt;  // in theta cells
+  if (r != 0.0) {
+    const double fr = std::floor(r);
+    const double a = r - fr;
+    const int ir = static_cast<int>(fr);
+    for (int t = 0; t < nt; ++t) {
+      const double* in0 = &cells_[Wrap(t - ir, nt) * plane];
+      const double* in1 = &cells_[Wrap(t - ir - 1, nt) * plane];
+      double* out = &buffer_a_[t * plane];
+      for (size_t i = 0; i < plane; ++i) out[i] = (1 - a) * in0[i] + a * in1[i];
+    }
+    cells_.swap(buffer_a_);
+  }
+}
+
+PoseCellPose PoseCellNetwork::BestPose() const {
+  const int nx = params_.dim_xy, nt = params_.dim_th;
+  const size_t peak = static_cast<size_t>(
+      std::max_element(cells_.begin(), cells_.end()) - cells_.begin());
+  const int px = static_cast<int>(peak % nx);
+  const int py = static_cast<int>((peak / nx) % nx);
+  const int pt = static_cast<int>(peak / (static_cast<size_t>(nx) * nx));
+  const int r = params_.decode_radius_cells;
+  double sx = 0, cx = 0, sy = 0, cy = 0, st = 0, ct = 0;
+  for (int dt = -r; dt <= r; ++dt) {
+    const int t = Wrap(pt + dt, nt);
+    for (int dy = -r; dy <= r; ++dy) {
+      const int y = Wrap(py + dy, nx);
+      for (int dx = -r; dx <= r; ++dx) {
+        const int x = Wrap(px + dx, nx);
+        const double w = cells_[Index(x, y, t)];
+        if (w == 0) continue;
+        const double ax = 2 * M_PI * x / nx, ay = 2 * M_PI * y / nx, at = 2 * M_PI * t / nt;
+        sx += w * std::sin(ax); cx += w * std::cos(ax);
+        sy += w * std::sin(ay); cy += w * std::cos(ay);
+        st += w * std::sin(at); ct += w * std::cos(at);
+      }
+    }
+  }
+  if (sx == 0 && cx == 0) return {double(px), double(py), double(pt)};
+  return {CircularMean(sx, cx, nx), CircularMean(sy, cy, nx), CircularMean(st, ct, nt)};
+}
+
+double PoseCellNetwork::Distance(const PoseCellPose& a, const PoseCellPose& b) const {
+  auto ring = [](double u, double v, double n) {
+    const double d = std::fabs(WrapReal(u, n) - WrapReal(v, n));
+    return std::min(d, n - d);
+  };
+  const double dx = ring(a.x, b.x, params_.dim_xy);
+  const double dy = ring(a.y, b.y, params_.dim_xy);
+  const double dt = ring(a.th, b.th, params_.dim_th);
+  return std::sqrt(dx * dx + dy * dy + dt * dt);
+}
+
+double PoseCellNetwork::HeadingRad(double th) const {
+  return WrapReal(th, params_.dim_th) * 2 * M_PI / params_.dim_th;
+}
+
+void PoseCellNetwork::Save(BinaryWriter& w) const {
+  w.Tag("PC01");
+  w.WriteVector(cells_);
+}
+
+void PoseCellNetwork::Load(BinaryReader& r) {
+  r.ExpectTag("PC01");
+  std::vector<double> cells = r.ReadVector<double>();
+  if (cells.size() != cells_.size()) {
+    throw std::runtime_error("map state corrupt: pose cell grid size differs from parameters");
+  }
+  cells_ = std::move(cells);
+}
+
+}  // namespace ratslam
