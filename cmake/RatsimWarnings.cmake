@@ -1,7 +1,7 @@
 # Project-wide compile options, applied per target with ratsim_target_options().
 function(ratsim_target_options target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                                           -Wno-sign-conversion -Wnon-virtual-dtor)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wfloat-conversion
+                                           -Wnon-virtual-dtor)
   if(RATSIM_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

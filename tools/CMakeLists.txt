@@ -1,1 +1,21 @@
+# ratsim_cli: the command line's jobs (replay, inputs, run folders, plots) as a library, so tests
+# can drive them without a process.
+add_library(ratsim_cli
+  cli/map_plot.cpp
+  cli/progress.cpp
+  cli/replay.cpp
+  cli/run_folder.cpp
+  cli/sequence.cpp
+)
+target_include_directories(ratsim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ratsim_cli PUBLIC ratslam ratslam_io opencv_imgcodecs opencv_videoio
+                                        fmt::fmt nlohmann_json::nlohmann_json)
+ratsim_target_options(ratsim_cli)
 
+# The sample generator is being written beside this; the executable needs it.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sample/CMakeLists.txt)
+  add_subdirectory(sample)
+  add_executable(ratsim main.cpp)
+  target_link_libraries(ratsim PRIVATE ratsim_cli ratsim_sample CLI11::CLI11)
+  ratsim_target_options(ratsim)
+endif()

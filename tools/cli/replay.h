@@ -1,0 +1,40 @@
+// `ratsim replay`: the RatSLAM pipeline over a recorded image sequence, written to a run folder.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/run_folder.h"
+#include "ratslam/params.h"
+
+namespace ratsim {
+
+struct ReplayOptions {
+  std::filesystem::path input;                       // image folder or video
+  std::optional<std::filesystem::path> odometry;     // odometry CSV (replaces visual odometry)
+  std::optional<std::filesystem::path> groundtruth;  // TUM trajectory
+  std::optional<std::filesystem::path> load_state;   // continue from a saved map state
+  std::string preset = "aerial";
+  std::vector<std::filesystem::path> params_files;   // JSON overrides, applied in order
+  std::vector<std::string> overrides;                // "group.field=value", applied last
+  double rate_hz = 10;        // timestamps for folders without timestamp names
+  long long max_frames = -1;  // stop after this many frames (-1: all)
+  bool save_state = true;     // write map_state.bin
+  bool quiet = false;
+  double tolerance_m = 5;     // recall error above this is a false positive (seed 000)
+  std::string command_line;   // recorded in the summary
+};
+
+// The effective parameters: preset, then files, then overrides. Throws InputError.
+ratslam::PipelineParams ResolveParams(const ReplayOptions& options);
+
+// Runs the replay, writing into folder.dir(): frames.csv, trajectory.txt (TUM), params.json,
+// experience_map.json, experience_map.png, summary.json, summary.txt, map_state.bin. Returns the
+// summary. Throws InputError on bad input, std::runtime_error on other failures.
+nlohmann::json RunReplay(const ReplayOptions& options, const RunFolder& folder);
+
+}  // namespace ratsim

@@ -1,0 +1,237 @@
+#include "cli/sequence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "cli/errors.h"
+
+namespace ratsim {
+namespace {
+
+const std::set<std::string> kImageExtensions = {".png", ".jpg", ".jpeg", ".bmp", ".pgm",
+                                                ".ppm", ".tif", ".tiff"};
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+// Strict decimal number: the whole text must parse and be finite.
+bool ParseNumber(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  std::istringstream in(text);
+  in.imbue(std::locale::classic());
+  in >> *value;
+  return in && in.peek() == std::char_traits<char>::eof() && std::isfinite(*value);
+}
+
+std::vector<std::string> Split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, sep)) {
+    const auto b = field.find_first_not_of(" \t\r");
+    const auto e = field.find_last_not_of(" \t\r");
+    out.push_back(b == std::string::npos ? "" : field.substr(b, e - b + 1));
+  }
+  if (!line.empty() && line.back() == sep) out.push_back("");
+  return out;
+}
+
+}  // namespace
+
+ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
+  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) {
+    throw InputError(fmt::format("--rate {}: must be a positive frame rate", rate_hz));
+  }
+  ImageSequence seq;
+  seq.input_ = input;
+  seq.rate_hz_ = rate_hz;
+  std::error_code ec;
+  if (!fs::exists(input, ec)) throw InputError(input.string() + ": no such file or folder");
+  if (fs::is_directory(input, ec)) {
+    for (const auto& entry : fs::directory_iterator(input)) {
+      if (entry.is_regular_file() && kImageExtensions.count(Lower(entry.path().extension().string()))) {
+        seq.files_.push_back(entry.path());
+      }
+    }
+    std::sort(seq.files_.begin(), seq.files_.end());
+    if (seq.files_.empty()) {
+      throw InputError(input.string() + ": folder holds no images (png, jpg, bmp, pgm, ppm, tif)");
+    }
+    // Decimal-timestamp names ("1305031102.175304.png") give the timestamps; else frame / rate.
+    bool named = true;
+    for (const auto& f : seq.files_) {
+      double t;
+      const std::string stem = f.stem().string();
+      if (stem.find('.') == std::string::npos || !ParseNumber(stem, &t)) {
+        named = false;
+        break;
+      }
+      seq.timestamps_.push_back(t);
+    }
+    if (!named) {
+      seq.timestamps_.clear();
+      for (size_t i = 0; i < seq.files_.size(); ++i) seq.timestamps_.push_back(i / rate_hz);
+    }
+    for (size_t i = 1; i < seq.timestamps_.size(); ++i) {
+      if (!(seq.timestamps_[i] > seq.timestamps_[i - 1])) {
+        throw InputError(seq.files_[i].string() + ": timestamp in the file name does not increase");
+      }
+    }
+    // Zero-size files are caught before any work is done.
+    for (const auto& f : seq.files_) {
+      if (fs::file_size(f, ec) == 0) throw InputError(f.string() + ": empty file");
+    }
+    seq.size_ = static_cast<int64_t>(seq.files_.size());
+  } else {
+    if (fs::file_size(input, ec) == 0) throw InputError(input.string() + ": empty file");
+    seq.video_ = std::make_shared<cv::VideoCapture>(input.string());
+    if (!seq.video_->isOpened()) {
+      throw InputError(input.string() + ": not an image folder and not a readable video");
+    }
+    const double count = seq.video_->get(cv::CAP_PROP_FRAME_COUNT);
+    seq.size_ = count > 0 ? static_cast<int64_t>(count) : -1;
+    const double fps = seq.video_->get(cv::CAP_PROP_FPS);
+    if (fps > 0 && std::isfinite(fps)) seq.rate_hz_ = fps;
+  }
+  return seq;
+}
+
+bool ImageSequence::Next(cv::Mat* image, double* timestamp_s, std::string* name) {
+  if (video_) {
+    if (!video_->read(*image) || image->empty()) return false;
+    *timestamp_s = next_ / rate_hz_;
+    *name = fmt::format("{}#{}", input_.filename().string(), next_);
+  } else {
+    if (next_ >= size_) return false;
+    const fs::path& file = files_[next_];
+    *image = cv::imread(file.string(), cv::IMREAD_COLOR);
+    if (image->empty()) throw InputError(file.string() + ": cannot be read as an image");
+    *timestamp_s = timestamps_[next_];
+    *name = file.filename().string();
+  }
+  if (next_ == 0) frame_size_ = image->size();
+  if (image->size() != frame_size_) {
+    throw InputError(fmt::format("{}: image is {}x{} but the sequence started at {}x{}",
+                                 video_ ? *name : files_[next_].string(), image->cols, image->rows,
+                                 frame_size_.width, frame_size_.height));
+  }
+  ++next_;
+  return true;
+}
+
+std::vector<OdometryRow> ReadOdometryCsv(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot open");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(file.string() + ": empty file");
+  const std::vector<std::string> want = {"timestamp_s", "translation_m", "rotation_rad"};
+  if (Split(line, ',') != want) {
+    throw InputError(file.string() +
+                     ": line 1: header must be 'timestamp_s,translation_m,rotation_rad'");
+  }
+  std::vector<OdometryRow> rows;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line == "\r") continue;
+    const auto fields = Split(line, ',');
+    if (fields.size() != 3) {
+      throw InputError(fmt::format("{}: line {}: expected 3 fields, found {}", file.string(),
+                                   line_no, fields.size()));
+    }
+    double v[3];
+    for (int i = 0; i < 3; ++i) {
+      if (!ParseNumber(fields[i], &v[i])) {
+        throw InputError(fmt::format("{}: line {}: {} '{}' is not a finite number", file.string(),
+                                     line_no, want[i], fields[i]));
+      }
+    }
+    if (!rows.empty() && !(v[0] > rows.back().timestamp_s)) {
+      throw InputError(fmt::format("{}: line {}: timestamp_s does not increase", file.string(), line_no));
+    }
+    rows.push_back({v[0], {v[1], v[2]}});
+  }
+  if (rows.empty()) throw InputError(file.string() + ": no odometry rows");
+  return rows;
+}
+
+double PoseStamped::Yaw() const {
+  return std::atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz));
+}
+
+std::vector<PoseStamped> ReadTumTrajectory(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot open");
+  std::vector<PoseStamped> out;
+  std::string line;
+  int line_no = 0;
+  static const char* kNames[] = {"timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
+  while (std::getline(in, line)) {
+    ++line_no;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream fields(line);
+    std::vector<std::string> tokens;
+    for (std::string t; fields >> t;) tokens.push_back(t);
+    if (tokens.size() != 8) {
+      throw InputError(fmt::format("{}: line {}: expected 8 values (timestamp tx ty tz qx qy qz qw), found {}",
+                                   file.string(), line_no, tokens.size()));
+    }
+    double v[8];
+    for (int i = 0; i < 8; ++i) {
+      if (!ParseNumber(tokens[i], &v[i])) {
+        throw InputError(fmt::format("{}: line {}: {} '{}' is not a finite number", file.string(),
+                                     line_no, kNames[i], tokens[i]));
+      }
+    }
+    const double qn = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
+    if (std::fabs(qn - 1) > 1e-3) {
+      throw InputError(fmt::format("{}: line {}: quaternion norm {:.6f} is not 1", file.string(),
+                                   line_no, qn));
+    }
+    if (!out.empty() && !(v[0] > out.back().timestamp_s)) {
+      throw InputError(fmt::format("{}: line {}: timestamp does not increase", file.string(), line_no));
+    }
+    out.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]});
+  }
+  if (out.empty()) throw InputError(file.string() + ": no poses");
+  return out;
+}
+
+std::optional<PoseStamped> InterpolatePose(const std::vector<PoseStamped>& tr, double t,
+                                           double max_gap_s) {
+  if (tr.empty()) return std::nullopt;
+  auto it = std::lower_bound(tr.begin(), tr.end(), t,
+                             [](const PoseStamped& p, double v) { return p.timestamp_s < v; });
+  if (it == tr.end()) {
+    if (t - tr.back().timestamp_s > max_gap_s) return std::nullopt;
+    return tr.back();
+  }
+  if (it == tr.begin() || it->timestamp_s == t) {
+    if (it->timestamp_s - t > max_gap_s) return std::nullopt;
+    return *it;
+  }
+  const PoseStamped& a = *(it - 1);
+  const PoseStamped& b = *it;
+  if (b.timestamp_s - a.timestamp_s > 2 * max_gap_s && t - a.timestamp_s > max_gap_s &&
+      b.timestamp_s - t > max_gap_s) {
+    return std::nullopt;
+  }
+  const double f = (t - a.timestamp_s) / (b.timestamp_s - a.timestamp_s);
+  PoseStamped p = f < 0.5 ? a : b;  // orientation from the nearer sample
+  p.timestamp_s = t;
+  p.x = a.x + f * (b.x - a.x);
+  p.y = a.y + f * (b.y - a.y);
+  p.z = a.z + f * (b.z - a.z);
+  return p;
+}
+
+}  // namespace ratsim

@@ -1,0 +1,73 @@
+// Inputs of an offline replay: an image sequence (folder or video), per-frame odometry, ground
+// truth. Every reader checks its input and throws InputError naming the file and the problem.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "ratslam/visual_odometry.h"
+
+namespace ratsim {
+
+namespace fs = std::filesystem;
+
+// Frames in order: the images of a folder sorted by file name, or the frames of a video file.
+class ImageSequence {
+ public:
+  // rate_hz sets timestamps (frame / rate) where nothing better is known: for a folder whose
+  // file names are all decimal timestamps ("1305031102.175304.png") those are used instead; a
+  // video uses its own frame times when it reports a frame rate.
+  static ImageSequence Open(const fs::path& input, double rate_hz);
+
+  // Next frame (8-bit BGR), or false at the end. Throws InputError on an unreadable or empty
+  // image or one whose size differs from the first.
+  bool Next(cv::Mat* image, double* timestamp_s, std::string* name);
+  // Frames in the sequence (-1 if a video does not say).
+  int64_t size() const { return size_; }
+  const fs::path& input() const { return input_; }
+  bool is_video() const { return video_ != nullptr; }
+  cv::Size frame_size() const { return frame_size_; }
+  // Timestamps of a folder sequence (empty for a video).
+  const std::vector<double>& timestamps() const { return timestamps_; }
+
+ private:
+  fs::path input_;
+  std::vector<fs::path> files_;
+  std::vector<double> timestamps_;
+  std::shared_ptr<cv::VideoCapture> video_;
+  double rate_hz_ = 10;
+  int64_t next_ = 0;
+  int64_t size_ = 0;
+  cv::Size frame_size_;
+};
+
+// Odometry CSV: header "timestamp_s,translation_m,rotation_rad", one row per frame with the
+// motion since the previous frame (rotation positive counter-clockwise).
+struct OdometryRow {
+  double timestamp_s;
+  ratslam::Odometry odometry;
+};
+std::vector<OdometryRow> ReadOdometryCsv(const fs::path& file);
+
+// TUM trajectory: "timestamp tx ty tz qx qy qz qw" per line, '#' comments.
+struct PoseStamped {
+  double timestamp_s;
+  double x, y, z;
+  double qx, qy, qz, qw;
+  double Yaw() const;
+};
+std::vector<PoseStamped> ReadTumTrajectory(const fs::path& file);
+
+// Ground truth at time t: position interpolated linearly, orientation of the nearer sample;
+// or nothing when t lies outside the trajectory by more than max_gap_s.
+std::optional<PoseStamped> InterpolatePose(const std::vector<PoseStamped>& trajectory, double t,
+                                           double max_gap_s);
+
+}  // namespace ratsim

@@ -1,0 +1,132 @@
+// ratsim: one executable, one subcommand per job. Exit codes: 0 success, 2 bad input, 1 failure.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "cli/errors.h"
+#include "cli/replay.h"
+#include "cli/run_folder.h"
+#include "ratslam/io/params_json.h"
+#include "sample/sample_sequence.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string JoinArgs(int argc, char** argv) {
+  std::string s = "ratsim";
+  for (int i = 1; i < argc; ++i) s += std::string(" ") + argv[i];
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ratsim: simulation-in-the-loop testbed for appearance-based RatSLAM"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "ratsim 0.1.0");
+
+  // replay
+  ratsim::ReplayOptions ro;
+  std::string input, out, odometry, groundtruth, load_state;
+  std::vector<std::string> params_files;
+  bool demo = false;
+  uint64_t seed = 1;
+  auto* replay = app.add_subcommand(
+      "replay", "Run RatSLAM on an image folder (sorted by name) or a video file");
+  replay->add_option("input", input, "image folder or video file");
+  replay->add_flag("--demo", demo,
+                   "generate the built-in sample sequence (two laps of a synthetic arena) into "
+                   "OUT/input and replay it against its ground truth");
+  replay->add_option("--seed", seed, "seed of the --demo sequence")->default_val(1);
+  replay->add_option("--out", out, "run folder to write (replaced if it holds an earlier run)")
+      ->required();
+  replay->add_option("--odometry", odometry,
+                     "odometry CSV (timestamp_s,translation_m,rotation_rad per frame); replaces "
+                     "visual odometry");
+  replay->add_option("--groundtruth", groundtruth, "ground truth trajectory, TUM format");
+  replay->add_option("--preset", ro.preset, "parameter preset: aerial (seed 000) or road (seed 001)")
+      ->default_val("aerial");
+  replay->add_option("--params", params_files, "JSON parameter file(s), applied after the preset");
+  replay->add_option("--set", ro.overrides, "override one parameter: group.field=value (repeatable)");
+  replay->add_option("--rate", ro.rate_hz, "frame rate for timestamps of folders without them, Hz")
+      ->default_val(10);
+  replay->add_option("--max-frames", ro.max_frames, "stop after N frames")->default_val(-1);
+  replay->add_option("--load-state", load_state, "continue from a saved map_state.bin");
+  replay->add_option("--tolerance", ro.tolerance_m,
+                     "recall error above which a recall is false, metres")->default_val(5);
+  replay->add_flag("--quiet", ro.quiet, "no progress bar");
+
+  // sample
+  ratsim::SampleOptions so;
+  std::string sample_out;
+  auto* sample = app.add_subcommand(
+      "sample", "Write the built-in synthetic image sequence (images, ground truth, odometry)");
+  sample->add_option("--out", sample_out, "folder to write")->required();
+  sample->add_option("--seed", so.seed, "random seed")->default_val(1);
+  sample->add_option("--laps", so.laps, "laps of the route")->default_val(2)->check(CLI::Range(1, 100));
+
+  // params
+  std::string preset_name = "aerial";
+  bool as_json = false;
+  auto* params = app.add_subcommand("params", "Print a preset's parameters with their meaning");
+  params->add_option("--preset", preset_name, "aerial or road")->default_val("aerial");
+  params->add_flag("--json", as_json, "print JSON instead of text");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*replay) {
+      if (demo == !input.empty()) {
+        throw ratsim::InputError("replay: give either INPUT or --demo");
+      }
+      ro.command_line = JoinArgs(argc, argv);
+      for (const auto& p : params_files) ro.params_files.emplace_back(p);
+      if (!odometry.empty()) ro.odometry = odometry;
+      if (!groundtruth.empty()) ro.groundtruth = groundtruth;
+      if (!load_state.empty()) ro.load_state = load_state;
+      ratsim::RunFolder folder(out);
+      if (demo) {
+        ratsim::SampleOptions demo_options;
+        demo_options.seed = seed;
+        const fs::path dir = folder / "input";
+        ratsim::WriteSample(demo_options, dir);
+        ro.input = dir / "images";
+        ro.groundtruth = dir / "groundtruth.txt";
+        ro.params_files.insert(ro.params_files.begin(), dir / "params.json");
+      } else {
+        ro.input = input;
+      }
+      const auto summary = ratsim::RunReplay(ro, folder);
+      folder.Commit();
+      std::cout << summary["text"].get<std::string>() << "run folder: " << out << "\n";
+    } else if (*sample) {
+      const auto s = ratsim::WriteSample(so, sample_out);
+      std::cout << fmt::format("{} frames, {:.0f} m ({} laps of {:.0f} m) written to {}\n", s.frames,
+                               s.route_length_m, so.laps, s.lap_length_m, sample_out);
+    } else if (*params) {
+      const auto p = ratslam::PresetByName(preset_name);
+      std::cout << (as_json ? ratslam::ToJson(p).dump(2) + "\n" : ratslam::ToText(p));
+    }
+  } catch (const ratsim::InputError& e) {
+    std::fprintf(stderr, "ratsim %s: error: %s\n", app.get_subcommands().front()->get_name().c_str(),
+                 e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "ratsim %s: error: %s\n", app.get_subcommands().front()->get_name().c_str(),
+                 e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ratsim %s: failed: %s\n", app.get_subcommands().front()->get_name().c_str(),
+                 e.what());
+    return 1;
+  }
+  return 0;
+}
