@@ -49,15 +49,23 @@ class Checker {
   template <class T>
   void operator()(const char* name, T& value, const char*) {
     if constexpr (std::is_floating_point_v<T>) {
-      if (!std::isfinite(value)) Fail(name, "is not finite");
+      if (!std::isfinite(value)) Fail(prefix_ + name, "is not finite");
     }
   }
   template <class S>
-  void Group(const char*, S& s) { s.Visit(*this); }
+  void Group(const char* name, S& s) {
+    const std::string saved = prefix_;
+    prefix_ += std::string(name) + ".";
+    s.Visit(*this);
+    prefix_ = saved;
+  }
   void Fail(const std::string& field, const std::string& problem) {
     if (error.empty()) error = field + " " + problem;
   }
   std::string error;
+
+ private:
+  std::string prefix_;  // "group." while visiting a group, so fields are named in full
 };
 
 template <class T>
