@@ -1,1 +1,26 @@
+# Google Benchmark programs for the slam core. Not part of the default test run: built when
+# RATSIM_BUILD_BENCHMARKS is ON, run with `cmake --build <dir> --target bench`, and registered
+# with ctest under the label `benchmark` only (ctest -L benchmark), so `ctest -L unit` skips it.
+add_executable(ratsim_bench
+  bench_view_templates.cpp
+  bench_pose_cells.cpp
+  bench_experience_map.cpp
+  bench_pipeline.cpp
+)
+target_link_libraries(ratsim_bench PRIVATE ratsim::ratslam benchmark::benchmark
+                                           benchmark::benchmark_main)
+ratsim_target_options(ratsim_bench)
+set_target_properties(ratsim_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# Full run with the library's defaults; pass filters by running the program directly.
+add_custom_target(bench
+  COMMAND ratsim_bench
+  DEPENDS ratsim_bench
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  USES_TERMINAL
+  COMMENT "Running ratsim_bench")
+
+# Smoke run for ctest: every benchmark once, briefly. Label `benchmark` only.
+enable_testing()
+add_test(NAME ratsim_bench COMMAND ratsim_bench --benchmark_min_time=0.01)
+set_tests_properties(ratsim_bench PROPERTIES LABELS benchmark)

@@ -104,6 +104,8 @@ bool ViewTemplates::IsCorrupted(const PreparedFrame& frame, TemplateMatch* match
   if (!params_.corrupted_gate) return false;
   if (frame.contrast < params_.min_contrast) return true;
   if (previous_.image.empty() || match->frame_difference <= params_.corrupt_threshold) return false;
+  // No frame accepted yet (every earlier one was corrupted): nothing to compare with.
+  if (last_accepted_.image.empty()) return false;
   return Difference(frame, last_accepted_) > params_.corrupt_threshold;
 }
 
@@ -117,6 +119,25 @@ TemplateMatch ViewTemplates::Process(const PreparedFrame& frame, int64_t frame_i
   }
   last_accepted_ = frame;
 
+  double best_ratio = 0;
+  const TemplateMatch best = Match(frame, &best_ratio);
+  m.best_id = best.best_id;
+  m.score = best.score;
+  m.threshold = best.threshold;
+  m.shift_x_px = best.shift_x_px;
+  m.shift_y_px = best.shift_y_px;
+  if (best_ratio < 1.0) {
+    m.id = m.best_id;
+  } else {
+    m.id = Learn(frame, frame_index);
+    m.learnt = true;
+  }
+  UpdateThresholds(m.learnt ? -1 : m.id);
+  return m;
+}
+
+TemplateMatch ViewTemplates::Match(const PreparedFrame& frame, double* best_ratio_out) const {
+  TemplateMatch m;
   // eq. 7: smallest D_j / T_j. The SAD bound for template j is what it would need to beat the
   // best ratio so far (+1 guards rounding); the exact comparison is made in double below.
   const double norm = Normaliser();
@@ -145,20 +166,17 @@ TemplateMatch ViewTemplates::Process(const PreparedFrame& frame, int64_t frame_i
     m.shift_x_px = best_shift % n - params_.offset_range_px;
     m.shift_y_px = best_shift / n - params_.offset_range_px;
   }
-
-  if (best_ratio < 1.0) {
-    m.id = m.best_id;
-  } else {
-    m.id = size();
-    m.learnt = true;
-    const uint8_t* centre = Centre(frame.shifted);
-    centres_.insert(centres_.end(), centre, centre + block_bytes_);
-    images_.insert(images_.end(), frame.image.datastart, frame.image.dataend);
-    thresholds_.push_back(params_.default_threshold);
-    learnt_frame_.push_back(frame_index);
-  }
-  UpdateThresholds(m.learnt ? -1 : m.id);
+  if (best_ratio_out) *best_ratio_out = best_ratio;
   return m;
+}
+
+int ViewTemplates::Learn(const PreparedFrame& frame, int64_t frame_index) {
+  const uint8_t* centre = Centre(frame.shifted);
+  centres_.insert(centres_.end(), centre, centre + block_bytes_);
+  images_.insert(images_.end(), frame.image.datastart, frame.image.dataend);
+  thresholds_.push_back(params_.default_threshold);
+  learnt_frame_.push_back(frame_index);
+  return size() - 1;
 }
 
 void ViewTemplates::UpdateThresholds(int recalled_id) {

@@ -54,6 +54,15 @@ class ViewTemplates {
   // template (when it was learnt).
   TemplateMatch Process(const PreparedFrame& frame, int64_t frame_index);
 
+  // The matching step of Process (eq. 7) without its side effects: fills best_id, score,
+  // threshold and the shift of the template with the smallest D/T; id stays -1. *best_ratio, when
+  // given, receives that smallest D/T (infinity without templates).
+  TemplateMatch Match(const PreparedFrame& frame, double* best_ratio = nullptr) const;
+  // Stores frame as a new template at the default threshold, as Process does when nothing is
+  // recalled, without matching, gate or threshold update. Returns its id. Lets benchmarks and
+  // tests build large template sets quickly.
+  int Learn(const PreparedFrame& frame, int64_t frame_index);
+
   // D between a prepared frame and a template (min over shifts), with the best shift.
   double Difference(const PreparedFrame& frame, int template_id, int* shift_x = nullptr,
                     int* shift_y = nullptr) const;
