@@ -112,6 +112,8 @@ void Validate(const PipelineParams& params) {
           "must be in [0, 1]");
   require(t.corrupt_threshold > 0, "templates.corrupt_threshold", "must be > 0");
   require(t.min_contrast >= 0, "templates.min_contrast", "must be >= 0");
+  require(t.min_structure >= 0 && t.min_structure <= 1, "templates.min_structure",
+          "must be in [0, 1]");
   const auto& pc = p.pose_cells;
   require(pc.dim_xy >= 3 && pc.dim_th >= 3, "pose_cells.dim_xy/dim_th", "must be >= 3");
   require(pc.excite_dim % 2 == 1 && pc.excite_dim <= pc.dim_xy && pc.excite_dim <= pc.dim_th,

@@ -62,7 +62,10 @@ PreparedFrame ViewTemplates::Prepare(const cv::Mat& gray) const {
   const int size = params_.template_size_px;
   cv::resize(blurred, small, cv::Size(size, size), 0, 0, cv::INTER_AREA);
   const double contrast = Contrast(small);
-  return BuildFrame(NormaliseMean(small), contrast, params_);
+  PreparedFrame frame = BuildFrame(NormaliseMean(small), contrast, params_);
+  const double input_contrast = Contrast(gray);
+  if (input_contrast > 0) frame.structure = contrast / input_contrast;
+  return frame;
 }
 
 const uint8_t* ViewTemplates::Centre(const std::vector<uint8_t>& shifted) const {
@@ -102,7 +105,7 @@ double ViewTemplates::Difference(const PreparedFrame& a, const PreparedFrame& b)
 bool ViewTemplates::IsCorrupted(const PreparedFrame& frame, TemplateMatch* match) const {
   if (!previous_.image.empty()) match->frame_difference = Difference(frame, previous_);
   if (!params_.corrupted_gate) return false;
-  if (frame.contrast < params_.min_contrast) return true;
+  if (frame.contrast < params_.min_contrast || frame.structure < params_.min_structure) return true;
   if (previous_.image.empty() || match->frame_difference <= params_.corrupt_threshold) return false;
   // No frame accepted yet (every earlier one was corrupted): nothing to compare with.
   if (last_accepted_.image.empty()) return false;

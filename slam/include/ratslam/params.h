@@ -59,6 +59,9 @@ struct ViewTemplateParams {
   bool corrupted_gate = true;
   double corrupt_threshold = 0.2;
   double min_contrast = 0.02;      // std of the blurred 32x32 image, intensities in [0, 1]
+  // Share of the frame's intensity std that survives the blur and reduction to 32x32. Pixel
+  // noise (interference "snow") keeps about 0.1 whatever its amplitude, a scene most of it.
+  double min_structure = 0.2;
 
   template <class V>
   void Visit(V&& v) {
@@ -77,6 +80,7 @@ struct ViewTemplateParams {
     v("corrupted_gate", corrupted_gate, "reject corrupted frames");
     v("corrupt_threshold", corrupt_threshold, "frame-to-frame difference that flags corruption");
     v("min_contrast", min_contrast, "minimum intensity std of an accepted frame");
+    v("min_structure", min_structure, "minimum share of the frame's std left after blurring");
   }
 };
 

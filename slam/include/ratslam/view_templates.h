@@ -25,6 +25,7 @@ struct PreparedFrame {
   cv::Mat image;                  // template_size^2, CV_8U, mean 127.5
   std::vector<uint8_t> shifted;   // (2 sigma + 1)^2 blocks, dy-major, of PaddedBlockBytes(s^2)
   double contrast = 0;            // std of the blurred image before normalisation, [0, 1]
+  double structure = 1;           // contrast / std of the input frame (1 for a flat input)
 };
 
 struct TemplateMatch {

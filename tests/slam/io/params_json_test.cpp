@@ -42,7 +42,7 @@ TEST(ParamsJson, ToJsonHasEveryGroupAndField) {
   EXPECT_DOUBLE_EQ(j.at("odometry").at("yaw_gain_deg_per_px").get<double>(), 0.67);
   EXPECT_EQ(j.at("pose_cells").at("dim_xy"), 21);
   EXPECT_DOUBLE_EQ(j.at("experience_map").at("correction").get<double>(), 0.5);
-  EXPECT_EQ(j.at("templates").size(), 14u);
+  EXPECT_EQ(j.at("templates").size(), 15u);
   EXPECT_EQ(j.at("odometry").size(), 10u);
 }
 
