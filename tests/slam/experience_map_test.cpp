@@ -1,0 +1,268 @@
+#include "ratslam/experience_map.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace ratslam {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double Dist(double ax, double ay, double bx, double by) { return std::hypot(ax - bx, ay - by); }
+
+TEST(ExperienceMap, WrapPi) {
+  EXPECT_NEAR(WrapPi(0.5), 0.5, 1e-15);
+  EXPECT_NEAR(WrapPi(3 * kPi / 2), -kPi / 2, 1e-12);
+  EXPECT_NEAR(WrapPi(-3 * kPi / 2), kPi / 2, 1e-12);
+  EXPECT_NEAR(WrapPi(kPi), kPi, 1e-12);    // (-pi, pi]
+  EXPECT_NEAR(WrapPi(-kPi), kPi, 1e-12);
+  EXPECT_NEAR(WrapPi(7 * kPi + 0.25), -kPi + 0.25, 1e-9);
+}
+
+TEST(ExperienceMap, IntegrateTurnsThenMoves) {
+  ExperienceMap map{ExperienceMapParams{}};
+  map.Create({}, 0);
+  map.Integrate(2.0, kPi / 2);  // turn left, then 2 m along +y
+  double x, y, th;
+  map.CurrentPose(&x, &y, &th);
+  EXPECT_NEAR(x, 0.0, 1e-12);
+  EXPECT_NEAR(y, 2.0, 1e-12);
+  EXPECT_NEAR(th, kPi / 2, 1e-12);
+}
+
+TEST(ExperienceMap, LinksStoreDistanceHeadingAndFacing) {
+  ExperienceMap map{ExperienceMapParams{}};
+  EXPECT_EQ(map.Create({1, 2, 3}, 7), 0);
+  EXPECT_TRUE(map.links().empty());
+  EXPECT_EQ(map.experience(0).template_id, 7);
+  EXPECT_EQ(map.experience(0).pose_cells.th, 3);
+
+  // 3 m ahead and 4 m to the left of experience 0, facing left.
+  map.Integrate(3.0, 0.0);
+  map.Integrate(0.0, kPi / 2);
+  map.Integrate(4.0, 0.0);
+  EXPECT_EQ(map.Create({}, 8), 1);
+  ASSERT_EQ(map.links().size(), 1u);
+  const Link& a = map.links()[0];
+  EXPECT_EQ(a.from, 0);
+  EXPECT_EQ(a.to, 1);
+  EXPECT_NEAR(a.distance_m, 5.0, 1e-12);
+  EXPECT_NEAR(a.heading_rad, std::atan2(4.0, 3.0), 1e-12);
+  EXPECT_NEAR(a.facing_rad, kPi / 2, 1e-12);
+  EXPECT_NEAR(map.experience(1).x_m, 3.0, 1e-12);
+  EXPECT_NEAR(map.experience(1).y_m, 4.0, 1e-12);
+  EXPECT_NEAR(map.experience(1).th_rad, kPi / 2, 1e-12);
+
+  // From experience 1 (facing +y): 2 m straight on is heading 0 in its frame; then turn right.
+  map.Integrate(2.0, 0.0);
+  map.Integrate(0.0, -kPi / 2);
+  map.Create({}, 9);
+  const Link& b = map.links()[1];
+  EXPECT_EQ(b.from, 1);
+  EXPECT_EQ(b.to, 2);
+  EXPECT_NEAR(b.distance_m, 2.0, 1e-12);
+  EXPECT_NEAR(b.heading_rad, 0.0, 1e-12);
+  EXPECT_NEAR(b.facing_rad, -kPi / 2, 1e-12);
+  EXPECT_NEAR(map.experience(2).x_m, 3.0, 1e-12);
+  EXPECT_NEAR(map.experience(2).y_m, 6.0, 1e-12);
+  // Sideways: 1.5 m to the right of experience 2 (which faces +x) is heading -90 deg.
+  map.Integrate(0.0, -kPi / 2);
+  map.Integrate(1.5, 0.0);
+  map.Create({}, 10);
+  EXPECT_NEAR(map.links()[2].heading_rad, -kPi / 2, 1e-12);
+  EXPECT_NEAR(map.links()[2].facing_rad, -kPi / 2, 1e-12);
+  // Every experience lists the links that touch it.
+  EXPECT_EQ(map.experience(0).links, std::vector<int>({0}));
+  EXPECT_EQ(map.experience(1).links, std::vector<int>({0, 1}));
+  EXPECT_EQ(map.experience(3).links, std::vector<int>({2}));
+  // Consistent links: relaxation leaves the map alone.
+  const std::vector<Experience> before = map.experiences();
+  map.Relax(10);
+  for (int i = 0; i < map.size(); ++i) {
+    EXPECT_NEAR(map.experience(i).x_m, before[i].x_m, 1e-12);
+    EXPECT_NEAR(map.experience(i).y_m, before[i].y_m, 1e-12);
+    EXPECT_NEAR(map.experience(i).th_rad, before[i].th_rad, 1e-12);
+  }
+}
+
+TEST(ExperienceMap, MoveToDoesNotDuplicateLinks) {
+  ExperienceMap map{ExperienceMapParams{}};
+  map.Create({}, 0);
+  map.Integrate(1.0, 0.0);
+  map.Create({}, 1);
+  map.Integrate(1.0, 0.0);
+  map.Create({}, 2);
+  ASSERT_EQ(map.links().size(), 2u);
+  map.MoveTo(0);  // closes 2 -> 0
+  EXPECT_EQ(map.current(), 0);
+  ASSERT_EQ(map.links().size(), 3u);
+  EXPECT_EQ(map.links()[2].from, 2);
+  EXPECT_EQ(map.links()[2].to, 0);
+  map.MoveTo(2);  // 0 and 2 are linked already (in the other direction)
+  map.MoveTo(0);
+  map.MoveTo(1);  // 0 -> 1 exists
+  map.MoveTo(1);  // to itself: nothing
+  EXPECT_EQ(map.links().size(), 3u);
+  EXPECT_EQ(map.current(), 1);
+  // The dead reckoning restarts at the experience moved to.
+  double x, y, th;
+  map.CurrentPose(&x, &y, &th);
+  EXPECT_NEAR(x, map.experience(1).x_m, 1e-12);
+  EXPECT_NEAR(y, map.experience(1).y_m, 1e-12);
+  EXPECT_THROW(map.MoveTo(3), std::out_of_range);
+  EXPECT_THROW(map.MoveTo(-1), std::out_of_range);
+}
+
+struct SquareRun {
+  std::vector<double> true_x, true_y;  // per experience
+  double loop_error_before = 0, loop_error_after = 0;
+  double map_error_before = 0, map_error_after = 0;  // mean distance to the true square
+  size_t links_before_closure = 0;
+};
+
+// Where the closure link says its target should be, minus where the target is.
+double LoopError(const ExperienceMap& map) {
+  const Link& l = map.links().back();
+  const Experience& a = map.experience(l.from);
+  const Experience& b = map.experience(l.to);
+  const double px = a.x_m + l.distance_m * std::cos(a.th_rad + l.heading_rad);
+  const double py = a.y_m + l.distance_m * std::sin(a.th_rad + l.heading_rad);
+  return Dist(px, py, b.x_m, b.y_m);
+}
+
+double MapError(const ExperienceMap& map, const SquareRun& run) {
+  // Compare shapes: the map's frame is free (relaxation moves experience 0 too), so align the
+  // experiences with the true poses by the best rigid motion (2-D Procrustes) first.
+  const int n = map.size();
+  double mx = 0, my = 0, tx = 0, ty = 0;
+  for (int i = 0; i < n; ++i) {
+    mx += map.experience(i).x_m / n;
+    my += map.experience(i).y_m / n;
+    tx += run.true_x[i] / n;
+    ty += run.true_y[i] / n;
+  }
+  double dot = 0, cross = 0;
+  for (int i = 0; i < n; ++i) {
+    const double ax = map.experience(i).x_m - mx, ay = map.experience(i).y_m - my;
+    const double bx = run.true_x[i] - tx, by = run.true_y[i] - ty;
+    dot += ax * bx + ay * by;
+    cross += ax * by - ay * bx;
+  }
+  const double r = std::atan2(cross, dot), c = std::cos(r), s = std::sin(r);
+  double e = 0;
+  for (int i = 0; i < n; ++i) {
+    const double ax = map.experience(i).x_m - mx, ay = map.experience(i).y_m - my;
+    e += Dist(c * ax - s * ay, s * ax + c * ay, run.true_x[i] - tx, run.true_y[i] - ty) / n;
+  }
+  return e;
+}
+
+// 4 sides of 10 m in 0.5 m steps, turning left at the corners, with odometry that over-reports
+// every turn by 3 % and adds a heading bias per step; one experience per step; back at the start,
+// facing +x again, the vehicle recognises experience 0.
+SquareRun DriveSquare(ExperienceMap* map, double bias_rad_per_step, int relax_loops) {
+  SquareRun run;
+  map->Create({}, 0);
+  run.true_x.push_back(0);
+  run.true_y.push_back(0);
+  double tx = 0, ty = 0, tth = 0;
+  for (int side = 0; side < 4; ++side) {
+    for (int step = 0; step < 20; ++step) {
+      const double turn = (step == 0 && side > 0) ? kPi / 2 : 0.0;
+      tth += turn;
+      tx += 0.5 * std::cos(tth);
+      ty += 0.5 * std::sin(tth);
+      map->Integrate(0.5, turn * 1.03 + bias_rad_per_step);
+      const bool home = side == 3 && step == 19;
+      if (home) break;
+      map->Create({}, map->size());
+      run.true_x.push_back(tx);
+      run.true_y.push_back(ty);
+    }
+  }
+  EXPECT_NEAR(tx, 0.0, 1e-9);
+  EXPECT_NEAR(ty, 0.0, 1e-9);
+  // Turn at the last corner, so the vehicle faces the way it did at experience 0: a RatSLAM loop
+  // closure is a match in pose (heading included), and the closure link constrains heading too.
+  map->Integrate(0.0, kPi / 2 * 1.03 + bias_rad_per_step);
+  run.links_before_closure = map->links().size();
+  map->MoveTo(0);
+  run.loop_error_before = LoopError(*map);
+  run.map_error_before = MapError(*map, run);
+  map->Relax(relax_loops);
+  run.loop_error_after = LoopError(*map);
+  run.map_error_after = MapError(*map, run);
+  return run;
+}
+
+TEST(ExperienceMap, LoopClosureOnABiasedSquareReducesTheError) {
+  ExperienceMap map{ExperienceMapParams{}};
+  const SquareRun run = DriveSquare(&map, 0.004, 200);
+  ASSERT_EQ(map.size(), 80);
+  EXPECT_EQ(map.links().size(), run.links_before_closure + 1);
+  EXPECT_EQ(map.links().back().from, 79);
+  EXPECT_EQ(map.links().back().to, 0);
+  EXPECT_EQ(map.current(), 0);
+  // The drift is real before the closure...
+  EXPECT_GT(run.loop_error_before, 2.0);
+  EXPECT_GT(run.map_error_before, 0.5);
+  // ... and the relaxed map agrees with the closure and with the true square much better.
+  EXPECT_LT(run.loop_error_after, 0.2 * run.loop_error_before)
+      << run.loop_error_before << " -> " << run.loop_error_after;
+  EXPECT_LT(run.map_error_after, 0.5 * run.map_error_before)
+      << run.map_error_before << " -> " << run.map_error_after;
+}
+
+TEST(ExperienceMap, RelaxationConvergesMonotonically) {
+  ExperienceMap map{ExperienceMapParams{}};
+  DriveSquare(&map, -0.003, 0);
+  double previous = LoopError(map);
+  for (int i = 0; i < 5; ++i) {
+    map.Relax(20);
+    const double e = LoopError(map);
+    EXPECT_LT(e, previous) << "pass " << i;
+    previous = e;
+  }
+}
+
+TEST(ExperienceMap, ZeroCorrectionLeavesTheMap) {
+  ExperienceMapParams p;
+  p.correction = 0;
+  ExperienceMap map(p);
+  const SquareRun run = DriveSquare(&map, 0.004, 50);
+  EXPECT_DOUBLE_EQ(run.loop_error_after, run.loop_error_before);
+}
+
+TEST(ExperienceMap, SaveLoadRoundTrip) {
+  ExperienceMap a{ExperienceMapParams{}};
+  DriveSquare(&a, 0.002, 3);
+  a.Integrate(0.7, 0.1);
+  std::stringstream buffer;
+  BinaryWriter w(buffer);
+  a.Save(w);
+  ExperienceMap b{ExperienceMapParams{}};
+  BinaryReader r(buffer);
+  b.Load(r);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.links().size(), b.links().size());
+  for (int i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.experience(i).x_m, b.experience(i).x_m);
+    EXPECT_EQ(a.experience(i).th_rad, b.experience(i).th_rad);
+    EXPECT_EQ(a.experience(i).links, b.experience(i).links);
+  }
+  double ax, ay, ath, bx, by, bth;
+  a.CurrentPose(&ax, &ay, &ath);
+  b.CurrentPose(&bx, &by, &bth);
+  EXPECT_EQ(ax, bx);
+  EXPECT_EQ(ath, bth);
+  a.Relax(5);
+  b.Relax(5);
+  EXPECT_EQ(a.experience(40).x_m, b.experience(40).x_m);
+}
+
+}  // namespace
+}  // namespace ratslam
