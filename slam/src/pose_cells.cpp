@@ -67,20 +67,47 @@ void PoseCellNetwork::Inject(const PoseCellPose& pose, double energy) {
   cells_[Index(x, y, th)] += energy;
 }
 
+// Activity is a small packet: most rows and theta planes are exactly zero. Every value is >= 0
+// and every weight > 0, so a zero row only ever adds +0.0, and x + 0.0 == x: skipping the rows
+// and planes known to be zero leaves every bit of the result as the full loops would give it.
+// The additions that remain run in the same order as in the plain loops. Wrapped neighbours come
+// from index tables instead of a modulo per tap.
 void PoseCellNetwork::Convolve(const std::vector<double>& src, const std::vector<double>& kernel,
                                std::vector<double>* dst) {
   const int nx = params_.dim_xy, ny = params_.dim_xy, nt = params_.dim_th;
   const int half = static_cast<int>(kernel.size()) / 2;
   const int taps = static_cast<int>(kernel.size());
   std::vector<double>& tmp = buffer_c_;
-  // x: rows are contiguous.
+  // wrap_xy[i] = Wrap(i - half, n): the cell tap k of output x reads is wrap[x + k].
+  std::vector<int>& wrap_xy = wrap_xy_;
+  std::vector<int>& wrap_th = wrap_th_;
+  wrap_xy.resize(nx + taps - 1);
+  wrap_th.resize(nt + taps - 1);
+  for (int i = 0; i < nx + taps - 1; ++i) wrap_xy[i] = Wrap(i - half, nx);
+  for (int i = 0; i < nt + taps - 1; ++i) wrap_th[i] = Wrap(i - half, nt);
+  std::vector<char>& live_x = live_rows_a_;  // rows of the x-pass output that may be nonzero
+  std::vector<char>& live_y = live_rows_b_;  // rows of the y-pass output that may be nonzero
+  live_x.assign(static_cast<size_t>(nt) * ny, 0);
+  live_y.assign(static_cast<size_t>(nt) * ny, 0);
+  std::vector<double>& row = row_buffer_;
+  row.resize(nx + taps - 1);
+
+  // x: rows are contiguous. A row of src that is all zero gives a zero row.
   for (int t = 0; t < nt; ++t) {
     for (int y = 0; y < ny; ++y) {
       const double* in = &src[Index(0, y, t)];
       double* out = &(*dst)[Index(0, y, t)];
+      bool any = false;
+      for (int x = 0; x < nx; ++x) any |= in[x] != 0;
+      if (!any) {
+        std::fill(out, out + nx, 0.0);
+        continue;
+      }
+      live_x[t * ny + y] = 1;
+      for (int i = 0; i < nx + taps - 1; ++i) row[i] = in[wrap_xy[i]];
       for (int x = 0; x < nx; ++x) {
         double acc = 0;
-        for (int k = 0; k < taps; ++k) acc += kernel[k] * in[Wrap(x + k - half, nx)];
+        for (int k = 0; k < taps; ++k) acc += kernel[k] * row[x + k];
         out[x] = acc;
       }
     }
@@ -91,7 +118,10 @@ void PoseCellNetwork::Convolve(const std::vector<double>& src, const std::vector
       double* out = &tmp[Index(0, y, t)];
       std::fill(out, out + nx, 0.0);
       for (int k = 0; k < taps; ++k) {
-        const double* in = &(*dst)[Index(0, Wrap(y + k - half, ny), t)];
+        const int yy = wrap_xy[y + k];
+        if (!live_x[t * ny + yy]) continue;
+        live_y[t * ny + y] = 1;
+        const double* in = &(*dst)[Index(0, yy, t)];
         const double w = kernel[k];
         for (int x = 0; x < nx; ++x) out[x] += w * in[x];
       }
@@ -99,11 +129,18 @@ void PoseCellNetwork::Convolve(const std::vector<double>& src, const std::vector
   }
   // theta: whole planes at a time.
   const size_t plane = static_cast<size_t>(nx) * ny;
+  std::vector<char>& live_plane = live_planes_;
+  live_plane.assign(nt, 0);
+  for (int t = 0; t < nt; ++t) {
+    for (int y = 0; y < ny; ++y) live_plane[t] |= live_y[t * ny + y];
+  }
   for (int t = 0; t < nt; ++t) {
     double* out = &(*dst)[t * plane];
     std::fill(out, out + plane, 0.0);
     for (int k = 0; k < taps; ++k) {
-      const double* in = &tmp[Wrap(t + k - half, nt) * plane];
+      const int tt = wrap_th[t + k];
+      if (!live_plane[tt]) continue;
+      const double* in = &tmp[tt * plane];
       const double w = kernel[k];
       for (size_t i = 0; i < plane; ++i) out[i] += w * in[i];
     }
@@ -130,17 +167,59 @@ void PoseCellNetwork::Normalise() {
     Reset(keep);
     return;
   }
-  for (double& v : cells_) v /= sum;
+  // 0 / sum is +0: blocks of zeros are left as they are.
+  for (size_t i = 0; i < cells_.size(); i += 8) {
+    const size_t end = std::min(cells_.size(), i + 8);
+    bool any = false;
+    for (size_t j = i; j < end; ++j) any |= cells_[j] != 0;
+    if (!any) continue;
+    for (size_t j = i; j < end; ++j) cells_[j] /= sum;
+  }
 }
 
-double PoseCellNetwork::Sum() const { return std::accumulate(cells_.begin(), cells_.end(), 0.0); }
+double PoseCellNetwork::Sum() const {
+  // The same left-to-right sum as std::accumulate(begin, end, 0.0), but blocks of exact zeros
+  // are skipped: adding +/-0.0 to a sum that starts at +0.0 never changes it.
+  constexpr size_t kBlock = 8;
+  const double* v = cells_.data();
+  const size_t n = cells_.size();
+  double sum = 0.0;
+  size_t i = 0;
+  for (; i + kBlock <= n; i += kBlock) {
+    bool any = false;
+    for (size_t j = 0; j < kBlock; ++j) any |= v[i + j] != 0;
+    if (!any) continue;
+    for (size_t j = 0; j < kBlock; ++j) sum += v[i + j];
+  }
+  for (; i < n; ++i) sum += v[i];
+  return sum;
+}
 
 void PoseCellNetwork::PathIntegrate(double translation_m, double rotation_rad) {
   const int nx = params_.dim_xy, nt = params_.dim_th;
   const size_t plane = static_cast<size_t>(nx) * nx;
+  // Planes that are all zero stay zero under both shifts (bilinear weights are >= 0 and cell
+  // values are never negative or -0.0), so they are filled instead of computed: same bits.
+  std::vector<char>& live = live_planes_;
+  live.assign(nt, 0);
+  for (int t = 0; t < nt; ++t) {
+    const double* in = &cells_[t * plane];
+    bool any = false;
+    for (size_t i = 0; i < plane; ++i) any |= in[i] != 0;
+    live[t] = any;
+  }
   const double d = translation_m / params_.cell_size_m;
   if (d != 0.0) {
+    std::vector<int>& xs0 = wrap_xy_;  // column tables: Wrap(x - ix, nx), Wrap(x - ix - 1, nx)
+    std::vector<int>& xs1 = wrap_th_;
+    xs0.resize(nx);
+    xs1.resize(nx);
     for (int t = 0; t < nt; ++t) {
+      double* out = &buffer_a_[t * plane];
+      if (!live[t]) {
+        std::fill(out, out + plane, 0.0);
+        continue;
+      }
       const double heading = HeadingRad(t);
       const double sx = d * std::cos(heading), sy = d * std::sin(heading);
       // Activity moves by (sx, sy): out(x, y) = sum over the 4 source cells around
@@ -151,13 +230,16 @@ void PoseCellNetwork::PathIntegrate(double translation_m, double rotation_rad) {
       const double w00 = (1 - ax) * (1 - ay), w10 = ax * (1 - ay), w01 = (1 - ax) * ay,
                    w11 = ax * ay;
       const double* in = &cells_[t * plane];
-      double* out = &buffer_a_[t * plane];
+      for (int x = 0; x < nx; ++x) {
+        xs0[x] = Wrap(x - ix, nx);
+        xs1[x] = Wrap(x - ix - 1, nx);
+      }
       for (int y = 0; y < nx; ++y) {
-        const int y0 = Wrap(y - iy, nx), y1 = Wrap(y - iy - 1, nx);
+        const double* r0 = in + Wrap(y - iy, nx) * nx;
+        const double* r1 = in + Wrap(y - iy - 1, nx) * nx;
         for (int x = 0; x < nx; ++x) {
-          const int x0 = Wrap(x - ix, nx), x1 = Wrap(x - ix - 1, nx);
-          out[y * nx + x] = w00 * in[y0 * nx + x0] + w10 * in[y0 * nx + x1] +
-                            w01 * in[y1 * nx + x0] + w11 * in[y1 * nx + x1];
+          const int x0 = xs0[x], x1 = xs1[x];
+          out[y * nx + x] = w00 * r0[x0] + w10 * r0[x1] + w01 * r1[x0] + w11 * r1[x1];
         }
       }
     }
@@ -169,9 +251,14 @@ void PoseCellNetwork::PathIntegrate(double translation_m, double rotation_rad) {
     const double a = r - fr;
     const int ir = static_cast<int>(fr);
     for (int t = 0; t < nt; ++t) {
-      const double* in0 = &cells_[Wrap(t - ir, nt) * plane];
-      const double* in1 = &cells_[Wrap(t - ir - 1, nt) * plane];
+      const int t0 = Wrap(t - ir, nt), t1 = Wrap(t - ir - 1, nt);
       double* out = &buffer_a_[t * plane];
+      if (!live[t0] && !live[t1]) {
+        std::fill(out, out + plane, 0.0);
+        continue;
+      }
+      const double* in0 = &cells_[t0 * plane];
+      const double* in1 = &cells_[t1 * plane];
       for (size_t i = 0; i < plane; ++i) out[i] = (1 - a) * in0[i] + a * in1[i];
     }
     cells_.swap(buffer_a_);

@@ -60,6 +60,10 @@ class PoseCellNetwork {
   std::vector<double> cells_;
   std::vector<double> excite_kernel_, inhibit_kernel_;  // 1-D, each sums to 1
   std::vector<double> buffer_a_, buffer_b_, buffer_c_;
+  // Scratch of Convolve(): wrapped index tables, one padded row, rows/planes that may be nonzero.
+  std::vector<int> wrap_xy_, wrap_th_;
+  std::vector<double> row_buffer_;
+  std::vector<char> live_rows_a_, live_rows_b_, live_planes_;
 };
 
 }  // namespace ratslam
