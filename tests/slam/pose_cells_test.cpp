@@ -142,6 +142,10 @@ TEST(PoseCells, PathIntegrationMovesASingleCellPacketExactly) {
       for (int x = 0; x < 21; ++x) in_layer += pc.activity(x, y, c.layer);
     EXPECT_NEAR(in_layer, 1.0, 1e-12) << what.str();
     ExpectPose(pc, pc.BestPose(), Expected(c, pc), 0.03, what.str());
+    // Every case crosses a boundary of the grid.
+    const double h = pc.HeadingRad(c.layer);
+    const double rx = c.start.x + c.cells * std::cos(h), ry = c.start.y + c.cells * std::sin(h);
+    EXPECT_TRUE(rx < 0 || rx >= 21 || ry < 0 || ry >= 21) << what.str();
   }
 }
 
