@@ -1,1 +1,2 @@
 add_subdirectory(slam)
+add_subdirectory(tools)
