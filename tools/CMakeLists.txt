@@ -12,10 +12,8 @@ target_link_libraries(ratsim_cli PUBLIC ratslam ratslam_io opencv_imgcodecs open
                                         fmt::fmt nlohmann_json::nlohmann_json)
 ratsim_target_options(ratsim_cli)
 
-# The sample generator is being written beside this; the executable needs it.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sample/CMakeLists.txt)
-  add_subdirectory(sample)
-  add_executable(ratsim main.cpp)
-  target_link_libraries(ratsim PRIVATE ratsim_cli ratsim_sample CLI11::CLI11)
-  ratsim_target_options(ratsim)
-endif()
+add_subdirectory(sample)
+
+add_executable(ratsim main.cpp)
+target_link_libraries(ratsim PRIVATE ratsim_cli ratsim_sample CLI11::CLI11)
+ratsim_target_options(ratsim)

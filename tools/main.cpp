@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
         const fs::path dir = folder / "input";
         ratsim::WriteSample(demo_options, dir);
         ro.input = dir / "images";
+        ro.input_label = fmt::format("built-in sample (seed {}), written to input/", seed);
         ro.groundtruth = dir / "groundtruth.txt";
         ro.params_files.insert(ro.params_files.begin(), dir / "params.json");
       } else {

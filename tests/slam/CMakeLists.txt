@@ -1,5 +1,4 @@
 # Unit tests of the ratslam library, one executable per module, mirroring slam/src.
-include(GoogleTest)
 
 function(ratslam_unit_test name source)
   add_executable(${name} ${source} ${ARGN})

@@ -141,7 +141,8 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   trajectory << "# timestamp tx ty tz qx qy qz qw (experience-map estimate)\n";
   // Ground truth where each template was learnt, for the recall error of seed 000.
   std::map<int, std::array<double, 2>> learnt_at;
-  std::vector<std::array<double, 2>> truth_path, exp_map_pts, exp_truth_pts;
+  std::vector<std::array<double, 2>> truth_path;
+  std::map<int, std::array<double, 2>> exp_truth;  // where the vehicle was when each was made
   int64_t n = 0, corrupted = 0, learnt = 0, recalled = 0, tp = 0, fp = 0;
   double error_sum = 0;
   const double max_gap = 1.5 / (seq.is_video() ? o.rate_hz : o.rate_hz);
@@ -186,11 +187,7 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
       }
     }
     if (gt) truth_path.push_back({gt->x, gt->y});
-    if (gt && r.experience_created) {
-      const auto& e = pipeline->experience_map().experience(r.experience_id);
-      exp_map_pts.push_back({e.x_m, e.y_m});
-      exp_truth_pts.push_back({gt->x, gt->y});
-    }
+    if (gt && r.experience_created) exp_truth[r.experience_id] = {gt->x, gt->y};
     frames << FrameRow(r, name, gt, recall_error);
     trajectory << TumLine(r.timestamp_s, r.map_x_m, r.map_y_m, r.map_th_rad);
     ++n;
@@ -206,8 +203,13 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   // 3. Map, picture, state, summary.
   const auto& map = pipeline->experience_map();
   WriteTextFile(folder / "experience_map.json", MapJson(map).dump(1) + "\n");
-  // Experiences are placed on the ground truth by the similarity that best maps their map
-  // positions (at creation) onto where the vehicle truly was then.
+  // Experiences are placed on the ground truth by the similarity that best maps their final
+  // (relaxed) map positions onto where the vehicle truly was when each was made.
+  std::vector<std::array<double, 2>> exp_map_pts, exp_truth_pts;
+  for (const auto& [id, where] : exp_truth) {
+    exp_map_pts.push_back({map.experience(id).x_m, map.experience(id).y_m});
+    exp_truth_pts.push_back(where);
+  }
   const Similarity2 align = FitSimilarity(exp_map_pts, exp_truth_pts);
   DrawExperienceMap(map, align, truth_path, folder / "experience_map.png");
   if (o.save_state) {
@@ -217,7 +219,7 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
     if (!state) throw std::runtime_error("cannot write map_state.bin");
   }
   json s;
-  s["input"] = o.input.string();
+  s["input"] = o.input_label.empty() ? o.input.string() : o.input_label;
   s["command"] = o.command_line;
   s["preset"] = params.preset;
   s["frames"] = n;

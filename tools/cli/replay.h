@@ -27,6 +27,7 @@ struct ReplayOptions {
   bool quiet = false;
   double tolerance_m = 5;     // recall error above this is a false positive (seed 000)
   std::string command_line;   // recorded in the summary
+  std::string input_label;    // how the summary names the input (default: the input path)
 };
 
 // The effective parameters: preset, then files, then overrides. Throws InputError.

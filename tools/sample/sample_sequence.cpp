@@ -32,6 +32,10 @@
 namespace ratsim {
 namespace {
 
+// T_D for this world, measured with `ratsim replay` over a sweep of 0.02 - 0.06 (docs/replay.md):
+// 0.06 (the aerial preset) lets far-apart places match; 0.03 recalls every lap-2 frame.
+constexpr double kSampleDefaultThreshold = 0.03;
+
 namespace fs = std::filesystem;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -771,6 +775,9 @@ std::string Readme(const SampleOptions& o, const SampleSequence& s) {
       "                      patch is 2 to 4.5 m away, so its rows move by different amounts and\n"
       "                      the matched shift is below the centre row's. The centre-row formula\n"
       "                      h / sin^2(beta) * f / (f^2 + u^2) gives {spf:.6f} m/px.\n"
+      "                      templates.default_threshold {td:g}: on this world, lap 2 recalls\n"
+      "                      lap 1 at every frame with expectation (0.85 without) and no recall\n"
+      "                      lands more than 5 m from where its template was learnt.\n"
       "\n"
       "The route's corners turn about {turn:.1f} deg per frame at the nominal speed; the visual\n"
       "odometry searches +-10 px, so keep speed / rate below about 0.6 m per frame.\n",
@@ -782,7 +789,7 @@ std::string Readme(const SampleOptions& o, const SampleSequence& s) {
       fmt::arg("hor", cam.HorizonRow()), fmt::arg("yaw", s.yaw_gain_deg_per_px),
       fmt::arg("ra", s.patch_a_center_y * o.height_px), fmt::arg("spd", s.speed_gain_m_per_px),
       fmt::arg("spf", s.speed_gain_formula_m_per_px),
-      fmt::arg("rb", s.patch_b_center_y * o.height_px),
+      fmt::arg("rb", s.patch_b_center_y * o.height_px), fmt::arg("td", kSampleDefaultThreshold),
       fmt::arg("shift", o.speed_m_per_s / o.frame_rate_hz / s.speed_gain_m_per_px),
       fmt::arg("turn", o.speed_m_per_s / o.frame_rate_hz / kRouteRadius / kDeg));
 }
@@ -943,9 +950,13 @@ SampleSequence WriteSample(const SampleOptions& options, const fs::path& out_dir
                           "    \"patch_a_center_y\": {:.9g},\n"
                           "    \"patch_b_center_x\": 0.5,\n"
                           "    \"patch_b_center_y\": {:.9g}\n"
+                          "  }},\n"
+                          "  \"templates\": {{\n"
+                          "    \"default_threshold\": {:.9g}\n"
                           "  }}\n}}\n",
                           options.width_px, options.height_px, seq.yaw_gain_deg_per_px,
-                          seq.speed_gain_m_per_px, seq.patch_a_center_y, seq.patch_b_center_y));
+                          seq.speed_gain_m_per_px, seq.patch_a_center_y, seq.patch_b_center_y,
+                          kSampleDefaultThreshold));
     WriteText(partial / "README.txt", Readme(options, seq));
 
     // Move into place, replacing an earlier sample.

@@ -1,6 +1,7 @@
 #include "ratslam/io/params_json.h"
 
 #include <iomanip>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -43,7 +44,13 @@ class FromJsonVisitor {
       value = it->template get<bool>();
     } else if constexpr (std::is_integral_v<T>) {
       if (!it->is_number_integer()) Fail(field, "must be an integer");
-      value = it->template get<T>();
+      const auto wide = it->template get<long long>();
+      if (wide < std::numeric_limits<T>::min() || wide > std::numeric_limits<T>::max() ||
+          (it->is_number_unsigned() && it->template get<unsigned long long>() >
+                                           static_cast<unsigned long long>(std::numeric_limits<T>::max()))) {
+        Fail(field, "is out of range");
+      }
+      value = static_cast<T>(wide);
     } else if constexpr (std::is_floating_point_v<T>) {
       if (!it->is_number()) Fail(field, "must be a number");
       value = it->template get<T>();

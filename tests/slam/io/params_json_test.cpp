@@ -125,6 +125,15 @@ TEST(ParamsJson, RejectsWrongTypesWithTheFieldName) {
   EXPECT_EQ(ToJson(p), before);
 }
 
+TEST(ParamsJson, RejectsIntegersOutsideTheFieldsType) {
+  PipelineParams p = AerialPreset();
+  for (const json& big : {json(4294967296LL), json(-4294967296LL), json(18446744073709551615ULL)}) {
+    const std::string e = JsonError({{"pose_cells", {{"dim_xy", big}}}}, &p);
+    EXPECT_NE(e.find("pose_cells.dim_xy is out of range"), std::string::npos) << big << " -> " << e;
+  }
+  EXPECT_EQ(p.pose_cells.dim_xy, 21);
+}
+
 TEST(ParamsJson, AcceptsIntegerForDoubleField) {
   PipelineParams p = AerialPreset();
   ASSERT_EQ(JsonError({{"experience_map", {{"delta_pc_threshold", 3}}}}, &p), "");

@@ -1,0 +1,144 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cli/errors.h"
+#include "cli/sequence.h"
+#include "test_util.h"
+
+namespace ratsim {
+namespace {
+
+using testing::ScratchDir;
+using testing::WriteFile;
+
+// Runs f, expects an InputError whose message contains every fragment.
+template <class F>
+void ExpectInputError(F f, std::initializer_list<std::string> fragments) {
+  try {
+    f();
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    for (const auto& frag : fragments) EXPECT_NE(msg.find(frag), std::string::npos) << msg;
+  }
+}
+
+TEST(OdometryCsv, ReadsRows) {
+  ScratchDir d;
+  WriteFile(d / "o.csv", "timestamp_s,translation_m,rotation_rad\n0,0,0\n0.1,0.5,-0.01\n");
+  const auto rows = ReadOdometryCsv(d / "o.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(rows[1].timestamp_s, 0.1);
+  EXPECT_DOUBLE_EQ(rows[1].odometry.translation_m, 0.5);
+  EXPECT_DOUBLE_EQ(rows[1].odometry.rotation_rad, -0.01);
+}
+
+TEST(OdometryCsv, RejectsBadInput) {
+  ScratchDir d;
+  WriteFile(d / "h.csv", "t,v,w\n0,0,0\n");
+  ExpectInputError([&] { ReadOdometryCsv(d / "h.csv"); }, {"h.csv", "line 1", "header"});
+  WriteFile(d / "nan.csv", "timestamp_s,translation_m,rotation_rad\n0,0,0\n0.1,0.2,nan\n");
+  ExpectInputError([&] { ReadOdometryCsv(d / "nan.csv"); }, {"nan.csv", "line 3", "rotation_rad"});
+  WriteFile(d / "cols.csv", "timestamp_s,translation_m,rotation_rad\n0,0\n");
+  ExpectInputError([&] { ReadOdometryCsv(d / "cols.csv"); }, {"cols.csv", "line 2", "3 fields"});
+  WriteFile(d / "text.csv", "timestamp_s,translation_m,rotation_rad\n0,abc,0\n");
+  ExpectInputError([&] { ReadOdometryCsv(d / "text.csv"); }, {"translation_m", "abc"});
+  WriteFile(d / "order.csv", "timestamp_s,translation_m,rotation_rad\n1,0,0\n0.5,0,0\n");
+  ExpectInputError([&] { ReadOdometryCsv(d / "order.csv"); }, {"line 3", "increase"});
+  ExpectInputError([&] { ReadOdometryCsv(d / "missing.csv"); }, {"missing.csv", "cannot open"});
+}
+
+TEST(TumTrajectory, ReadsAndInterpolates) {
+  ScratchDir d;
+  WriteFile(d / "gt.txt", "# timestamp tx ty tz qx qy qz qw\n0 0 0 0 0 0 0 1\n1 2 4 0 0 0 0.7071068 0.7071068\n");
+  const auto tr = ReadTumTrajectory(d / "gt.txt");
+  ASSERT_EQ(tr.size(), 2u);
+  EXPECT_NEAR(tr[1].Yaw(), M_PI / 2, 1e-6);
+  const auto mid = InterpolatePose(tr, 0.25, 0.5);
+  ASSERT_TRUE(mid);
+  EXPECT_DOUBLE_EQ(mid->x, 0.5);
+  EXPECT_DOUBLE_EQ(mid->y, 1.0);
+  EXPECT_FALSE(InterpolatePose(tr, 5.0, 0.5));
+  EXPECT_FALSE(InterpolatePose(tr, -1.0, 0.5));
+}
+
+TEST(TumTrajectory, RejectsBadInput) {
+  ScratchDir d;
+  WriteFile(d / "q.txt", "0 0 0 0 0 0 0 2\n");
+  ExpectInputError([&] { ReadTumTrajectory(d / "q.txt"); }, {"q.txt", "line 1", "quaternion"});
+  WriteFile(d / "n.txt", "0 0 0 0 0 0 0 1\n1 nan 0 0 0 0 0 1\n");
+  ExpectInputError([&] { ReadTumTrajectory(d / "n.txt"); }, {"line 2", "tx"});
+  WriteFile(d / "c.txt", "0 0 0 0 0 0 1\n");
+  ExpectInputError([&] { ReadTumTrajectory(d / "c.txt"); }, {"line 1", "8 values"});
+  WriteFile(d / "e.txt", "# only a comment\n");
+  ExpectInputError([&] { ReadTumTrajectory(d / "e.txt"); }, {"e.txt", "no poses"});
+}
+
+TEST(ImageSequence, ReadsFolderInNameOrder) {
+  ScratchDir d;
+  testing::WriteSlidingSequence(d / "img", 5, 5, 64, 48);
+  auto seq = ImageSequence::Open(d / "img", 20.0);
+  EXPECT_EQ(seq.size(), 5);
+  cv::Mat im;
+  double t = -1;
+  std::string name;
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(seq.Next(&im, &t, &name));
+    EXPECT_DOUBLE_EQ(t, i / 20.0);
+    EXPECT_EQ(im.size(), cv::Size(64, 48));
+  }
+  EXPECT_EQ(name, "000004.png");
+  EXPECT_FALSE(seq.Next(&im, &t, &name));
+}
+
+TEST(ImageSequence, TimestampNamesGiveTimes) {
+  ScratchDir d;
+  fs::create_directories(d / "img");
+  const cv::Mat im(32, 32, CV_8UC3, cv::Scalar(10, 20, 30));
+  cv::imwrite((d / "img" / "100.50.png").string(), im);
+  cv::imwrite((d / "img" / "100.75.png").string(), im);
+  auto seq = ImageSequence::Open(d / "img", 10.0);
+  cv::Mat out;
+  double t;
+  std::string name;
+  ASSERT_TRUE(seq.Next(&out, &t, &name));
+  EXPECT_DOUBLE_EQ(t, 100.5);
+  ASSERT_TRUE(seq.Next(&out, &t, &name));
+  EXPECT_DOUBLE_EQ(t, 100.75);
+}
+
+TEST(ImageSequence, RejectsBadInput) {
+  ScratchDir d;
+  ExpectInputError([&] { ImageSequence::Open(d / "nope", 10); }, {"nope", "no such"});
+  fs::create_directories(d / "empty");
+  ExpectInputError([&] { ImageSequence::Open(d / "empty", 10); }, {"empty", "no images"});
+  ExpectInputError([&] { ImageSequence::Open(d.path(), 0); }, {"--rate"});
+
+  fs::create_directories(d / "zero");
+  cv::imwrite((d / "zero" / "a.png").string(), cv::Mat(8, 8, CV_8U, cv::Scalar(1)));
+  WriteFile(d / "zero" / "b.png", "");
+  ExpectInputError([&] { ImageSequence::Open(d / "zero", 10); }, {"b.png", "empty file"});
+
+  fs::create_directories(d / "garbage");
+  WriteFile(d / "garbage" / "a.png", "this is not a png");
+  auto g = ImageSequence::Open(d / "garbage", 10);
+  cv::Mat im;
+  double t;
+  std::string name;
+  ExpectInputError([&] { g.Next(&im, &t, &name); }, {"a.png", "cannot be read"});
+
+  fs::create_directories(d / "mixed");
+  cv::imwrite((d / "mixed" / "a.png").string(), cv::Mat(8, 8, CV_8U, cv::Scalar(1)));
+  cv::imwrite((d / "mixed" / "b.png").string(), cv::Mat(9, 8, CV_8U, cv::Scalar(1)));
+  auto m = ImageSequence::Open(d / "mixed", 10);
+  ASSERT_TRUE(m.Next(&im, &t, &name));
+  ExpectInputError([&] { m.Next(&im, &t, &name); }, {"b.png", "8x9", "8x8"});
+
+  WriteFile(d / "video.avi", "not a video at all");
+  ExpectInputError([&] { ImageSequence::Open(d / "video.avi", 10); }, {"video.avi", "video"});
+}
+
+}  // namespace
+}  // namespace ratsim
