@@ -5,26 +5,73 @@
 #include <stdexcept>
 #include <vector>
 
-#include "ratslam/image.h"
 #include "ratslam/sad.h"
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace ratslam {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-// Copies the r x r window at (x0, y0) of image, normalised to 50 % mean, into a padded block.
-void PatchBlock(const cv::Mat& image, int x0, int y0, int r, std::vector<uint8_t>* block) {
-  const cv::Mat patch = NormaliseMean(image(cv::Rect(x0, y0, r, r)).clone());
-  block->assign(PaddedBlockBytes(r * r), 0);
+// Copies the r x r window at (x0, y0) of image, normalised to 50 % mean, into the first r * r
+// bytes of a padded block (padding stays 0). Tracking does this 2 x (2 rho + 1)^2 times per
+// frame, so it is done here instead of by NormaliseMean() on a copy (whose OpenCV calls cost
+// more than the arithmetic), with the same arithmetic and so the same bytes: cv::mean is the
+// exact integer sum times 1.0 / n, and convertTo(CV_8U, alpha) multiplies each pixel in float by
+// float(alpha), rounds to nearest even and saturates. (Checked against NormaliseMean on windows
+// of many sizes and intensity ranges: identical.)
+void PatchBlock(const cv::Mat& image, int x0, int y0, int r, uint8_t* block) {
+  uint64_t sum = 0;
   for (int y = 0; y < r; ++y) {
-    std::copy(patch.ptr<uint8_t>(y), patch.ptr<uint8_t>(y) + r, block->data() + y * r);
+    const uint8_t* in = image.ptr<uint8_t>(y0 + y) + x0;
+    for (int x = 0; x < r; ++x) sum += in[x];
+  }
+  const double mean = static_cast<double>(sum) * (1.0 / (r * r));
+  if (mean < 1e-9) {
+    std::fill(block, block + r * r, uint8_t{128});
+    return;
+  }
+  const float alpha = static_cast<float>(127.5 / mean);
+  for (int y = 0; y < r; ++y) {
+    const uint8_t* in = image.ptr<uint8_t>(y0 + y) + x0;
+    uint8_t* out = block + y * r;
+    int x = 0;
+#ifdef __SSE2__
+    const __m128 va = _mm_set1_ps(alpha);
+    const __m128i zero = _mm_setzero_si128();
+    auto scale4 = [&](__m128i u16, bool high) {
+      const __m128i u32 = high ? _mm_unpackhi_epi16(u16, zero) : _mm_unpacklo_epi16(u16, zero);
+      return _mm_cvtps_epi32(_mm_mul_ps(_mm_cvtepi32_ps(u32), va));  // rounds to nearest even
+    };
+    for (; x + 16 <= r; x += 16) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + x));
+      const __m128i lo = _mm_unpacklo_epi8(v, zero), hi = _mm_unpackhi_epi8(v, zero);
+      const __m128i a = _mm_packs_epi32(scale4(lo, false), scale4(lo, true));
+      const __m128i b = _mm_packs_epi32(scale4(hi, false), scale4(hi, true));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + x), _mm_packus_epi16(a, b));
+    }
+#endif
+    for (; x < r; ++x) {
+      const long v = std::lrintf(static_cast<float>(in[x]) * alpha);
+      out[x] = static_cast<uint8_t>(std::clamp(v, 0L, 255L));
+    }
   }
 }
 
 }  // namespace
 
-VisualOdometry::VisualOdometry(const VisualOdometryParams& params) : params_(params) {}
+VisualOdometry::VisualOdometry(const VisualOdometryParams& params) : params_(params) {
+  // Offsets are visited by growing |d| so ties go to the smallest motion.
+  const int rho = params_.offset_range_px;
+  for (int oy = -rho; oy <= rho; ++oy)
+    for (int ox = -rho; ox <= rho; ++ox) offsets_.emplace_back(ox, oy);
+  std::stable_sort(offsets_.begin(), offsets_.end(), [](auto a, auto b) {
+    return a.first * a.first + a.second * a.second < b.first * b.first + b.second * b.second;
+  });
+}
 
 void VisualOdometry::Track(const cv::Mat& current, double cx, double cy, int* dx, int* dy) const {
   const int r = params_.patch_size_px;
@@ -34,22 +81,16 @@ void VisualOdometry::Track(const cv::Mat& current, double cx, double cy, int* dx
                             current.cols - r - rho);
   const int y0 = std::clamp(static_cast<int>(std::lround(cy * current.rows)) - r / 2, rho,
                             current.rows - r - rho);
-  std::vector<uint8_t> cur, past;
-  PatchBlock(current, x0, y0, r, &cur);
+  const int bytes = PaddedBlockBytes(r * r);
+  std::vector<uint8_t> cur(bytes, 0), past(bytes, 0);
+  PatchBlock(current, x0, y0, r, cur.data());
   uint32_t best = UINT32_MAX;
   *dx = 0;
   *dy = 0;
   // current(x) ~ previous(x - d): compare the current patch with the previous frame at -d.
-  // Offsets are visited by growing |d| so ties go to the smallest motion.
-  std::vector<std::pair<int, int>> offsets;
-  for (int oy = -rho; oy <= rho; ++oy)
-    for (int ox = -rho; ox <= rho; ++ox) offsets.emplace_back(ox, oy);
-  std::stable_sort(offsets.begin(), offsets.end(), [](auto a, auto b) {
-    return a.first * a.first + a.second * a.second < b.first * b.first + b.second * b.second;
-  });
-  for (const auto& [ox, oy] : offsets) {
-    PatchBlock(previous_, x0 - ox, y0 - oy, r, &past);
-    const uint32_t sad = SadBounded(cur.data(), past.data(), static_cast<int>(cur.size()), best);
+  for (const auto& [ox, oy] : offsets_) {
+    PatchBlock(previous_, x0 - ox, y0 - oy, r, past.data());
+    const uint32_t sad = SadBounded(cur.data(), past.data(), bytes, best);
     if (sad < best) {
       best = sad;
       *dx = ox;

@@ -10,6 +10,9 @@
 // sign in eq. 4; the quantities are the same.
 #pragma once
 
+#include <utility>
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "ratslam/params.h"
@@ -48,6 +51,7 @@ class VisualOdometry {
   void Track(const cv::Mat& current, double cx, double cy, int* dx, int* dy) const;
 
   VisualOdometryParams params_;
+  std::vector<std::pair<int, int>> offsets_;  // (dx, dy) in [-rho, rho]^2 by growing |d|
   cv::Mat previous_;
 };
 
