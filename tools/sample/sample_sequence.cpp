@@ -32,7 +32,7 @@
 namespace ratsim {
 namespace {
 
-// T_D for this world, measured with `ratsim replay` over a sweep of 0.02 - 0.06 (docs/replay.md):
+// T_D for this world, from a `ratsim replay` sweep of 0.015 - 0.06 (docs/replay.md):
 // 0.06 (the aerial preset) lets far-apart places match; 0.03 recalls every lap-2 frame.
 constexpr double kSampleDefaultThreshold = 0.03;
 
