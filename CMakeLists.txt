@@ -25,8 +25,10 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+include(FindRatsimMujoco)
 
 add_subdirectory(slam)
+add_subdirectory(sim)
 add_subdirectory(tools)
 
 if(RATSIM_BUILD_TESTS)

@@ -10,6 +10,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev
   libopencv-dev
+  libmujoco-dev libosmesa6-dev libqhull-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libyaml-cpp-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -1,2 +1,3 @@
 add_subdirectory(slam)
 add_subdirectory(tools)
+add_subdirectory(sim)

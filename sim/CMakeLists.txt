@@ -1,0 +1,8 @@
+# sim: MuJoCo worlds, off-screen rendering (OSMesa), ray-cast sensors, vehicles, faults.
+add_library(ratsim_sim
+  src/world.cpp
+)
+add_library(ratsim::sim ALIAS ratsim_sim)
+target_include_directories(ratsim_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(ratsim_sim PUBLIC mujoco::mujoco PRIVATE PkgConfig::OSMESA)
+ratsim_target_options(ratsim_sim)
