@@ -74,16 +74,9 @@ const uint8_t* ViewTemplates::Centre(const std::vector<uint8_t>& shifted) const 
 
 uint32_t ViewTemplates::MinSad(const PreparedFrame& frame, const uint8_t* centre, uint32_t bound,
                                int* best_shift) const {
-  for (int k : shift_order_) {
-    const uint32_t sad =
-        SadBounded(frame.shifted.data() + static_cast<size_t>(k) * block_bytes_, centre,
-                   block_bytes_, bound);
-    if (sad < bound) {
-      bound = sad;
-      *best_shift = k;
-    }
-  }
-  return bound;
+  return MinSadBounded(frame.shifted.data(), shift_order_.data(),
+                       static_cast<int>(shift_order_.size()), centre, block_bytes_, bound,
+                       best_shift);
 }
 
 double ViewTemplates::Difference(const PreparedFrame& frame, int template_id, int* shift_x,

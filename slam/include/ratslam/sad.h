@@ -19,6 +19,17 @@ constexpr int PaddedBlockBytes(int n) {
 // bound. Uses AVX2 when the CPU has it, else SSE2, else scalar code: all give the same integers.
 uint32_t SadBounded(const uint8_t* a, const uint8_t* b, int n_bytes, uint32_t bound);
 
+// Smallest SAD between centre and several blocks, in one call: exactly the loop
+//   for (i = 0; i < n_order; ++i) {
+//     const uint32_t s = SadBounded(blocks + order[i] * n_bytes, centre, n_bytes, bound);
+//     if (s < bound) { bound = s; *best = order[i]; }
+//   }
+//   return bound;
+// (template matching over all shifts). The AVX2 version keeps the centre's first 128 bytes in
+// registers and avoids a call per block; it gives the same result and the same *best.
+uint32_t MinSadBounded(const uint8_t* blocks, const int* order, int n_order, const uint8_t* centre,
+                       int n_bytes, uint32_t bound, int* best);
+
 // Reference implementation, for tests.
 uint32_t SadScalar(const uint8_t* a, const uint8_t* b, int n_bytes);
 
