@@ -31,8 +31,9 @@ add_subdirectory(slam)
 add_subdirectory(sim)
 add_subdirectory(tools)
 
+# Always on, so `ctest -L benchmark` works in a build without the unit tests too.
+enable_testing()
 if(RATSIM_BUILD_TESTS)
-  enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)

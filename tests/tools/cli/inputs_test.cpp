@@ -109,6 +109,31 @@ TEST(ImageSequence, TimestampNamesGiveTimes) {
   EXPECT_DOUBLE_EQ(t, 100.75);
 }
 
+TEST(ImageSequence, ReadsVideo) {
+  ScratchDir d;
+  const fs::path file = d / "drive.avi";
+  const cv::Mat tex = testing::Texture(3, 400, 120);
+  {
+    cv::VideoWriter w(file.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 15, {160, 120});
+    ASSERT_TRUE(w.isOpened());
+    for (int i = 0; i < 12; ++i) w.write(tex(cv::Rect(8 * i, 0, 160, 120)).clone());
+  }
+  auto seq = ImageSequence::Open(file, 10.0);
+  EXPECT_TRUE(seq.is_video());
+  EXPECT_EQ(seq.size(), 12);
+  cv::Mat im;
+  double t = 0;
+  std::string name;
+  int n = 0;
+  while (seq.Next(&im, &t, &name)) {
+    EXPECT_EQ(im.size(), cv::Size(160, 120));
+    EXPECT_DOUBLE_EQ(t, n / 15.0);  // the video's own frame rate
+    ++n;
+  }
+  EXPECT_EQ(n, 12);
+  EXPECT_EQ(name, "drive.avi#11");
+}
+
 TEST(ImageSequence, RejectsBadInput) {
   ScratchDir d;
   ExpectInputError([&] { ImageSequence::Open(d / "nope", 10); }, {"nope", "no such"});
