@@ -145,7 +145,9 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   std::map<int, std::array<double, 2>> exp_truth;  // where the vehicle was when each was made
   int64_t n = 0, corrupted = 0, learnt = 0, recalled = 0, tp = 0, fp = 0;
   double error_sum = 0;
-  const double max_gap = 1.5 / (seq.is_video() ? o.rate_hz : o.rate_hz);
+  // A frame further than this from every ground-truth sample has no ground truth (GPS-like
+  // truth at 1 Hz still interpolates).
+  constexpr double kMaxTruthGapS = 1.0;
   const int64_t total = o.max_frames >= 0 && (seq.size() < 0 || o.max_frames < seq.size())
                             ? o.max_frames : seq.size();
   Progress progress("replay", total, o.quiet);
@@ -171,7 +173,7 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
       throw InputError(name + ": " + e.what());
     }
     std::optional<PoseStamped> gt;
-    if (!truth.empty()) gt = InterpolatePose(truth, in.timestamp_s, max_gap);
+    if (!truth.empty()) gt = InterpolatePose(truth, in.timestamp_s, kMaxTruthGapS);
     double recall_error = std::nan("");
     corrupted += r.corrupted;
     if (!r.corrupted && r.view.learnt) {
