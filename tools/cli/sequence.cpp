@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli/errors.h"
@@ -92,7 +93,10 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
     seq.size_ = static_cast<int64_t>(seq.files_.size());
   } else {
     if (fs::file_size(input, ec) == 0) throw InputError(input.string() + ": empty file");
-    seq.video_ = std::make_shared<cv::VideoCapture>(input.string());
+    // FFmpeg only: the GStreamer backend prints its own errors for files it cannot open and
+    // differs between machines. OpenCV's logging is silenced so a bad file gives our one line.
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    seq.video_ = std::make_shared<cv::VideoCapture>(input.string(), cv::CAP_FFMPEG);
     if (!seq.video_->isOpened()) {
       throw InputError(input.string() + ": not an image folder and not a readable video");
     }
