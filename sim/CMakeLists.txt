@@ -1,6 +1,7 @@
 # sim: MuJoCo worlds, off-screen rendering (OSMesa), ray-cast sensors, vehicles, faults.
 add_library(ratsim_sim
   src/world.cpp
+  src/route.cpp
 )
 add_library(ratsim::sim ALIAS ratsim_sim)
 target_include_directories(ratsim_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
