@@ -2,6 +2,8 @@
 add_library(ratsim_sim
   src/world.cpp
   src/route.cpp
+  src/vehicles.cpp
+  src/controllers.cpp
 )
 add_library(ratsim::sim ALIAS ratsim_sim)
 target_include_directories(ratsim_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
