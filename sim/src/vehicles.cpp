@@ -220,9 +220,15 @@ VehicleMjcf DiffDriveMjcf(const DiffDriveSpec& s, const Pose& spawn_in) {
     b << "      <body name=\"" << name << "_wheel\" pos=\"0 " << y << " 0\">\n"
       << "        <joint name=\"" << name << "_wheel_joint\" type=\"hinge\" axis=\"0 1 0\" armature=\""
       << s.wheel_armature_kg_m2 << "\"/>\n"
-      << "        <geom name=\"" << name << "_wheel_geom\" type=\"cylinder\" size=\"" << r
-      << " 0.02\" quat=\"0.707106781187 0.707106781187 0 0\" mass=\"" << wheel_mass
-      << "\" friction=\"1.2 0.005 0.0001\" " << kGroup << " rgba=\"0.1 0.1 0.1 1\"/>\n"
+      // Contact through a sphere: one contact point straight under the axle, so the rolling
+      // radius and the track are exact. A cylinder's two rim contacts scrub in turns (about 1%
+      // heading error per revolution of the robot). The cylinder is for looks only.
+      << "        <geom name=\"" << name << "_wheel_geom\" type=\"sphere\" size=\"" << r
+      << "\" mass=\"" << wheel_mass << "\" friction=\"1.2 0.005 0.0001\" rgba=\"0 0 0 0\" "
+      << kGroup << "/>\n"
+      << "        <geom name=\"" << name << "_wheel_visual\" type=\"cylinder\" size=\"" << r
+      << " 0.02\" quat=\"0.707106781187 0.707106781187 0 0\" mass=\"0\" contype=\"0\" "
+      << "conaffinity=\"0\" " << kGroup << " rgba=\"0.1 0.1 0.1 1\"/>\n"
       << "      </body>\n";
   }
   b << Mount("laser", 0.12, 0, 0.2, 0, 0, 0, false, "      ")

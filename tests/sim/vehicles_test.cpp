@@ -190,8 +190,8 @@ TEST(WheelOdometry, IntegratesToTruePathOverALap) {
             << " m, final position error " << run.final_pos_error_m << " m, yaw error "
             << run.final_yaw_error_rad << " rad\n";
   EXPECT_NEAR(run.odo_length_m / run.true_length_m, 1.0, 0.02);
-  EXPECT_LT(run.final_pos_error_m, 0.03 * run.true_length_m);
-  EXPECT_LT(std::fabs(run.final_yaw_error_rad), 0.1);
+  EXPECT_LT(run.final_pos_error_m, 0.01 * run.true_length_m);
+  EXPECT_LT(std::fabs(run.final_yaw_error_rad), 0.03);
 }
 
 TEST(WheelOdometry, ExactKinematics) {
@@ -230,32 +230,59 @@ TEST(WheelOdometry, ExactKinematics) {
 
 // --- Car --------------------------------------------------------------------------------------
 
-TEST(Car, TracksBlockAtTenMetresPerSecond) {
-  const RoutePlan plan(Rectangle(120, 80, 15), {}, 1);
+struct CarRun {
+  Errors err;
+  double lap_s = 0, max_speed = 0;
+};
+
+CarRun DriveCarOneLap(const RoutePlan& plan, CarDriverParams params = {}) {
   World w = World::FromString(
       EmbedVehicle(MinimalWorldMjcf(0.002, 300), CarMjcf({}, StartPose(plan))), "car.xml");
-  CarDriver drv(w, plan);
-  Errors err;
-  double hint = 0, max_speed = 0;
+  CarDriver drv(w, plan, {}, params);
+  CarRun run;
+  double hint = 0;
   const double len = plan.route().length_m();
   const int body = w.BodyId("car");
-  while (w.time_s() < 80) {
+  while (w.time_s() < 120) {
     drv.Update(w);
     w.Step();
     RefreshKinematics(w);
     const FrameState s = BodyState(w, body);
-    max_speed = std::max(max_speed, std::hypot(s.linear_velocity_world_m_per_s[0],
-                                               s.linear_velocity_world_m_per_s[1]));
+    run.max_speed = std::max(run.max_speed, std::hypot(s.linear_velocity_world_m_per_s[0],
+                                                       s.linear_velocity_world_m_per_s[1]));
     PathTarget t;
-    err.Add(PathError(plan, s.pose.x_m, s.pose.y_m, hint, t));
+    run.err.Add(PathError(plan, s.pose.x_m, s.pose.y_m, hint, t));
     if (hint >= len) break;
   }
-  std::cout << "car: lap " << w.time_s() << " s, cross-track rms " << err.rms() << " max "
-            << err.max << " m, top speed " << max_speed << " m/s\n";
-  EXPECT_NEAR(w.time_s(), len / 10 + 2.5, 3.0);  // 10 m/s after a 5 s ramp
-  EXPECT_NEAR(max_speed, 10, 0.1);
-  EXPECT_LT(err.rms(), 0.5);
-  EXPECT_LT(err.max, 1.5);
+  run.lap_s = w.time_s();
+  return run;
+}
+
+TEST(Car, TracksBlockAtTenMetresPerSecond) {
+  const RoutePlan plan(Rectangle(120, 80, 15), {}, 1);
+  const CarRun run = DriveCarOneLap(plan);
+  std::cout << "car: lap " << run.lap_s << " s, cross-track rms " << run.err.rms() << " max "
+            << run.err.max << " m, top speed " << run.max_speed << " m/s\n";
+  EXPECT_NEAR(run.lap_s, plan.route().length_m() / 10 + 2.5, 3.0);  // 10 m/s after a 5 s ramp
+  EXPECT_NEAR(run.max_speed, 10, 0.1);
+  EXPECT_LT(run.err.rms(), 0.5);
+  EXPECT_LT(run.err.max, 1.5);
+}
+
+TEST(Car, TracksVariedLapAtFifteenMetresPerSecond) {
+  RouteVariation v;
+  v.lateral_offset_max_m = 1.0;  // within a lane
+  v.speed_factor_spread = 0.1;
+  v.correlation_length_m = 40;
+  const RoutePlan plan(Rectangle(120, 80, 15), v, 21);
+  CarDriverParams p;
+  p.speed_m_per_s = 15;
+  const CarRun run = DriveCarOneLap(plan, p);
+  std::cout << "car, varied, 15 m/s: cross-track rms " << run.err.rms() << " max " << run.err.max
+            << " m, top speed " << run.max_speed << " m/s\n";
+  EXPECT_GT(run.max_speed, 15);
+  EXPECT_LT(run.err.rms(), 0.5);
+  EXPECT_LT(run.err.max, 1.5);
 }
 
 // --- Vehicles: models, state, determinism ------------------------------------------------------
@@ -350,6 +377,33 @@ std::vector<double> SimulateDiffDrive(std::uint64_t seed, int steps) {
     w.Step();
   }
   return {w.data()->qpos, w.data()->qpos + w.model()->nq};
+}
+
+std::vector<double> SimulateQuadrotor(std::uint64_t seed, int steps) {
+  RouteVariation v;
+  v.lateral_offset_max_m = 2;
+  v.altitude_offset_max_m = 1;
+  v.speed_factor_spread = 0.2;
+  v.heading_jitter_max_rad = 0.2;
+  v.correlation_length_m = 3;
+  const RoutePlan plan(Rectangle(40, 30, 5, 3), v, seed);
+  World w = World::FromString(
+      EmbedVehicle(MinimalWorldMjcf(0.002), QuadrotorMjcf({}, StartPose(plan))));
+  QuadrotorDriver drv(w, plan);
+  for (int i = 0; i < steps; ++i) {
+    drv.Update(w);
+    w.Step();
+  }
+  return {w.data()->qpos, w.data()->qpos + w.model()->nq};
+}
+
+TEST(VehicleDeterminism, QuadrotorSameSeedSameTrajectory) {
+  const auto a = SimulateQuadrotor(5, 5000), b = SimulateQuadrotor(5, 5000),
+             c = SimulateQuadrotor(6, 5000);
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << i;
+  double diff = 0;
+  for (size_t i = 0; i < a.size(); ++i) diff = std::max(diff, std::fabs(a[i] - c[i]));
+  EXPECT_GT(diff, 1e-3);
 }
 
 TEST(VehicleDeterminism, SameSeedSameTrajectoryDifferentSeedDiffers) {
