@@ -4,8 +4,16 @@ add_library(ratsim_sim
   src/route.cpp
   src/vehicles.cpp
   src/controllers.cpp
+  src/depth_picture.cpp
+  src/gl_scene.cpp
+  src/lights.cpp
+  src/osmesa_renderer.cpp
+  src/range_sensors.cpp
+  src/renderer.cpp
 )
 add_library(ratsim::sim ALIAS ratsim_sim)
 target_include_directories(ratsim_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(ratsim_sim PUBLIC mujoco::mujoco PRIVATE PkgConfig::OSMESA)
+# Renderer frames are cv::Mat; the depth picture uses imgproc's colour maps.
+target_link_libraries(ratsim_sim PUBLIC opencv_core opencv_imgproc)
 ratsim_target_options(ratsim_sim)

@@ -300,6 +300,8 @@ CarDriver::CarDriver(const World& world, RoutePlan plan, CarSpec spec, CarDriver
       x_qpos_(JointQpos(world, "car_x")),
       y_qpos_(JointQpos(world, "car_y")),
       yaw_qpos_(JointQpos(world, "car_yaw")),
+      x_dof_(JointDof(world, "car_x")),
+      y_dof_(JointDof(world, "car_y")),
       vx_act_(world.ActuatorId("car_vx")),
       vy_act_(world.ActuatorId("car_vy")),
       yaw_act_(world.ActuatorId("car_yaw_rate")) {
@@ -337,8 +339,7 @@ void CarDriver::Compute(World& world, double dt) {
   status_.lap = ref.lap;
   status_.cross_track_m = ey;
   status_.heading_error_rad = eyaw;
-  status_.speed_m_per_s = std::hypot(d->qvel[world.model()->jnt_dofadr[0]],
-                                     d->qvel[world.model()->jnt_dofadr[0] + 1]);
+  status_.speed_m_per_s = std::hypot(d->qvel[x_dof_], d->qvel[y_dof_]);
 }
 
 // --- Wheel odometry -------------------------------------------------------------------------

@@ -1,6 +1,11 @@
 // Route-following drivers for the vehicles in vehicles.h, and wheel odometry. Drivers read the
 // vehicle's state from the World, compute controls from it and the RoutePlan, and act only by
 // writing their actuators' d->ctrl; the physics does the rest.
+//
+//   RoutePlan plan(Route(waypoints, {true, 5.0}), variation, seed);
+//   World w = World::FromString(EmbedVehicle(world_mjcf, QuadrotorMjcf({}, start_pose)));
+//   QuadrotorDriver driver(w, plan);
+//   for (...) { driver.Update(w); w.Step(); }   // driver.status(): lap, cross-track error
 #pragma once
 
 #include <array>
@@ -146,7 +151,7 @@ class CarDriver : public Driver {
  private:
   CarSpec spec_;
   CarDriverParams p_;
-  int x_qpos_, y_qpos_, yaw_qpos_, vx_act_, vy_act_, yaw_act_;
+  int x_qpos_, y_qpos_, yaw_qpos_, x_dof_, y_dof_, vx_act_, vy_act_, yaw_act_;
   double x0_m_, y0_m_, yaw0_rad_;
   double steer_rad_ = 0;
 };

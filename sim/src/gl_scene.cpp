@@ -1,0 +1,220 @@
+#include "gl_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace ratsim::sim::detail {
+namespace {
+
+constexpr int kMaxImageSide = 8192;
+
+std::array<double, 3> Normalised(const std::array<double, 3>& v) {
+  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (!(n > 0) || !std::isfinite(n)) throw SimError("camera view: zero or non-finite direction");
+  return {v[0] / n, v[1] / n, v[2] / n};
+}
+
+std::array<double, 3> Cross(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+// Replaces the camera mjv_updateScene computed with a free pinhole camera; the frustum is built the
+// way mjv_updateCamera builds it for model cameras so depth conversion is the same.
+void SetFreeCamera(const CameraView& view, double near_m, double far_m, mjvScene* scn) {
+  if (!(view.fovy_deg > 0 && view.fovy_deg < 180)) {
+    throw SimError("camera view: fovy_deg must be in (0, 180), got " +
+                   std::to_string(view.fovy_deg));
+  }
+  const auto fwd = Normalised(view.forward);
+  const auto right = Normalised(Cross(fwd, view.up));  // throws if up is parallel to forward
+  const auto up = Cross(right, fwd);
+  const double half_h = near_m * std::tan(view.fovy_deg * mjPI / 360.0);
+  for (mjvGLCamera& c : scn->camera) {
+    for (int i = 0; i < 3; ++i) {
+      c.pos[i] = static_cast<float>(view.pos_m[static_cast<size_t>(i)]);
+      c.forward[i] = static_cast<float>(fwd[static_cast<size_t>(i)]);
+      c.up[i] = static_cast<float>(up[static_cast<size_t>(i)]);
+    }
+    c.frustum_center = 0;
+    c.frustum_bottom = static_cast<float>(-half_h);
+    c.frustum_top = static_cast<float>(half_h);
+    c.frustum_near = static_cast<float>(near_m);
+    c.frustum_far = static_cast<float>(far_m);
+  }
+  // The headlight rides on the camera: move it with the replacement.
+  for (int i = 0; i < scn->nlight; ++i) {
+    mjvLight& l = scn->lights[i];
+    if (!l.headlight) continue;
+    std::copy(scn->camera[0].pos, scn->camera[0].pos + 3, l.pos);
+    std::copy(scn->camera[0].forward, scn->camera[0].forward + 3, l.dir);
+  }
+}
+
+}  // namespace
+
+void CheckImageSize(int width, int height) {
+  if (width < 1 || height < 1 || width > kMaxImageSide || height > kMaxImageSide) {
+    throw SimError("render: image size " + std::to_string(width) + "x" + std::to_string(height) +
+                   " outside 1.." + std::to_string(kMaxImageSide));
+  }
+}
+
+void CheckCameraId(const World& world, int camera_id) {
+  const int ncam = world.model()->ncam;
+  if (camera_id < 0 || camera_id >= ncam) {
+    throw SimError(world.source() + ": no camera with id " + std::to_string(camera_id) +
+                   " (the model has " + std::to_string(ncam) + ")");
+  }
+}
+
+bool GlScene::ModelKey::operator==(const ModelKey& o) const {
+  return ptr == o.ptr && nbuffer == o.nbuffer && ngeom == o.ngeom && nmesh == o.nmesh &&
+         ntex == o.ntex && nmat == o.nmat && nhfield == o.nhfield && nskin == o.nskin;
+}
+
+GlScene::ModelKey GlScene::KeyOf(const mjModel* m) {
+  return {m, m->nbuffer, m->ngeom, m->nmesh, m->ntex, m->nmat, m->nhfield, m->nskin};
+}
+
+GlScene::GlScene(const RendererConfig& config) : config_(config) {
+  mjr_defaultContext(&con_);
+  mjv_defaultScene(&scn_);
+}
+
+GlScene::~GlScene() {
+  // The owner calls Release() with its context current; this only catches a missed call.
+  if (prepared_) Release();
+}
+
+void GlScene::RequiredSize(const mjModel* m, int width, int height, int* off_width,
+                           int* off_height) const {
+  const bool same = prepared_ && KeyOf(m) == key_;
+  *off_width = same ? std::max(off_width_, width) : width;
+  *off_height = same ? std::max(off_height_, height) : height;
+}
+
+void GlScene::Prepare(const mjModel* m, int off_width, int off_height) {
+  if (prepared_ && KeyOf(m) == key_ && off_width <= off_width_ && off_height <= off_height_) return;
+  Release();
+  // A shallow copy carries the buffer size and quality settings into mjr_makeContext without
+  // writing to the caller's model (mjr_makeContext only reads it and keeps no pointer).
+  mjModel sized = *m;
+  sized.vis.global.offwidth = off_width;
+  sized.vis.global.offheight = off_height;
+  if (config_.msaa_samples >= 0) sized.vis.quality.offsamples = config_.msaa_samples;
+  if (config_.shadow_map_px > 0) sized.vis.quality.shadowsize = config_.shadow_map_px;
+  mjr_defaultContext(&con_);
+  mjr_makeContext(&sized, &con_, mjFONTSCALE_50);
+  if (con_.offWidth < off_width || con_.offHeight < off_height) {
+    mjr_freeContext(&con_);
+    throw SimError("render: offscreen buffer " + std::to_string(off_width) + "x" +
+                   std::to_string(off_height) + " not available");
+  }
+  // Room for every model geom plus decor (tendons, skins); sites are never drawn.
+  mjv_defaultScene(&scn_);
+  mjv_makeScene(m, &scn_, std::max(1000, 2 * m->ngeom + 500));
+  key_ = KeyOf(m);
+  off_width_ = off_width;
+  off_height_ = off_height;
+  prepared_ = true;
+}
+
+void GlScene::Release() {
+  if (!prepared_) return;
+  mjr_freeContext(&con_);
+  mjv_freeScene(&scn_);
+  mjr_defaultContext(&con_);
+  mjv_defaultScene(&scn_);
+  prepared_ = false;
+  key_ = {};
+  off_width_ = off_height_ = 0;
+}
+
+void GlScene::UploadHeightField(const mjModel* m, int hfield_id) {
+  if (hfield_id < 0 || hfield_id >= m->nhfield) {
+    throw SimError("render: no height field with id " + std::to_string(hfield_id));
+  }
+  if (prepared_ && KeyOf(m) == key_) mjr_uploadHField(m, &con_, hfield_id);
+  // Otherwise the next Prepare() uploads the current data anyway.
+}
+
+Frame GlScene::Draw(const World& world, const ViewRequest& view, int width, int height,
+                    const RenderOptions& options) {
+  const mjModel* m = world.model();
+  // mjv_updateScene takes a non-const mjData but only reads the state (it may bump a warning
+  // counter when the scene is full).
+  mjData* d = const_cast<mjData*>(world.data());
+
+  mjvCamera cam;
+  mjv_defaultCamera(&cam);
+  if (view.camera_id >= 0) {
+    cam.type = mjCAMERA_FIXED;
+    cam.fixedcamid = view.camera_id;
+  }
+  mjvOption opt;
+  mjv_defaultOption(&opt);
+  for (int g = 0; g < mjNGROUP; ++g) {
+    opt.geomgroup[g] = options.geomgroup[static_cast<size_t>(g)] ? 1 : 0;
+    opt.sitegroup[g] = 0;  // site markers are not part of a sensor image
+  }
+  mjvPerturb pert;
+  mjv_defaultPerturb(&pert);
+  mjv_updateScene(m, d, &opt, &pert, &cam, mjCAT_ALL, &scn_);
+  if (view.camera_id < 0) SetFreeCamera(view.free_view, NearClip_m(world), FarClip_m(world), &scn_);
+  scn_.stereo = mjSTEREO_NONE;
+  scn_.flags[mjRND_SHADOW] = options.shadows ? 1 : 0;
+  scn_.flags[mjRND_SKYBOX] = options.skybox ? 1 : 0;
+  scn_.flags[mjRND_REFLECTION] = options.reflections ? 1 : 0;
+
+  const mjrRect viewport{0, 0, width, height};
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+  mjr_render(viewport, &scn_, &con_);
+  const size_t n = static_cast<size_t>(width) * static_cast<size_t>(height);
+  rgb_.resize(options.rgb ? 3 * n : 0);
+  depth_.resize(options.depth ? n : 0);
+  mjr_readPixels(options.rgb ? rgb_.data() : nullptr, options.depth ? depth_.data() : nullptr,
+                 viewport, &con_);
+
+  // GL rows run bottom-up and colour is RGB; OpenCV wants top-down BGR.
+  Frame out;
+  if (options.rgb) {
+    out.bgr.create(height, width, CV_8UC3);
+    for (int r = 0; r < height; ++r) {
+      const unsigned char* src = rgb_.data() + 3 * static_cast<size_t>(height - 1 - r) * width;
+      unsigned char* dst = out.bgr.ptr<unsigned char>(r);
+      for (int c = 0; c < width; ++c, src += 3, dst += 3) {
+        dst[0] = src[2];
+        dst[1] = src[1];
+        dst[2] = src[0];
+      }
+    }
+  }
+  if (options.depth) {
+    const double near_m = NearClip_m(world), far_m = FarClip_m(world);
+    const double horizon_m = HorizonRange_m(world);
+    const double fovy_deg = view.camera_id >= 0 ? m->cam_fovy[view.camera_id] : view.free_view.fovy_deg;
+    // Image-plane step per pixel at unit depth: range = depth * sqrt(1 + x^2 + y^2).
+    const double px = 2.0 * std::tan(fovy_deg * mjPI / 360.0) / height;
+    const float inf = std::numeric_limits<float>::infinity();
+    out.depth_m.create(height, width, CV_32FC1);
+    for (int r = 0; r < height; ++r) {
+      const float* src = depth_.data() + static_cast<size_t>(height - 1 - r) * width;
+      float* dst = out.depth_m.ptr<float>(r);
+      const double y = (0.5 * height - (r + 0.5)) * px;
+      for (int c = 0; c < width; ++c) {
+        if (src[c] >= 1.0f) {
+          dst[c] = inf;
+          continue;
+        }
+        const double z = MetricDepth(src[c], near_m, far_m);
+        const double x = (c + 0.5 - 0.5 * width) * px;
+        dst[c] = z * std::sqrt(1 + x * x + y * y) > horizon_m ? inf : static_cast<float>(z);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace ratsim::sim::detail

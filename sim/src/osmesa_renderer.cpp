@@ -1,0 +1,91 @@
+#include "ratsim/sim/osmesa_renderer.h"
+
+#include <GL/osmesa.h>
+
+#include <vector>
+
+#include "gl_scene.h"
+
+namespace ratsim::sim {
+
+struct OsmesaRenderer::Impl {
+  explicit Impl(const RendererConfig& config) : scene(config) {}
+
+  // The window buffer OSMesa draws into is unused (MuJoCo renders into its own FBO) but must
+  // exist; it is kept as large as the offscreen buffer, as in the measured setup.
+  void MakeCurrent(int width, int height) {
+    const size_t need = 4 * static_cast<size_t>(width) * static_cast<size_t>(height);
+    if (need > buffer.size() || width != buffer_width || height != buffer_height) {
+      buffer.assign(need, 0);
+      buffer_width = width;
+      buffer_height = height;
+    }
+    if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
+      throw SimError("render: OSMesaMakeCurrent failed");
+    }
+  }
+
+  Frame Render(const World& world, const detail::ViewRequest& view, int width, int height,
+               const RenderOptions& options) {
+    detail::CheckImageSize(width, height);
+    if (view.camera_id >= 0) detail::CheckCameraId(world, view.camera_id);
+    int off_w = 0, off_h = 0;
+    scene.RequiredSize(world.model(), width, height, &off_w, &off_h);
+    MakeCurrent(std::max(off_w, buffer_width), std::max(off_h, buffer_height));
+    scene.Prepare(world.model(), off_w, off_h);
+    return scene.Draw(world, view, width, height, options);
+  }
+
+  OSMesaContext context = nullptr;
+  std::vector<unsigned char> buffer;
+  int buffer_width = 0, buffer_height = 0;
+  detail::GlScene scene;
+};
+
+OsmesaRenderer::OsmesaRenderer(const RendererConfig& config)
+    : impl_(std::make_unique<Impl>(config)) {
+  InstallMujocoHandlers();
+  // Compatibility profile: MuJoCo 2.2.2's renderer is fixed-function GL.
+  impl_->context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  if (!impl_->context) throw SimError("render: OSMesaCreateContextExt failed");
+}
+
+OsmesaRenderer::~OsmesaRenderer() {
+  if (impl_->scene.prepared()) {
+    try {
+      impl_->MakeCurrent(impl_->buffer_width, impl_->buffer_height);
+    } catch (const SimError&) {
+      // Nothing more to do: the context goes away below with its objects.
+    }
+    impl_->scene.Release();
+  }
+  OSMesaDestroyContext(impl_->context);
+}
+
+Frame OsmesaRenderer::Render(const World& world, int camera_id, int width, int height,
+                             const RenderOptions& options) {
+  detail::ViewRequest view;
+  view.camera_id = camera_id;
+  if (camera_id < 0) detail::CheckCameraId(world, camera_id);
+  return impl_->Render(world, view, width, height, options);
+}
+
+Frame OsmesaRenderer::Render(const World& world, const CameraView& camera, int width, int height,
+                             const RenderOptions& options) {
+  detail::ViewRequest view;
+  view.free_view = camera;
+  return impl_->Render(world, view, width, height, options);
+}
+
+void OsmesaRenderer::UploadHeightField(const World& world, int hfield_id) {
+  if (impl_->scene.prepared()) impl_->MakeCurrent(impl_->buffer_width, impl_->buffer_height);
+  impl_->scene.UploadHeightField(world.model(), hfield_id);
+}
+
+void OsmesaRenderer::ForgetModel() {
+  if (!impl_->scene.prepared()) return;
+  impl_->MakeCurrent(impl_->buffer_width, impl_->buffer_height);
+  impl_->scene.Release();
+}
+
+}  // namespace ratsim::sim
