@@ -10,6 +10,7 @@ add_library(ratsim_sim
   src/osmesa_renderer.cpp
   src/range_sensors.cpp
   src/renderer.cpp
+  src/fisheye.cpp
 )
 add_library(ratsim::sim ALIAS ratsim_sim)
 target_include_directories(ratsim_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
