@@ -146,14 +146,22 @@ void QuadrotorDriver::Compute(World& world, double dt) {
   } else {
     hint_m_ = plan_.Project(pos[0], pos[1], hint_m_, p_.search_window_m);
     const PathTarget ref = plan_.At(hint_m_);
-    const double speed = RampSpeed(p_.speed_m_per_s * ref.speed_factor, p_.max_accel_m_per_s2, dt);
+    double target = p_.speed_m_per_s * ref.speed_factor;
+    if (!plan_.route().closed()) {  // brake to a hover at the end of an open route
+      const double left = std::max(0.0, plan_.route().length_m() - hint_m_);
+      target = std::min(target, std::sqrt(2 * p_.max_accel_m_per_s2 * left));
+    }
+    const double speed = RampSpeed(target, p_.max_accel_m_per_s2, dt);
     const double h = ref.sample.heading_rad;
     double t[3] = {std::cos(h), std::sin(h), ref.sample.climb};
     const double tn = std::sqrt(1 + t[2] * t[2]);
     for (double& c : t) c /= tn;
     double e[3] = {ref.sample.x_m - pos[0], ref.sample.y_m - pos[1], ref.sample.z_m - pos[2]};
     const double along = e[0] * t[0] + e[1] * t[1] + e[2] * t[2];
-    for (int i = 0; i < 3; ++i) e[i] -= along * t[i];
+    // Along-track error is the projection's business, except past the end of an open route,
+    // where the end point becomes a position set-point.
+    const bool past_end = !plan_.route().closed() && hint_m_ >= plan_.route().length_m() - 1e-6;
+    if (!past_end) for (int i = 0; i < 3; ++i) e[i] -= along * t[i];
     double corr[3];
     for (int i = 0; i < 3; ++i) corr[i] = p_.position_gain_per_s * e[i];
     const double cn = std::sqrt(corr[0] * corr[0] + corr[1] * corr[1] + corr[2] * corr[2]);

@@ -118,6 +118,23 @@ TEST(Quadrotor, TracksVariedLap) {
   EXPECT_LT(run.err.yaw_rms(), 0.1);
 }
 
+TEST(Quadrotor, StopsAtTheEndOfAnOpenRoute) {
+  const RoutePlan plan(Route({{0, 0, 3}, {20, 0, 3}, {20, 15, 4}}, {false, 4}), {}, 1);
+  World w = World::FromString(
+      EmbedVehicle(MinimalWorldMjcf(0.002), QuadrotorMjcf({}, StartPose(plan))));
+  QuadrotorDriver drv(w, plan);
+  while (w.time_s() < 30) {
+    drv.Update(w);
+    w.Step();
+  }
+  const double* pos = w.data()->qpos;
+  const double* vel = w.data()->qvel;
+  EXPECT_NEAR(pos[0], 20, 0.3);
+  EXPECT_NEAR(pos[1], 15, 0.3);
+  EXPECT_NEAR(pos[2], 4, 0.3);
+  EXPECT_LT(std::hypot(vel[0], vel[1], vel[2]), 0.1);
+}
+
 // --- Differential drive -----------------------------------------------------------------------
 
 struct DiffRun {
