@@ -5,6 +5,7 @@
 #include <string>
 
 #include "ratsim/sim/range_sensors.h"
+#include "ratsim/sim/vehicles.h"
 
 namespace ratsim::sim {
 namespace {
@@ -224,6 +225,50 @@ TEST(Sonar, VerticalConeSeesAnObstacleBelowTheAxis) {
   // Top face at z = 0.2 is 0.3 m below; the lowest ray (12.5 deg down) reaches it at x ~ 1.35,
   // short of the box (1.5 - 1.7), so the hit is the front face x = 1.5 along that ray.
   EXPECT_NEAR(r.ranges_m[0], 1.5 / std::cos(12.5 * kDeg), 1e-6);
+}
+
+TEST(Laser, OnTheDiffDriveRobotSeesWallsNotItself) {
+  // The vehicles' robot in a 6 x 6 m room: its chassis, wheels (child bodies) and caster are in
+  // kVehicleGeomGroup, so every beam of the laser and every sonar reaches a wall.
+  std::string room = MinimalWorldMjcf(0.002, 10);
+  const std::string walls = R"(
+    <geom type="box" pos="3.1 0 0.5" size="0.1 3.2 0.5"/>
+    <geom type="box" pos="-3.1 0 0.5" size="0.1 3.2 0.5"/>
+    <geom type="box" pos="0 3.1 0.5" size="3.2 0.1 0.5"/>
+    <geom type="box" pos="0 -3.1 0.5" size="3.2 0.1 0.5"/>
+  </worldbody>)";
+  room.replace(room.rfind("</worldbody>"), 12, walls);
+  Pose spawn;
+  spawn.x_m = 0.4;
+  spawn.y_m = -0.7;
+  spawn.yaw_rad = 0.5;
+  World world = World::FromString(EmbedVehicle(room, DiffDriveMjcf({}, spawn)), "lab.xml");
+  const SensorMount mount = SensorMount::Site(world, "laser");
+  const MountPose pose = PoseOf(world, mount);
+  const double heading = std::atan2(pose.xmat[3], pose.xmat[0]);
+  LaserConfig config;
+  config.fov_deg = 360;
+  config.beams = 360;  // the full circle passes over the robot's own body behind the laser
+  const Laser laser(world, mount, config);
+  const LaserScan scan = laser.Scan(world);
+  auto wall = [](double x, double y, double theta) {
+    const double c = std::cos(theta), s = std::sin(theta);
+    double t = 1e9;
+    if (std::abs(c) > 1e-12) t = std::min(t, ((c > 0 ? 3 : -3) - x) / c);
+    if (std::abs(s) > 1e-12) t = std::min(t, ((s > 0 ? 3 : -3) - y) / s);
+    return t;
+  };
+  for (int i = 0; i < config.beams; ++i) {
+    ASSERT_EQ(scan.status[i], RangeStatus::kHit) << "beam " << i;
+    EXPECT_NEAR(scan.ranges_m[i], wall(pose.pos_m[0], pose.pos_m[1], heading + laser.BeamAngle_rad(i)),
+                1e-3)
+        << "beam " << i;
+  }
+  const SonarReading sonar = Sonar(world, SensorMount::Site(world, "sonar_ring")).Read(world);
+  for (size_t i = 0; i < 8; ++i) {
+    EXPECT_EQ(sonar.status[i], RangeStatus::kHit) << i;
+    EXPECT_GT(sonar.ranges_m[i], 1.0) << i;  // nothing of the robot itself
+  }
 }
 
 }  // namespace

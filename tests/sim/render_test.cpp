@@ -304,6 +304,27 @@ TEST(Render, RgbOrDepthAlone) {
   EXPECT_FALSE(b.depth_m.empty());
 }
 
+TEST(Render, HeightFieldEditsReachTheRendererAfterUpload) {
+  World world = World::FromString(R"(
+<mujoco><asset><hfield name="terrain" nrow="9" ncol="9" size="2 2 1 0.1"/></asset>
+<worldbody><light pos="0 0 5"/>
+  <geom name="ground" type="hfield" hfield="terrain"/>
+  <camera name="down" pos="0 0 3" xyaxes="1 0 0 0 1 0" fovy="30"/>
+</worldbody></mujoco>)",
+                                  "terrain.xml");
+  OsmesaRenderer renderer;
+  EXPECT_NEAR(renderer.Render(world, "down", 32, 32).depth_m.at<float>(16, 16), 3.0f, 2e-3f);
+  // Raise the whole field to half its height (0.5 m): rays see it at once, the renderer after
+  // the upload.
+  mjModel* m = world.model();
+  for (int i = 0; i < m->hfield_nrow[0] * m->hfield_ncol[0]; ++i) m->hfield_data[i] = 0.5f;
+  EXPECT_NEAR(renderer.Render(world, "down", 32, 32).depth_m.at<float>(16, 16), 3.0f, 2e-3f);
+  renderer.UploadHeightField(world, 0);
+  EXPECT_NEAR(renderer.Render(world, "down", 32, 32).depth_m.at<float>(16, 16), 2.5f, 2e-3f);
+  EXPECT_NEAR(CastRay(world, {0, 0, 3}, {0, 0, -1}, kDrawnGroups), 2.5, 1e-6);
+  EXPECT_THROW(renderer.UploadHeightField(world, 3), SimError);
+}
+
 TEST(Light, AllOffWithBlackHeadlightAndNoSkyboxIsDark) {
   World world = World::FromString(kScene, "scene.xml");
   OsmesaRenderer renderer;

@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "ratsim/sim/vehicles.h"  // kVehicleGeomGroup
 #include "ratsim/sim/world.h"
 
 namespace ratsim::sim {
 
-constexpr int kVehicleGeomGroup = 3;
 using GeomGroups = std::array<bool, mjNGROUP>;
 // Every group except kVehicleGeomGroup.
 GeomGroups DefaultHitGroups();

@@ -22,7 +22,7 @@ struct RenderOptions {
   bool rgb = true;           // read back colour
   bool depth = true;         // read back depth (nearly free)
   // Geom groups drawn (MuJoCo's default: 0-2). Vehicles put their own geoms in
-  // kVehicleGeomGroup (3, see range_sensors.h), so on-board cameras do not see the robot.
+  // kVehicleGeomGroup (3, see vehicles.h), so on-board cameras do not see the robot.
   std::array<bool, mjNGROUP> geomgroup = {true, true, true, false, false, false};
 };
 
