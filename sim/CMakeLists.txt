@@ -11,6 +11,7 @@ add_library(ratsim_sim
   src/range_sensors.cpp
   src/renderer.cpp
   src/fisheye.cpp
+  src/faults.cpp
 )
 add_library(ratsim::sim ALIAS ratsim_sim)
 target_include_directories(ratsim_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

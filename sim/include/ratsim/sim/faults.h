@@ -1,0 +1,126 @@
+// Faults and sensor noise, applied to ideal renders and ray casts. Every draw comes from an engine
+// the caller seeds, so a scenario and seed give the same faults and noise every time.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "ratsim/sim/range_sensors.h"
+#include "ratsim/sim/world.h"
+
+namespace ratsim::sim {
+
+// What happened to one camera frame on its way to the receiver.
+enum class FrameFault : std::uint8_t {
+  kNone = 0,
+  kDropped,      // never arrived: no image
+  kNoiseBands,   // horizontal bands of interference snow
+  kTearing,      // rows below a line come from the previous frame, shifted sideways
+  kFrozen,       // the previous frame again
+  kColourShift,  // channel gains off (a bad analogue link or white balance)
+  kSnow,         // the whole frame interference noise (seed 000 Fig. 2f)
+};
+const char* FrameFaultName(FrameFault f);
+
+// Per-frame probabilities of each degradation given a frame gets through; drops come from the
+// link model. All in [0, 1].
+struct FrameFaultRates {
+  double noise_bands = 0;
+  double tearing = 0;
+  double frozen = 0;
+  double colour_shift = 0;
+  double snow = 0;
+};
+
+// Applies a chosen fault to a frame (bgr in place). `previous` is the last delivered frame (for
+// tearing and freezing; if empty those leave the frame as it is).
+void ApplyFrameFault(FrameFault fault, const cv::Mat& previous, cv::Mat* bgr, std::mt19937_64& rng);
+
+// A two-state (good / bad) Gilbert-Elliott radio link: frames are lost in bursts, as on the
+// seeds' 5.8 GHz video links. The chance of entering the bad state rises when the line of sight
+// from the vehicle to the base station is blocked (trees, buildings).
+struct RadioLinkConfig {
+  std::array<double, 3> base_station_m = {0, 0, 2};
+  double drop_good = 0.01;        // loss probability in the good state
+  double drop_bad = 0.7;          // in the bad state
+  double enter_bad_clear = 0.01;  // per frame, line of sight clear
+  double enter_bad_blocked = 0.25;  // per frame, line of sight blocked
+  double leave_bad = 0.3;         // per frame
+  double degrade_good = 0.01;     // a frame that arrives is degraded (FrameFaultRates mix)
+  double degrade_bad = 0.5;
+  // Scales every entry/drop/degrade probability (clamped to 1): 1 = the settings above; larger
+  // values reach seed 000's "dataset 2" (~30 % unusable frames).
+  double interference = 1.0;
+  GeomGroups blocking_groups = DefaultHitGroups();
+};
+
+// RadioLinkConfig::interference at which a flight with its line of sight blocked a third of the
+// time loses or degrades about 30 % of its frames (seed 000's dataset 2; measured in faults_test).
+constexpr double kDatasetTwoInterference = 2.2;
+
+class RadioLink {
+ public:
+  explicit RadioLink(const RadioLinkConfig& config, std::uint64_t seed);
+  // Whether the straight line from `vehicle_m` to the base station hits static scenery.
+  bool LineOfSightBlocked(const World& world, const std::array<double, 3>& vehicle_m) const;
+  // Advances the link by one frame: dropped, degraded (with which fault) or clean.
+  FrameFault Next(bool blocked, const FrameFaultRates& degradations);
+  bool bad_state() const { return bad_; }
+  const RadioLinkConfig& config() const { return config_; }
+
+ private:
+  double Scaled(double p) const;
+  RadioLinkConfig config_;
+  std::mt19937_64 rng_;
+  bool bad_ = false;
+};
+
+// Camera: exposure gain, then per-pixel Gaussian read noise (8-bit units), saturating.
+struct CameraNoiseConfig {
+  double exposure_gain = 1.0;
+  double read_noise_sigma = 2.0;
+};
+void ApplyCameraNoise(const CameraNoiseConfig& config, cv::Mat* bgr, std::mt19937_64& rng);
+
+// Kinect-like depth: returns outside [min, max] become 0 (no return, as TUM depth PNGs),
+// sigma(z) = a + b (z - min)^2, and a share of missing returns.
+struct DepthNoiseConfig {
+  double min_range_m = 0.5;
+  double max_range_m = 4.5;
+  double sigma_a_m = 0.0012;
+  double sigma_b_per_m = 0.0019;
+  double missing_prob = 0.01;
+};
+void ApplyDepthNoise(const DepthNoiseConfig& config, cv::Mat* depth_m, std::mt19937_64& rng);
+
+// Laser: Gaussian range noise and spurious max-range returns (dark or glossy surfaces).
+struct LaserNoiseConfig {
+  double sigma_m = 0.01;
+  double max_range_return_prob = 0.002;
+};
+void ApplyLaserNoise(const LaserNoiseConfig& config, double max_range_m, LaserScan* scan,
+                     std::mt19937_64& rng);
+
+// Sonar: Gaussian range noise and specular misses (the echo bounces away: max range).
+struct SonarNoiseConfig {
+  double sigma_m = 0.02;
+  double specular_miss_prob = 0.03;
+};
+void ApplySonarNoise(const SonarNoiseConfig& config, double max_range_m, SonarReading* reading,
+                     std::mt19937_64& rng);
+
+// Wheel odometry: relative scale noise on translation and rotation and rotation drift per metre.
+struct OdometryNoiseConfig {
+  double translation_rel_sigma = 0.02;
+  double rotation_rel_sigma = 0.02;
+  double rotation_per_m_sigma_rad = 0.001;
+};
+void ApplyOdometryNoise(const OdometryNoiseConfig& config, double* translation_m,
+                        double* rotation_rad, std::mt19937_64& rng);
+
+}  // namespace ratsim::sim

@@ -1,0 +1,195 @@
+#include "ratsim/sim/faults.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ratsim/sim/seeded_random.h"
+
+namespace ratsim::sim {
+namespace {
+
+uint8_t Saturate(double v) { return static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L)); }
+
+bool Chance(std::mt19937_64& rng, double p) { return Uniform01(rng) < p; }
+
+// Rows [y0, y1) of bgr replaced by interference snow mixed with what was there.
+void Snow(cv::Mat* bgr, int y0, int y1, double mix, std::mt19937_64& rng) {
+  for (int y = y0; y < y1; ++y) {
+    auto* row = bgr->ptr<cv::Vec3b>(y);
+    for (int x = 0; x < bgr->cols; ++x) {
+      const double s = 255 * Uniform01(rng);  // grey snow: all channels alike
+      for (int c = 0; c < 3; ++c) row[x][c] = Saturate((1 - mix) * row[x][c] + mix * s);
+    }
+  }
+}
+
+}  // namespace
+
+const char* FrameFaultName(FrameFault f) {
+  switch (f) {
+    case FrameFault::kNone: return "none";
+    case FrameFault::kDropped: return "dropped";
+    case FrameFault::kNoiseBands: return "noise_bands";
+    case FrameFault::kTearing: return "tearing";
+    case FrameFault::kFrozen: return "frozen";
+    case FrameFault::kColourShift: return "colour_shift";
+    case FrameFault::kSnow: return "snow";
+  }
+  return "unknown";
+}
+
+void ApplyFrameFault(FrameFault fault, const cv::Mat& previous, cv::Mat* bgr, std::mt19937_64& rng) {
+  CV_Assert(bgr && bgr->type() == CV_8UC3);
+  const bool have_previous = !previous.empty() && previous.size() == bgr->size() &&
+                             previous.type() == bgr->type();
+  switch (fault) {
+    case FrameFault::kNone:
+    case FrameFault::kDropped:
+      return;
+    case FrameFault::kNoiseBands: {
+      const int bands = 1 + static_cast<int>(Uniform01(rng) * 3);
+      for (int b = 0; b < bands; ++b) {
+        const int h = std::max(2, static_cast<int>(bgr->rows * UniformIn(rng, 0.05, 0.2)));
+        const int y0 = static_cast<int>(Uniform01(rng) * (bgr->rows - h));
+        Snow(bgr, y0, y0 + h, UniformIn(rng, 0.5, 0.9), rng);
+      }
+      return;
+    }
+    case FrameFault::kTearing: {
+      if (!have_previous) return;
+      const int y0 = static_cast<int>(bgr->rows * UniformIn(rng, 0.2, 0.8));
+      const int shift = static_cast<int>(bgr->cols * UniformIn(rng, -0.2, 0.2));
+      for (int y = y0; y < bgr->rows; ++y) {
+        const auto* src = previous.ptr<cv::Vec3b>(y);
+        auto* dst = bgr->ptr<cv::Vec3b>(y);
+        for (int x = 0; x < bgr->cols; ++x) {
+          dst[x] = src[((x - shift) % bgr->cols + bgr->cols) % bgr->cols];
+        }
+      }
+      return;
+    }
+    case FrameFault::kFrozen:
+      if (have_previous) previous.copyTo(*bgr);
+      return;
+    case FrameFault::kColourShift: {
+      const double g[3] = {UniformIn(rng, 0.5, 1.5), UniformIn(rng, 0.5, 1.5), UniformIn(rng, 0.5, 1.5)};
+      for (int y = 0; y < bgr->rows; ++y) {
+        auto* row = bgr->ptr<cv::Vec3b>(y);
+        for (int x = 0; x < bgr->cols; ++x) {
+          for (int c = 0; c < 3; ++c) row[x][c] = Saturate(g[c] * row[x][c]);
+        }
+      }
+      return;
+    }
+    case FrameFault::kSnow:
+      Snow(bgr, 0, bgr->rows, UniformIn(rng, 0.7, 1.0), rng);
+      return;
+  }
+}
+
+RadioLink::RadioLink(const RadioLinkConfig& config, std::uint64_t seed)
+    : config_(config), rng_(MixSeed(seed, 0x4c494e4b /* "LINK" */)) {}
+
+double RadioLink::Scaled(double p) const { return std::clamp(p * config_.interference, 0.0, 1.0); }
+
+bool RadioLink::LineOfSightBlocked(const World& world, const std::array<double, 3>& vehicle_m) const {
+  const auto& b = config_.base_station_m;
+  const std::array<double, 3> d = {b[0] - vehicle_m[0], b[1] - vehicle_m[1], b[2] - vehicle_m[2]};
+  const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (dist < 1e-9) return false;
+  const std::array<double, 3> u = {d[0] / dist, d[1] / dist, d[2] / dist};
+  const double hit = CastRay(world, vehicle_m, u, config_.blocking_groups);
+  return hit >= 0 && hit < dist;
+}
+
+FrameFault RadioLink::Next(bool blocked, const FrameFaultRates& rates) {
+  // State transition first, then what this frame suffers in the new state.
+  if (bad_) {
+    bad_ = !Chance(rng_, config_.leave_bad);
+  } else {
+    bad_ = Chance(rng_, Scaled(blocked ? config_.enter_bad_blocked : config_.enter_bad_clear));
+  }
+  if (Chance(rng_, Scaled(bad_ ? config_.drop_bad : config_.drop_good))) return FrameFault::kDropped;
+  if (!Chance(rng_, Scaled(bad_ ? config_.degrade_bad : config_.degrade_good))) return FrameFault::kNone;
+  // Which degradation: in proportion to the rates (uniform over all when every rate is 0).
+  const double w[5] = {rates.noise_bands, rates.tearing, rates.frozen, rates.colour_shift, rates.snow};
+  const FrameFault kinds[5] = {FrameFault::kNoiseBands, FrameFault::kTearing, FrameFault::kFrozen,
+                               FrameFault::kColourShift, FrameFault::kSnow};
+  double total = 0;
+  for (double v : w) total += v;
+  const double pick = Uniform01(rng_) * (total > 0 ? total : 5.0);
+  double acc = 0;
+  for (int i = 0; i < 5; ++i) {
+    acc += total > 0 ? w[i] : 1.0;
+    if (pick < acc) return kinds[i];
+  }
+  return kinds[4];
+}
+
+void ApplyCameraNoise(const CameraNoiseConfig& config, cv::Mat* bgr, std::mt19937_64& rng) {
+  CV_Assert(bgr && bgr->type() == CV_8UC3);
+  for (int y = 0; y < bgr->rows; ++y) {
+    auto* row = bgr->ptr<cv::Vec3b>(y);
+    for (int x = 0; x < bgr->cols; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        const double n = config.read_noise_sigma > 0 ? config.read_noise_sigma * Gaussian(rng) : 0.0;
+        row[x][c] = Saturate(config.exposure_gain * row[x][c] + n);
+      }
+    }
+  }
+}
+
+void ApplyDepthNoise(const DepthNoiseConfig& config, cv::Mat* depth_m, std::mt19937_64& rng) {
+  CV_Assert(depth_m && depth_m->type() == CV_32F);
+  for (int y = 0; y < depth_m->rows; ++y) {
+    float* row = depth_m->ptr<float>(y);
+    for (int x = 0; x < depth_m->cols; ++x) {
+      const double z = row[x];
+      if (!(z >= config.min_range_m && z <= config.max_range_m) || Chance(rng, config.missing_prob)) {
+        row[x] = 0;  // no return
+        continue;
+      }
+      const double dz = z - config.min_range_m;
+      const double sigma = config.sigma_a_m + config.sigma_b_per_m * dz * dz;
+      row[x] = static_cast<float>(std::max(config.min_range_m, z + sigma * Gaussian(rng)));
+    }
+  }
+}
+
+void ApplyLaserNoise(const LaserNoiseConfig& config, double max_range_m, LaserScan* scan,
+                     std::mt19937_64& rng) {
+  for (size_t i = 0; i < scan->ranges_m.size(); ++i) {
+    if (scan->status[i] != RangeStatus::kHit) continue;
+    if (Chance(rng, config.max_range_return_prob)) {
+      scan->ranges_m[i] = max_range_m;
+      scan->status[i] = RangeStatus::kNoReturn;
+      continue;
+    }
+    scan->ranges_m[i] = std::clamp(scan->ranges_m[i] + config.sigma_m * Gaussian(rng), 0.0, max_range_m);
+  }
+}
+
+void ApplySonarNoise(const SonarNoiseConfig& config, double max_range_m, SonarReading* reading,
+                     std::mt19937_64& rng) {
+  for (size_t i = 0; i < reading->ranges_m.size(); ++i) {
+    if (reading->status[i] != RangeStatus::kHit) continue;
+    if (Chance(rng, config.specular_miss_prob)) {
+      reading->ranges_m[i] = max_range_m;
+      reading->status[i] = RangeStatus::kNoReturn;
+      continue;
+    }
+    reading->ranges_m[i] =
+        std::clamp(reading->ranges_m[i] + config.sigma_m * Gaussian(rng), 0.0, max_range_m);
+  }
+}
+
+void ApplyOdometryNoise(const OdometryNoiseConfig& config, double* translation_m,
+                        double* rotation_rad, std::mt19937_64& rng) {
+  const double n1 = Gaussian(rng), n2 = Gaussian(rng), n3 = Gaussian(rng);
+  const double t = *translation_m;
+  *translation_m = t * (1 + config.translation_rel_sigma * n1);
+  *rotation_rad = *rotation_rad * (1 + config.rotation_rel_sigma * n2) +
+                  config.rotation_per_m_sigma_rad * std::fabs(t) * n3;
+}
+
+}  // namespace ratsim::sim

@@ -1,0 +1,213 @@
+#include "ratsim/sim/faults.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace ratsim::sim {
+namespace {
+
+// Long-run share of frames lost by a Gilbert-Elliott link (stationary distribution of the chain).
+double ExpectedDropRate(const RadioLinkConfig& c, bool blocked) {
+  auto s = [&](double p) { return std::min(1.0, p * c.interference); };
+  const double enter = s(blocked ? c.enter_bad_blocked : c.enter_bad_clear);
+  const double leave = c.leave_bad;
+  const double bad = enter / (enter + leave);
+  return (1 - bad) * s(c.drop_good) + bad * s(c.drop_bad);
+}
+
+double MeasuredRate(RadioLink& link, bool blocked, int frames, bool count_degraded) {
+  int lost = 0;
+  for (int i = 0; i < frames; ++i) {
+    const FrameFault f = link.Next(blocked, {});
+    lost += f == FrameFault::kDropped || (count_degraded && f != FrameFault::kNone);
+  }
+  return double(lost) / frames;
+}
+
+TEST(RadioLink, MeasuredDropRateMatchesItsSetting) {
+  RadioLinkConfig c;
+  for (bool blocked : {false, true}) {
+    RadioLink link(c, 42);
+    EXPECT_NEAR(MeasuredRate(link, blocked, 200000, false), ExpectedDropRate(c, blocked), 0.01)
+        << "blocked " << blocked;
+  }
+  // Blocking the line of sight raises the loss rate a lot.
+  EXPECT_GT(ExpectedDropRate(c, true), 5 * ExpectedDropRate(c, false));
+}
+
+TEST(RadioLink, InterferenceKnobReachesDatasetTwo) {
+  // Seed 000's dataset 2: about 30 % unusable (dropped or degraded) frames on a flight whose
+  // line of sight is blocked (under trees, behind buildings) in spells, a third of the time.
+  auto unusable_share = [](double interference) {
+    RadioLinkConfig c;
+    c.interference = interference;
+    RadioLink link(c, 7);
+    int unusable = 0;
+    const int n = 120000;
+    for (int i = 0; i < n; ++i) unusable += link.Next(i % 120 < 40, {}) != FrameFault::kNone;
+    return double(unusable) / n;
+  };
+  EXPECT_NEAR(unusable_share(1.0), 0.17, 0.03);
+  EXPECT_NEAR(unusable_share(kDatasetTwoInterference), 0.30, 0.03);
+}
+
+TEST(RadioLink, SameSeedSameSequence) {
+  RadioLink a({}, 3), b({}, 3), c({}, 4);
+  int differ = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const FrameFault fa = a.Next(i % 7 == 0, {}), fb = b.Next(i % 7 == 0, {});
+    ASSERT_EQ(fa, fb);
+    differ += fa != c.Next(i % 7 == 0, {});
+  }
+  EXPECT_GT(differ, 0);
+}
+
+TEST(RadioLink, LineOfSightIsBlockedByScenery) {
+  World w = World::FromString(R"(
+<mujoco><worldbody>
+  <geom type="plane" size="50 50 0.1"/>
+  <geom name="building" type="box" pos="10 0 5" size="1 5 5"/>
+</worldbody></mujoco>)");
+  RadioLinkConfig c;
+  c.base_station_m = {20, 0, 2};
+  RadioLink link(c, 1);
+  EXPECT_TRUE(link.LineOfSightBlocked(w, {0, 0, 3}));
+  EXPECT_FALSE(link.LineOfSightBlocked(w, {0, 0, 25}));   // over the roof
+  EXPECT_FALSE(link.LineOfSightBlocked(w, {15, 0, 3}));   // past the building
+  EXPECT_FALSE(link.LineOfSightBlocked(w, {0, 20, 3}));   // beside it
+}
+
+cv::Mat Gradient() {
+  cv::Mat m(60, 80, CV_8UC3);
+  for (int y = 0; y < m.rows; ++y)
+    for (int x = 0; x < m.cols; ++x) m.at<cv::Vec3b>(y, x) = cv::Vec3b(3 * x, 4 * y, 100);
+  return m;
+}
+
+TEST(FrameFaults, EachFaultDoesWhatItSays) {
+  std::mt19937_64 rng(5);
+  const cv::Mat previous = Gradient();
+  cv::Mat current;
+  cv::flip(previous, current, 1);
+
+  cv::Mat frozen = current.clone();
+  ApplyFrameFault(FrameFault::kFrozen, previous, &frozen, rng);
+  EXPECT_EQ(cv::norm(frozen, previous, cv::NORM_INF), 0);
+
+  cv::Mat none = current.clone();
+  ApplyFrameFault(FrameFault::kNone, previous, &none, rng);
+  EXPECT_EQ(cv::norm(none, current, cv::NORM_INF), 0);
+
+  cv::Mat torn = current.clone();
+  ApplyFrameFault(FrameFault::kTearing, previous, &torn, rng);
+  EXPECT_EQ(cv::norm(torn.row(0), current.row(0), cv::NORM_INF), 0);  // top rows untouched
+  // The bottom row is the previous frame's, shifted sideways: same pixels as a multiset.
+  cv::Mat a, b;
+  cv::sort(torn.row(59).reshape(1, 1), a, cv::SORT_EVERY_ROW);
+  cv::sort(previous.row(59).reshape(1, 1), b, cv::SORT_EVERY_ROW);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0);
+
+  cv::Mat snow = current.clone();
+  ApplyFrameFault(FrameFault::kSnow, previous, &snow, rng);
+  // Snow is high-frequency: neighbouring pixels differ far more than in the scene.
+  cv::Mat dx_scene, dx_snow;
+  cv::absdiff(current.colRange(1, 80), current.colRange(0, 79), dx_scene);
+  cv::absdiff(snow.colRange(1, 80), snow.colRange(0, 79), dx_snow);
+  EXPECT_GT(cv::mean(dx_snow)[0], 10 * cv::mean(dx_scene)[0] + 20);
+
+  cv::Mat bands = current.clone();
+  ApplyFrameFault(FrameFault::kNoiseBands, previous, &bands, rng);
+  int changed_rows = 0;
+  for (int y = 0; y < 60; ++y) changed_rows += cv::norm(bands.row(y), current.row(y), cv::NORM_INF) > 0;
+  EXPECT_GT(changed_rows, 2);
+  EXPECT_LT(changed_rows, 60);
+
+  cv::Mat shifted = current.clone();
+  ApplyFrameFault(FrameFault::kColourShift, previous, &shifted, rng);
+  EXPECT_GT(cv::norm(cv::mean(shifted) - cv::mean(current)), 3);
+}
+
+TEST(SensorNoise, DepthFollowsTheKinectModel) {
+  DepthNoiseConfig c;
+  c.missing_prob = 0.1;
+  cv::Mat depth(200, 200, CV_32F, cv::Scalar(4.0f));
+  depth.row(0).setTo(0.3f);  // too near
+  depth.row(1).setTo(std::numeric_limits<float>::infinity());  // sky
+  std::mt19937_64 rng(11);
+  ApplyDepthNoise(c, &depth, rng);
+  EXPECT_EQ(cv::countNonZero(depth.row(0)), 0);
+  EXPECT_EQ(cv::countNonZero(depth.row(1)), 0);
+  const cv::Mat body = depth.rowRange(2, 200);
+  const cv::Mat returned = body > 0;
+  const double share = double(cv::countNonZero(returned)) / body.total();
+  EXPECT_NEAR(share, 0.9, 0.01);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(body, mean, sd, returned);
+  const double sigma = c.sigma_a_m + c.sigma_b_per_m * 3.5 * 3.5;
+  EXPECT_NEAR(mean[0], 4.0, 0.002);
+  EXPECT_NEAR(sd[0], sigma, 0.1 * sigma);
+}
+
+TEST(SensorNoise, RangesAndOdometry) {
+  std::mt19937_64 rng(2);
+  LaserScan scan;
+  scan.ranges_m.assign(20000, 3.0);
+  scan.status.assign(20000, RangeStatus::kHit);
+  scan.status[0] = RangeStatus::kNoReturn;
+  scan.ranges_m[0] = 8.0;
+  ApplyLaserNoise({0.01, 0.01}, 8.0, &scan, rng);
+  EXPECT_EQ(scan.ranges_m[0], 8.0);  // no-returns stay as they are
+  int max_returns = 0;
+  double sum = 0, sum2 = 0;
+  int hits = 0;
+  for (size_t i = 1; i < scan.ranges_m.size(); ++i) {
+    if (scan.status[i] == RangeStatus::kNoReturn) {
+      ++max_returns;
+      EXPECT_EQ(scan.ranges_m[i], 8.0);
+      continue;
+    }
+    sum += scan.ranges_m[i];
+    sum2 += scan.ranges_m[i] * scan.ranges_m[i];
+    ++hits;
+  }
+  EXPECT_NEAR(max_returns / 20000.0, 0.01, 0.003);
+  const double mean = sum / hits;
+  EXPECT_NEAR(mean, 3.0, 0.001);
+  EXPECT_NEAR(std::sqrt(sum2 / hits - mean * mean), 0.01, 0.001);
+
+  SonarReading sonar;
+  sonar.ranges_m.assign(10000, 1.0);
+  sonar.status.assign(10000, RangeStatus::kHit);
+  ApplySonarNoise({0.02, 0.05}, 5.0, &sonar, rng);
+  int misses = 0;
+  for (size_t i = 0; i < sonar.ranges_m.size(); ++i) misses += sonar.ranges_m[i] == 5.0;
+  EXPECT_NEAR(misses / 10000.0, 0.05, 0.01);
+
+  // Odometry noise is unbiased and scales with its settings; the same seed repeats it.
+  double t_sum = 0;
+  std::mt19937_64 a(9), b(9);
+  for (int i = 0; i < 10000; ++i) {
+    double t = 0.5, r = 0.1, t2 = 0.5, r2 = 0.1;
+    ApplyOdometryNoise({}, &t, &r, a);
+    ApplyOdometryNoise({}, &t2, &r2, b);
+    ASSERT_EQ(t, t2);
+    ASSERT_EQ(r, r2);
+    t_sum += t;
+  }
+  EXPECT_NEAR(t_sum / 10000, 0.5, 0.001);
+}
+
+TEST(SensorNoise, CameraExposureAndReadNoise) {
+  cv::Mat img(100, 100, CV_8UC3, cv::Scalar(100, 100, 100));
+  std::mt19937_64 rng(1);
+  ApplyCameraNoise({0.5, 3.0}, &img, rng);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(img.reshape(1), mean, sd);
+  EXPECT_NEAR(mean[0], 50, 0.2);
+  EXPECT_NEAR(sd[0], 3.0, 0.2);
+}
+
+}  // namespace
+}  // namespace ratsim::sim
