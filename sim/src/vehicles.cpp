@@ -232,7 +232,9 @@ VehicleMjcf DiffDriveMjcf(const DiffDriveSpec& s, const Pose& spawn_in) {
       << "      </body>\n";
   }
   b << Mount("laser", 0.12, 0, 0.2, 0, 0, 0, false, "      ")
-    << Mount("sonar_ring", -0.04, 0, 0.09, 0, 0, 0, false, "      ")
+    // ARIA's sonar positions (Pioneer3dxFrontSonars) are relative to the centre of rotation,
+    // the axle middle: the ring's frame sits there, at transducer height.
+    << Mount("sonar_ring", 0, 0, 0.09, 0, 0, 0, false, "      ")
     << Mount("kinect", 0.05, 0, 0.65, 0, 0, 0, true, "      ") << "    </body>\n";
   Xml a;
   for (const char* name : {"left", "right"}) {
