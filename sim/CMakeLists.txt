@@ -12,6 +12,7 @@ add_library(ratsim_sim
   src/renderer.cpp
   src/fisheye.cpp
   src/faults.cpp
+  src/simulation.cpp
 )
 add_library(ratsim::sim ALIAS ratsim_sim)
 target_include_directories(ratsim_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -11,21 +11,11 @@
 #include <opencv2/core.hpp>
 
 #include "ratsim/sim/range_sensors.h"
+#include "ratsim/sim/sensor_frame.h"
 #include "ratsim/sim/world.h"
 
 namespace ratsim::sim {
 
-// What happened to one camera frame on its way to the receiver.
-enum class FrameFault : std::uint8_t {
-  kNone = 0,
-  kDropped,      // never arrived: no image
-  kNoiseBands,   // horizontal bands of interference snow
-  kTearing,      // rows below a line come from the previous frame, shifted sideways
-  kFrozen,       // the previous frame again
-  kColourShift,  // channel gains off (a bad analogue link or white balance)
-  kSnow,         // the whole frame interference noise (seed 000 Fig. 2f)
-};
-const char* FrameFaultName(FrameFault f);
 
 // Per-frame probabilities of each degradation given a frame gets through; drops come from the
 // link model. All in [0, 1].
@@ -71,6 +61,8 @@ class RadioLink {
   // Advances the link by one frame: dropped, degraded (with which fault) or clean.
   FrameFault Next(bool blocked, const FrameFaultRates& degradations);
   bool bad_state() const { return bad_; }
+  // Changes the interference knob from now on (a scripted event).
+  void set_interference(double interference) { config_.interference = interference; }
   const RadioLinkConfig& config() const { return config_; }
 
  private:

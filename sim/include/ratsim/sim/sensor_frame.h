@@ -1,0 +1,76 @@
+// What the simulator hands to everything downstream (slam, recording, export): one frame of every
+// sensor with exact ground truth and the fault and light state. Plain data: no MuJoCo types, so a
+// recorded stream can be read back without the simulator.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace ratsim::sim {
+
+// What happened to one camera frame on its way to the receiver.
+enum class FrameFault : std::uint8_t {
+  kNone = 0,
+  kDropped,      // never arrived: no image
+  kNoiseBands,   // horizontal bands of interference snow
+  kTearing,      // rows below a line come from the previous frame, shifted sideways
+  kFrozen,       // the previous frame again
+  kColourShift,  // channel gains off (a bad analogue link or white balance)
+  kSnow,         // the whole frame interference noise (seed 000 Fig. 2f)
+};
+const char* FrameFaultName(FrameFault f);
+
+// Exact pose and velocity of a frame (vehicle body or sensor), world axes x east, y north, z up;
+// body axes x forward, y left, z up; Euler angles Z-Y-X.
+struct TruthState {
+  double x_m = 0, y_m = 0, z_m = 0;
+  double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;
+  double qw = 1, qx = 0, qy = 0, qz = 0;  // world-from-frame rotation
+  double vx_m_per_s = 0, vy_m_per_s = 0, vz_m_per_s = 0;  // linear, world axes
+  double wx_rad_per_s = 0, wy_rad_per_s = 0, wz_rad_per_s = 0;  // angular, frame axes
+};
+
+struct CameraSample {
+  std::string name;
+  FrameFault fault = FrameFault::kNone;
+  cv::Mat bgr;      // CV_8UC3; empty when dropped
+  cv::Mat depth_m;  // CV_32FC1 for depth cameras (0 = no return after noise); else empty
+  TruthState pose;  // of the camera (x forward = viewing direction)
+};
+
+// A laser scan or a sonar ring: one range per beam / transducer.
+struct RangeSample {
+  std::string name;
+  std::vector<double> angles_rad;  // beam directions in the sensor frame, CCW from +x
+  std::vector<double> ranges_m;    // max_range_m where nothing returned
+  std::vector<std::uint8_t> no_return;  // 1 where nothing returned (or a miss was simulated)
+  double max_range_m = 0;
+  bool silent = false;              // the sensor delivered nothing (a scripted failure)
+  TruthState pose;
+};
+
+struct OdometrySample {
+  double translation_m = 0;  // since the previous frame, along the heading
+  double rotation_rad = 0;   // positive = left (CCW)
+};
+
+struct SensorFrame {
+  std::int64_t index = 0;
+  double time_s = 0;
+  long lap = 0;                 // of the route plan
+  double route_distance_m = 0;  // along the plan (laps * length + s)
+  TruthState vehicle;
+  std::vector<CameraSample> cameras;
+  std::vector<RangeSample> ranges;
+  std::optional<OdometrySample> odometry;       // noisy (what a robot would report)
+  std::optional<OdometrySample> true_odometry;  // exact, for evaluation
+  bool lights_on = true;
+  double light_gain = 1;
+  std::vector<std::string> active_events;  // names of the scheduled events in force
+};
+
+}  // namespace ratsim::sim

@@ -1,0 +1,130 @@
+// The frame stream: a world with one vehicle driving its route, sensors sampled at a frame rate,
+// scripted events (lights, time of day, faults) and exact ground truth, as SensorFrames.
+//
+//   SimulationConfig c;  c.world_mjcf = ...;  c.vehicle = VehicleKind::kDiffDrive;  ...
+//   Simulation sim(c);
+//   while (sim.time_s() < 60) { SensorFrame f = sim.Next(); ... }
+//
+// Everything random (route variation, frame timing, link losses, noise) draws from engines
+// seeded from SimulationConfig::seed, so a config gives the same frames, bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "ratsim/sim/controllers.h"
+#include "ratsim/sim/faults.h"
+#include "ratsim/sim/fisheye.h"
+#include "ratsim/sim/lights.h"
+#include "ratsim/sim/range_sensors.h"
+#include "ratsim/sim/renderer.h"
+#include "ratsim/sim/route.h"
+#include "ratsim/sim/sensor_frame.h"
+#include "ratsim/sim/vehicles.h"
+
+namespace ratsim::sim {
+
+enum class VehicleKind { kQuadrotor, kDiffDrive, kCar };
+
+struct CameraSpec {
+  std::string name;    // a camera of the vehicle model ("camera_front", "kinect", ...)
+  int width_px = 240;
+  int height_px = 200;
+  double fovy_deg = 0;  // pinhole vertical field of view; 0: the model camera's
+  bool fisheye = false;  // equidistant wide-angle instead of a pinhole
+  double fisheye_fov_deg = 170;
+  bool depth = false;
+  CameraNoiseConfig noise;
+  DepthNoiseConfig depth_noise;
+  bool radio_link = false;  // frames travel over the RadioLink (drops and degradations)
+};
+
+// A scheduled change, in force for start <= t < end (seconds) or for laps [start, end) when
+// by_lap. Kinds:
+//   lights_off      every light off, real darkness (the sky too)
+//   light_gain      every light times `value` (dimming; 0 is not darkness: see lights.h)
+//   sun             light `target` points along (x, y, z) = vector, colour times value
+//   interference    radio-link interference knob = value (see RadioLinkConfig)
+//   frame_fault     every camera frame gets fault `target` (a FrameFaultName) with probability value
+//   silent          sensor `target` delivers nothing
+struct Event {
+  std::string kind;
+  double start = 0, end = 1e300;
+  bool by_lap = false;
+  double value = 0;
+  std::string target;
+  std::array<double, 3> vector = {0, 0, -1};
+};
+
+struct SimulationConfig {
+  std::string world_mjcf;   // the world, without vehicle
+  std::string world_name = "world.xml";
+  VehicleKind vehicle = VehicleKind::kDiffDrive;
+  std::vector<Waypoint> route;
+  RouteOptions route_options;
+  RouteVariation variation;
+  double speed_m_per_s = 0;  // 0: the driver's default for the vehicle
+  std::uint64_t seed = 1;
+
+  double frame_rate_hz = 10;
+  double frame_interval_jitter = 0;  // relative std of the frame interval (aerial video: ~0.2)
+  std::vector<CameraSpec> cameras;
+  std::optional<LaserConfig> laser;   // on the vehicle's "laser" site
+  LaserNoiseConfig laser_noise;
+  std::optional<SonarConfig> sonar;   // on the vehicle's "sonar_ring" site
+  SonarNoiseConfig sonar_noise;
+  bool odometry = true;
+  OdometryNoiseConfig odometry_noise;
+  std::optional<RadioLinkConfig> radio;  // base station from the world's site "base_station" if any
+  FrameFaultRates degradations;          // mix of degradations a bad link causes
+  std::vector<Event> events;
+  RenderOptions render;
+};
+
+class Simulation {
+ public:
+  // Throws SimError for a bad world, route or sensor (naming it).
+  explicit Simulation(const SimulationConfig& config);
+  ~Simulation();
+
+  // Steps the physics to the next frame time and samples every sensor.
+  SensorFrame Next();
+  double time_s() const;
+  const World& world() const { return *world_; }
+  World& world() { return *world_; }
+  const RoutePlan& plan() const;
+  const SimulationConfig& config() const { return config_; }
+
+ private:
+  void ApplyEvents(const std::vector<const Event*>& active, SensorFrame* frame);
+  TruthState Truth(int site_or_body, bool site) const;
+
+  SimulationConfig config_;
+  std::unique_ptr<World> world_;
+  std::unique_ptr<Driver> driver_;
+  std::unique_ptr<Renderer> renderer_;
+  std::vector<std::unique_ptr<FisheyeRig>> rigs_;  // per camera (null for pinholes)
+  std::vector<int> camera_ids_;
+  std::vector<cv::Mat> last_delivered_;
+  std::unique_ptr<Laser> laser_;
+  std::unique_ptr<Sonar> sonar_;
+  std::unique_ptr<RadioLink> link_;
+  std::unique_ptr<WheelOdometry> wheels_;
+  Lighting lighting_;  // as loaded, restored around events
+  std::mt19937_64 timing_rng_, noise_rng_, fault_rng_;
+  std::int64_t index_ = 0;
+  double next_frame_s_ = 0;
+  TruthState last_truth_;
+  bool have_last_truth_ = false;
+  int vehicle_body_ = -1;
+  std::vector<std::string> silent_;  // sensors silenced this frame
+};
+
+// Laser beam / sonar transducer directions of a scan, for RangeSample::angles_rad.
+std::vector<double> LaserAngles(const Laser& laser);
+
+}  // namespace ratsim::sim

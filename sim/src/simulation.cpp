@@ -1,0 +1,317 @@
+#include "ratsim/sim/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ratsim/sim/seeded_random.h"
+
+namespace ratsim::sim {
+namespace {
+
+TruthState ToTruth(const FrameState& s) {
+  TruthState t;
+  t.x_m = s.pose.x_m;
+  t.y_m = s.pose.y_m;
+  t.z_m = s.pose.z_m;
+  t.roll_rad = s.pose.roll_rad;
+  t.pitch_rad = s.pose.pitch_rad;
+  t.yaw_rad = s.pose.yaw_rad;
+  mjtNum q[4];
+  mju_mat2Quat(q, s.world_from_frame.data());
+  t.qw = q[0];
+  t.qx = q[1];
+  t.qy = q[2];
+  t.qz = q[3];
+  t.vx_m_per_s = s.linear_velocity_world_m_per_s[0];
+  t.vy_m_per_s = s.linear_velocity_world_m_per_s[1];
+  t.vz_m_per_s = s.linear_velocity_world_m_per_s[2];
+  t.wx_rad_per_s = s.angular_velocity_local_rad_per_s[0];
+  t.wy_rad_per_s = s.angular_velocity_local_rad_per_s[1];
+  t.wz_rad_per_s = s.angular_velocity_local_rad_per_s[2];
+  return t;
+}
+
+double WrapAngle(double a) {
+  while (a > M_PI) a -= 2 * M_PI;
+  while (a <= -M_PI) a += 2 * M_PI;
+  return a;
+}
+
+FrameFault FaultByName(const std::string& name) {
+  for (FrameFault f : {FrameFault::kDropped, FrameFault::kNoiseBands, FrameFault::kTearing,
+                       FrameFault::kFrozen, FrameFault::kColourShift, FrameFault::kSnow}) {
+    if (name == FrameFaultName(f)) return f;
+  }
+  throw SimError("event frame_fault: unknown fault '" + name +
+                 "' (dropped, noise_bands, tearing, frozen, colour_shift, snow)");
+}
+
+const char* kEventKinds[] = {"lights_off", "light_gain", "sun", "interference", "frame_fault",
+                             "silent"};
+
+}  // namespace
+
+Simulation::Simulation(const SimulationConfig& config) : config_(config) {
+  for (const Event& e : config_.events) {
+    if (std::find(std::begin(kEventKinds), std::end(kEventKinds), e.kind) == std::end(kEventKinds)) {
+      throw SimError("event: unknown kind '" + e.kind +
+                     "' (lights_off, light_gain, sun, interference, frame_fault, silent)");
+    }
+    if (!(e.end > e.start)) throw SimError("event " + e.kind + ": end must be after start");
+    if (e.kind == "frame_fault") FaultByName(e.target);
+  }
+  if (!(config_.frame_rate_hz > 0)) throw SimError("frame_rate_hz must be > 0");
+  if (config_.route.size() < 2) throw SimError("route: needs at least 2 waypoints");
+
+  // Vehicle at the start of the route, facing along it.
+  Route route(config_.route, config_.route_options);
+  const RouteSample start = route.At(0);
+  Pose spawn;
+  spawn.x_m = start.x_m;
+  spawn.y_m = start.y_m;
+  spawn.yaw_rad = start.heading_rad;
+  VehicleMjcf vehicle;
+  switch (config_.vehicle) {
+    case VehicleKind::kQuadrotor: vehicle = QuadrotorMjcf({}, spawn); break;
+    case VehicleKind::kDiffDrive: vehicle = DiffDriveMjcf({}, spawn); break;
+    case VehicleKind::kCar: vehicle = CarMjcf({}, spawn); break;
+  }
+  world_ = std::make_unique<World>(
+      World::FromString(EmbedVehicle(config_.world_mjcf, vehicle), config_.world_name));
+  vehicle_body_ = world_->BodyId(vehicle.root_body);
+
+  RoutePlan plan(route, config_.variation, MixSeed(config_.seed, 1));
+  switch (config_.vehicle) {
+    case VehicleKind::kQuadrotor: {
+      QuadrotorDriverParams p;
+      if (config_.speed_m_per_s > 0) p.speed_m_per_s = config_.speed_m_per_s;
+      driver_ = std::make_unique<QuadrotorDriver>(*world_, plan, QuadrotorSpec{}, p);
+      break;
+    }
+    case VehicleKind::kDiffDrive: {
+      DiffDriveDriverParams p;
+      if (config_.speed_m_per_s > 0) p.speed_m_per_s = config_.speed_m_per_s;
+      driver_ = std::make_unique<DiffDriveDriver>(*world_, plan, DiffDriveSpec{}, p);
+      const DiffDriveSpec spec;
+      wheels_ = std::make_unique<WheelOdometry>(spec.wheel_radius_m, spec.axle_track_m);
+      break;
+    }
+    case VehicleKind::kCar: {
+      CarDriverParams p;
+      if (config_.speed_m_per_s > 0) p.speed_m_per_s = config_.speed_m_per_s;
+      driver_ = std::make_unique<CarDriver>(*world_, plan, CarSpec{}, p);
+      break;
+    }
+  }
+
+  if (!config_.cameras.empty()) renderer_ = MakeRenderer();
+  for (const CameraSpec& c : config_.cameras) {
+    const int id = world_->CameraId(c.name);
+    if (c.width_px < 8 || c.height_px < 8) throw SimError("camera " + c.name + ": size below 8 px");
+    if (c.fovy_deg > 0) world_->model()->cam_fovy[id] = c.fovy_deg;
+    camera_ids_.push_back(id);
+    rigs_.push_back(c.fisheye ? std::make_unique<FisheyeRig>(
+                                    FisheyeModel{c.width_px, c.height_px, c.fisheye_fov_deg, 0})
+                              : nullptr);
+    last_delivered_.emplace_back();
+  }
+  if (config_.laser) laser_ = std::make_unique<Laser>(*world_, SensorMount::Site(*world_, "laser"), *config_.laser);
+  if (config_.sonar) {
+    sonar_ = std::make_unique<Sonar>(*world_, SensorMount::Site(*world_, "sonar_ring"), *config_.sonar);
+  }
+  if (config_.radio) {
+    RadioLinkConfig rc = *config_.radio;
+    const int site = mj_name2id(world_->model(), mjOBJ_SITE, "base_station");
+    if (site >= 0) {
+      for (int k = 0; k < 3; ++k) rc.base_station_m[k] = world_->data()->site_xpos[3 * site + k];
+    }
+    link_ = std::make_unique<RadioLink>(rc, MixSeed(config_.seed, 2));
+  }
+  lighting_ = GetLighting(*world_);
+  timing_rng_.seed(MixSeed(config_.seed, 3));
+  noise_rng_.seed(MixSeed(config_.seed, 4));
+  fault_rng_.seed(MixSeed(config_.seed, 5));
+}
+
+Simulation::~Simulation() = default;
+
+double Simulation::time_s() const { return world_->time_s(); }
+const RoutePlan& Simulation::plan() const { return driver_->plan(); }
+
+TruthState Simulation::Truth(int id, bool site) const {
+  return ToTruth(site ? SiteState(*world_, id) : BodyState(*world_, id));
+}
+
+SensorFrame Simulation::Next() {
+  // 1. Physics up to the frame time; the driver acts through the actuators only.
+  while (world_->time_s() + 0.5 * world_->timestep_s() < next_frame_s_) {
+    driver_->Update(*world_);
+    world_->Step();
+  }
+  RefreshKinematics(*world_);
+
+  SensorFrame f;
+  f.index = index_++;
+  f.time_s = world_->time_s();
+  f.lap = driver_->status().lap;
+  f.route_distance_m = driver_->status().distance_m;
+  f.vehicle = Truth(vehicle_body_, false);
+
+  // 2. Odometry since the previous frame: wheel encoders on the robot, else the true planar
+  // motion; then noise.
+  if (config_.odometry) {
+    OdometrySample truth;
+    if (wheels_) {
+      const auto angles = static_cast<DiffDriveDriver&>(*driver_).WheelAngles(*world_);
+      const OdometryStep step = wheels_->Update(angles[0], angles[1]);
+      truth = {step.translation_m, step.rotation_rad};
+    } else if (have_last_truth_) {
+      const double dx = f.vehicle.x_m - last_truth_.x_m, dy = f.vehicle.y_m - last_truth_.y_m;
+      const double along = dx * std::cos(f.vehicle.yaw_rad) + dy * std::sin(f.vehicle.yaw_rad);
+      truth = {std::copysign(std::hypot(dx, dy), along), WrapAngle(f.vehicle.yaw_rad - last_truth_.yaw_rad)};
+    }
+    f.true_odometry = truth;
+    OdometrySample noisy = truth;
+    ApplyOdometryNoise(config_.odometry_noise, &noisy.translation_m, &noisy.rotation_rad, noise_rng_);
+    f.odometry = noisy;
+  }
+  last_truth_ = f.vehicle;
+  have_last_truth_ = true;
+
+  // 3. Events in force.
+  std::vector<const Event*> active;
+  for (const Event& e : config_.events) {
+    const double at = e.by_lap ? static_cast<double>(f.lap) : f.time_s;
+    if (at >= e.start && at < e.end) {
+      active.push_back(&e);
+      f.active_events.push_back(e.kind + (e.target.empty() ? "" : ":" + e.target));
+    }
+  }
+  RenderOptions options = config_.render;
+  SetLighting(*world_, lighting_);
+  std::vector<std::array<mjtNum, 3>> saved_dirs(static_cast<size_t>(world_->model()->nlight));
+  for (int i = 0; i < world_->model()->nlight; ++i) {
+    for (int k = 0; k < 3; ++k) saved_dirs[i][k] = world_->model()->light_dir[3 * i + k];
+  }
+  double interference = config_.radio ? config_.radio->interference : 1.0;
+  std::optional<FrameFault> forced;
+  silent_.clear();
+  for (const Event* e : active) {
+    if (e->kind == "lights_off") {
+      SwitchOffAllLights(*world_);
+      options.skybox = false;
+      f.lights_on = false;
+      f.light_gain = 0;
+    } else if (e->kind == "light_gain") {
+      Lighting l = GetLighting(*world_);
+      for (auto& s : l.lights) s = Scaled(s, e->value);
+      l.headlight = Scaled(l.headlight, e->value);
+      SetLighting(*world_, l);
+      f.light_gain *= e->value;
+    } else if (e->kind == "sun") {
+      const int id = world_->LightId(e->target);
+      const double n = std::sqrt(e->vector[0] * e->vector[0] + e->vector[1] * e->vector[1] +
+                                 e->vector[2] * e->vector[2]);
+      for (int k = 0; k < 3; ++k) world_->model()->light_dir[3 * id + k] = e->vector[k] / n;
+      if (e->value > 0) SetLight(*world_, id, Scaled(GetLight(*world_, id), e->value));
+    } else if (e->kind == "interference") {
+      interference = e->value;
+    } else if (e->kind == "frame_fault") {
+      if (Uniform01(fault_rng_) < e->value) forced = FaultByName(e->target);
+    } else if (e->kind == "silent") {
+      silent_.push_back(e->target);
+    }
+  }
+  auto is_silent = [&](const std::string& name) {
+    return std::find(silent_.begin(), silent_.end(), name) != silent_.end();
+  };
+
+  // 4. The radio link decides this frame's fate once for all cameras on it.
+  FrameFault link_fault = FrameFault::kNone;
+  if (link_) {
+    const bool blocked = link_->LineOfSightBlocked(*world_, {f.vehicle.x_m, f.vehicle.y_m, f.vehicle.z_m});
+    link_->set_interference(interference);
+    link_fault = link_->Next(blocked, config_.degradations);
+  }
+
+  // 5. Cameras.
+  for (size_t i = 0; i < config_.cameras.size(); ++i) {
+    const CameraSpec& spec = config_.cameras[i];
+    CameraSample c;
+    c.name = spec.name;
+    const int site = mj_name2id(world_->model(), mjOBJ_SITE, spec.name.c_str());
+    if (site >= 0) c.pose = Truth(site, true);
+    FrameFault fault = spec.radio_link ? link_fault : FrameFault::kNone;
+    if (forced) fault = *forced;
+    if (is_silent(spec.name)) fault = FrameFault::kDropped;
+    c.fault = fault;
+    if (fault != FrameFault::kDropped) {
+      RenderOptions o = options;
+      o.depth = spec.depth;
+      Frame img = rigs_[i] ? rigs_[i]->Render(*renderer_, *world_, FixedCameraView(*world_, camera_ids_[i]), o)
+                           : renderer_->Render(*world_, camera_ids_[i], spec.width_px, spec.height_px, o);
+      ApplyCameraNoise(spec.noise, &img.bgr, noise_rng_);
+      if (spec.depth) {
+        ApplyDepthNoise(spec.depth_noise, &img.depth_m, noise_rng_);
+        c.depth_m = img.depth_m;
+      }
+      ApplyFrameFault(fault, last_delivered_[i], &img.bgr, fault_rng_);
+      c.bgr = img.bgr;
+      last_delivered_[i] = c.bgr;
+    }
+    f.cameras.push_back(std::move(c));
+  }
+
+  // 6. Range sensors.
+  if (laser_) {
+    RangeSample r;
+    r.name = "laser";
+    r.max_range_m = laser_->config().max_range_m;
+    r.pose = Truth(world_->SiteId("laser"), true);
+    r.angles_rad = LaserAngles(*laser_);
+    if (is_silent("laser")) {
+      r.silent = true;
+    } else {
+      LaserScan scan = laser_->Scan(*world_);
+      ApplyLaserNoise(config_.laser_noise, r.max_range_m, &scan, noise_rng_);
+      r.ranges_m = scan.ranges_m;
+      for (RangeStatus s : scan.status) r.no_return.push_back(s == RangeStatus::kNoReturn);
+    }
+    f.ranges.push_back(std::move(r));
+  }
+  if (sonar_) {
+    RangeSample r;
+    r.name = "sonar";
+    r.max_range_m = sonar_->config().max_range_m;
+    r.pose = Truth(world_->SiteId("sonar_ring"), true);
+    for (const SonarTransducer& t : sonar_->config().transducers) r.angles_rad.push_back(t.yaw_deg * M_PI / 180);
+    if (is_silent("sonar")) {
+      r.silent = true;
+    } else {
+      SonarReading reading = sonar_->Read(*world_);
+      ApplySonarNoise(config_.sonar_noise, r.max_range_m, &reading, noise_rng_);
+      r.ranges_m = reading.ranges_m;
+      for (RangeStatus s : reading.status) r.no_return.push_back(s == RangeStatus::kNoReturn);
+    }
+    f.ranges.push_back(std::move(r));
+  }
+
+  // 7. Restore the world's light and the next frame time (variable rate for video links).
+  SetLighting(*world_, lighting_);
+  for (int i = 0; i < world_->model()->nlight; ++i) {
+    for (int k = 0; k < 3; ++k) world_->model()->light_dir[3 * i + k] = saved_dirs[i][k];
+  }
+  const double interval = 1.0 / config_.frame_rate_hz;
+  const double jitter = config_.frame_interval_jitter > 0
+                            ? config_.frame_interval_jitter * Gaussian(timing_rng_) : 0.0;
+  next_frame_s_ += interval * std::max(0.3, 1.0 + jitter);
+  return f;
+}
+
+std::vector<double> LaserAngles(const Laser& laser) {
+  std::vector<double> a;
+  for (int i = 0; i < laser.config().beams; ++i) a.push_back(laser.BeamAngle_rad(i));
+  return a;
+}
+
+}  // namespace ratsim::sim
