@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli/errors.h"
+#include "cli/render.h"
 #include "cli/replay.h"
 #include "cli/run_folder.h"
 #include "ratslam/io/params_json.h"
@@ -68,6 +69,21 @@ int main(int argc, char** argv) {
   sample->add_option("--seed", so.seed, "random seed")->default_val(1);
   sample->add_option("--laps", so.laps, "laps of the route")->default_val(2)->check(CLI::Range(1, 100));
 
+  // render
+  ratsim::RenderOptions rdo;
+  std::string render_out;
+  auto* render = app.add_subcommand(
+      "render", "Render one sample of every camera and range sensor of a world, and a top view");
+  render->add_option("world", rdo.world, "park, suburb, lab or campus")->required();
+  render->add_option("--out", render_out, "folder to write (replaced if it holds an earlier render)")
+      ->required();
+  render->add_option("--seed", rdo.seed, "world and route seed")->default_val(1);
+  render->add_option("--variant", rdo.variant, "world variant (suburb: day1, weeks_later)");
+  render->add_option("--at", rdo.at_s, "simulated time of the sample, s (default: under way)");
+  render->add_option("--top-view-px", rdo.top_view_px, "size of the top view")
+      ->default_val(1000)->check(CLI::Range(64, 8000));
+  render->add_flag("--shadows", rdo.shadows, "render shadows");
+
   // params
   std::string preset_name = "aerial";
   bool as_json = false;
@@ -108,6 +124,13 @@ int main(int argc, char** argv) {
       const auto summary = ratsim::RunReplay(ro, folder);
       folder.Commit();
       std::cout << summary["text"].get<std::string>() << "run folder: " << out << "\n";
+    } else if (*render) {
+      ratsim::RunFolder folder(render_out);
+      const auto r = ratsim::RunRender(rdo, folder);
+      folder.Commit();
+      std::cout << fmt::format("{}: {} geoms, sample at t = {:.1f} s took {:.1f} s; written to {}\n",
+                               rdo.world, r["geoms"].get<int>(), r["time_s"].get<double>(),
+                               r["sample_wall_s"].get<double>(), render_out);
     } else if (*sample) {
       const auto s = ratsim::WriteSample(so, sample_out);
       std::cout << fmt::format("{} frames, {:.0f} m ({} laps of {:.0f} m) written to {}\n", s.frames,

@@ -46,6 +46,18 @@ FrameFault FaultByName(const std::string& name) {
                  "' (dropped, noise_bands, tearing, frozen, colour_shift, snow)");
 }
 
+// Height of the ground under (x, y): the world alone is loaded (and finished, for heightfields)
+// and a ray cast straight down onto its static geoms.
+double GroundHeight(const SimulationConfig& c, double x, double y) {
+  World bare = World::FromString(c.world_mjcf, c.world_name);
+  if (c.on_load) c.on_load(bare);
+  mj_forward(bare.model(), bare.data());
+  const mjtNum from[3] = {x, y, 1e4}, down[3] = {0, 0, -1};
+  int geom = -1;
+  const double d = mj_ray(bare.model(), bare.data(), from, down, nullptr, 1, -1, &geom);
+  return d >= 0 ? 1e4 - d : 0.0;
+}
+
 const char* kEventKinds[] = {"lights_off", "light_gain", "sun", "interference", "frame_fault",
                              "silent"};
 
@@ -70,6 +82,7 @@ Simulation::Simulation(const SimulationConfig& config) : config_(config) {
   spawn.x_m = start.x_m;
   spawn.y_m = start.y_m;
   spawn.yaw_rad = start.heading_rad;
+  spawn.z_m = GroundHeight(config_, start.x_m, start.y_m);
   VehicleMjcf vehicle;
   switch (config_.vehicle) {
     case VehicleKind::kQuadrotor: vehicle = QuadrotorMjcf({}, spawn); break;
@@ -78,6 +91,7 @@ Simulation::Simulation(const SimulationConfig& config) : config_(config) {
   }
   world_ = std::make_unique<World>(
       World::FromString(EmbedVehicle(config_.world_mjcf, vehicle), config_.world_name));
+  if (config_.on_load) config_.on_load(*world_);
   vehicle_body_ = world_->BodyId(vehicle.root_body);
 
   RoutePlan plan(route, config_.variation, MixSeed(config_.seed, 1));
@@ -104,7 +118,10 @@ Simulation::Simulation(const SimulationConfig& config) : config_(config) {
     }
   }
 
-  if (!config_.cameras.empty()) renderer_ = MakeRenderer();
+  if (!config_.cameras.empty()) {
+    renderer_ = MakeRenderer();
+    for (int i = 0; i < world_->model()->nhfield; ++i) renderer_->UploadHeightField(*world_, i);
+  }
   for (const CameraSpec& c : config_.cameras) {
     const int id = world_->CameraId(c.name);
     if (c.width_px < 8 || c.height_px < 8) throw SimError("camera " + c.name + ": size below 8 px");
@@ -140,6 +157,14 @@ const RoutePlan& Simulation::plan() const { return driver_->plan(); }
 
 TruthState Simulation::Truth(int id, bool site) const {
   return ToTruth(site ? SiteState(*world_, id) : BodyState(*world_, id));
+}
+
+void Simulation::AdvanceTo(double t_s) {
+  while (world_->time_s() + 0.5 * world_->timestep_s() < t_s) {
+    driver_->Update(*world_);
+    world_->Step();
+  }
+  next_frame_s_ = std::max(next_frame_s_, t_s);
 }
 
 SensorFrame Simulation::Next() {

@@ -11,15 +11,19 @@ namespace ratsim {
 
 namespace fs = std::filesystem;
 
+namespace {
+// Marks a folder as ratsim's, so a later run may replace it.
+constexpr char kMarker[] = ".ratsim-run";
+}  // namespace
+
 RunFolder::RunFolder(const fs::path& target) : target_(fs::absolute(target).lexically_normal()) {
   std::error_code ec;
   if (target_.filename().empty()) target_ = target_.parent_path();
   if (fs::exists(target_, ec)) {
     if (!fs::is_directory(target_, ec)) throw InputError(target.string() + ": exists and is not a folder");
-    if (!fs::is_empty(target_, ec) && !fs::exists(target_ / "summary.json", ec)) {
+    if (!fs::is_empty(target_, ec) && !fs::exists(target_ / kMarker, ec)) {
       throw InputError(target.string() +
-                       ": folder is not empty and is not an earlier run (no summary.json); "
-                       "choose another --out");
+                       ": folder is not empty and was not written by ratsim; choose another --out");
     }
   }
   fs::create_directories(target_.parent_path(), ec);
@@ -28,6 +32,7 @@ RunFolder::RunFolder(const fs::path& target) : target_(fs::absolute(target).lexi
   fs::remove_all(tmp_, ec);
   fs::create_directories(tmp_, ec);
   if (ec) throw InputError(tmp_.string() + ": cannot create folder: " + ec.message());
+  WriteTextFile(tmp_ / kMarker, "written by ratsim; the folder may be replaced by a later run\n");
 }
 
 RunFolder::~RunFolder() {

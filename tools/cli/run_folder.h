@@ -10,8 +10,8 @@ namespace ratsim {
 
 class RunFolder {
  public:
-  // Throws InputError when target exists and is neither empty nor an earlier run folder
-  // (it must hold summary.json), so a typo cannot wipe unrelated data.
+  // Throws InputError when target exists and is neither empty nor an earlier run folder (marked
+  // by the file .ratsim-run), so a typo cannot wipe unrelated data.
   explicit RunFolder(const std::filesystem::path& target);
   ~RunFolder();  // removes the temporary folder unless Commit() succeeded
   RunFolder(const RunFolder&) = delete;
@@ -19,6 +19,8 @@ class RunFolder {
 
   // Where to write files now.
   const std::filesystem::path& dir() const { return tmp_; }
+  // Where the files end up after Commit().
+  const std::filesystem::path& target() const { return target_; }
   std::filesystem::path operator/(const std::string& name) const { return tmp_ / name; }
   // Moves the temporary folder into place.
   void Commit();

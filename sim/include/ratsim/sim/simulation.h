@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <random>
@@ -63,6 +64,9 @@ struct Event {
 struct SimulationConfig {
   std::string world_mjcf;   // the world, without vehicle
   std::string world_name = "world.xml";
+  // Work done on the loaded world before anything else (e.g. filling heightfields, which MJCF
+  // cannot do in MuJoCo 2.2.2). Heightfields are then uploaded to the renderer.
+  std::function<void(World&)> on_load;
   VehicleKind vehicle = VehicleKind::kDiffDrive;
   std::vector<Waypoint> route;
   RouteOptions route_options;
@@ -93,11 +97,16 @@ class Simulation {
 
   // Steps the physics to the next frame time and samples every sensor.
   SensorFrame Next();
+  // Steps the physics (and the driver) to t_s without sampling; the next frame is at or after
+  // t_s. Odometry of that frame covers the whole gap.
+  void AdvanceTo(double t_s);
   double time_s() const;
   const World& world() const { return *world_; }
   World& world() { return *world_; }
   const RoutePlan& plan() const;
   const SimulationConfig& config() const { return config_; }
+  // The renderer the cameras use (null without cameras), e.g. for extra views of the world.
+  Renderer* renderer() { return renderer_.get(); }
 
  private:
   void ApplyEvents(const std::vector<const Event*>& active, SensorFrame* frame);

@@ -1,0 +1,27 @@
+// `ratsim render WORLD`: one sample of every camera of the world's vehicle (RGB and a depth
+// picture), the range sensors, and a top view of the world with its route.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/run_folder.h"
+
+namespace ratsim {
+
+struct RenderOptions {
+  std::string world;
+  std::uint64_t seed = 1;
+  std::string variant;
+  double at_s = -1;       // time of the sample; < 0: when the vehicle is under way
+  int top_view_px = 1000;
+  bool shadows = false;
+};
+
+// Writes into folder: world.xml (loadable MJCF), assets/, CAMERA.png, CAMERA_depth.png,
+// laser.png (robot worlds), top_view.png, render.json. Returns render.json's content.
+nlohmann::json RunRender(const RenderOptions& options, const RunFolder& folder);
+
+}  // namespace ratsim

@@ -1,0 +1,79 @@
+#include "cli/world_setups.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "cli/errors.h"
+
+namespace ratsim {
+
+WorldSetup DefaultWorldSetup(const std::string& world, std::uint64_t seed,
+                             const std::filesystem::path& asset_dir, const std::string& variant) {
+  const auto names = worlds::WorldNames();
+  if (std::find(names.begin(), names.end(), world) == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw InputError("unknown world '" + world + "' (known: " + known + ")");
+  }
+  WorldSetup s;
+  sim::SimulationConfig& c = s.simulation;
+  try {
+    c.world_mjcf = worlds::WorldMjcf(world, seed, asset_dir, {variant});
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  c.world_name = world + ".xml";
+  c.on_load = [world, seed](sim::World& w) { worlds::FinishWorld(w, world, seed); };
+  s.route = worlds::WorldRouteOf(world);
+  c.route = s.route.waypoints;
+  c.route_options = s.route.options;
+  c.variation = s.route.variation;
+  c.speed_m_per_s = s.route.speed_m_per_s;
+  c.seed = seed;
+  if (world == "park") {
+    // Seed 000: forward and backward ~170 deg cameras at 240x200, ~12 fps and variable, frames
+    // over a 5.8 GHz link to a base station.
+    c.vehicle = sim::VehicleKind::kQuadrotor;
+    c.frame_rate_hz = 12;
+    c.frame_interval_jitter = 0.2;
+    for (const char* name : {"camera_front", "camera_back"}) {
+      sim::CameraSpec cam;
+      cam.name = name;
+      cam.width_px = 240;
+      cam.height_px = 200;
+      cam.fisheye = true;
+      cam.fisheye_fov_deg = 170;
+      cam.radio_link = true;
+      c.cameras.push_back(cam);
+    }
+    c.radio = sim::RadioLinkConfig{};
+    s.settle_s = 8;
+  } else if (world == "suburb") {
+    // Seed 001: a windshield webcam, 62 x 46 degrees, 15 fps, reduced to 320x240.
+    c.vehicle = sim::VehicleKind::kCar;
+    c.frame_rate_hz = 15;
+    sim::CameraSpec cam;
+    cam.name = "windshield_camera";
+    cam.width_px = 320;
+    cam.height_px = 240;
+    cam.fovy_deg = 46;
+    c.cameras.push_back(cam);
+  } else {
+    // Seed 002: Kinect-like RGB-D (57 x 43 degrees, 0.5-4.5 m), SICK-like laser, 8 sonars,
+    // wheel odometry, 10 Hz.
+    c.vehicle = sim::VehicleKind::kDiffDrive;
+    c.frame_rate_hz = 10;
+    sim::CameraSpec cam;
+    cam.name = "kinect";
+    cam.width_px = 640;
+    cam.height_px = 480;
+    cam.fovy_deg = 43;
+    cam.depth = true;
+    c.cameras.push_back(cam);
+    c.laser = sim::LaserConfig{};
+    c.sonar = sim::SonarConfig{};
+  }
+  return s;
+}
+
+}  // namespace ratsim
