@@ -10,6 +10,7 @@ add_library(ratsim_worlds
   # indoor
   src/indoor_mesh.cpp
   src/lab.cpp
+  src/campus.cpp
 )
 add_library(ratsim::worlds ALIAS ratsim_worlds)
 target_include_directories(ratsim_worlds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -31,5 +31,6 @@ CatalogEntry SuburbEntry();
 
 // Indoor worlds (lab.cpp, campus.cpp).
 CatalogEntry LabEntry();
+CatalogEntry CampusEntry();
 
 }  // namespace ratsim::worlds

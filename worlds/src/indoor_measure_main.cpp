@@ -19,6 +19,7 @@
 #include "ratsim/sim/lights.h"
 #include "ratsim/sim/renderer.h"
 #include "ratsim/sim/route.h"
+#include "ratsim/worlds/campus.h"
 #include "ratsim/worlds/lab.h"
 #include "ratsim/worlds/world_catalog.h"
 
@@ -40,6 +41,7 @@ sim::CameraView ViewAt(const worlds::WorldRoute& r, const sim::PathTarget& t) {
 void Darken(const std::string& world_name, const std::string& condition, sim::World& w) {
   if (condition.empty()) return;
   if (world_name == "lab") worlds::LabLightsOut(w);
+  if (world_name == "campus") worlds::CampusNight(w);
 }
 
 }  // namespace
@@ -91,6 +93,7 @@ int main(int argc, char** argv) {
     v.fovy_deg = 70;
     if (name != "lab") { v.pos_m[2] = 25; v.forward[2] = -20; }
     if (name == "lab") worlds::LabLightsOn(world);
+    if (name == "campus") worlds::CampusDay(world);
     f = renderer->Render(world, v, 640, 480);
     cv::imwrite((out / (name + "_overview.png")).string(), f.bgr);
     return 0;

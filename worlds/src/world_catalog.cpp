@@ -11,6 +11,7 @@ namespace {
 const std::vector<CatalogEntry>& Entries() {
   static const std::vector<CatalogEntry> entries = {
       LabEntry(),
+      CampusEntry(),
       ParkEntry(),
       SuburbEntry(),
   };
