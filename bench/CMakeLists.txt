@@ -25,3 +25,12 @@ add_custom_target(bench
 enable_testing()
 add_test(NAME ratsim_bench COMMAND ratsim_bench --benchmark_min_time=0.01)
 set_tests_properties(ratsim_bench PROPERTIES LABELS benchmark)
+
+# Simulation throughput per world (physics, rendering, rays). Separate program: it needs the
+# simulator and the worlds, the slam benchmarks do not.
+add_executable(ratsim_sim_bench bench_sim.cpp)
+target_link_libraries(ratsim_sim_bench PRIVATE ratsim_cli benchmark::benchmark benchmark::benchmark_main)
+ratsim_target_options(ratsim_sim_bench)
+set_target_properties(ratsim_sim_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_test(NAME ratsim_sim_bench COMMAND ratsim_sim_bench --benchmark_min_time=0.01)
+set_tests_properties(ratsim_sim_bench PROPERTIES LABELS benchmark)

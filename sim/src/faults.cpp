@@ -12,6 +12,17 @@ uint8_t Saturate(double v) { return static_cast<uint8_t>(std::clamp(std::lround(
 
 bool Chance(std::mt19937_64& rng, double p) { return Uniform01(rng) < p; }
 
+// Approximately standard normal from one engine draw: the sum of four 16-bit uniforms
+// (Irwin-Hall), centred and scaled. Per-pixel noise needs ~10^6 draws a frame; Box-Muller's log
+// and cos cost ten times more. Bounded at +-3.46 sigma, which sensor noise does not miss.
+double FastGaussian(std::mt19937_64& rng) {
+  const uint64_t r = rng();
+  const double sum = static_cast<double>((r & 0xFFFF) + ((r >> 16) & 0xFFFF) +
+                                         ((r >> 32) & 0xFFFF) + (r >> 48));
+  constexpr double kMean = 2.0 * 65535.0, kSigma = 65535.0 * 0.5773502691896258;  // sqrt(4/12)
+  return (sum - kMean) / kSigma;
+}
+
 // Rows [y0, y1) of bgr replaced by interference snow mixed with what was there.
 void Snow(cv::Mat* bgr, int y0, int y1, double mix, std::mt19937_64& rng) {
   for (int y = y0; y < y1; ++y) {
@@ -132,7 +143,7 @@ void ApplyCameraNoise(const CameraNoiseConfig& config, cv::Mat* bgr, std::mt1993
     auto* row = bgr->ptr<cv::Vec3b>(y);
     for (int x = 0; x < bgr->cols; ++x) {
       for (int c = 0; c < 3; ++c) {
-        const double n = config.read_noise_sigma > 0 ? config.read_noise_sigma * Gaussian(rng) : 0.0;
+        const double n = config.read_noise_sigma > 0 ? config.read_noise_sigma * FastGaussian(rng) : 0.0;
         row[x][c] = Saturate(config.exposure_gain * row[x][c] + n);
       }
     }
@@ -151,7 +162,7 @@ void ApplyDepthNoise(const DepthNoiseConfig& config, cv::Mat* depth_m, std::mt19
       }
       const double dz = z - config.min_range_m;
       const double sigma = config.sigma_a_m + config.sigma_b_per_m * dz * dz;
-      row[x] = static_cast<float>(std::max(config.min_range_m, z + sigma * Gaussian(rng)));
+      row[x] = static_cast<float>(std::max(config.min_range_m, z + sigma * FastGaussian(rng)));
     }
   }
 }

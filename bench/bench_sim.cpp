@@ -1,0 +1,95 @@
+// Simulation throughput: physics + rendering + ray sensors per world, with each world's vehicle
+// and sensor set at the seeds' resolutions (tools/cli/world_setups.cpp), and rendering and rays
+// alone. Frames per second are reported as the `frames_per_s` counter; real-time factors are
+// frames_per_s / the sensor rate (12 Hz aerial, 15 Hz car, 10 Hz robot).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "cli/world_setups.h"
+#include "ratsim/sim/range_sensors.h"
+#include "ratsim/sim/renderer.h"
+#include "ratsim/sim/simulation.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ratsim::sim::Simulation;
+
+const fs::path& AssetDir() {
+  static const fs::path dir = fs::temp_directory_path() / "ratsim_bench_sim_assets";
+  return dir;
+}
+
+// One simulation per world and shadow setting, built once (world generation writes textures).
+Simulation& SimulationFor(const std::string& world, bool shadows) {
+  static std::map<std::pair<std::string, bool>, std::unique_ptr<Simulation>> cache;
+  auto& slot = cache[{world, shadows}];
+  if (!slot) {
+    ratsim::WorldSetup s = ratsim::DefaultWorldSetup(world, 1, AssetDir() / world);
+    s.simulation.render.shadows = shadows;
+    slot = std::make_unique<Simulation>(s.simulation);
+    slot->AdvanceTo(s.settle_s);
+  }
+  return *slot;
+}
+
+const char* kWorlds[] = {"park", "suburb", "lab", "campus"};
+
+bool Known(const std::string& world, benchmark::State& state) {
+  const auto names = ratsim::worlds::WorldNames();
+  if (std::find(names.begin(), names.end(), world) != names.end()) return true;
+  state.SkipWithError(("no world named " + world).c_str());
+  return false;
+}
+
+// The world's full sensor set, frame after frame (physics between frames included).
+void BM_SimulationFrame(benchmark::State& state) {
+  const std::string world = kWorlds[state.range(0)];
+  if (!Known(world, state)) return;
+  Simulation& sim = SimulationFor(world, state.range(1) != 0);
+  for (auto _ : state) benchmark::DoNotOptimize(sim.Next());
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+  state.SetLabel(world + (state.range(1) ? " shadows on" : " shadows off"));
+}
+BENCHMARK(BM_SimulationFrame)
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}})
+    ->ArgNames({"world", "shadows"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// One pinhole view at the seed-000 resolution from the world's vehicle camera: rendering only.
+void BM_RenderPinhole240x200(benchmark::State& state) {
+  const std::string world = kWorlds[state.range(0)];
+  if (!Known(world, state)) return;
+  Simulation& sim = SimulationFor(world, false);
+  ratsim::sim::Renderer& r = *sim.renderer();
+  const int cam = sim.world().CameraId(sim.config().cameras.front().name);
+  ratsim::sim::RenderOptions o;
+  o.shadows = state.range(1) != 0;
+  for (auto _ : state) benchmark::DoNotOptimize(r.Render(sim.world(), cam, 240, 200, o));
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+  state.SetLabel(world + (state.range(1) ? " shadows on" : " shadows off"));
+}
+BENCHMARK(BM_RenderPinhole240x200)
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}})
+    ->ArgNames({"world", "shadows"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The robot's laser in the lab: rays per second.
+void BM_LaserScanLab(benchmark::State& state) {
+  Simulation& sim = SimulationFor("lab", false);
+  const ratsim::sim::Laser laser(sim.world(), ratsim::sim::SensorMount::Site(sim.world(), "laser"));
+  for (auto _ : state) benchmark::DoNotOptimize(laser.Scan(sim.world()));
+  state.counters["rays_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * laser.config().beams), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LaserScanLab)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
