@@ -12,16 +12,46 @@ uint8_t Saturate(double v) { return static_cast<uint8_t>(std::clamp(std::lround(
 
 bool Chance(std::mt19937_64& rng, double p) { return Uniform01(rng) < p; }
 
-// Approximately standard normal from one engine draw: the sum of four 16-bit uniforms
-// (Irwin-Hall), centred and scaled. Per-pixel noise needs ~10^6 draws a frame; Box-Muller's log
-// and cos cost ten times more. Bounded at +-3.46 sigma, which sensor noise does not miss.
-double FastGaussian(std::mt19937_64& rng) {
-  const uint64_t r = rng();
-  const double sum = static_cast<double>((r & 0xFFFF) + ((r >> 16) & 0xFFFF) +
-                                         ((r >> 32) & 0xFFFF) + (r >> 48));
-  constexpr double kMean = 2.0 * 65535.0, kSigma = 65535.0 * 0.5773502691896258;  // sqrt(4/12)
-  return (sum - kMean) / kSigma;
-}
+// Per-pixel noise needs ~10^6 draws a frame: a xoshiro256** stream (seeded from the caller's
+// engine, so still reproducible) is several times cheaper per draw than mt19937_64.
+class PixelRng {
+ public:
+  explicit PixelRng(std::mt19937_64& seed_from) {
+    uint64_t x = seed_from();
+    for (uint64_t& v : s_) {  // splitmix64 expands one seed into the state
+      x += 0x9E3779B97F4A7C15ull;
+      uint64_t z = x;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      v = z ^ (z >> 31);
+    }
+  }
+  uint64_t Next() {
+    const uint64_t result = Rotl(s_[1] * 5, 7) * 9;
+    const uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = Rotl(s_[3], 45);
+    return result;
+  }
+  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
+  // Approximately standard normal: four 16-bit uniforms summed (Irwin-Hall), centred and
+  // scaled. Bounded at +-3.46 sigma, which sensor noise does not miss; no log or cos.
+  double Gaussian() {
+    const uint64_t r = Next();
+    const double sum = static_cast<double>((r & 0xFFFF) + ((r >> 16) & 0xFFFF) +
+                                           ((r >> 32) & 0xFFFF) + (r >> 48));
+    constexpr double kMean = 2.0 * 65535.0, kSigma = 65535.0 * 0.5773502691896258;  // sqrt(4/12)
+    return (sum - kMean) / kSigma;
+  }
+
+ private:
+  static uint64_t Rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  uint64_t s_[4];
+};
 
 // Rows [y0, y1) of bgr replaced by interference snow mixed with what was there.
 void Snow(cv::Mat* bgr, int y0, int y1, double mix, std::mt19937_64& rng) {
@@ -137,32 +167,34 @@ FrameFault RadioLink::Next(bool blocked, const FrameFaultRates& rates) {
   return kinds[4];
 }
 
-void ApplyCameraNoise(const CameraNoiseConfig& config, cv::Mat* bgr, std::mt19937_64& rng) {
+void ApplyCameraNoise(const CameraNoiseConfig& config, cv::Mat* bgr, std::mt19937_64& engine) {
   CV_Assert(bgr && bgr->type() == CV_8UC3);
+  PixelRng rng(engine);
   for (int y = 0; y < bgr->rows; ++y) {
     auto* row = bgr->ptr<cv::Vec3b>(y);
     for (int x = 0; x < bgr->cols; ++x) {
       for (int c = 0; c < 3; ++c) {
-        const double n = config.read_noise_sigma > 0 ? config.read_noise_sigma * FastGaussian(rng) : 0.0;
+        const double n = config.read_noise_sigma > 0 ? config.read_noise_sigma * rng.Gaussian() : 0.0;
         row[x][c] = Saturate(config.exposure_gain * row[x][c] + n);
       }
     }
   }
 }
 
-void ApplyDepthNoise(const DepthNoiseConfig& config, cv::Mat* depth_m, std::mt19937_64& rng) {
+void ApplyDepthNoise(const DepthNoiseConfig& config, cv::Mat* depth_m, std::mt19937_64& engine) {
   CV_Assert(depth_m && depth_m->type() == CV_32F);
+  PixelRng rng(engine);
   for (int y = 0; y < depth_m->rows; ++y) {
     float* row = depth_m->ptr<float>(y);
     for (int x = 0; x < depth_m->cols; ++x) {
       const double z = row[x];
-      if (!(z >= config.min_range_m && z <= config.max_range_m) || Chance(rng, config.missing_prob)) {
+      if (!(z >= config.min_range_m && z <= config.max_range_m) || rng.Uniform() < config.missing_prob) {
         row[x] = 0;  // no return
         continue;
       }
       const double dz = z - config.min_range_m;
       const double sigma = config.sigma_a_m + config.sigma_b_per_m * dz * dz;
-      row[x] = static_cast<float>(std::max(config.min_range_m, z + sigma * FastGaussian(rng)));
+      row[x] = static_cast<float>(std::max(config.min_range_m, z + sigma * rng.Gaussian()));
     }
   }
 }

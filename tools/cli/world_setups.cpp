@@ -72,6 +72,13 @@ WorldSetup DefaultWorldSetup(const std::string& world, std::uint64_t seed,
     c.cameras.push_back(cam);
     c.laser = sim::LaserConfig{};
     c.sonar = sim::SonarConfig{};
+    // The indoor worlds draw their scenery as a few large meshes, which mj_ray tests triangle by
+    // triangle, and give the same furniture as collision boxes in geom group 4: the range
+    // sensors see those (about 100x faster, and what a 2-D scanner resolves anyway).
+    sim::GeomGroups proxies{};
+    proxies[4] = true;
+    c.laser->hit_groups = proxies;
+    c.sonar->hit_groups = proxies;
   }
   return s;
 }
