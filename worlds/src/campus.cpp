@@ -46,7 +46,7 @@ void PaintFacade(cv::Mat roi, double wall_grey, double glass_grey, Rng& rng) {
 class CampusBuilder {
  public:
   CampusBuilder(std::uint64_t seed, Atlas* atlas)
-      : seed_(seed), in_(atlas), out_(atlas), panels_(atlas), rng_(Hash(seed, 77)) {}
+      : seed_(seed), in_(atlas), out_(atlas), ceiling_(atlas), panels_(atlas), rng_(Hash(seed, 77)) {}
   std::string Build(const std::string& atlas_path, const std::string& grass_path, const Tiles& t);
 
  private:
@@ -76,7 +76,9 @@ class CampusBuilder {
   void Tree(double x, double y, double scale, const Tiles& t);
 
   std::uint64_t seed_;
-  MeshBuilder in_, out_, panels_;
+  // The corridor ceiling and its light panels are geoms of their own in geom group 2, so views
+  // from above (top views, maps) can leave them out.
+  MeshBuilder in_, out_, ceiling_, panels_;
   Rng rng_;
   const Tiles* t_ = nullptr;
   std::string collision_;
@@ -98,7 +100,7 @@ void CampusBuilder::Building(const Tiles& t) {
              {Stretch(t.plain), Stretch(t.plain), Stretch(t.plain), Stretch(t.plain),
               Repeat({t.floor}, 1.2, 1.2), FaceTex{}});
   // Ceiling slab and roof.
-  in_.AddBox({22, 5, kCeil + 0.1}, {22.2, 6.4, 0.1}, 0,
+  ceiling_.AddBox({22, 5, kCeil + 0.1}, {22.2, 6.4, 0.1}, 0,
              {Stretch(t.roof), Stretch(t.roof), Stretch(t.roof), Stretch(t.roof), Stretch(t.roof),
               Repeat({t.ceiling}, 1.2, 1.2)});
   // Own facade seen from the courtyard (east face) and a band above it.
@@ -225,13 +227,16 @@ std::string CampusBuilder::Build(const std::string& atlas_path, const std::strin
   x += "    <material name=\"campus_floor\" texture=\"campus_atlas\" specular=\"0.2\"/>\n";
   x += "    " + in_.MeshElement("campus_indoor");
   x += "    " + out_.MeshElement("campus_outdoor");
+  x += "    " + ceiling_.MeshElement("campus_ceiling");
   x += "    " + panels_.MeshElement("campus_panels");
   x += "  </asset>\n  <worldbody>\n";
   x += "    <geom name=\"floor\" type=\"plane\" pos=\"60 0 0\" size=\"120 120 2\" material=\"campus_ground\"/>\n";
   const std::string visual = "contype=\"0\" conaffinity=\"0\" group=\"0\"";
   x += "    <geom name=\"campus_indoor\" type=\"mesh\" mesh=\"campus_indoor\" material=\"campus_static\" " + visual + "/>\n";
   x += "    <geom name=\"campus_outdoor\" type=\"mesh\" mesh=\"campus_outdoor\" material=\"campus_static\" " + visual + "/>\n";
-  x += "    <geom name=\"campus_panels\" type=\"mesh\" mesh=\"campus_panels\" material=\"campus_panel\" " + visual + "/>\n";
+  const std::string overhead = "contype=\"0\" conaffinity=\"0\" group=\"2\"";
+  x += "    <geom name=\"campus_ceiling\" type=\"mesh\" mesh=\"campus_ceiling\" material=\"campus_static\" " + overhead + "/>\n";
+  x += "    <geom name=\"campus_panels\" type=\"mesh\" mesh=\"campus_panels\" material=\"campus_panel\" " + overhead + "/>\n";
   x += collision_;
   x += "    <light name=\"campus_sun\" directional=\"true\" pos=\"60 0 50\" dir=\"-0.45 -0.3 -0.84\" diffuse=\"" +
        Fmt3({kSun, kSun, kSun * 0.95}, 3) + "\" specular=\"0.1 0.1 0.1\" castshadow=\"true\"/>\n";

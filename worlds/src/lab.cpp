@@ -39,7 +39,7 @@ const Wall kSouth{0, 0, 1, 0, 0, 1}, kNorth{0, kH, 1, 0, 0, -1}, kWest{0, 0, 0, 
 class LabBuilder {
  public:
   LabBuilder(std::uint64_t seed, Atlas* atlas)
-      : seed_(seed), atlas_(atlas), mesh_(atlas), panels_(atlas), exit_(atlas) {}
+      : seed_(seed), atlas_(atlas), mesh_(atlas), ceiling_(atlas), panels_(atlas), exit_(atlas) {}
 
   std::string Build(const std::string& atlas_path, const std::string& floor_path, const Tiles& t);
 
@@ -70,7 +70,9 @@ class LabBuilder {
 
   std::uint64_t seed_;
   Atlas* atlas_;
-  MeshBuilder mesh_, panels_, exit_;
+  // The ceiling and its light panels are geoms of their own in geom group 2, so views from above
+  // (top views, maps) can leave them out.
+  MeshBuilder mesh_, ceiling_, panels_, exit_;
   std::string collision_;
   int collision_count_ = 0;
 };
@@ -115,7 +117,7 @@ void LabBuilder::Walls(const Tiles& t) {
 
 void LabBuilder::Ceiling(const Tiles& t) {
   const FaceTex hidden = Stretch(t.plain);
-  mesh_.AddBox({kW / 2, (kH - 2.4) / 2, kCeiling + 0.05}, {kW / 2 + 0.4, (kH + 2.4) / 2 + 0.2, 0.05}, 0,
+  ceiling_.AddBox({kW / 2, (kH - 2.4) / 2, kCeiling + 0.05}, {kW / 2 + 0.4, (kH + 2.4) / 2 + 0.2, 0.05}, 0,
                {hidden, hidden, hidden, hidden, hidden, Repeat({t.ceiling}, 1.2, 1.2)});
   for (int i = 0; i < kCeilingLights; ++i) {
     const double x = kLightX[i % 3], y = kLightY[i / 3];
@@ -262,13 +264,16 @@ std::string LabBuilder::Build(const std::string& atlas_path, const std::string& 
   x += "    <material name=\"lab_exit_sign\" texture=\"lab_atlas\" emission=\"0.8\" specular=\"0\"/>\n";
   x += "    <material name=\"lab_floor\" texture=\"lab_floor\" texrepeat=\"1 1\" specular=\"0.2\" shininess=\"0.3\"/>\n";
   x += "    " + mesh_.MeshElement("lab_static");
+  x += "    " + ceiling_.MeshElement("lab_ceiling");
   x += "    " + panels_.MeshElement("lab_panels");
   x += "    " + exit_.MeshElement("lab_exit_sign");
   x += "  </asset>\n  <worldbody>\n";
   x += "    <geom name=\"floor\" type=\"plane\" pos=\"8 4.4 0\" size=\"8.4 7 0.5\" material=\"lab_floor\"/>\n";
   const std::string visual = "contype=\"0\" conaffinity=\"0\" group=\"0\"";
   x += "    <geom name=\"lab_static\" type=\"mesh\" mesh=\"lab_static\" material=\"lab_static\" " + visual + "/>\n";
-  x += "    <geom name=\"lab_panels\" type=\"mesh\" mesh=\"lab_panels\" material=\"lab_panel\" " + visual + "/>\n";
+  const std::string overhead = "contype=\"0\" conaffinity=\"0\" group=\"2\"";
+  x += "    <geom name=\"lab_ceiling\" type=\"mesh\" mesh=\"lab_ceiling\" material=\"lab_static\" " + overhead + "/>\n";
+  x += "    <geom name=\"lab_panels\" type=\"mesh\" mesh=\"lab_panels\" material=\"lab_panel\" " + overhead + "/>\n";
   x += "    <geom name=\"lab_exit_sign\" type=\"mesh\" mesh=\"lab_exit_sign\" material=\"lab_exit_sign\" " + visual + "/>\n";
   x += collision_;
   for (int i = 0; i < kCeilingLights; ++i) {
