@@ -102,7 +102,7 @@ TEST(Park, LoopFlightStaysAboveTerrainAndClear) {
     sim::World w = LoadWorld("park", seed, AssetDir());
     const sim::RoutePlan plan(sim::Route(r.waypoints, r.options), r.variation, seed + 1000);
     const double L = plan.route().length_m();
-    double lo = 1e9, hi = 0;
+    double lo = 1e9, hi = 0, max_lateral = 0;
     for (double d = 0; d < 3 * L; d += 1.0) {
       const sim::PathTarget t = plan.At(d), n = plan.At(d + 1.0);
       const double p[3] = {t.sample.x_m, t.sample.y_m, t.sample.z_m + t.altitude_offset_m};
@@ -112,6 +112,7 @@ TEST(Park, LoopFlightStaysAboveTerrainAndClear) {
       const double h = Ray(w, p, down, &g);
       ASSERT_GE(h, 0) << "nothing below at d=" << d;
       lo = std::min(lo, h);
+      max_lateral = std::max(max_lateral, std::abs(t.lateral_offset_m));
       hi = std::max(hi, h);
       // Clear ahead and 0.4 m to every side (the airframe).
       double v[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
@@ -128,6 +129,7 @@ TEST(Park, LoopFlightStaysAboveTerrainAndClear) {
     }
     EXPECT_GT(lo, 1.5);
     EXPECT_LT(hi, 4.5);
+    EXPECT_GT(max_lateral, 0.3);  // the laps really differ
   }
 }
 

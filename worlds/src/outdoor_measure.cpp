@@ -4,7 +4,9 @@
 //
 //   outdoor_world_measure snap   WORLD OUT_DIR [SEED]   example frames along the loop (PNG)
 //   outdoor_world_measure fps    WORLD [SEED]
-//   outdoor_world_measure recall WORLD [SEED] [sun]      sun: elevation 33 deg, azimuth +90 deg
+//   outdoor_world_measure recall WORLD [SEED] [sun] [shadows]
+//       sun: from lap 2 on the sun stands at 33 deg elevation, 90 deg further round;
+//       shadows: render with shadow maps; wide: twice the route's suggested lap-to-lap variation
 #include <mujoco/mujoco.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -89,7 +91,14 @@ int main(int argc, char** argv) {
   std::printf("%s seed %llu: %d geoms, %d mesh vertices, %d mesh faces, generated+loaded in %.2f s\n",
               world_name.c_str(), static_cast<unsigned long long>(seed), world.model()->ngeom,
               world.model()->nmeshvert, world.model()->nmeshface, gen_s);
-  const worlds::WorldRoute wr = worlds::WorldRouteOf(world_name, RouteName(world_name));
+  worlds::WorldRoute wr = worlds::WorldRouteOf(world_name, RouteName(world_name));
+  for (int i = 3; i < argc; ++i) {
+    if (std::string(argv[i]) == "wide") {  // twice the suggested lap-to-lap variation
+      wr.variation.lateral_offset_max_m *= 2;
+      wr.variation.altitude_offset_max_m *= 2;
+      wr.variation.heading_jitter_max_rad *= 2;
+    }
+  }
   sim::RoutePlan plan(sim::Route(wr.waypoints, wr.options), wr.variation, seed + 1000);
   std::printf("route: %.1f m\n", plan.route().length_m());
 
@@ -110,7 +119,7 @@ int main(int argc, char** argv) {
     cv::vconcat(a, b, grid);
     cv::imwrite(out + "/" + world_name + "_grid.png", grid);
     if (world.model()->ncam > 0) {
-      const sim::Frame f = renderer->Render(world, 0, 640, 480);
+      const sim::Frame f = renderer->Render(world, 0, 320, 240);
       cv::imwrite(out + "/" + world_name + "_overview.png", f.bgr);
     }
     return 0;
@@ -132,7 +141,13 @@ int main(int argc, char** argv) {
     return 0;
   }
   // recall
-  const bool sun = argc > 4 && std::string(argv[4]) == "sun";
+  bool sun = false, shadows = false;
+  for (int i = 4; i < argc; ++i) {
+    sun = sun || std::string(argv[i]) == "sun";
+    shadows = shadows || std::string(argv[i]) == "shadows";
+  }
+  sim::RenderOptions ro;
+  ro.shadows = shadows;
   ratslam::ViewTemplateParams vp = s.params.templates;
   vp.expectation = false;
   ratslam::ViewTemplates vt(vp);
@@ -150,7 +165,7 @@ int main(int argc, char** argv) {
     const sim::PathTarget t = plan.At(dist);
     if (t.lap == 1 && sun && scores.empty()) MoveSun(world, 33, 225 + 90);
     const sim::CameraView v = View(t, wr, s);
-    const sim::Frame f = renderer->Render(world, v, s.width, s.height);
+    const sim::Frame f = renderer->Render(world, v, s.width, s.height, ro);
     const cv::Mat gray = ratslam::ToGray(f.bgr, s.params.odometry.image_width_px,
                                          s.params.odometry.image_height_px);
     const ratslam::PreparedFrame pf = vt.Prepare(gray);
@@ -183,9 +198,9 @@ int main(int argc, char** argv) {
       best_thr = scores[i].d;
     }
   }
-  std::printf("%s%s: %ld frames (%.1f fps incl. matching), %d templates from lap 1, %zu scored; "
+  std::printf("%s%s%s: %ld frames (%.1f fps incl. matching), %d templates from lap 1, %zu scored; "
               "nearest template correct %.3f; recall at >= 99%% precision %.3f (D <= %.4f)\n",
-              world_name.c_str(), sun ? " (sun moved)" : "", frame, frame / dt, vt.size(),
+              world_name.c_str(), sun ? " (sun moved)" : "", shadows ? " (shadows)" : "", frame, frame / dt, vt.size(),
               scores.size(), static_cast<double>(n_ok) / scores.size(),
               static_cast<double>(best_tp) / scores.size(), best_thr);
   return 0;

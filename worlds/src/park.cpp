@@ -32,12 +32,15 @@ std::uint64_t MixSeed(std::uint64_t s, std::uint64_t k) { return sim::MixSeed(s,
 
 // The loop: a closed, irregular curve around the park's middle, scaled to ~100 m.
 std::vector<sim::Waypoint> LoopXY() {
+  // Few corners, rounded with 5 m arcs: RoutePlan keeps offsets constant on intervals between
+  // curvature jumps shorter than half its correlation length, so a finely sampled curve would
+  // get no lap-to-lap variation at all.
   std::vector<sim::Waypoint> w;
-  const int n = 48;
+  const int n = 10;
   for (int i = 0; i < n; ++i) {
     const double t = 2 * M_PI * i / n;
-    const double x = 18.9 * std::cos(t) + 2.7 * std::cos(2 * t + 0.7) - 2;
-    const double y = 10.8 * std::sin(t) + 1.9 * std::sin(3 * t + 0.3) + 1;
+    const double x = 19.95 * std::cos(t) + 2.85 * std::cos(2 * t + 0.7) - 2;
+    const double y = 11.4 * std::sin(t) + 2.0 * std::sin(3 * t + 0.3) + 1;
     w.push_back({x, y, 0});
   }
   return w;
@@ -316,17 +319,17 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   // Props: lamps and benches beside the loop (fixed places), monument, pavilion, mast.
   MeshBuilder props;
   const std::vector<sim::Waypoint> loop = LoopXY();
-  for (size_t i = 0; i < loop.size(); i += 6) {
+  for (size_t i = 0; i < loop.size(); ++i) {
     const auto& a = loop[i];
     const auto& b = loop[(i + 1) % loop.size()];
     const double hd = std::atan2(b.y_m - a.y_m, b.x_m - a.x_m);
-    const double side = (i / 6) % 2 ? 1 : -1;
+    const double side = i % 2 ? 1 : -1;
     const double x = a.x_m - side * 2.9 * std::sin(hd), y = a.y_m + side * 2.9 * std::cos(hd);
     const double z = H(x, y);
     props.Prism(x, y, z - 0.1, z + 4.2, 0.07, 0.05, 6, 0, PaletteCell(kDarkMetal, kPaletteCells));
     props.Box(x, y, z + 4.2, 0.5, 0.3, 0.18, hd, PaletteCell(kBlack, kPaletteCells),
               PaletteCell(kBlack, kPaletteCells));
-    if ((i / 6) % 2 == 0) {  // a bench next to every other lamp
+    if (i % 2 == 0) {  // a bench next to every other lamp
       const double bx = x + 1.4 * std::cos(hd), by = y + 1.4 * std::sin(hd);
       props.Box(bx, by, H(bx, by) + 0.4, 1.8, 0.5, 0.08, hd, PaletteCell(kWood, kPaletteCells),
                 PaletteCell(kWood, kPaletteCells));
@@ -436,7 +439,7 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   }
   x += "    <site name=\"base_station\" pos=\"" + Nums({L.mast.x, L.mast.y, mz + mast_h}) +
        "\" size=\"0.3\" rgba=\"1 0 0 1\" group=\"4\"/>\n";
-  x += "    <camera name=\"overview\" pos=\"-40 -45 30\" xyaxes=\"0.75 -0.66 0 0.35 0.4 0.85\" fovy=\"60\"/>\n";
+  x += "    <camera name=\"overview\" pos=\"-38 -30 20\" xyaxes=\"0.655 -0.755 0 0.279 0.242 0.929\" fovy=\"60\"/>\n";
   x += "  </worldbody>\n</mujoco>\n";
   return x;
 }
@@ -465,12 +468,12 @@ WorldRoute ParkRoute(const std::string&) {
     r.waypoints.push_back(w);
   }
   r.options.closed = true;
-  r.options.corner_radius_m = 1.0;
+  r.options.corner_radius_m = 5.0;
   r.variation.lateral_offset_max_m = 1.0;
   r.variation.altitude_offset_max_m = 0.5;
   r.variation.speed_factor_spread = 0.1;
   r.variation.heading_jitter_max_rad = 5 * M_PI / 180;
-  r.variation.correlation_length_m = 15;
+  r.variation.correlation_length_m = 10;
   r.camera_height_m = kFlightAltitude;
   r.camera_fovy_deg = 90;
   r.place_tolerance_m = 5;
