@@ -6,7 +6,7 @@
 //   outdoor_world_measure fps    WORLD [SEED]
 //   outdoor_world_measure recall WORLD [SEED] [sun] [shadows]
 //       sun: from lap 2 on the sun stands at 33 deg elevation, 90 deg further round;
-//       shadows: render with shadow maps; wide: twice the route's suggested lap-to-lap variation
+//       shadows: render with shadow maps; weeks_later: laps after the first in that variant; wide: twice the route's suggested lap-to-lap variation
 #include <mujoco/mujoco.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -141,11 +141,16 @@ int main(int argc, char** argv) {
     return 0;
   }
   // recall
-  bool sun = false, shadows = false;
+  bool sun = false, shadows = false, later = false;
   for (int i = 4; i < argc; ++i) {
     sun = sun || std::string(argv[i]) == "sun";
     shadows = shadows || std::string(argv[i]) == "shadows";
+    later = later || std::string(argv[i]) == "weeks_later";
   }
+  // weeks_later: laps after the first are driven in the world's "weeks_later" variant.
+  sim::World later_world =
+      later ? worlds::LoadWorld(world_name, seed, "/tmp/ratsim_outdoor_assets", {"weeks_later"})
+            : worlds::LoadWorld(world_name, seed, "/tmp/ratsim_outdoor_assets");
   sim::RenderOptions ro;
   ro.shadows = shadows;
   ratslam::ViewTemplateParams vp = s.params.templates;
@@ -165,7 +170,12 @@ int main(int argc, char** argv) {
     const sim::PathTarget t = plan.At(dist);
     if (t.lap == 1 && sun && scores.empty()) MoveSun(world, 33, 225 + 90);
     const sim::CameraView v = View(t, wr, s);
-    const sim::Frame f = renderer->Render(world, v, s.width, s.height, ro);
+    sim::World& w = later && t.lap > 0 ? later_world : world;
+    if (later && t.lap > 0 && scores.empty()) {
+      renderer->ForgetModel();
+      worlds::UploadHeightFields(w, *renderer);
+    }
+    const sim::Frame f = renderer->Render(w, v, s.width, s.height, ro);
     const cv::Mat gray = ratslam::ToGray(f.bgr, s.params.odometry.image_width_px,
                                          s.params.odometry.image_height_px);
     const ratslam::PreparedFrame pf = vt.Prepare(gray);
@@ -198,9 +208,10 @@ int main(int argc, char** argv) {
       best_thr = scores[i].d;
     }
   }
-  std::printf("%s%s%s: %ld frames (%.1f fps incl. matching), %d templates from lap 1, %zu scored; "
+  std::printf("%s%s%s%s: %ld frames (%.1f fps incl. matching), %d templates from lap 1, %zu scored; "
               "nearest template correct %.3f; recall at >= 99%% precision %.3f (D <= %.4f)\n",
-              world_name.c_str(), sun ? " (sun moved)" : "", shadows ? " (shadows)" : "", frame, frame / dt, vt.size(),
+              world_name.c_str(), sun ? " (sun moved)" : "", shadows ? " (shadows)" : "",
+              later ? " (weeks later)" : "", frame, frame / dt, vt.size(),
               scores.size(), static_cast<double>(n_ok) / scores.size(),
               static_cast<double>(best_tp) / scores.size(), best_thr);
   return 0;
