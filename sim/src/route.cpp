@@ -211,7 +211,15 @@ RoutePlan::RoutePlan(Route route, RouteVariation variation, std::uint64_t seed)
   }
   variation_.laps = std::max(1, variation_.laps);
   const double corr = variation_.correlation_length_m, len = route_.length_m();
-  std::vector<double> breaks = route_.CurvatureBreaks();
+  // Knots sit at the curvature breaks (where an offset changing would kink the varied path's
+  // tangent), but a break closer than half the correlation length to the previous knot is
+  // skipped: a densely sampled curve (many short arcs) must still vary, and the kink an offset
+  // slope makes at a small curvature jump is negligible.
+  std::vector<double> breaks;
+  for (double b : route_.CurvatureBreaks()) {
+    if (breaks.empty() || b - breaks.back() >= 0.5 * corr) breaks.push_back(b);
+  }
+  if (breaks.size() > 1 && len - breaks.back() < 0.5 * corr) breaks.pop_back();
   breaks.push_back(len);
   for (size_t i = 0; i + 1 < breaks.size(); ++i) {
     const double span = breaks[i + 1] - breaks[i];
@@ -224,11 +232,9 @@ RoutePlan::RoutePlan(Route route, RouteVariation variation, std::uint64_t seed)
     std::mt19937_64 rng(MixSeed(seed, stream));
     k.values.resize(count);
     for (size_t i = 0; i < count; ++i) {
-      double v = UniformIn(rng, -1.0, 1.0);  // drawn always: one value per knot
-      if (i == 0 && start_at_zero) v = 0;     // lap 0 begins on the base route
-      const size_t j = i % per_lap;
-      const double before = j > 0 ? knot_s_m_[j] - knot_s_m_[j - 1] : len - knot_s_m_[per_lap - 1];
-      k.values[i] = i > 0 && before < 0.5 * corr ? k.values[i - 1] : v;
+      double v = UniformIn(rng, -1.0, 1.0);
+      if (i == 0 && start_at_zero) v = 0;  // lap 0 begins on the base route
+      k.values[i] = v;
     }
   };
   draw(lateral_, 1, true);

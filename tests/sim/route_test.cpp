@@ -224,3 +224,31 @@ TEST(RoutePlan, NoVariationIsTheBaseRoute) {
 
 }  // namespace
 }  // namespace ratsim::sim
+
+namespace ratsim::sim {
+namespace {
+
+// A circle sampled by 48 waypoints with 1 m corner arcs: every curvature break is under a metre
+// from the next, yet the laps must still vary (each break used to pin the offset).
+TEST(RoutePlan, DenselySampledCurveStillVaries) {
+  std::vector<Waypoint> ring;
+  for (int i = 0; i < 48; ++i) {
+    const double a = 2 * M_PI * i / 48;
+    ring.push_back({30 * std::cos(a), 30 * std::sin(a), 3});
+  }
+  RouteVariation v;
+  v.lateral_offset_max_m = 1.0;
+  v.correlation_length_m = 20;
+  const RoutePlan plan(Route(ring, {true, 1.0}), v, 11);
+  const double len = plan.route().length_m();
+  double max_offset = 0;
+  for (double d = len; d < 4 * len; d += 0.5) {
+    const double off = std::fabs(plan.At(d).lateral_offset_m);
+    EXPECT_LE(off, 1.0 + 1e-9);
+    max_offset = std::max(max_offset, off);
+  }
+  EXPECT_GT(max_offset, 0.3);
+}
+
+}  // namespace
+}  // namespace ratsim::sim

@@ -78,9 +78,9 @@ struct RouteVariation {
   // |yaw offset from the path direction| <= this (e.g. a quadrotor's cameras).
   double heading_jitter_max_rad = 0;
   // Spacing of the random knots along the route: the scale over which offsets change. Knots
-  // also sit at every curvature jump of the route, where the offsets' slope is zero: an offset
-  // changing there would put a kink into the varied path's tangent. Intervals shorter than half
-  // this keep a constant offset.
+  // also sit at the curvature jumps of the route, where the offsets' slope is zero: an offset
+  // changing there would put a kink into the varied path's tangent. Jumps closer than half this
+  // to the previous knot get no knot of their own (a densely sampled curve still varies).
   double correlation_length_m = 20;
   // Laps drawn up front; the pattern repeats after this many (continuously).
   int laps = 64;
