@@ -64,6 +64,9 @@ nlohmann::json RunRender(const RenderOptions& o, const RunFolder& folder) {
   const fs::path assets = folder / "assets";
   WorldSetup setup = DefaultWorldSetup(o.world, o.seed, assets, o.variant);
   setup.simulation.render.shadows = o.shadows;
+  // A sample of what the cameras see: no link losses or degradations.
+  setup.simulation.radio.reset();
+  for (auto& cam : setup.simulation.cameras) cam.radio_link = false;
   const auto t0 = std::chrono::steady_clock::now();
   sim::Simulation simulation(setup.simulation);
   const double at = o.at_s >= 0 ? o.at_s : setup.settle_s;
