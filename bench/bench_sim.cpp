@@ -82,14 +82,18 @@ BENCHMARK(BM_RenderPinhole240x200)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// The robot's laser in the lab: rays per second.
+// The robot's laser in the lab: rays per second, against the collision boxes the world setup
+// points it at (range 1) or against everything drawn, triangle meshes included (range 0).
 void BM_LaserScanLab(benchmark::State& state) {
   Simulation& sim = SimulationFor("lab", false);
-  const ratsim::sim::Laser laser(sim.world(), ratsim::sim::SensorMount::Site(sim.world(), "laser"));
+  ratsim::sim::LaserConfig config = *sim.config().laser;
+  if (state.range(0) == 0) config.hit_groups = ratsim::sim::DefaultHitGroups();
+  const ratsim::sim::Laser laser(sim.world(), ratsim::sim::SensorMount::Site(sim.world(), "laser"),
+                                 config);
   for (auto _ : state) benchmark::DoNotOptimize(laser.Scan(sim.world()));
   state.counters["rays_per_s"] = benchmark::Counter(
       static_cast<double>(state.iterations() * laser.config().beams), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_LaserScanLab)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LaserScanLab)->Arg(0)->Arg(1)->ArgName("proxies")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
