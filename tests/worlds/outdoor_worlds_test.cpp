@@ -144,7 +144,9 @@ TEST(Suburb, RoutesStayOnRoadsAndClear) {
       const WorldRoute r = WorldRouteOf("suburb", route_name);
       const sim::RoutePlan plan(sim::Route(r.waypoints, r.options), r.variation, 1001);
       const double L = plan.route().length_m();
-      if (route_name == "tour") EXPECT_GT(L, 2000);
+      if (route_name == "tour") {
+        EXPECT_GT(L, 2000);
+      }
       for (double d = 0; d < L; d += 2.5) {
         const sim::PathTarget t = plan.At(d);
         const double c = std::cos(t.sample.heading_rad), s = std::sin(t.sample.heading_rad);

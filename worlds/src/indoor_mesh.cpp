@@ -55,9 +55,6 @@ namespace {
 Vec3 Add(const Vec3& a, const Vec3& b, double s = 1) {
   return {a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]};
 }
-Vec3 Cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
 }  // namespace
 
 int MeshBuilder::AddVertex(const Vec3& p, const std::array<double, 2>& uv) {
