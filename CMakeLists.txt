@@ -30,6 +30,7 @@ include(FindRatsimMujoco)
 add_subdirectory(slam)
 add_subdirectory(sim)
 add_subdirectory(worlds)
+add_subdirectory(scenarios)
 add_subdirectory(tools)
 
 # Always on, so `ctest -L benchmark` works in a build without the unit tests too.
