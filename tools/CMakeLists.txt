@@ -10,7 +10,7 @@ add_library(ratsim_cli
   cli/world_setups.cpp
 )
 target_include_directories(ratsim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ratsim_cli PUBLIC ratslam ratslam_io ratsim::sim ratsim::worlds opencv_imgcodecs opencv_videoio
+target_link_libraries(ratsim_cli PUBLIC ratslam ratslam_io ratsim::sim ratsim::worlds ratsim::scenarios opencv_imgcodecs opencv_videoio
                                         fmt::fmt nlohmann_json::nlohmann_json)
 ratsim_target_options(ratsim_cli)
 

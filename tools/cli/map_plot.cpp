@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -10,43 +9,6 @@
 #include <opencv2/imgproc.hpp>
 
 namespace ratsim {
-
-std::array<double, 2> Similarity2::Apply(double x, double y) const {
-  const double c = scale * std::cos(angle_rad), s = scale * std::sin(angle_rad);
-  return {c * x - s * y + tx, s * x + c * y + ty};
-}
-
-Similarity2 FitSimilarity(const std::vector<std::array<double, 2>>& a,
-                          const std::vector<std::array<double, 2>>& b) {
-  Similarity2 out;
-  const size_t n = std::min(a.size(), b.size());
-  if (n < 2) return out;
-  // As complex numbers, b - mean_b = z (a - mean_a) with z = s e^{i angle}: least squares gives
-  // z = sum conj(a') b' / sum |a'|^2.
-  std::complex<double> ma, mb;
-  for (size_t i = 0; i < n; ++i) {
-    ma += std::complex<double>(a[i][0], a[i][1]);
-    mb += std::complex<double>(b[i][0], b[i][1]);
-  }
-  ma /= double(n);
-  mb /= double(n);
-  std::complex<double> num;
-  double den = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const std::complex<double> pa = std::complex<double>(a[i][0], a[i][1]) - ma;
-    const std::complex<double> pb = std::complex<double>(b[i][0], b[i][1]) - mb;
-    num += std::conj(pa) * pb;
-    den += std::norm(pa);
-  }
-  if (den < 1e-12 || std::abs(num) < 1e-12) return out;
-  const std::complex<double> z = num / den;
-  out.scale = std::abs(z);
-  out.angle_rad = std::arg(z);
-  const std::complex<double> t = mb - z * ma;
-  out.tx = t.real();
-  out.ty = t.imag();
-  return out;
-}
 
 void DrawExperienceMap(const ratslam::ExperienceMap& map, const Similarity2& align,
                        const std::vector<std::array<double, 2>>& truth,
