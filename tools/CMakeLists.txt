@@ -6,6 +6,7 @@ add_library(ratsim_cli
   cli/render.cpp
   cli/replay.cpp
   cli/run_folder.cpp
+  cli/run_recorder.cpp
   cli/sequence.cpp
   cli/world_setups.cpp
 )

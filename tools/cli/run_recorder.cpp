@@ -1,0 +1,175 @@
+#include "cli/run_recorder.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "cli/map_plot.h"
+#include "ratslam/sad.h"
+
+namespace ratsim {
+namespace {
+
+using nlohmann::json;
+
+// Shortest round-trip representation, the same bytes on every run.
+std::string Num(double v) {
+  if (std::isnan(v)) return "nan";
+  return fmt::format("{}", v);
+}
+
+const char* kFramesHeader =
+    "frame,timestamp_s,image,corrupted,frame_difference,vo_valid,vo_translation_m,"
+    "vo_rotation_rad,odometry_translation_m,odometry_rotation_rad,external_odometry,template_id,"
+    "template_learnt,template_score,template_threshold,best_template_id,shift_x_px,shift_y_px,"
+    "pc_x,pc_y,pc_th,experience_id,experience_created,map_x_m,map_y_m,map_th_rad,templates,"
+    "experiences,links,gt_x_m,gt_y_m,gt_yaw_rad,recall_error_m";
+
+std::string FrameRow(const ratslam::FrameResult& r, const std::string& image,
+                     const std::optional<PlanarTruth>& gt, double recall_error) {
+  return fmt::format(
+      "{},{},{},{:d},{},{:d},{},{},{},{},{:d},{},{:d},{},{},{},{},{},{},{},{},{},{:d},{},{},{},{},{},{},"
+      "{},{},{},{}",
+      r.frame, Num(r.timestamp_s), image, r.corrupted, Num(r.frame_difference), r.vo_valid,
+      Num(r.vo.translation_m), Num(r.vo.rotation_rad), Num(r.odometry.translation_m),
+      Num(r.odometry.rotation_rad), r.external_odometry, r.view.id, r.view.learnt,
+      Num(r.view.score), Num(r.view.threshold), r.view.best_id, r.view.shift_x_px,
+      r.view.shift_y_px, Num(r.pose_cells.x), Num(r.pose_cells.y), Num(r.pose_cells.th),
+      r.experience_id, r.experience_created, Num(r.map_x_m), Num(r.map_y_m), Num(r.map_th_rad),
+      r.templates, r.experiences, r.links, gt ? Num(gt->x_m) : "", gt ? Num(gt->y_m) : "",
+      gt ? Num(gt->yaw_rad) : "", std::isnan(recall_error) ? "" : Num(recall_error));
+}
+
+// TUM line for a planar pose.
+std::string TumLine(double t, double x, double y, double yaw) {
+  return fmt::format("{} {} {} 0 0 0 {} {}\n", Num(t), Num(x), Num(y), Num(std::sin(yaw / 2)),
+                     Num(std::cos(yaw / 2)));
+}
+
+json MapJson(const ratslam::ExperienceMap& map) {
+  json exps = json::array();
+  for (int i = 0; i < map.size(); ++i) {
+    const auto& e = map.experience(i);
+    exps.push_back({{"id", i}, {"x_m", e.x_m}, {"y_m", e.y_m}, {"th_rad", e.th_rad},
+                    {"template_id", e.template_id},
+                    {"pose_cells", {e.pose_cells.x, e.pose_cells.y, e.pose_cells.th}}});
+  }
+  json links = json::array();
+  for (const auto& l : map.links()) {
+    links.push_back({{"from", l.from}, {"to", l.to}, {"distance_m", l.distance_m},
+                     {"heading_rad", l.heading_rad}, {"facing_rad", l.facing_rad}});
+  }
+  return {{"experiences", exps}, {"links", links}, {"current", map.current()}};
+}
+
+}  // namespace
+
+RunRecorder::RunRecorder(const RunFolder& folder, double tolerance_m,
+                         std::vector<std::string> extra_columns)
+    : folder_(folder), tolerance_m_(tolerance_m), extra_columns_(extra_columns.size()) {
+  frames_.open(folder / "frames.csv", std::ios::binary);
+  trajectory_.open(folder / "trajectory.txt", std::ios::binary);
+  frames_ << kFramesHeader;
+  for (const auto& c : extra_columns) frames_ << "," << c;
+  frames_ << "\n";
+  trajectory_ << "# timestamp tx ty tz qx qy qz qw (experience-map estimate)\n";
+}
+
+void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
+                      const std::optional<PlanarTruth>& gt, const std::vector<std::string>& extra) {
+  if (extra.size() != extra_columns_) throw std::logic_error("RunRecorder: extra column count");
+  double recall_error = std::nan("");
+  corrupted_ += r.corrupted;
+  if (!r.corrupted && r.view.learnt) {
+    ++learnt_;
+    if (gt) learnt_at_[r.view.id] = {gt->x_m, gt->y_m};
+  } else if (!r.corrupted) {
+    ++recalled_;
+    auto it = learnt_at_.find(r.view.id);
+    if (gt && it != learnt_at_.end()) {
+      recall_error = std::hypot(gt->x_m - it->second[0], gt->y_m - it->second[1]);
+      error_sum_ += recall_error;
+      (recall_error <= tolerance_m_ ? tp_ : fp_) += 1;
+    }
+  }
+  if (gt) {
+    truth_path_.push_back({gt->x_m, gt->y_m});
+    if (r.experience_created) exp_truth_[r.experience_id] = {gt->x_m, gt->y_m};
+    if (!truth_file_.is_open()) {
+      truth_file_.open(folder_ / "groundtruth.txt", std::ios::binary);
+      truth_file_ << "# timestamp tx ty tz qx qy qz qw (ground truth, planar)\n";
+    }
+    truth_file_ << TumLine(r.timestamp_s, gt->x_m, gt->y_m, gt->yaw_rad);
+  }
+  frames_ << FrameRow(r, image, gt, recall_error);
+  for (const auto& v : extra) frames_ << "," << v;
+  frames_ << "\n";
+  trajectory_ << TumLine(r.timestamp_s, r.map_x_m, r.map_y_m, r.map_th_rad);
+  ++n_;
+}
+
+json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_state,
+                         double elapsed_s) {
+  frames_.close();
+  trajectory_.close();
+  if (truth_file_.is_open()) truth_file_.close();
+  if (!frames_ || !trajectory_ || !truth_file_.good()) {
+    throw std::runtime_error("cannot write frames.csv / trajectory.txt / groundtruth.txt");
+  }
+  const auto& map = pipeline.experience_map();
+  WriteTextFile(folder_ / "experience_map.json", MapJson(map).dump(1) + "\n");
+  // Experiences are placed on the ground truth by the similarity that best maps their final
+  // (relaxed) map positions onto where the vehicle truly was when each was made.
+  std::vector<std::array<double, 2>> exp_map_pts, exp_truth_pts;
+  for (const auto& [id, where] : exp_truth_) {
+    exp_map_pts.push_back({map.experience(id).x_m, map.experience(id).y_m});
+    exp_truth_pts.push_back(where);
+  }
+  const Similarity2 align = FitSimilarity(exp_map_pts, exp_truth_pts);
+  DrawExperienceMap(map, align, truth_path_, folder_ / "experience_map.png");
+  if (save_state) {
+    std::ofstream state(folder_ / "map_state.bin", std::ios::binary);
+    pipeline.Save(state);
+    state.close();
+    if (!state) throw std::runtime_error("cannot write map_state.bin");
+  }
+  s["frames"] = n_;
+  s["corrupted_frames"] = corrupted_;
+  s["templates_learnt"] = learnt_;
+  s["frames_recalled"] = recalled_;
+  s["templates"] = pipeline.templates().size();
+  s["experiences"] = map.size();
+  s["links"] = map.links().size();
+  s["sad_kernel"] = ratslam::SadKernelName();
+  const bool truth = !truth_path_.empty();
+  if (truth) {
+    json e;
+    e["tolerance_m"] = tolerance_m_;
+    e["recalls_true"] = tp_;
+    e["recalls_false"] = fp_;
+    e["recall_precision"] = tp_ + fp_ > 0 ? json(double(tp_) / double(tp_ + fp_)) : json(nullptr);
+    e["mean_recall_error_m"] = tp_ + fp_ > 0 ? json(error_sum_ / double(tp_ + fp_)) : json(nullptr);
+    e["map_alignment"] = {{"scale", align.scale}, {"angle_rad", align.angle_rad}};
+    s["evaluation"] = e;
+  }
+  const double fps = elapsed_s > 0 ? static_cast<double>(n_) / elapsed_s : 0.0;
+  // Timing varies run to run; it is kept apart so every other byte is reproducible.
+  const json timing = {{"elapsed_s", elapsed_s}, {"frames_per_s", fps}};
+  WriteTextFile(folder_ / "summary.json", s.dump(2) + "\n");
+  WriteTextFile(folder_ / "timing.json", timing.dump(2) + "\n");
+  std::string text = fmt::format(
+      "frames {}  corrupted {}  templates learnt {}  frames recalled {}  experiences {}  links {}\n",
+      n_, corrupted_, learnt_, recalled_, map.size(), map.links().size());
+  if (truth && tp_ + fp_ > 0) {
+    text += fmt::format("recalls within {} m of where the template was learnt: {}/{} ({:.1f} %), "
+                        "mean recall error {:.2f} m\n",
+                        tolerance_m_, tp_, tp_ + fp_, 100.0 * double(tp_) / double(tp_ + fp_),
+                        error_sum_ / double(tp_ + fp_));
+  }
+  text += fmt::format("{:.1f} frames/s\n", fps);
+  WriteTextFile(folder_ / "summary.txt", text);
+  s["text"] = text;
+  return s;
+}
+
+}  // namespace ratsim
