@@ -5,6 +5,7 @@ add_library(ratsim_cli
   cli/progress.cpp
   cli/render.cpp
   cli/replay.cpp
+  cli/run.cpp
   cli/run_folder.cpp
   cli/run_recorder.cpp
   cli/sequence.cpp

@@ -2,11 +2,14 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 
 #include "cli/errors.h"
 #include "cli/render.h"
+#include "cli/run.h"
 #include "cli/replay.h"
 #include "cli/run_folder.h"
 #include "ratslam/io/params_json.h"
@@ -15,6 +18,9 @@
 namespace {
 
 namespace fs = std::filesystem;
+
+std::atomic<bool> g_stop{false};
+void OnInterrupt(int) { g_stop = true; }
 
 std::string JoinArgs(int argc, char** argv) {
   std::string s = "ratsim";
@@ -68,6 +74,26 @@ int main(int argc, char** argv) {
   sample->add_option("--out", sample_out, "folder to write")->required();
   sample->add_option("--seed", so.seed, "random seed")->default_val(1);
   sample->add_option("--laps", so.laps, "laps of the route")->default_val(2)->check(CLI::Range(1, 100));
+
+  // run
+  ratsim::RunOptions rno;
+  std::string run_out;
+  auto* run = app.add_subcommand(
+      "run", "Simulate a world and run RatSLAM on it live (default: the quadrotor over the park)");
+  run->add_option("--world", rno.world, "park, suburb, lab or campus")->default_val("park");
+  run->add_option("--out", run_out, "run folder to write (replaced if it holds an earlier run)")
+      ->required();
+  run->add_option("--seed", rno.seed, "world, route, fault and noise seed")->default_val(1);
+  run->add_option("--variant", rno.variant, "world variant (suburb: day1, weeks_later)");
+  run->add_option("--duration", rno.duration_s, "simulated seconds once under way")->default_val(180);
+  run->add_option("--camera", rno.camera, "camera for templates and VO (default: the first)");
+  run->add_flag("--wheel-odometry", rno.wheel_odometry,
+                "use the simulator's (noisy) odometry instead of visual odometry");
+  run->add_option("--preset", rno.preset, "aerial or road (default: by world)");
+  run->add_option("--set", rno.overrides, "override one parameter: group.field=value (repeatable)");
+  run->add_option("--tolerance", rno.tolerance_m, "recall tolerance, metres (default: the world's)");
+  run->add_option("--max-frames", rno.max_frames, "stop after N simulated frames")->default_val(-1);
+  run->add_flag("--quiet", rno.quiet, "no progress bar");
 
   // render
   ratsim::RenderOptions rdo;
@@ -124,6 +150,14 @@ int main(int argc, char** argv) {
       const auto summary = ratsim::RunReplay(ro, folder);
       folder.Commit();
       std::cout << summary["text"].get<std::string>() << "run folder: " << out << "\n";
+    } else if (*run) {
+      rno.command_line = JoinArgs(argc, argv);
+      rno.stop = &g_stop;
+      std::signal(SIGINT, OnInterrupt);  // Ctrl-C: finish the frame, write what was done
+      ratsim::RunFolder folder(run_out);
+      const auto summary = ratsim::RunLive(rno, folder);
+      folder.Commit();
+      std::cout << summary["text"].get<std::string>() << "run folder: " << run_out << "\n";
     } else if (*render) {
       ratsim::RunFolder folder(render_out);
       const auto r = ratsim::RunRender(rdo, folder);

@@ -101,6 +101,8 @@ class Simulation {
   // t_s. Odometry of that frame covers the whole gap.
   void AdvanceTo(double t_s);
   double time_s() const;
+  // When the next frame will be taken.
+  double next_frame_time_s() const { return next_frame_s_; }
   const World& world() const { return *world_; }
   World& world() { return *world_; }
   const RoutePlan& plan() const;
