@@ -86,7 +86,15 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   WriteTextFile(folder / "params.json", ratslam::ToJson(params).dump(2) + "\n");
 
   // 2. Frame loop, streaming per-frame rows.
-  RunRecorder recorder(folder, o.tolerance_m);
+  // Seed 000's rule by default (5 m, heading ignored); --tolerance sets the distance.
+  scenarios::EvaluationConfig evaluation = scenarios::AerialConfig();
+  evaluation.er_distance_m = evaluation.pr_distance_m = o.tolerance_m;
+  // A recording does not say where its laps begin: a place counts as revisited when the truth
+  // path has gone at least four tolerances away since, and a loop closure needs 10 s between.
+  evaluation.revisit_gap_s = 0;
+  evaluation.revisit_gap_path_m = 4 * o.tolerance_m;
+  evaluation.loop_gap_s = 10;
+  RunRecorder recorder(folder, evaluation);
   // A frame further than this from every ground-truth sample has no ground truth (GPS-like
   // truth at 1 Hz still interpolates).
   constexpr double kMaxTruthGapS = 1.0;

@@ -47,8 +47,13 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
   ratslam::Pipeline pipeline(params);
   WriteTextFile(folder / "params.json", ratslam::ToJson(params).dump(2) + "\n");
 
+  // The seeds' evaluation rules for the kind of world, at the world's place tolerance.
+  scenarios::EvaluationConfig evaluation = o.world == "suburb" ? scenarios::RoadConfig()
+                                           : o.world == "park"   ? scenarios::AerialConfig()
+                                                                 : scenarios::IndoorConfig();
   const double tolerance = o.tolerance_m > 0 ? o.tolerance_m : setup.route.place_tolerance_m;
-  RunRecorder recorder(folder, tolerance, {"lap", "camera_fault", "lights_on", "events"});
+  evaluation.er_distance_m = evaluation.pr_distance_m = tolerance;
+  RunRecorder recorder(folder, evaluation, {"lap", "camera_fault", "lights_on", "events"});
   sim::Simulation simulation(setup.simulation);
   simulation.AdvanceTo(setup.settle_s);
   const double end_s = setup.settle_s + o.duration_s;
@@ -90,7 +95,8 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
     for (const auto& e : f.active_events) events += (events.empty() ? "" : ";") + e;
     recorder.Add(r, fmt::format("{}#{}", c.name, f.index),
                  PlanarTruth{f.vehicle.x_m, f.vehicle.y_m, f.vehicle.yaw_rad},
-                 {std::to_string(f.lap), sim::FrameFaultName(c.fault), f.lights_on ? "1" : "0", events});
+                 {std::to_string(f.lap), sim::FrameFaultName(c.fault), f.lights_on ? "1" : "0", events},
+                 static_cast<int>(f.lap));
   }
   progress.Finish();
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -64,9 +64,12 @@ json MapJson(const ratslam::ExperienceMap& map) {
 
 }  // namespace
 
-RunRecorder::RunRecorder(const RunFolder& folder, double tolerance_m,
+RunRecorder::RunRecorder(const RunFolder& folder, const scenarios::EvaluationConfig& evaluation,
                          std::vector<std::string> extra_columns)
-    : folder_(folder), tolerance_m_(tolerance_m), extra_columns_(extra_columns.size()) {
+    : folder_(folder),
+      evaluation_(evaluation),
+      tolerance_m_(evaluation.er_distance_m),
+      extra_columns_(extra_columns.size()) {
   frames_.open(folder / "frames.csv", std::ios::binary);
   trajectory_.open(folder / "trajectory.txt", std::ios::binary);
   frames_ << kFramesHeader;
@@ -76,8 +79,18 @@ RunRecorder::RunRecorder(const RunFolder& folder, double tolerance_m,
 }
 
 void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
-                      const std::optional<PlanarTruth>& gt, const std::vector<std::string>& extra) {
+                      const std::optional<PlanarTruth>& gt, const std::vector<std::string>& extra,
+                      int pass) {
   if (extra.size() != extra_columns_) throw std::logic_error("RunRecorder: extra column count");
+  std::optional<scenarios::TruthPose> truth;
+  if (gt) truth = scenarios::TruthPose{gt->x_m, gt->y_m, gt->yaw_rad};
+  records_.push_back(scenarios::ToFrameRecord(r, truth, pass));
+  if (r.experience_created) {
+    if (created_frames_.size() <= static_cast<size_t>(r.experience_id)) {
+      created_frames_.resize(static_cast<size_t>(r.experience_id) + 1, -1);
+    }
+    created_frames_[static_cast<size_t>(r.experience_id)] = r.frame;
+  }
   double recall_error = std::nan("");
   corrupted_ += r.corrupted;
   if (!r.corrupted && r.view.learnt) {
@@ -152,6 +165,12 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
     e["map_alignment"] = {{"scale", align.scale}, {"angle_rad", align.angle_rad}};
     s["evaluation"] = e;
   }
+  // The seeds' evaluation against the ground truth (docs/evaluation.md).
+  std::optional<scenarios::EvaluationResult> metrics;
+  if (truth) {
+    metrics = scenarios::Evaluate(records_, scenarios::ToMapRecord(map, created_frames_), evaluation_);
+    WriteTextFile(folder_ / "metrics.json", scenarios::ToJson(*metrics).dump(2) + "\n");
+  }
   const double fps = elapsed_s > 0 ? static_cast<double>(n_) / elapsed_s : 0.0;
   // Timing varies run to run; it is kept apart so every other byte is reproducible.
   const json timing = {{"elapsed_s", elapsed_s}, {"frames_per_s", fps}};
@@ -165,6 +184,15 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
                         "mean recall error {:.2f} m\n",
                         tolerance_m_, tp_, tp_ + fp_, 100.0 * double(tp_) / double(tp_ + fp_),
                         error_sum_ / double(tp_ + fp_));
+  }
+  if (metrics) {
+    const auto& pr = metrics->precision_recall.counts;
+    text += fmt::format(
+        "precision {:.3f}  recall {:.3f} (seed 001 rule, {:g} m / {:g} deg); loop-closure recall "
+        "{:.3f}; map error {:.2f} m RMS after alignment (metrics.json)\n",
+        pr.precision(), pr.recall(), evaluation_.pr_distance_m,
+        evaluation_.pr_heading_rad * 180 / M_PI, metrics->loop_closure.recall,
+        metrics->map ? metrics->map->rms_error_m : std::nan(""));
   }
   text += fmt::format("{:.1f} frames/s\n", fps);
   WriteTextFile(folder_ / "summary.txt", text);

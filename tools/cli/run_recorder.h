@@ -15,6 +15,7 @@
 
 #include "cli/run_folder.h"
 #include "ratslam/pipeline.h"
+#include "ratsim/scenarios/evaluation.h"
 
 namespace ratsim {
 
@@ -24,12 +25,16 @@ struct PlanarTruth {
 
 class RunRecorder {
  public:
-  // extra_columns are appended to frames.csv (values given per frame to Add).
-  RunRecorder(const RunFolder& folder, double tolerance_m,
+  // extra_columns are appended to frames.csv (values given per frame to Add). With ground truth,
+  // Finish() also writes metrics.json: the seeds' evaluation (scenarios/evaluation.h) with
+  // `evaluation`, whose er_distance_m is the recall tolerance of frames.csv and the summary.
+  RunRecorder(const RunFolder& folder, const scenarios::EvaluationConfig& evaluation,
               std::vector<std::string> extra_columns = {});
 
+  // pass: the lap or traversal the frame belongs to, < 0 if unknown.
   void Add(const ratslam::FrameResult& r, const std::string& image,
-           const std::optional<PlanarTruth>& truth, const std::vector<std::string>& extra = {});
+           const std::optional<PlanarTruth>& truth, const std::vector<std::string>& extra = {},
+           int pass = -1);
   std::int64_t frames() const { return n_; }
 
   // Closes the streams and writes the map, the state and the summary; `summary` holds the
@@ -40,7 +45,10 @@ class RunRecorder {
 
  private:
   const RunFolder& folder_;
+  scenarios::EvaluationConfig evaluation_;
   double tolerance_m_;
+  std::vector<scenarios::FrameRecord> records_;
+  std::vector<std::int64_t> created_frames_;  // per experience id
   size_t extra_columns_;
   std::ofstream frames_, trajectory_, truth_file_;
   std::map<int, std::array<double, 2>> learnt_at_;  // where each template was first learnt

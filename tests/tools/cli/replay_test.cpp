@@ -39,20 +39,26 @@ nlohmann::json RunTo(const ReplayOptions& o, const fs::path& out) {
 
 TEST(Replay, WritesRunFolderAndRecallsOnRepeat) {
   ScratchDir d;
-  testing::WriteSlidingSequence(d / "img", 80, 40);
-  WriteTruth(d / "gt.txt", 80, 40, 10);
+  // Two 12 s passes over a 12 m strip.
+  testing::WriteSlidingSequence(d / "img", 240, 120);
+  WriteTruth(d / "gt.txt", 240, 120, 10);
   ReplayOptions o = Options(d);
   o.groundtruth = d / "gt.txt";
+  o.tolerance_m = 1.0;
   const auto s = RunTo(o, d / "run");
   for (const char* f : {"frames.csv", "trajectory.txt", "params.json", "experience_map.json",
                         "experience_map.png", "summary.json", "summary.txt", "timing.json",
-                        "map_state.bin"}) {
+                        "map_state.bin", "metrics.json", "groundtruth.txt"}) {
     EXPECT_TRUE(fs::exists(d / "run" / f)) << f;
   }
-  EXPECT_EQ(s["frames"], 80);
+  // The seeds' evaluation: the second pass recalls the first (loop closures), precisely.
+  const auto metrics = nlohmann::json::parse(ReadFile(d / "run" / "metrics.json"));
+  EXPECT_GT(metrics["precision_recall"]["precision"].get<double>(), 0.9);
+  EXPECT_GT(metrics["loop_closure"]["recall"].get<double>(), 0.5);
+  EXPECT_EQ(s["frames"], 240);
   // Second pass over the same views: most frames recall, and recall the right place.
-  EXPECT_GT(s["frames_recalled"].get<int>(), 30);
-  EXPECT_LT(s["templates_learnt"].get<int>(), 50);
+  EXPECT_GT(s["frames_recalled"].get<int>(), 100);
+  EXPECT_LT(s["templates_learnt"].get<int>(), 140);
   EXPECT_GT(s["evaluation"]["recall_precision"].get<double>(), 0.9);
   // frames.csv: a header and one row per frame, each with the header's column count.
   std::ifstream csv(d / "run" / "frames.csv");
@@ -64,7 +70,7 @@ TEST(Replay, WritesRunFolderAndRecallsOnRepeat) {
     ++rows;
     EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns) << line;
   }
-  EXPECT_EQ(rows, 80);
+  EXPECT_EQ(rows, 240);
   // Effective parameters are written out in full.
   const auto params = nlohmann::json::parse(ReadFile(d / "run" / "params.json"));
   EXPECT_TRUE(params["templates"].contains("default_threshold"));
