@@ -1,4 +1,1 @@
-add_executable(scenarios_test evaluation_test.cpp)
-target_link_libraries(scenarios_test PRIVATE ratsim::scenarios GTest::gtest_main)
-ratsim_target_options(scenarios_test)
-gtest_discover_tests(scenarios_test PROPERTIES LABELS unit)
+ratsim_unit_test(scenarios_test SOURCES evaluation_test.cpp LIBS ratsim::scenarios)

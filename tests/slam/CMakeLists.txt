@@ -1,22 +1,8 @@
 # Unit tests of the ratslam library, one executable per module, mirroring slam/src.
-
-function(ratslam_unit_test name source)
-  add_executable(${name} ${source} ${ARGN})
-  target_link_libraries(${name} PRIVATE ratsim::ratslam GTest::gtest_main)
-  ratsim_target_options(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
-endfunction()
-
-ratslam_unit_test(pose_cells_test pose_cells_test.cpp)
-ratslam_unit_test(view_templates_test view_templates_test.cpp)
-ratslam_unit_test(visual_odometry_test visual_odometry_test.cpp)
-ratslam_unit_test(experience_map_test experience_map_test.cpp)
-ratslam_unit_test(pipeline_test pipeline_test.cpp)
-ratslam_unit_test(sad_test sad_test.cpp)
-ratslam_unit_test(params_test params_test.cpp)
-
-ratslam_unit_test(params_json_test io/params_json_test.cpp)
-target_link_libraries(params_json_test PRIVATE ratsim::ratslam_io)
+foreach(module pose_cells view_templates visual_odometry experience_map pipeline sad params)
+  ratsim_unit_test(${module}_test SOURCES ${module}_test.cpp LIBS ratsim::ratslam)
+endforeach()
+ratsim_unit_test(params_json_test SOURCES io/params_json_test.cpp LIBS ratsim::ratslam_io)
 
 # The SAD kernel is chosen once per process; run the SAD tests again with each slower kernel
 # forced, so every code path is compared with the scalar reference on this CPU.
