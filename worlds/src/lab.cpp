@@ -93,7 +93,7 @@ void LabBuilder::Walls(const Tiles& t) {
     Collide(c, h, 0);
   };
   const double T = 0.2;
-  // South wall with the doorway (x 2.5 - 3.6, 2.1 m high) into the corridor stub.
+  // South wall with the doorway (x 2.5 - 3.6, 2.1 m high) into the short corridor.
   wall(-T, 2.5, -T, 0, 0, kCeiling);
   wall(3.6, kW + T, -T, 0, 0, kCeiling);
   const Vec3 lintel_c = {3.05, -0.1, (2.1 + kCeiling) / 2}, lintel_h = {0.55, 0.1, (kCeiling - 2.1) / 2};
@@ -101,13 +101,13 @@ void LabBuilder::Walls(const Tiles& t) {
   wall(-T, kW + T, kH, kH + T, 0, kCeiling);  // north
   wall(-T, 0, 0, kH, 0, kCeiling);            // west
   wall(kW, kW + T, 0, kH, 0, kCeiling);       // east
-  // Corridor stub behind the doorway: x 0.8 - 6.0, y -2.2 - -0.2.
+  // Short corridor behind the doorway: x 0.8 - 6.0, y -2.2 - -0.2.
   wall(0.6, 0.8, -2.4, -T, 0, kCeiling);
   wall(6.0, 6.2, -2.4, -T, 0, kCeiling);
   wall(0.6, 6.2, -2.4, -2.2, 0, kCeiling);
-  const Wall stub{0.8, -2.2, 1, 0, 0, 1};
-  OnWall(stub, 2.2, 0, 1.0, 2.1, 0.05, Stretch(t.door2), Stretch(t.wood), false);
-  OnWall(stub, 4.0, 1.2, 0.6, 0.85, 0.01, Stretch(t.posters[9]), Stretch(t.plain), false);
+  const Wall corridor{0.8, -2.2, 1, 0, 0, 1};
+  OnWall(corridor, 2.2, 0, 1.0, 2.1, 0.05, Stretch(t.door2), Stretch(t.wood), false);
+  OnWall(corridor, 4.0, 1.2, 0.6, 0.85, 0.01, Stretch(t.posters[9]), Stretch(t.plain), false);
   // Door frame of the doorway.
   const FaceTex frame = Stretch(t.metal);
   mesh_.AddBox({2.47, -0.1, 1.05}, {0.04, 0.13, 1.05}, 0, frame, frame);

@@ -1,6 +1,6 @@
 // The laboratory world (seed 002's first experiment): a 16 x 11 m lab with rows of identical
 // desks and chairs, bookshelves, lockers, cabinets, a lab bench, posters of distinct grey levels,
-// a whiteboard, blinds, a doorway into a corridor stub, six switchable ceiling lights with
+// a whiteboard, blinds, a doorway into a short corridor, six switchable ceiling lights with
 // emissive panels, a green exit sign and a dim emergency light. Static scenery is merged into
 // three mesh geoms over one generated texture atlas; invisible boxes (geom group 4) carry the
 // collisions. The route is a rounded rectangle (about 36 m) around the desk block.
