@@ -132,9 +132,15 @@ Simulation::Simulation(const SimulationConfig& config) : config_(config) {
                               : nullptr);
     last_delivered_.emplace_back();
   }
-  if (config_.laser) laser_ = std::make_unique<Laser>(*world_, SensorMount::Site(*world_, "laser"), *config_.laser);
+  if (config_.laser) {
+    laser_ = std::make_unique<Laser>(*world_, SensorMount::Site(*world_, "laser"), *config_.laser);
+    laser_angles_ = LaserAngles(*laser_);
+  }
   if (config_.sonar) {
     sonar_ = std::make_unique<Sonar>(*world_, SensorMount::Site(*world_, "sonar_ring"), *config_.sonar);
+    for (const SonarTransducer& t : sonar_->config().transducers) {
+      sonar_angles_.push_back(t.yaw_deg * M_PI / 180);
+    }
   }
   if (config_.radio) {
     RadioLinkConfig rc = *config_.radio;
@@ -287,38 +293,39 @@ SensorFrame Simulation::Next() {
     f.cameras.push_back(std::move(c));
   }
 
-  // 6. Range sensors.
-  if (laser_) {
+  // 6. Range sensors: the ideal scan, then noise; nothing at all while scripted silent.
+  auto sample = [&](const char* name, const char* site, double max_range_m,
+                    const std::vector<double>& angles, auto read) {
     RangeSample r;
-    r.name = "laser";
-    r.max_range_m = laser_->config().max_range_m;
-    r.pose = Truth(world_->SiteId("laser"), true);
-    r.angles_rad = LaserAngles(*laser_);
-    if (is_silent("laser")) {
-      r.silent = true;
-    } else {
-      LaserScan scan = laser_->Scan(*world_);
-      ApplyLaserNoise(config_.laser_noise, r.max_range_m, &scan, noise_rng_);
-      r.ranges_m = scan.ranges_m;
-      for (RangeStatus s : scan.status) r.no_return.push_back(s == RangeStatus::kNoReturn);
+    r.name = name;
+    r.max_range_m = max_range_m;
+    r.pose = Truth(world_->SiteId(site), true);
+    r.angles_rad = angles;
+    r.silent = is_silent(name);
+    if (!r.silent) {
+      std::vector<RangeStatus> status;
+      read(&r.ranges_m, &status);
+      for (RangeStatus st : status) r.no_return.push_back(st == RangeStatus::kNoReturn);
     }
     f.ranges.push_back(std::move(r));
+  };
+  if (laser_) {
+    sample("laser", "laser", laser_->config().max_range_m, laser_angles_,
+           [&](std::vector<double>* ranges, std::vector<RangeStatus>* status) {
+             LaserScan scan = laser_->Scan(*world_);
+             ApplyLaserNoise(config_.laser_noise, laser_->config().max_range_m, &scan, noise_rng_);
+             *ranges = std::move(scan.ranges_m);
+             *status = std::move(scan.status);
+           });
   }
   if (sonar_) {
-    RangeSample r;
-    r.name = "sonar";
-    r.max_range_m = sonar_->config().max_range_m;
-    r.pose = Truth(world_->SiteId("sonar_ring"), true);
-    for (const SonarTransducer& t : sonar_->config().transducers) r.angles_rad.push_back(t.yaw_deg * M_PI / 180);
-    if (is_silent("sonar")) {
-      r.silent = true;
-    } else {
-      SonarReading reading = sonar_->Read(*world_);
-      ApplySonarNoise(config_.sonar_noise, r.max_range_m, &reading, noise_rng_);
-      r.ranges_m = reading.ranges_m;
-      for (RangeStatus s : reading.status) r.no_return.push_back(s == RangeStatus::kNoReturn);
-    }
-    f.ranges.push_back(std::move(r));
+    sample("sonar", "sonar_ring", sonar_->config().max_range_m, sonar_angles_,
+           [&](std::vector<double>* ranges, std::vector<RangeStatus>* status) {
+             SonarReading reading = sonar_->Read(*world_);
+             ApplySonarNoise(config_.sonar_noise, sonar_->config().max_range_m, &reading, noise_rng_);
+             *ranges = std::move(reading.ranges_m);
+             *status = std::move(reading.status);
+           });
   }
 
   // 7. Restore the world's light and the next frame time (variable rate for video links).

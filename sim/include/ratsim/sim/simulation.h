@@ -123,6 +123,7 @@ class Simulation {
   std::vector<cv::Mat> last_delivered_;
   std::unique_ptr<Laser> laser_;
   std::unique_ptr<Sonar> sonar_;
+  std::vector<double> laser_angles_, sonar_angles_;  // for RangeSample::angles_rad
   std::unique_ptr<RadioLink> link_;
   std::unique_ptr<WheelOdometry> wheels_;
   Lighting lighting_;  // as loaded, restored around events
