@@ -68,7 +68,6 @@ RunRecorder::RunRecorder(const RunFolder& folder, const scenarios::EvaluationCon
                          std::vector<std::string> extra_columns)
     : folder_(folder),
       evaluation_(evaluation),
-      tolerance_m_(evaluation.er_distance_m),
       extra_columns_(extra_columns.size()) {
   frames_.open(folder / "frames.csv", std::ios::binary);
   trajectory_.open(folder / "trajectory.txt", std::ios::binary);
@@ -102,7 +101,7 @@ void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
     if (gt && it != learnt_at_.end()) {
       recall_error = std::hypot(gt->x_m - it->second[0], gt->y_m - it->second[1]);
       error_sum_ += recall_error;
-      (recall_error <= tolerance_m_ ? tp_ : fp_) += 1;
+      (recall_error <= evaluation_.er_distance_m ? tp_ : fp_) += 1;
     }
   }
   if (gt) {
@@ -157,7 +156,7 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
   const bool truth = !truth_path_.empty();
   if (truth) {
     json e;
-    e["tolerance_m"] = tolerance_m_;
+    e["tolerance_m"] = evaluation_.er_distance_m;
     e["recalls_true"] = tp_;
     e["recalls_false"] = fp_;
     e["recall_precision"] = tp_ + fp_ > 0 ? json(double(tp_) / double(tp_ + fp_)) : json(nullptr);
@@ -182,7 +181,7 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
   if (truth && tp_ + fp_ > 0) {
     text += fmt::format("recalls within {} m of where the template was learnt: {}/{} ({:.1f} %), "
                         "mean recall error {:.2f} m\n",
-                        tolerance_m_, tp_, tp_ + fp_, 100.0 * double(tp_) / double(tp_ + fp_),
+                        evaluation_.er_distance_m, tp_, tp_ + fp_, 100.0 * double(tp_) / double(tp_ + fp_),
                         error_sum_ / double(tp_ + fp_));
   }
   if (metrics) {

@@ -46,7 +46,6 @@ class RunRecorder {
  private:
   const RunFolder& folder_;
   scenarios::EvaluationConfig evaluation_;
-  double tolerance_m_;
   std::vector<scenarios::FrameRecord> records_;
   std::vector<std::int64_t> created_frames_;  // per experience id
   size_t extra_columns_;
