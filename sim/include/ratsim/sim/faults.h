@@ -115,4 +115,13 @@ struct OdometryNoiseConfig {
 void ApplyOdometryNoise(const OdometryNoiseConfig& config, double* translation_m,
                         double* rotation_rad, std::mt19937_64& rng);
 
+// A MEMS-grade IMU (continuous-time densities as in Kalibr / EuRoC's sensor.yaml): white noise
+// per sample sigma = density * sqrt(rate); biases random walks, sigma = random_walk / sqrt(rate).
+struct ImuNoiseConfig {
+  double gyro_noise_density = 1.7e-4;      // rad/s/sqrt(Hz)  (EuRoC ADIS16448 figures)
+  double gyro_random_walk = 1.9e-5;        // rad/s^2/sqrt(Hz)
+  double accel_noise_density = 2.0e-3;     // m/s^2/sqrt(Hz)
+  double accel_random_walk = 3.0e-3;       // m/s^3/sqrt(Hz)
+};
+
 }  // namespace ratsim::sim

@@ -3,6 +3,7 @@
 // recorded stream can be read back without the simulator.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -58,6 +59,16 @@ struct OdometrySample {
   double rotation_rad = 0;   // positive = left (CCW)
 };
 
+// One inertial measurement at the vehicle's "imu" site, axes of that site (x forward, y left, z up).
+// The accelerometer reports specific force (gravity included: +9.81 m/s^2 on z at rest).
+struct ImuSample {
+  double time_s = 0;
+  std::array<double, 3> gyro_rad_per_s{};   // with noise and bias
+  std::array<double, 3> accel_m_per_s2{};   // with noise and bias
+  std::array<double, 3> true_gyro_rad_per_s{};
+  std::array<double, 3> true_accel_m_per_s2{};
+};
+
 struct SensorFrame {
   std::int64_t index = 0;
   double time_s = 0;
@@ -68,6 +79,9 @@ struct SensorFrame {
   std::vector<RangeSample> ranges;
   std::optional<OdometrySample> odometry;       // noisy (what a robot would report)
   std::optional<OdometrySample> true_odometry;  // exact, for evaluation
+  // IMU samples taken since the previous frame (time_s in (previous frame, this frame]), when
+  // SimulationConfig::imu_rate_hz > 0.
+  std::vector<ImuSample> imu;
   bool lights_on = true;
   double light_gain = 1;
   std::vector<std::string> active_events;  // names of the scheduled events in force

@@ -83,6 +83,8 @@ struct SimulationConfig {
   SonarNoiseConfig sonar_noise;
   bool odometry = true;
   OdometryNoiseConfig odometry_noise;
+  double imu_rate_hz = 0;  // IMU samples per second at the vehicle's "imu" site; 0: none
+  ImuNoiseConfig imu_noise;
   std::optional<RadioLinkConfig> radio;  // base station from the world's site "base_station" if any
   FrameFaultRates degradations;          // mix of degradations a bad link causes
   std::vector<Event> events;
