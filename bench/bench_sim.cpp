@@ -9,7 +9,7 @@
 #include <map>
 #include <memory>
 
-#include "cli/world_setups.h"
+#include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/range_sensors.h"
 #include "ratsim/sim/renderer.h"
 #include "ratsim/sim/simulation.h"
@@ -29,7 +29,7 @@ Simulation& SimulationFor(const std::string& world, bool shadows) {
   static std::map<std::pair<std::string, bool>, std::unique_ptr<Simulation>> cache;
   auto& slot = cache[{world, shadows}];
   if (!slot) {
-    ratsim::WorldSetup s = ratsim::DefaultWorldSetup(world, 1, AssetDir() / world);
+    ratsim::scenarios::WorldSetup s = ratsim::scenarios::DefaultWorldSetup(world, 1, AssetDir() / world);
     s.simulation.render.shadows = shadows;
     slot = std::make_unique<Simulation>(s.simulation);
     slot->AdvanceTo(s.settle_s);

@@ -9,7 +9,6 @@ add_library(ratsim_cli
   cli/run_folder.cpp
   cli/run_recorder.cpp
   cli/sequence.cpp
-  cli/world_setups.cpp
 )
 target_include_directories(ratsim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ratsim_cli PUBLIC ratslam ratslam_io ratsim::sim ratsim::worlds ratsim::scenarios opencv_imgcodecs opencv_videoio

@@ -77,22 +77,25 @@ int main(int argc, char** argv) {
 
   // run
   ratsim::RunOptions rno;
-  std::string run_out;
+  std::string run_out, run_scenario;
+  uint64_t run_seed = 0;
+  double run_duration = 0;
+  bool run_check = false;
   auto* run = app.add_subcommand(
-      "run", "Simulate a world and run RatSLAM on it live (default: the quadrotor over the park)");
-  run->add_option("--world", rno.world, "park, suburb, lab or campus")->default_val("park");
+      "run", "Simulate a scenario and run RatSLAM on it live (default: the built-in park flight)");
+  run->add_option("scenario", run_scenario, "scenario file (YAML, see docs/scenarios.md)");
+  run->add_option("--world", rno.world, "without a scenario file: the defaults of park, suburb, lab or campus");
   run->add_option("--out", run_out, "run folder to write (replaced if it holds an earlier run)")
       ->required();
-  run->add_option("--seed", rno.seed, "world, route, fault and noise seed")->default_val(1);
-  run->add_option("--variant", rno.variant, "world variant (suburb: day1, weeks_later)");
-  run->add_option("--duration", rno.duration_s, "simulated seconds once under way")->default_val(180);
-  run->add_option("--camera", rno.camera, "camera for templates and VO (default: the first)");
+  auto* seed_opt = run->add_option("--seed", run_seed, "random_seed: route variation, faults, noise");
+  auto* duration_opt =
+      run->add_option("--duration", run_duration, "simulated seconds once under way (replaces run.laps)");
+  run->add_option("--camera", rno.camera, "camera for templates and VO (default: the scenario's)");
   run->add_flag("--wheel-odometry", rno.wheel_odometry,
                 "use the simulator's (noisy) odometry instead of visual odometry");
-  run->add_option("--preset", rno.preset, "aerial or road (default: by world)");
-  run->add_option("--set", rno.overrides, "override one parameter: group.field=value (repeatable)");
-  run->add_option("--tolerance", rno.tolerance_m, "recall tolerance, metres (default: the world's)");
+  run->add_option("--set", rno.overrides, "override one slam parameter: group.field=value (repeatable)");
   run->add_option("--max-frames", rno.max_frames, "stop after N simulated frames")->default_val(-1);
+  run->add_flag("--check", run_check, "exit 1 when a bound of the scenario fails");
   run->add_flag("--quiet", rno.quiet, "no progress bar");
 
   // render
@@ -152,12 +155,16 @@ int main(int argc, char** argv) {
       std::cout << summary["text"].get<std::string>() << "run folder: " << out << "\n";
     } else if (*run) {
       rno.command_line = JoinArgs(argc, argv);
+      rno.scenario = run_scenario;
+      if (*seed_opt) rno.seed = run_seed;
+      if (*duration_opt) rno.duration_s = run_duration;
       rno.stop = &g_stop;
       std::signal(SIGINT, OnInterrupt);  // Ctrl-C: finish the frame, write what was done
       ratsim::RunFolder folder(run_out);
       const auto summary = ratsim::RunLive(rno, folder);
       folder.Commit();
       std::cout << summary["text"].get<std::string>() << "run folder: " << run_out << "\n";
+      if (run_check && !summary["bounds_pass"].get<bool>()) return 1;
     } else if (*render) {
       ratsim::RunFolder folder(render_out);
       const auto r = ratsim::RunRender(rdo, folder);

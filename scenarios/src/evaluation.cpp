@@ -148,6 +148,7 @@ Confusion Classify(const std::vector<FrameRecord>& frames, const EvaluationConfi
     const FrameRecord& f = frames[i];
     const bool revisit = revisits.Query(int(i));
     if (f.template_id >= 0 && f.learnt) learnt_at.emplace(f.template_id, int(i));
+    if (!f.scored) continue;
     if (!Usable(f) || f.template_id < 0) {
       ++c.skipped;
       continue;
@@ -287,7 +288,7 @@ ErrorRecallResult EvaluateErrorRecall(const std::vector<FrameRecord>& frames,
   for (const auto& f : frames) {
     if (f.template_id < 0) continue;
     seen[f.template_id] = true;
-    if (f.learnt || !Usable(f)) continue;
+    if (f.learnt || !Usable(f) || !f.scored) continue;
     recalls[f.template_id].push_back({f.truth->x_m, f.truth->y_m});
   }
   out.templates = int64_t(seen.size());
@@ -327,7 +328,7 @@ LoopClosureResult EvaluateLoopClosure(const std::vector<FrameRecord>& frames,
     const FrameRecord& f = frames[i];
     const bool revisit = revisits.Query(int(i));
     if (f.template_id >= 0 && f.learnt) learnt_at.emplace(f.template_id, int(i));
-    if (!revisit || !Usable(f) || f.template_id < 0) continue;
+    if (!f.scored || !revisit || !Usable(f) || f.template_id < 0) continue;
     ++out.revisit_frames;
     if (f.learnt) continue;
     const auto it = learnt_at.find(f.template_id);

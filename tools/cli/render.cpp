@@ -10,7 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cli/errors.h"
-#include "cli/world_setups.h"
+#include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/depth_picture.h"
 
 namespace ratsim {
@@ -62,7 +62,12 @@ cv::Mat RangePicture(const sim::SensorFrame& f, int size_px) {
 
 nlohmann::json RunRender(const RenderOptions& o, const RunFolder& folder) {
   const fs::path assets = folder / "assets";
-  WorldSetup setup = DefaultWorldSetup(o.world, o.seed, assets, o.variant);
+  scenarios::WorldSetup setup;
+  try {
+    setup = scenarios::DefaultWorldSetup(o.world, o.seed, assets, o.variant);
+  } catch (const scenarios::ScenarioError& e) {
+    throw InputError(e.what());
+  }
   setup.simulation.render.shadows = o.shadows;
   // A sample of what the cameras see: no link losses or degradations.
   setup.simulation.radio.reset();

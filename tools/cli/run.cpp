@@ -8,113 +8,197 @@
 #include "cli/errors.h"
 #include "cli/progress.h"
 #include "cli/run_recorder.h"
-#include "cli/world_setups.h"
 #include "ratslam/io/params_json.h"
+#include "ratsim/scenarios/scenario_source.h"
 
 namespace ratsim {
+namespace {
 
 using nlohmann::json;
 
-json RunLive(const RunOptions& o, const RunFolder& folder) {
-  if (!(o.duration_s > 0) || !std::isfinite(o.duration_s)) {
-    throw InputError("--duration: must be a positive number of seconds");
-  }
-  WorldSetup setup = DefaultWorldSetup(o.world, o.seed, folder / "world", o.variant);
-  const std::vector<sim::CameraSpec> cams = setup.simulation.cameras;
-  size_t cam = 0;
-  if (!o.camera.empty()) {
-    while (cam < cams.size() && cams[cam].name != o.camera) ++cam;
-    if (cam == cams.size()) {
-      std::string known;
-      for (const auto& c : cams) known += (known.empty() ? "" : ", ") + c.name;
-      throw InputError("--camera " + o.camera + ": the " + o.world + " vehicle has " + known);
-    }
-  }
-
-  // Only the camera slam uses is rendered (a live run records nothing else).
-  const sim::CameraSpec used = cams[cam];
-  setup.simulation.cameras = {used};
-  cam = 0;
-
-  const std::string preset = !o.preset.empty() ? o.preset : (o.world == "suburb" ? "road" : "aerial");
-  ratslam::PipelineParams params;
+template <class F>
+auto AsInput(F&& f) -> decltype(f()) {
   try {
-    params = ratslam::PresetByName(preset);
-    for (const auto& s : o.overrides) ratslam::ApplyOverride(s, &params);
-  } catch (const std::invalid_argument& e) {
+    return f();
+  } catch (const scenarios::ScenarioError& e) {
     throw InputError(e.what());
   }
-  ratslam::Pipeline pipeline(params);
-  WriteTextFile(folder / "params.json", ratslam::ToJson(params).dump(2) + "\n");
+}
 
-  // The seeds' evaluation rules for the kind of world, at the world's place tolerance.
-  scenarios::EvaluationConfig evaluation = o.world == "suburb" ? scenarios::RoadConfig()
-                                           : o.world == "park"   ? scenarios::AerialConfig()
-                                                                 : scenarios::IndoorConfig();
-  const double tolerance = o.tolerance_m > 0 ? o.tolerance_m : setup.route.place_tolerance_m;
-  evaluation.er_distance_m = evaluation.pr_distance_m = tolerance;
-  RunRecorder recorder(folder, evaluation, {"lap", "camera_fault", "lights_on", "events"});
-  sim::Simulation simulation(setup.simulation);
-  simulation.AdvanceTo(setup.settle_s);
-  const double end_s = setup.settle_s + o.duration_s;
-  const int64_t expected = static_cast<int64_t>(o.duration_s * setup.simulation.frame_rate_hz);
-  Progress progress("run " + o.world, o.max_frames >= 0 ? std::min<int64_t>(o.max_frames, expected) : expected,
-                    o.quiet);
+// One stream fed into the pipeline: the scenario itself, or the one it runs `after`.
+struct Phase {
+  scenarios::Scenario scenario;
+  bool scored = true;
+};
+
+size_t CameraIndex(const scenarios::Scenario& s, const std::string& name) {
+  if (name.empty()) return 0;
+  for (size_t i = 0; i < s.simulation.cameras.size(); ++i) {
+    if (s.simulation.cameras[i].name == name) return i;
+  }
+  throw InputError("scenario " + s.name + " has no camera '" + name + "'");
+}
+
+}  // namespace
+
+scenarios::Scenario ResolveScenario(const RunOptions& o) {
+  scenarios::Scenario s;
+  if (!o.scenario.empty()) {
+    if (!o.world.empty()) throw InputError("give a scenario file or --world, not both");
+    s = AsInput([&] { return scenarios::LoadScenario(o.scenario); });
+  } else if (!o.world.empty()) {
+    s = AsInput([&] { return scenarios::WorldScenario(o.world); });
+  } else {
+    s = scenarios::DefaultScenario();
+  }
+  if (o.seed) s.random_seed = *o.seed;
+  if (o.duration_s) {
+    if (!(*o.duration_s > 0) || !std::isfinite(*o.duration_s)) {
+      throw InputError("--duration: must be a positive number of seconds");
+    }
+    s.duration_s = *o.duration_s;
+    s.laps = 0;
+  }
+  if (!o.camera.empty()) {
+    CameraIndex(s, o.camera);
+    s.slam.camera = o.camera;
+  }
+  if (o.wheel_odometry) {
+    if (!s.simulation.odometry) throw InputError("--wheel-odometry: the scenario has no odometry sensor");
+    s.slam.odometry = "wheel";
+  }
+  try {
+    for (const auto& a : o.overrides) ratslam::ApplyOverride(a, &s.slam.params);
+    ratslam::Validate(s.slam.params);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--set: ") + e.what());
+  }
+  return s;
+}
+
+json RunLive(const RunOptions& o, const RunFolder& folder) {
+  const scenarios::Scenario s = ResolveScenario(o);
+  std::vector<Phase> phases;
+  if (!s.after.empty()) {
+    scenarios::Scenario prior = AsInput([&] { return scenarios::LoadScenario(s.after); });
+    if (!prior.after.empty()) {
+      throw InputError(s.after.string() + ": after: a scenario run first cannot itself have 'after'");
+    }
+    phases.push_back({prior, false});
+  }
+  phases.push_back({s, true});
+  WriteTextFile(folder / "scenario.yaml", scenarios::EffectiveYaml(s));
+
+  ratslam::Pipeline pipeline(s.slam.params);
+  WriteTextFile(folder / "params.json", ratslam::ToJson(s.slam.params).dump(2) + "\n");
+  RunRecorder recorder(folder, s.evaluation, {"phase", "lap", "camera_fault", "lights_on", "events"});
+
+  const bool wheel = s.slam.odometry == "wheel";
   const auto start = std::chrono::steady_clock::now();
   int64_t simulated = 0, dropped = 0;
-  ratslam::Odometry pending;  // odometry of frames that never arrived, carried to the next one
   bool interrupted = false;
-  // Frames in [settle, settle + duration): half a time step of slack absorbs rounding in the
-  // physics clock.
-  const double slack_s = 0.5 * simulation.world().timestep_s();
-  while (simulation.next_frame_time_s() < end_s - slack_s &&
-         (o.max_frames < 0 || simulated < o.max_frames)) {
-    if (o.stop && o.stop->load()) {
-      interrupted = true;
-      break;
+  long pass_offset = 0;
+  double simulated_s = 0;
+  json phase_info = json::array();
+  for (size_t p = 0; p < phases.size() && !interrupted; ++p) {
+    const scenarios::Scenario& ps = phases[p].scenario;
+    const size_t cam = CameraIndex(ps, s.slam.camera.empty() ? "" : s.slam.camera);
+    scenarios::SimulatedSource source = AsInput([&] {
+      return scenarios::SimulatedSource(ps, folder / "world" / ps.name);
+    });
+    const int64_t expected = source.expected_frames();
+    Progress progress(fmt::format("run {}{}", ps.name, phases[p].scored ? "" : " (learning first)"),
+                      o.max_frames >= 0 ? std::min<int64_t>(o.max_frames, expected) : expected, o.quiet);
+    ratslam::Odometry pending;  // odometry of frames that never arrived, carried to the next one
+    long max_lap = 0;
+    int64_t phase_frames = 0;
+    while (o.max_frames < 0 || simulated < o.max_frames) {
+      if (o.stop && o.stop->load()) {
+        interrupted = true;
+        break;
+      }
+      std::optional<sim::SensorFrame> next = source.Next();
+      if (!next) break;
+      const sim::SensorFrame& f = *next;
+      ++simulated;
+      ++phase_frames;
+      progress.Update(phase_frames);
+      max_lap = std::max(max_lap, f.lap);
+      if (f.odometry) {
+        pending.translation_m += f.odometry->translation_m;
+        pending.rotation_rad += f.odometry->rotation_rad;
+      }
+      const sim::CameraSample& c = f.cameras.at(cam);
+      if (c.fault == sim::FrameFault::kDropped || c.bgr.empty()) {
+        ++dropped;
+        continue;
+      }
+      ratslam::FrameInput in;
+      in.timestamp_s = f.time_s;
+      in.image = c.bgr;
+      if (wheel) in.odometry = pending;
+      pending = {};
+      const ratslam::FrameResult r = pipeline.Process(in);
+      std::string events;
+      for (const auto& e : f.active_events) events += (events.empty() ? "" : ";") + e;
+      recorder.set_scored(phases[p].scored);
+      recorder.Add(r, fmt::format("{}#{}", c.name, f.index),
+                   PlanarTruth{f.vehicle.x_m, f.vehicle.y_m, f.vehicle.yaw_rad},
+                   {ps.name, std::to_string(f.lap), sim::FrameFaultName(c.fault), f.lights_on ? "1" : "0",
+                    events},
+                   static_cast<int>(pass_offset + f.lap));
     }
-    const sim::SensorFrame f = simulation.Next();
-    ++simulated;
-    progress.Update(simulated);
-    if (f.odometry) {
-      pending.translation_m += f.odometry->translation_m;
-      pending.rotation_rad += f.odometry->rotation_rad;
-    }
-    const sim::CameraSample& c = f.cameras[cam];
-    if (c.fault == sim::FrameFault::kDropped || c.bgr.empty()) {
-      ++dropped;
-      continue;
-    }
-    ratslam::FrameInput in;
-    in.timestamp_s = f.time_s;
-    in.image = c.bgr;
-    if (o.wheel_odometry) in.odometry = pending;
-    pending = {};
-    const ratslam::FrameResult r = pipeline.Process(in);
-    std::string events;
-    for (const auto& e : f.active_events) events += (events.empty() ? "" : ";") + e;
-    recorder.Add(r, fmt::format("{}#{}", c.name, f.index),
-                 PlanarTruth{f.vehicle.x_m, f.vehicle.y_m, f.vehicle.yaw_rad},
-                 {std::to_string(f.lap), sim::FrameFaultName(c.fault), f.lights_on ? "1" : "0", events},
-                 static_cast<int>(f.lap));
+    progress.Finish();
+    phase_info.push_back({{"scenario", ps.name}, {"scored", phases[p].scored}, {"frames", phase_frames},
+                          {"simulated_s", source.under_way_s()}, {"laps_started", max_lap + 1}});
+    simulated_s += source.under_way_s();
+    pass_offset += max_lap + 1;
   }
-  progress.Finish();
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (recorder.frames() == 0) throw std::runtime_error("no camera frame arrived");
 
-  json s;
-  s["world"] = o.world;
-  s["seed"] = o.seed;
-  s["variant"] = o.variant;
-  s["camera"] = cams[cam].name;
-  s["odometry"] = o.wheel_odometry ? "simulator" : "visual";
-  s["command"] = o.command_line;
-  s["preset"] = params.preset;
-  s["frames_simulated"] = simulated;
-  s["frames_dropped"] = dropped;
-  s["simulated_s"] = simulation.time_s() - setup.settle_s;
-  s["interrupted"] = interrupted;
-  json out = recorder.Finish(pipeline, s, /*save_state=*/true, elapsed);
+  json summary;
+  summary["scenario"] = s.name;
+  summary["scenario_file"] = s.source.string();
+  summary["world"] = s.world;
+  summary["world_variant"] = s.world_variant;
+  summary["world_seed"] = s.world_seed;
+  summary["random_seed"] = s.random_seed;
+  summary["camera"] = s.simulation.cameras[CameraIndex(s, s.slam.camera)].name;
+  summary["odometry"] = wheel ? "simulator" : "visual";
+  summary["command"] = o.command_line;
+  summary["preset"] = s.slam.params.preset;
+  summary["phases"] = phase_info;
+  summary["frames_simulated"] = simulated;
+  summary["frames_dropped"] = dropped;
+  summary["simulated_s"] = simulated_s;
+  summary["interrupted"] = interrupted;
+  json out = recorder.Finish(pipeline, summary, /*save_state=*/true, elapsed);
+
+  // The scenario's pass bounds against the metrics just written.
+  if (!s.bounds.empty()) {
+    const auto checks = scenarios::CheckBounds(s.bounds, recorder.metrics());
+    json list = json::array();
+    bool all = true;
+    std::string text;
+    for (const auto& c : checks) {
+      all = all && c.pass;
+      json b = {{"metric", c.bound.metric}, {"pass", c.pass}};
+      b["value"] = std::isnan(c.value) ? json(nullptr) : json(c.value);
+      if (c.bound.min > -1e300) b["min"] = c.bound.min;
+      if (c.bound.max < 1e300) b["max"] = c.bound.max;
+      list.push_back(b);
+      text += fmt::format("  {} {} = {:.4g}{}{}\n", c.pass ? "pass" : "FAIL", c.bound.metric, c.value,
+                          c.bound.min > -1e300 ? fmt::format("  (min {:g})", c.bound.min) : "",
+                          c.bound.max < 1e300 ? fmt::format("  (max {:g})", c.bound.max) : "");
+    }
+    WriteTextFile(folder / "bounds.json", json({{"pass", all}, {"bounds", list}}).dump(2) + "\n");
+    out["bounds_pass"] = all;
+    out["text"] = out["text"].get<std::string>() +
+                  fmt::format("bounds of {}: {}\n{}", s.name, all ? "all pass" : "FAILED", text);
+  } else {
+    out["bounds_pass"] = true;
+  }
   if (interrupted) out["text"] = "interrupted: " + out["text"].get<std::string>();
   return out;
 }

@@ -1,29 +1,31 @@
-// `ratsim run`: a world simulated live, its frames fed to the RatSLAM pipeline as they are
-// produced, the results written like a replay's plus the simulator's ground truth, faults and
-// light state per frame.
+// `ratsim run [SCENARIO]`: a scenario simulated live (or a recording of one replayed), its frames
+// fed to the RatSLAM pipeline as they come, the results written like a replay's plus the
+// effective scenario, the simulator's ground truth, faults and light state per frame, and the
+// scenario's pass bounds checked.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/run_folder.h"
+#include "ratsim/scenarios/scenario.h"
 
 namespace ratsim {
 
 struct RunOptions {
-  std::string world = "park";  // the built-in default: seed 000's quadrotor over the park
-  std::uint64_t seed = 1;
-  std::string variant;
-  double duration_s = 180;     // simulated flight / drive after the vehicle is under way
-  std::string camera;          // camera the templates and VO use; "": the setup's first
-  bool wheel_odometry = false; // feed the simulator's odometry instead of visual odometry
-  std::string preset;          // "": aerial for park, road for suburb, aerial otherwise
-  std::vector<std::string> overrides;  // group.field=value
-  double tolerance_m = -1;     // recall tolerance; < 0: the world's place tolerance
+  std::filesystem::path scenario;  // "": the built-in default (or --world's defaults)
+  std::string world;               // without a scenario file: that world's defaults
+  std::optional<std::uint64_t> seed;   // overrides random_seed
+  std::optional<double> duration_s;    // overrides run.duration_s (and clears run.laps)
+  std::string camera;                  // overrides slam.camera
+  bool wheel_odometry = false;         // slam.odometry = wheel
+  std::vector<std::string> overrides;  // slam parameters, group.field=value
   long long max_frames = -1;
   bool quiet = false;
   std::string command_line;
@@ -31,6 +33,11 @@ struct RunOptions {
   const std::atomic<bool>* stop = nullptr;
 };
 
+// The scenario the options describe (file or built-in, with the command line's overrides).
+// Throws InputError.
+scenarios::Scenario ResolveScenario(const RunOptions& options);
+
+// Returns the summary; summary["bounds_pass"] says whether every bound of the scenario held.
 nlohmann::json RunLive(const RunOptions& options, const RunFolder& folder);
 
 }  // namespace ratsim

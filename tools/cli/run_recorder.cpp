@@ -84,6 +84,7 @@ void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
   std::optional<scenarios::TruthPose> truth;
   if (gt) truth = scenarios::TruthPose{gt->x_m, gt->y_m, gt->yaw_rad};
   records_.push_back(scenarios::ToFrameRecord(r, truth, pass));
+  records_.back().scored = scored_;
   if (r.experience_created) {
     if (created_frames_.size() <= static_cast<size_t>(r.experience_id)) {
       created_frames_.resize(static_cast<size_t>(r.experience_id) + 1, -1);
@@ -118,6 +119,16 @@ void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
   frames_ << "\n";
   trajectory_ << TumLine(r.timestamp_s, r.map_x_m, r.map_y_m, r.map_th_rad);
   ++n_;
+}
+
+// Per-frame classes of the seeds' rules, known only once the whole run is seen.
+void RunRecorder::WriteFrameClasses(const scenarios::EvaluationResult& m) const {
+  std::string text = "frame,pr_class,er_class,scored\n";
+  for (size_t i = 0; i < records_.size(); ++i) {
+    text += fmt::format("{},{},{},{:d}\n", records_[i].frame, scenarios::ToString(m.precision_recall.frames[i]),
+                        scenarios::ToString(m.error_recall.frames[i]), records_[i].scored);
+  }
+  WriteTextFile(folder_ / "frame_classes.csv", text);
 }
 
 json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_state,
@@ -168,7 +179,9 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
   std::optional<scenarios::EvaluationResult> metrics;
   if (truth) {
     metrics = scenarios::Evaluate(records_, scenarios::ToMapRecord(map, created_frames_), evaluation_);
-    WriteTextFile(folder_ / "metrics.json", scenarios::ToJson(*metrics).dump(2) + "\n");
+    metrics_ = scenarios::ToJson(*metrics);
+    WriteTextFile(folder_ / "metrics.json", metrics_.dump(2) + "\n");
+    WriteFrameClasses(*metrics);
   }
   const double fps = elapsed_s > 0 ? static_cast<double>(n_) / elapsed_s : 0.0;
   // Timing varies run to run; it is kept apart so every other byte is reproducible.

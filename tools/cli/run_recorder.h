@@ -36,6 +36,10 @@ class RunRecorder {
            const std::optional<PlanarTruth>& truth, const std::vector<std::string>& extra = {},
            int pass = -1);
   std::int64_t frames() const { return n_; }
+  // Frames added from now on count as history only, not scored (scenarios::FrameRecord::scored).
+  void set_scored(bool scored) { scored_ = scored; }
+  // metrics.json as written by Finish() (null without ground truth).
+  const nlohmann::json& metrics() const { return metrics_; }
 
   // Closes the streams and writes the map, the state and the summary; `summary` holds the
   // caller's fields (input, command, ...) and gets the counts and evaluation added. Returns it
@@ -44,6 +48,8 @@ class RunRecorder {
                         double elapsed_s);
 
  private:
+  void WriteFrameClasses(const scenarios::EvaluationResult& metrics) const;
+
   const RunFolder& folder_;
   scenarios::EvaluationConfig evaluation_;
   std::vector<scenarios::FrameRecord> records_;
@@ -55,6 +61,8 @@ class RunRecorder {
   std::vector<std::array<double, 2>> truth_path_;
   std::int64_t n_ = 0, corrupted_ = 0, learnt_ = 0, recalled_ = 0, tp_ = 0, fp_ = 0;
   double error_sum_ = 0;
+  bool scored_ = true;
+  nlohmann::json metrics_;
 };
 
 }  // namespace ratsim

@@ -34,7 +34,7 @@ TEST(Run, LiveLabRunWritesEveryOutput) {
   const auto s = RunTo(Lab(3), d / "run");
   for (const char* f : {"frames.csv", "trajectory.txt", "groundtruth.txt", "params.json",
                         "experience_map.json", "experience_map.png", "summary.json",
-                        "summary.txt", "timing.json", "map_state.bin", "world/lab_1_atlas.png"}) {
+                        "summary.txt", "timing.json", "map_state.bin", "world/lab/lab_0_atlas.png", "scenario.yaml", "frame_classes.csv", "metrics.json"}) {
     EXPECT_TRUE(fs::exists(d / "run" / f)) << f;
   }
   EXPECT_EQ(s["frames_simulated"].get<int>(), 30);  // 3 s at 10 Hz
@@ -44,7 +44,7 @@ TEST(Run, LiveLabRunWritesEveryOutput) {
   std::ifstream csv(d / "run" / "frames.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_NE(header.find(",lap,camera_fault,lights_on,events"), std::string::npos) << header;
+  EXPECT_NE(header.find(",phase,lap,camera_fault,lights_on,events"), std::string::npos) << header;
   // Ground truth has one pose per processed frame (plus its comment line).
   const std::string gt = ReadFile(d / "run" / "groundtruth.txt");
   EXPECT_EQ(std::count(gt.begin(), gt.end(), '\n'), 31);

@@ -34,6 +34,10 @@ struct FrameRecord {
   bool learnt = false;             // the frame created template_id
   int pass = -1;                   // traversal index (lap); < 0: unknown
   int experience_id = -1;
+  // Unscored frames (an earlier run learnt into the same map, e.g. seed 001's day-1 drive before
+  // the weeks-later one) count as history, where templates were learnt and places visited, but
+  // are not classified themselves.
+  bool scored = true;
 };
 
 // From a pipeline result plus the frame's truth and pass.

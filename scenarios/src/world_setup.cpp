@@ -1,35 +1,54 @@
-#include "cli/world_setups.h"
+#include "ratsim/scenarios/world_setup.h"
 
 #include <algorithm>
-#include <stdexcept>
 
-#include "cli/errors.h"
+namespace ratsim::scenarios {
 
-namespace ratsim {
+namespace {
+
+void CheckWorld(const std::string& world) {
+  const auto names = worlds::WorldNames();
+  if (std::find(names.begin(), names.end(), world) != names.end()) return;
+  std::string known;
+  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+  throw ScenarioError("unknown world '" + world + "' (known: " + known + ")");
+}
+
+}  // namespace
+
+void AttachWorld(const std::string& world, std::uint64_t world_seed, const std::string& variant,
+                 const std::filesystem::path& asset_dir, sim::SimulationConfig* c) {
+  CheckWorld(world);
+  try {
+    c->world_mjcf = worlds::WorldMjcf(world, world_seed, asset_dir, {variant});
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(e.what());
+  }
+  c->world_name = world + ".xml";
+  c->on_load = [world, world_seed](sim::World& w) { worlds::FinishWorld(w, world, world_seed); };
+}
 
 WorldSetup DefaultWorldSetup(const std::string& world, std::uint64_t seed,
                              const std::filesystem::path& asset_dir, const std::string& variant) {
-  const auto names = worlds::WorldNames();
-  if (std::find(names.begin(), names.end(), world) == names.end()) {
-    std::string known;
-    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-    throw InputError("unknown world '" + world + "' (known: " + known + ")");
-  }
+  WorldSetup s = DefaultWorldSetup(world);
+  s.simulation.seed = seed;
+  AttachWorld(world, seed, variant, asset_dir, &s.simulation);
+  return s;
+}
+
+WorldSetup DefaultWorldSetup(const std::string& world, const std::string& route) {
+  CheckWorld(world);
   WorldSetup s;
   sim::SimulationConfig& c = s.simulation;
   try {
-    c.world_mjcf = worlds::WorldMjcf(world, seed, asset_dir, {variant});
+    s.route = route.empty() ? worlds::WorldRouteOf(world) : worlds::WorldRouteOf(world, route);
   } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
+    throw ScenarioError(e.what());
   }
-  c.world_name = world + ".xml";
-  c.on_load = [world, seed](sim::World& w) { worlds::FinishWorld(w, world, seed); };
-  s.route = worlds::WorldRouteOf(world);
   c.route = s.route.waypoints;
   c.route_options = s.route.options;
   c.variation = s.route.variation;
   c.speed_m_per_s = s.route.speed_m_per_s;
-  c.seed = seed;
   if (world == "park") {
     // Seed 000: forward and backward ~170 deg cameras at 240x200, ~12 fps and variable, frames
     // over a 5.8 GHz link to a base station.
@@ -83,4 +102,4 @@ WorldSetup DefaultWorldSetup(const std::string& world, std::uint64_t seed,
   return s;
 }
 
-}  // namespace ratsim
+}  // namespace ratsim::scenarios

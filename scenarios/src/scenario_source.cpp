@@ -1,0 +1,67 @@
+#include "ratsim/scenarios/scenario_source.h"
+
+#include <cmath>
+
+namespace ratsim::scenarios {
+namespace {
+
+const char* VehicleName(sim::VehicleKind k) {
+  switch (k) {
+    case sim::VehicleKind::kQuadrotor: return "quadrotor";
+    case sim::VehicleKind::kDiffDrive: return "diff_drive";
+    case sim::VehicleKind::kCar: return "car";
+  }
+  return "?";
+}
+
+}  // namespace
+
+SimulatedSource::SimulatedSource(const Scenario& scenario, const std::filesystem::path& asset_dir)
+    : scenario_(scenario) {
+  simulation_ = std::make_unique<sim::Simulation>(SimulationOf(scenario, asset_dir));
+  simulation_->AdvanceTo(scenario.settle_s);
+  const double inf = std::numeric_limits<double>::infinity();
+  end_s_ = scenario.duration_s > 0 ? scenario.settle_s + scenario.duration_s : inf;
+  const double lap_m = simulation_->plan().route().length_m();
+  end_distance_m_ = scenario.laps > 0 ? scenario.laps * lap_m : inf;
+  const double rate = scenario.simulation.frame_rate_hz;
+  double seconds = scenario.duration_s > 0 ? scenario.duration_s : inf;
+  const double speed = scenario.simulation.speed_m_per_s;
+  if (scenario.laps > 0 && speed > 0) seconds = std::min(seconds, end_distance_m_ / speed);
+  expected_ = std::isfinite(seconds) ? static_cast<std::int64_t>(seconds * rate) : 0;
+
+  info_.world = scenario.world;
+  info_.vehicle = VehicleName(scenario.simulation.vehicle);
+  info_.seed = scenario.random_seed;
+  info_.frame_rate_hz = rate;
+  info_.imu_rate_hz = scenario.simulation.imu_rate_hz;
+  info_.provenance = "scenario " + scenario.name;
+  for (const auto& c : scenario.simulation.cameras) {
+    sim::CameraInfo ci;
+    ci.name = c.name;
+    ci.width_px = c.width_px;
+    ci.height_px = c.height_px;
+    ci.depth = c.depth;
+    ci.radio_link = c.radio_link;
+    info_.cameras.push_back(ci);
+  }
+}
+
+double SimulatedSource::under_way_s() const { return simulation_->time_s() - scenario_.settle_s; }
+
+std::optional<sim::SensorFrame> SimulatedSource::Next() {
+  // Half a physics step of slack absorbs rounding in the physics clock.
+  const double slack_s = 0.5 * simulation_->world().timestep_s();
+  if (done_ || simulation_->next_frame_time_s() >= end_s_ - slack_s) {
+    done_ = true;
+    return std::nullopt;
+  }
+  sim::SensorFrame f = simulation_->Next();
+  if (f.route_distance_m >= end_distance_m_) {
+    done_ = true;
+    return std::nullopt;
+  }
+  return f;
+}
+
+}  // namespace ratsim::scenarios

@@ -1,0 +1,166 @@
+#include "ratsim/scenarios/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace ratsim::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Parses `text`, expects a ScenarioError whose message contains every fragment.
+void ExpectError(const std::string& text, std::initializer_list<const char*> fragments) {
+  try {
+    ParseScenario(text, "s.yaml");
+    ADD_FAILURE() << "no error for:\n" << text;
+  } catch (const ScenarioError& e) {
+    const std::string m = e.what();
+    for (const char* f : fragments) EXPECT_NE(m.find(f), std::string::npos) << "'" << f << "' not in: " << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << "one line: " << m;
+  }
+}
+
+TEST(Scenario, EffectiveYamlReadsBackToTheSameScenario) {
+  std::vector<Scenario> all = {DefaultScenario()};
+  for (const char* w : {"park", "suburb", "lab", "campus"}) all.push_back(WorldScenario(w));
+  for (const Scenario& s : all) {
+    const std::string once = EffectiveYaml(s);
+    const Scenario back = ParseScenario(once, s.name + ".yaml");
+    EXPECT_EQ(EffectiveYaml(back), once) << s.name;
+    EXPECT_EQ(back.simulation.cameras.size(), s.simulation.cameras.size());
+    EXPECT_EQ(back.simulation.laser.has_value(), s.simulation.laser.has_value());
+    EXPECT_EQ(back.simulation.radio.has_value(), s.simulation.radio.has_value());
+    EXPECT_EQ(back.simulation.route.size(), s.simulation.route.size());
+    // Numbers survive the text exactly (radians written as degrees included).
+    EXPECT_EQ(back.evaluation.pr_distance_m, s.evaluation.pr_distance_m);
+    EXPECT_NEAR(back.evaluation.pr_heading_rad, s.evaluation.pr_heading_rad, 1e-12);
+    EXPECT_EQ(back.slam.params.templates.default_threshold, s.slam.params.templates.default_threshold);
+  }
+}
+
+TEST(Scenario, AFileOverridesOnlyWhatItNames) {
+  const Scenario s = ParseScenario(R"(
+world: {name: lab, seed: 7}
+random_seed: 18446744073709551615
+run: {laps: 2}
+sensors:
+  cameras:
+    - {name: kinect, width_px: 320, height_px: 240}
+  sonar: {enabled: false}
+slam:
+  preset: aerial
+  params:
+    templates: {default_threshold: 0.05}
+bounds:
+  precision_recall.precision: {min: 0.9}
+)",
+                                   "lab_test.yaml");
+  const Scenario lab = WorldScenario("lab");
+  EXPECT_EQ(s.name, "lab_test");
+  EXPECT_EQ(s.world, "lab");
+  EXPECT_EQ(s.world_seed, 7u);
+  EXPECT_EQ(s.random_seed, 18446744073709551615ull);  // exact, not through a double
+  EXPECT_EQ(s.laps, 2);
+  ASSERT_EQ(s.simulation.cameras.size(), 1u);
+  // The kinect keeps the world's settings it does not override.
+  EXPECT_EQ(s.simulation.cameras[0].width_px, 320);
+  EXPECT_TRUE(s.simulation.cameras[0].depth);
+  EXPECT_EQ(s.simulation.cameras[0].fovy_deg, lab.simulation.cameras[0].fovy_deg);
+  EXPECT_FALSE(s.simulation.sonar.has_value());
+  EXPECT_TRUE(s.simulation.laser.has_value());
+  EXPECT_EQ(s.simulation.frame_rate_hz, lab.simulation.frame_rate_hz);
+  EXPECT_EQ(s.slam.params.templates.default_threshold, 0.05);
+  EXPECT_EQ(s.slam.params.templates.subframe_px, lab.slam.params.templates.subframe_px);
+  ASSERT_EQ(s.bounds.size(), 1u);
+  EXPECT_EQ(s.bounds[0].metric, "precision_recall.precision");
+  EXPECT_EQ(s.bounds[0].min, 0.9);
+}
+
+TEST(Scenario, EventsAreReadWithTheirTimes) {
+  const Scenario s = ParseScenario(R"(
+world: {name: lab}
+run: {duration_s: 60}
+events:
+  - {kind: lights_off, start: 2, end: 5, by_lap: true}
+  - {kind: frame_fault, target: snow, value: 0.5, start: 10}
+)",
+                                   "e.yaml");
+  ASSERT_EQ(s.simulation.events.size(), 2u);
+  EXPECT_EQ(s.simulation.events[0].kind, "lights_off");
+  EXPECT_TRUE(s.simulation.events[0].by_lap);
+  EXPECT_EQ(s.simulation.events[0].end, 5);
+  EXPECT_GE(s.simulation.events[1].end, 1e300);  // no end: for ever
+  EXPECT_NE(EffectiveYaml(s).find("end: .inf"), std::string::npos);
+}
+
+TEST(Scenario, BadInputNamesFileLineAndField) {
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nroute:\n  wayponts: []\n",
+              {"s.yaml:4:3", "route.wayponts", "unknown key"});
+  ExpectError("world: {name: lab}\nrun: {laps: lots}\n", {"s.yaml:2:13", "run.laps", "must be a number"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nsensors: {frame_rate_hz: -1}\n",
+              {"s.yaml:3", "sensors.frame_rate_hz", "out of range"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: .nan}\n", {"run.duration_s", "NaN"});
+  ExpectError("world: {name: atlantis}\nrun: {duration_s: 10}\n", {"s.yaml", "unknown world 'atlantis'"});
+  ExpectError("world: {name: lab}\n", {"run.duration_s or run.laps"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nslam:\n  params:\n    templates: {nonsense: 1}\n",
+              {"s.yaml:5", "templates.nonsense"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nslam: {preset: sea}\n", {"slam.preset", "'sea'"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nevents:\n  - {kind: earthquake}\n",
+              {"s.yaml:4", "events[0].kind", "earthquake"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nevents:\n  - {kind: frame_fault, target: fog}\n",
+              {"events[0].target", "fog"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nevents:\n  - {kind: lights_off, start: 5, end: 2}\n",
+              {"events[0]", "end must be after start"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nevents:\n  - {kind: silent, target: radar}\n",
+              {"events[0].target", "radar"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nslam: {camera: periscope}\n", {"slam.camera", "periscope"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nsensors:\n  cameras: [{name: a}, {name: a}]\n",
+              {"camera 'a' twice"});
+  ExpectError("world: {name: lab}\nrun: [1, 2\n", {"s.yaml:", "malformed YAML"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nbounds:\n  precision: {min: 1, max: 0}\n",
+              {"bounds.precision", "min is above max"});
+  ExpectError("world: {name: lab}\nrandom_seed: 1.5\nrun: {duration_s: 10}\n", {"random_seed", "whole number"});
+  ExpectError("- a\n- b\n", {"mapping"});
+}
+
+TEST(Scenario, LoadResolvesAfterNextToTheFileAndNamesMissingFiles) {
+  const fs::path dir = fs::temp_directory_path() / "ratsim_scenario_test";
+  fs::create_directories(dir);
+  {
+    std::ofstream f(dir / "second.yaml");
+    f << "world: {name: lab}\nrun: {duration_s: 10}\nafter: first.yaml\n";
+  }
+  const Scenario s = LoadScenario(dir / "second.yaml");
+  EXPECT_EQ(s.after, dir / "first.yaml");
+  EXPECT_EQ(s.source, dir / "second.yaml");
+  try {
+    LoadScenario(dir / "missing.yaml");
+    ADD_FAILURE();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.yaml"), std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Scenario, BoundsCheckMetricsByPath) {
+  const nlohmann::json metrics = {{"precision_recall", {{"precision", 0.97}, {"recall", nullptr}}},
+                                  {"map", {{"rms_error_m", 2.5}}}};
+  const std::vector<Bound> bounds = {{"precision_recall.precision", 0.95, 1e300},
+                                     {"map.rms_error_m", -1e300, 2.0},
+                                     {"precision_recall.recall", 0.5, 1e300},
+                                     {"loop_closure.recall", 0.5, 1e300}};
+  const auto c = CheckBounds(bounds, metrics);
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_TRUE(c[0].pass);
+  EXPECT_DOUBLE_EQ(c[0].value, 0.97);
+  EXPECT_FALSE(c[1].pass);  // above max
+  EXPECT_FALSE(c[2].pass);  // null
+  EXPECT_TRUE(std::isnan(c[2].value));
+  EXPECT_FALSE(c[3].pass);  // missing
+}
+
+}  // namespace
+}  // namespace ratsim::scenarios
