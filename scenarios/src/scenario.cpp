@@ -637,6 +637,21 @@ Scenario WorldDefaults(const std::string& world, const std::string& route) {
   s.simulation = setup.simulation;
   s.settle_s = setup.settle_s;
   s.slam.params = ratslam::PresetByName(world == "suburb" ? "road" : "aerial");
+  // Visual odometry calibrated to each world's camera (docs/scenarios.md, "Visual odometry"):
+  // the seeds' gains belong to their cameras. Yaw gains from the field of view per odometry
+  // pixel, speed gains from VO distance against true distance on the CI scenarios.
+  ratslam::VisualOdometryParams& vo = s.slam.params.odometry;
+  if (world == "park") {
+    vo.speed_gain_m_per_px = 0.136;
+  } else if (world == "suburb") {
+    vo.patch_a_center_y = 0.5;  // at 0.3 the yaw patch sees sky: no texture to track
+    vo.offset_range_px = 30;    // a car turning a corner shifts the image ~20 px per frame
+    vo.yaw_gain_deg_per_px = 0.2;
+    vo.speed_gain_m_per_px = 0.081;
+  } else {
+    vo.yaw_gain_deg_per_px = 0.24;  // 57 deg across 240 odometry pixels
+    vo.speed_gain_m_per_px = 0.076;
+  }
   s.evaluation = world == "suburb" ? RoadConfig() : world == "park" ? AerialConfig() : IndoorConfig();
   s.evaluation.er_distance_m = s.evaluation.pr_distance_m = setup.route.place_tolerance_m;
   return s;

@@ -1,2 +1,33 @@
 ratsim_unit_test(scenarios_test SOURCES evaluation_test.cpp LIBS ratsim::scenarios)
 ratsim_unit_test(scenario_file_test SOURCES scenario_test.cpp LIBS ratsim::scenarios)
+
+# Scenario regression tests (label `scenario`): each short scenario of scenarios/ci run end to end
+# against the bounds in its file. Stress tests (label `stress`): drops, darkness, noise frames and
+# silent sensors must not crash the run, produce NaN or break the bounds. One scenario also runs
+# twice to check bit-for-bit reproducibility.
+function(ratsim_scenario_test label file)
+  get_filename_component(name ${file} NAME_WE)
+  set(extra "")
+  if(ARGN)
+    set(extra ${ARGN})
+  endif()
+  add_test(NAME ${label}.${name}
+           COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim> -DSCENARIO=${file}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/${label}_${name} ${extra}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_scenario.cmake)
+  set_tests_properties(${label}.${name} PROPERTIES LABELS ${label} TIMEOUT 1200)
+endfunction()
+file(GLOB ci_scenarios CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/ci/*.yaml)
+foreach(f ${ci_scenarios})
+  ratsim_scenario_test(scenario ${f})
+endforeach()
+file(GLOB stress_scenarios CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/stress/*.yaml)
+foreach(f ${stress_scenarios})
+  ratsim_scenario_test(stress ${f})
+endforeach()
+add_test(NAME determinism.lab_noise_frames
+         COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
+                 -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/stress/lab_noise_frames.yaml
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/determinism -DTWICE=1
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_scenario.cmake)
+set_tests_properties(determinism.lab_noise_frames PROPERTIES LABELS "scenario;determinism" TIMEOUT 1200)

@@ -1,0 +1,41 @@
+# Runs one scenario end to end for ctest and checks what every run must satisfy.
+#   cmake -DRATSIM=exe -DSCENARIO=file.yaml -DOUT=dir [-DTWICE=1] -P run_scenario.cmake
+# - `ratsim run --check` exits non-zero when a bound of the scenario fails (or on any error);
+# - the experience-map trajectory holds no NaN or infinity;
+# - TWICE: a second run of the same scenario and seed gives identical bytes in every output
+#   except timing.json (wall-clock times).
+function(run_once out)
+  execute_process(COMMAND ${RATSIM} run ${SCENARIO} --check --quiet --out ${out}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+  message("${stdout}${stderr}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "ratsim run ${SCENARIO} exited with ${rc}")
+  endif()
+  file(READ ${out}/trajectory.txt traj)
+  string(TOLOWER "${traj}" traj)
+  string(FIND "${traj}" "nan" nan_at)
+  string(FIND "${traj}" "inf" inf_at)
+  if(NOT nan_at EQUAL -1 OR NOT inf_at EQUAL -1)
+    message(FATAL_ERROR "${out}/trajectory.txt holds NaN or infinity")
+  endif()
+endfunction()
+
+run_once(${OUT})
+if(TWICE)
+  file(REMOVE_RECURSE ${OUT}.first)
+  file(RENAME ${OUT} ${OUT}.first)
+  run_once(${OUT})
+  file(GLOB_RECURSE files RELATIVE ${OUT} ${OUT}/*)
+  list(LENGTH files n)
+  foreach(f ${files})
+    if(f STREQUAL "timing.json")
+      continue()
+    endif()
+    file(SHA256 ${OUT}/${f} a)
+    file(SHA256 ${OUT}.first/${f} b)
+    if(NOT a STREQUAL b)
+      message(FATAL_ERROR "not reproducible: ${f} differs between two runs of ${SCENARIO}")
+    endif()
+  endforeach()
+  message("identical bytes in ${n} files (timing.json aside)")
+endif()
