@@ -4,7 +4,10 @@ description: "Stress: snow, tearing, frozen and black frames in the lab"
 random_seed: 5
 world: {name: lab, seed: 0}
 run: {laps: 1.5}
-slam: {odometry: wheel}
+slam:
+  odometry: wheel
+  params:
+    templates: {default_threshold: 0.04}  # lab_short: precision 0.97 (0.84 at the aerial 0.06)
 events:
   - {kind: frame_fault, target: snow, value: 0.2}
   - {kind: frame_fault, target: tearing, value: 0.05}

@@ -4,7 +4,10 @@ description: "Stress: silent camera, laser and sonar in the lab"
 random_seed: 6
 world: {name: lab, seed: 0}
 run: {laps: 1.5}
-slam: {odometry: wheel}
+slam:
+  odometry: wheel
+  params:
+    templates: {default_threshold: 0.04}  # lab_short: precision 0.97 (0.84 at the aerial 0.06)
 events:
   - {kind: silent, target: kinect, start: 30, end: 45}
   - {kind: silent, target: laser, start: 20, end: 50}
