@@ -732,9 +732,10 @@ Scenario ParseScenario(const std::string& text, const std::string& source,
   // slam: preset first (it resets every parameter), then the listed parameters.
   if (const auto slam = r.Raw("slam")) {
     Reader g(*slam, "slam", source);
-    std::string preset = s.slam.params.preset;
+    // Only a preset the file names resets the parameters (the world's VO calibration too).
+    std::string preset;
     g.Choice("preset", preset, {"aerial", "road"});
-    s.slam.params = ratslam::PresetByName(preset);
+    if (!preset.empty()) s.slam.params = ratslam::PresetByName(preset);
     g.Field("camera", s.slam.camera);
     g.Choice("odometry", s.slam.odometry, {"visual", "wheel"});
     if (const auto p = g.Raw("params")) ApplySlamParams(*p, "slam.params", source, &s.slam.params);

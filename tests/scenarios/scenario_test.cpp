@@ -79,6 +79,17 @@ bounds:
   EXPECT_EQ(s.bounds[0].min, 0.9);
 }
 
+TEST(Scenario, SlamParamsKeepTheWorldsCalibrationUnlessAPresetIsNamed) {
+  const Scenario lab = WorldScenario("lab");
+  const Scenario kept = ParseScenario(
+      "world: {name: lab}\nrun: {laps: 1}\nslam:\n  params:\n    templates: {default_threshold: 0.04}\n", "k.yaml");
+  EXPECT_EQ(kept.slam.params.odometry.yaw_gain_deg_per_px, lab.slam.params.odometry.yaw_gain_deg_per_px);
+  EXPECT_EQ(kept.slam.params.templates.default_threshold, 0.04);
+  const Scenario reset = ParseScenario("world: {name: lab}\nrun: {laps: 1}\nslam: {preset: aerial}\n", "r.yaml");
+  EXPECT_EQ(reset.slam.params.odometry.yaw_gain_deg_per_px,
+            ratslam::PresetByName("aerial").odometry.yaw_gain_deg_per_px);
+}
+
 TEST(Scenario, EventsAreReadWithTheirTimes) {
   const Scenario s = ParseScenario(R"(
 world: {name: lab}

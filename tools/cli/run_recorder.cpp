@@ -206,9 +206,9 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
         evaluation_.pr_heading_rad * 180 / M_PI, metrics->loop_closure.recall,
         metrics->map ? metrics->map->rms_error_m : std::nan(""));
   }
-  text += fmt::format("{:.1f} frames/s\n", fps);
+  // The frame rate goes to the terminal, not into summary.txt (which is reproducible).
   WriteTextFile(folder_ / "summary.txt", text);
-  s["text"] = text;
+  s["text"] = text + fmt::format("{:.1f} frames/s\n", fps);
   return s;
 }
 
