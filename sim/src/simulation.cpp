@@ -73,6 +73,7 @@ Simulation::Simulation(const SimulationConfig& config) : config_(config) {
     if (e.kind == "frame_fault") FaultByName(e.target);
   }
   if (!(config_.frame_rate_hz > 0)) throw SimError("frame_rate_hz must be > 0");
+  if (!(config_.imu_rate_hz >= 0)) throw SimError("imu_rate_hz must be >= 0");
   if (config_.route.size() < 2) throw SimError("route: needs at least 2 waypoints");
 
   // Vehicle at the start of the route, facing along it.
@@ -150,10 +151,23 @@ Simulation::Simulation(const SimulationConfig& config) : config_(config) {
     }
     link_ = std::make_unique<RadioLink>(rc, MixSeed(config_.seed, 2));
   }
+  if (config_.imu_rate_hz > 0) {
+    // Several samples in one step would all be the same state.
+    const double physics_hz = 1.0 / world_->timestep_s();
+    if (config_.imu_rate_hz > physics_hz * (1 + 1e-9)) {
+      throw SimError("imu_rate_hz " + std::to_string(config_.imu_rate_hz) +
+                     " is above the physics rate (" + std::to_string(physics_hz) + " Hz)");
+    }
+    imu_site_ = world_->SiteId("imu");
+    imu_data_.reset(mj_makeData(world_->model()));
+    if (!imu_data_) throw SimError(config_.world_name + ": could not allocate the IMU's data");
+    next_imu_s_ = 1.0 / config_.imu_rate_hz;
+  }
   lighting_ = GetLighting(*world_);
   timing_rng_.seed(MixSeed(config_.seed, 3));
   noise_rng_.seed(MixSeed(config_.seed, 4));
   fault_rng_.seed(MixSeed(config_.seed, 5));
+  imu_rng_.seed(MixSeed(config_.seed, 6));
 }
 
 Simulation::~Simulation() = default;
@@ -165,20 +179,76 @@ TruthState Simulation::Truth(int id, bool site) const {
   return ToTruth(site ? SiteState(*world_, id) : BodyState(*world_, id));
 }
 
-void Simulation::AdvanceTo(double t_s) {
-  while (world_->time_s() + 0.5 * world_->timestep_s() < t_s) {
-    driver_->Update(*world_);
-    world_->Step();
+void Simulation::StepPhysics() {
+  driver_->Update(*world_);
+  world_->Step();
+  // The sample nearest to its nominal time: the first step ending at most half a step before it
+  // (a tie goes to the earlier step, whatever the rounding of the accumulated time).
+  if (imu_site_ >= 0 && world_->time_s() >= next_imu_s_ - (0.5 + 1e-6) * world_->timestep_s()) {
+    SampleImu();
+    ++imu_taken_;
+    next_imu_s_ = static_cast<double>(imu_taken_ + 1) / config_.imu_rate_hz;
   }
+}
+
+void Simulation::SampleImu() {
+  const mjModel* m = world_->model();
+  const mjData* d = world_->data();
+  const double dt = world_->timestep_s();
+  // mj_step computed the derived quantities before integrating, so the world's still describe
+  // the step's start: the site's world velocity then. The copy gets the step's end.
+  mjtNum before[6], after[6], local[6];
+  mj_objectVelocity(m, d, mjOBJ_SITE, imu_site_, before, 0);
+  mjData* e = imu_data_.get();
+  e->time = d->time;
+  mju_copy(e->qpos, d->qpos, m->nq);
+  mju_copy(e->qvel, d->qvel, m->nv);
+  mju_copy(e->mocap_pos, d->mocap_pos, 3 * m->nmocap);
+  mju_copy(e->mocap_quat, d->mocap_quat, 4 * m->nmocap);
+  mj_kinematics(m, e);
+  mj_comPos(m, e);
+  mj_comVel(m, e);
+  mj_objectVelocity(m, e, mjOBJ_SITE, imu_site_, after, 0);
+  mj_objectVelocity(m, e, mjOBJ_SITE, imu_site_, local, 1);
+  const mjtNum* r = e->site_xmat + 9 * imu_site_;  // world from site, row-major
+  // Specific force: the site's acceleration over the step (difference of its world velocity)
+  // minus gravity, in the site's axes at the step's end.
+  mjtNum force_world[3];
+  for (int k = 0; k < 3; ++k) force_world[k] = (after[3 + k] - before[3 + k]) / dt - m->opt.gravity[k];
+  ImuSample s;
+  s.time_s = world_->time_s();
+  for (int k = 0; k < 3; ++k) {
+    s.true_gyro_rad_per_s[k] = local[k];
+    s.true_accel_m_per_s2[k] =
+        r[k] * force_world[0] + r[3 + k] * force_world[1] + r[6 + k] * force_world[2];
+  }
+  // Discrete noise from the continuous densities: white sigma = density * sqrt(rate), bias
+  // steps sigma = random walk / sqrt(rate). Twelve draws per sample in a fixed order (gyro bias,
+  // gyro white, accel bias, accel white; x, y, z each), whatever the settings.
+  const ImuNoiseConfig& n = config_.imu_noise;
+  const double root_rate = std::sqrt(config_.imu_rate_hz);
+  auto measure = [&](const std::array<double, 3>& truth, double density, double walk,
+                     std::array<double, 3>* bias, std::array<double, 3>* out) {
+    for (int k = 0; k < 3; ++k) (*bias)[k] += walk / root_rate * Gaussian(imu_rng_);
+    for (int k = 0; k < 3; ++k) {
+      (*out)[k] = truth[k] + (*bias)[k] + density * root_rate * Gaussian(imu_rng_);
+    }
+  };
+  measure(s.true_gyro_rad_per_s, n.gyro_noise_density, n.gyro_random_walk, &gyro_bias_,
+          &s.gyro_rad_per_s);
+  measure(s.true_accel_m_per_s2, n.accel_noise_density, n.accel_random_walk, &accel_bias_,
+          &s.accel_m_per_s2);
+  pending_imu_.push_back(s);
+}
+
+void Simulation::AdvanceTo(double t_s) {
+  while (world_->time_s() + 0.5 * world_->timestep_s() < t_s) StepPhysics();
   next_frame_s_ = std::max(next_frame_s_, t_s);
 }
 
 SensorFrame Simulation::Next() {
   // 1. Physics up to the frame time; the driver acts through the actuators only.
-  while (world_->time_s() + 0.5 * world_->timestep_s() < next_frame_s_) {
-    driver_->Update(*world_);
-    world_->Step();
-  }
+  while (world_->time_s() + 0.5 * world_->timestep_s() < next_frame_s_) StepPhysics();
   RefreshKinematics(*world_);
 
   SensorFrame f;
@@ -187,6 +257,8 @@ SensorFrame Simulation::Next() {
   f.lap = driver_->status().lap;
   f.route_distance_m = driver_->status().distance_m;
   f.vehicle = Truth(vehicle_body_, false);
+  f.imu = std::move(pending_imu_);
+  pending_imu_.clear();
 
   // 2. Odometry since the previous frame: wheel encoders on the robot, else the true planar
   // motion; then noise.

@@ -235,7 +235,8 @@ VehicleMjcf DiffDriveMjcf(const DiffDriveSpec& s, const Pose& spawn_in) {
     // ARIA's sonar positions (Pioneer3dxFrontSonars) are relative to the centre of rotation,
     // the axle middle: the ring's frame sits there, at transducer height.
     << Mount("sonar_ring", 0, 0, 0.09, 0, 0, 0, false, "      ")
-    << Mount("kinect", 0.05, 0, 0.65, 0, 0, 0, true, "      ") << "    </body>\n";
+    << Mount("kinect", 0.05, 0, 0.65, 0, 0, 0, true, "      ")
+    << Mount("imu", 0, 0, 0, 0, 0, 0, false, "      ") << "    </body>\n";
   Xml a;
   for (const char* name : {"left", "right"}) {
     a << "    <velocity name=\"" << name << "_wheel_motor\" joint=\"" << name << "_wheel_joint\" kv=\""
@@ -279,7 +280,7 @@ VehicleMjcf CarMjcf(const CarSpec& s, const Pose& spawn) {
       << kGroup << " rgba=\"0.05 0.05 0.05 1\"/>\n";
   }
   b << Mount("windshield_camera", 0.55 * s.wheelbase_m, 0, 1.25, 0, 0, 0, true, "      ")
-    << "    </body>\n";
+    << Mount("imu", 0, 0, 0, 0, 0, 0, false, "      ") << "    </body>\n";
   const double kv_lin = s.mass_kg / s.servo_time_constant_s;
   const double kv_yaw = s.yaw_inertia_kg_m2 / s.servo_time_constant_s;
   Xml a;

@@ -311,8 +311,8 @@ TEST(VehicleMjcf, ModelsLoadWithNamedMountsAndOwnGeomGroup) {
   };
   const std::vector<Case> cases = {
       {QuadrotorMjcf(), {"camera_front", "camera_back", "imu", "rotor0"}, {"camera_front", "camera_back"}},
-      {DiffDriveMjcf(), {"laser", "kinect", "sonar_ring"}, {"kinect"}},
-      {CarMjcf(), {"windshield_camera"}, {"windshield_camera"}},
+      {DiffDriveMjcf(), {"laser", "kinect", "sonar_ring", "imu"}, {"kinect"}},
+      {CarMjcf(), {"windshield_camera", "imu"}, {"windshield_camera"}},
   };
   for (const Case& c : cases) {
     World w = World::FromString(EmbedVehicle(MinimalWorldMjcf(), c.v), c.v.root_body + ".xml");

@@ -61,8 +61,13 @@ struct OdometrySample {
 
 // One inertial measurement at the vehicle's "imu" site, axes of that site (x forward, y left, z up).
 // The accelerometer reports specific force (gravity included: +9.81 m/s^2 on z at rest).
+// Truth, taken after a physics step ending at time_s: the angular velocity of the state at
+// time_s, and the site's acceleration over that step (the difference of its world velocity
+// across the step, divided by the step) minus gravity, in the site's axes at time_s. At the
+// physics rate, composing the gyro samples reproduces the attitude and summing the specific
+// force (rotated, plus gravity) the velocity, to rounding.
 struct ImuSample {
-  double time_s = 0;
+  double time_s = 0;  // physics time of the sample (within half a step of its nominal time)
   std::array<double, 3> gyro_rad_per_s{};   // with noise and bias
   std::array<double, 3> accel_m_per_s2{};   // with noise and bias
   std::array<double, 3> true_gyro_rad_per_s{};

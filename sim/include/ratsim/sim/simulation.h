@@ -9,6 +9,7 @@
 // seeded from SimulationConfig::seed, so a config gives the same frames, bit for bit.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -20,6 +21,7 @@
 #include "ratsim/sim/controllers.h"
 #include "ratsim/sim/faults.h"
 #include "ratsim/sim/fisheye.h"
+#include "ratsim/sim/frame_source.h"
 #include "ratsim/sim/lights.h"
 #include "ratsim/sim/range_sensors.h"
 #include "ratsim/sim/renderer.h"
@@ -83,7 +85,9 @@ struct SimulationConfig {
   SonarNoiseConfig sonar_noise;
   bool odometry = true;
   OdometryNoiseConfig odometry_noise;
-  double imu_rate_hz = 0;  // IMU samples per second at the vehicle's "imu" site; 0: none
+  // IMU samples per second at the vehicle's "imu" site (at most the physics rate); 0: none.
+  // Each sample is the state after the physics step nearest its nominal time n / imu_rate_hz.
+  double imu_rate_hz = 0;
   ImuNoiseConfig imu_noise;
   std::optional<RadioLinkConfig> radio;  // base station from the world's site "base_station" if any
   FrameFaultRates degradations;          // mix of degradations a bad link causes
@@ -111,9 +115,14 @@ class Simulation {
   const SimulationConfig& config() const { return config_; }
   // The renderer the cameras use (null without cameras), e.g. for extra views of the world.
   Renderer* renderer() { return renderer_.get(); }
+  // What is fixed over the stream: camera intrinsics (as the renderer and fisheye rig draw),
+  // range sensor beams, rates, seed, vehicle. StreamInfo::provenance is left to the caller.
+  StreamInfo stream_info() const;
 
  private:
-  void ApplyEvents(const std::vector<const Event*>& active, SensorFrame* frame);
+  // One driver update and physics step, then an IMU sample if one is due.
+  void StepPhysics();
+  void SampleImu();
   TruthState Truth(int site_or_body, bool site) const;
 
   SimulationConfig config_;
@@ -136,6 +145,19 @@ class Simulation {
   bool have_last_truth_ = false;
   int vehicle_body_ = -1;
   std::vector<std::string> silent_;  // sensors silenced this frame
+  // IMU: site (-1 when off), own engine (so it changes no other draw), schedule, biases and the
+  // samples waiting for the next frame. The state after a step is evaluated in a data copy of
+  // its own: the drivers read the world's (one step old) derived quantities, which must not change.
+  struct DataDeleter {
+    void operator()(mjData* d) const { mj_deleteData(d); }
+  };
+  std::unique_ptr<mjData, DataDeleter> imu_data_;
+  int imu_site_ = -1;
+  std::mt19937_64 imu_rng_;
+  std::int64_t imu_taken_ = 0;
+  double next_imu_s_ = 0;
+  std::array<double, 3> gyro_bias_{}, accel_bias_{};
+  std::vector<ImuSample> pending_imu_;
 };
 
 // Laser beam / sonar transducer directions of a scan, for RangeSample::angles_rad.

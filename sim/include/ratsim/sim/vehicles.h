@@ -65,7 +65,8 @@ std::string MinimalWorldMjcf(double timestep_s = 0.002, double half_size_m = 100
 // drag torque, as on a real airframe.
 // Spawn z is the ground under the feet (the body origin is leg_height_m above it).
 // Names: body "quadrotor" (joint "quadrotor_root"), sites "rotor0".."rotor3", actuators
-// "thrust0".."thrust3", sites + cameras "camera_front", "camera_back", site "imu".
+// "thrust0".."thrust3", sites + cameras "camera_front", "camera_back", site "imu" (at the body
+// origin).
 struct QuadrotorSpec {
   double mass_kg = 0.8;
   std::array<double, 3> inertia_kg_m2{0.0060, 0.0060, 0.0110};
@@ -88,7 +89,7 @@ std::array<double, 3> QuadrotorRotor(const QuadrotorSpec& spec, int i);
 // Names: body "robot" (joint "robot_root"), bodies "left_wheel"/"right_wheel", joints
 // "left_wheel_joint"/"right_wheel_joint" (positive = rolling forward), actuators
 // "left_wheel_motor"/"right_wheel_motor" (ctrl = wheel speed, rad/s), sites "laser",
-// "sonar_ring", "kinect" (+ camera "kinect").
+// "sonar_ring", "kinect" (+ camera "kinect"), "imu" (at the body origin).
 struct DiffDriveSpec {
   double mass_kg = 9.0;
   double wheel_radius_m = 0.0975;
@@ -109,8 +110,8 @@ VehicleMjcf DiffDriveMjcf(const DiffDriveSpec& spec = {}, const Pose& spawn = {}
 // camera motion of a car on a flat road is planar with bicycle kinematics. The body stays at
 // its spawn height (flat roads), roll and pitch are zero, geoms do not collide.
 // Names: body "car", joints "car_x", "car_y", "car_yaw", actuators "car_vx", "car_vy",
-// "car_yaw_rate", site + camera "windshield_camera". Body origin: rear-axle centre at ground
-// level (spawn z).
+// "car_yaw_rate", site + camera "windshield_camera", site "imu" (at the body origin). Body
+// origin: rear-axle centre at ground level (spawn z).
 struct CarSpec {
   double mass_kg = 1500;
   double yaw_inertia_kg_m2 = 2500;
