@@ -73,6 +73,9 @@ std::string Pos(const Pose& p) {
 
 constexpr char kGroup[] = "group=\"3\"";
 
+// For bodies, type mjOBJ_XBODY: the body frame (origin and axes). mjOBJ_BODY would give the
+// centre of mass and the principal axes of inertia, which for the robot are turned away from its
+// x forward / z up (its yaw rate would show up on another axis).
 void FillVelocities(const World& world, int type, int id, FrameState& out) {
   double v[6];
   mj_objectVelocity(world.model(), world.data(), type, id, v, 1);  // local: [angular, linear]
@@ -103,7 +106,7 @@ FrameState BodyState(const World& world, int body_id) {
   FrameState s;
   s.pose = PoseFromRotation(d->xpos + 3 * body_id, d->xmat + 9 * body_id);
   for (int i = 0; i < 9; ++i) s.world_from_frame[i] = d->xmat[9 * body_id + i];
-  FillVelocities(world, mjOBJ_BODY, body_id, s);
+  FillVelocities(world, mjOBJ_XBODY, body_id, s);
   return s;
 }
 

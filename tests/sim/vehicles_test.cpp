@@ -373,6 +373,25 @@ TEST(VehicleMjcf, StateMatchesJointsAfterRefresh) {
               -std::sin(yaw) * vx + std::cos(yaw) * vy + w_z * 0.55 * 2.7, 1e-9);
 }
 
+TEST(VehicleMjcf, BodyVelocityIsOfTheBodyFrame) {
+  // The robot's centre of mass is off its origin and its principal axes of inertia are turned
+  // away from its body axes: the state must still be the origin's velocity in body axes, which
+  // for a free joint is qvel itself (world linear, body angular).
+  World w = World::FromString(EmbedVehicle(MinimalWorldMjcf(), DiffDriveMjcf()));
+  mjData* d = w.data();
+  d->ctrl[w.ActuatorId("left_wheel_motor")] = 2.0;
+  d->ctrl[w.ActuatorId("right_wheel_motor")] = 6.0;
+  for (int i = 0; i < 1000; ++i) w.Step();
+  RefreshKinematics(w);
+  const FrameState s = BodyState(w, w.BodyId("robot"));
+  const double* v = d->qvel + w.model()->jnt_dofadr[w.model()->body_jntadr[w.BodyId("robot")]];
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(s.linear_velocity_world_m_per_s[k], v[k], 1e-9) << k;
+    EXPECT_NEAR(s.angular_velocity_local_rad_per_s[k], v[3 + k], 1e-9) << k;
+  }
+  EXPECT_GT(s.angular_velocity_local_rad_per_s[2], 0.5);  // turning left, about body z
+}
+
 TEST(VehicleMjcf, EmbedNeedsWorldbody) {
   EXPECT_THROW(EmbedVehicle("<mujoco></mujoco>", CarMjcf()), SimError);
   const std::string s = EmbedVehicle(MinimalWorldMjcf(), CarMjcf());

@@ -24,7 +24,8 @@ struct Pose {
   double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;  // Z-Y-X: yaw, then pitch, then roll
 };
 
-// Ground truth of a body or site frame.
+// Ground truth of a body or site frame: pose, and the velocity of the frame's origin (for a body
+// its origin, not its centre of mass) with the angular velocity in the frame's own axes.
 struct FrameState {
   Pose pose;
   std::array<double, 9> world_from_frame{};  // rotation, row-major
