@@ -412,6 +412,50 @@ SensorFrame Simulation::Next() {
   return f;
 }
 
+StreamInfo Simulation::stream_info() const {
+  StreamInfo s;
+  s.world = config_.world_name;
+  switch (config_.vehicle) {
+    case VehicleKind::kQuadrotor: s.vehicle = "quadrotor"; break;
+    case VehicleKind::kDiffDrive: s.vehicle = "diff_drive"; break;
+    case VehicleKind::kCar: s.vehicle = "car"; break;
+  }
+  s.seed = config_.seed;
+  s.frame_rate_hz = config_.frame_rate_hz;
+  s.imu_rate_hz = config_.imu_rate_hz;
+  for (size_t i = 0; i < config_.cameras.size(); ++i) {
+    const CameraSpec& spec = config_.cameras[i];
+    CameraInfo c;
+    c.name = spec.name;
+    c.width_px = spec.width_px;
+    c.height_px = spec.height_px;
+    if (rigs_[i]) {
+      // FisheyeRig::PixelRay: r = f theta about the image centre.
+      c.model = "equidistant";
+      c.fov_deg = rigs_[i]->model().fov_deg;
+      c.fx_px = c.fy_px = rigs_[i]->model().focal_px();
+    } else {
+      // MuJoCo's pinhole: vertical field of view over the height, square pixels.
+      c.fov_deg = world_->model()->cam_fovy[camera_ids_[i]];
+      c.fx_px = c.fy_px = 0.5 * spec.height_px / std::tan(0.5 * c.fov_deg * M_PI / 180);
+    }
+    // Both renderers put the optical axis through the middle of the image; pixel centres at
+    // integers (OpenCV) put it at (w - 1) / 2.
+    c.cx_px = 0.5 * (spec.width_px - 1);
+    c.cy_px = 0.5 * (spec.height_px - 1);
+    c.depth = spec.depth;
+    if (spec.depth) {
+      c.depth_min_m = spec.depth_noise.min_range_m;
+      c.depth_max_m = spec.depth_noise.max_range_m;
+    }
+    c.radio_link = spec.radio_link;
+    s.cameras.push_back(c);
+  }
+  if (laser_) s.ranges.push_back({"laser", laser_angles_, laser_->config().max_range_m});
+  if (sonar_) s.ranges.push_back({"sonar", sonar_angles_, sonar_->config().max_range_m});
+  return s;
+}
+
 std::vector<double> LaserAngles(const Laser& laser) {
   std::vector<double> a;
   for (int i = 0; i < laser.config().beams; ++i) a.push_back(laser.BeamAngle_rad(i));

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <opencv2/imgproc.hpp>
+
 namespace ratsim::sim {
 namespace {
 
@@ -190,6 +192,167 @@ TEST(Simulation, BadConfigIsAClearError) {
   cfg = Config();
   cfg.world_mjcf = "<mujoco><worldbody><geom type='box'/></worldbody>";
   EXPECT_THROW(Simulation{cfg}, SimError);
+}
+
+// --- Stream description ------------------------------------------------------------------------
+
+// Glowing balls (flat colour, easy to find) over a grey floor, for projecting with intrinsics.
+constexpr char kBalls[] = R"(
+<mujoco>
+  <option timestep="0.002"/>
+  <asset>
+    <material name="red" rgba="1 0 0 1" emission="1"/>
+    <material name="blue" rgba="0 0 1 1" emission="1"/>
+    <material name="green" rgba="0 1 0 1" emission="1"/>
+  </asset>
+  <worldbody>
+    <light name="sun" directional="true" pos="0 0 10" dir="0 0 -1" diffuse="0.4 0.4 0.4"/>
+    <geom name="floor" type="plane" size="30 30 0.1" rgba="0.4 0.4 0.4 1"/>
+    <geom name="red" type="sphere" pos="3 0.6 1.0" size="0.08" material="red"/>
+    <geom name="blue" type="sphere" pos="4 -1.1 0.45" size="0.1" material="blue"/>
+    <geom name="green" type="sphere" pos="0.9 1.6 0.3" size="0.04" material="green"/>
+  </worldbody>
+</mujoco>)";
+
+// Centroid (OpenCV pixel coordinates) of the pixels of one strong colour channel.
+cv::Point2d Blob(const cv::Mat& bgr, int channel) {
+  std::vector<cv::Mat> ch;
+  cv::split(bgr, ch);
+  cv::Mat others = cv::max(ch[(channel + 1) % 3], ch[(channel + 2) % 3]);
+  cv::Mat mask = (ch[channel] > 120) & (others < 60);
+  const cv::Moments m = cv::moments(mask, true);
+  if (m.m00 < 3) return {-1, -1};
+  return {m.m10 / m.m00, m.m01 / m.m00};
+}
+
+// A world point in OpenCV camera axes (x right, y down, z along the view) of a camera pose.
+std::array<double, 3> InCamera(const TruthState& cam, const std::array<double, 3>& p) {
+  const double d[3] = {p[0] - cam.x_m, p[1] - cam.y_m, p[2] - cam.z_m};
+  const double w = cam.qw, x = cam.qx, y = cam.qy, z = cam.qz;
+  // Rows of the world-from-camera rotation's transpose: camera axes in world coordinates.
+  const double r[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)},
+                          {2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)},
+                          {2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)}};
+  double c[3];
+  for (int i = 0; i < 3; ++i) c[i] = r[i][0] * d[0] + r[i][1] * d[1] + r[i][2] * d[2];
+  return {-c[1], -c[2], c[0]};  // forward / left / up -> right / down / forward
+}
+
+cv::Point2d Project(const CameraInfo& info, const std::array<double, 3>& p) {
+  if (info.model == "pinhole") {
+    return {info.fx_px * p[0] / p[2] + info.cx_px, info.fy_px * p[1] / p[2] + info.cy_px};
+  }
+  const double r = std::hypot(p[0], p[1]), theta = std::atan2(r, p[2]);
+  return {info.cx_px + info.fx_px * theta * p[0] / r, info.cy_px + info.fy_px * theta * p[1] / r};
+}
+
+TEST(StreamInfo, DescribesSensorsRatesAndProvenance) {
+  SimulationConfig c = Config(7);
+  c.imu_rate_hz = 200;
+  c.cameras[0].fovy_deg = 43;
+  Simulation sim(c);
+  const StreamInfo s = sim.stream_info();
+  EXPECT_EQ(s.world, "room.xml");
+  EXPECT_EQ(s.vehicle, "diff_drive");
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_EQ(s.frame_rate_hz, 10);
+  EXPECT_EQ(s.imu_rate_hz, 200);
+  ASSERT_EQ(s.cameras.size(), 1u);
+  const CameraInfo& k = s.cameras[0];
+  EXPECT_EQ(k.name, "kinect");
+  EXPECT_EQ(k.model, "pinhole");
+  EXPECT_EQ(k.width_px, 80);
+  EXPECT_EQ(k.height_px, 60);
+  EXPECT_NEAR(k.fov_deg, 43, 1e-6);
+  EXPECT_NEAR(k.fy_px, 30 / std::tan(21.5 * M_PI / 180), 1e-6);
+  EXPECT_EQ(k.fx_px, k.fy_px);
+  EXPECT_EQ(k.cx_px, 39.5);
+  EXPECT_EQ(k.cy_px, 29.5);
+  EXPECT_TRUE(k.depth);
+  EXPECT_EQ(k.depth_min_m, 0.5);
+  EXPECT_EQ(k.depth_max_m, 4.5);
+  ASSERT_EQ(s.ranges.size(), 2u);
+  const SensorFrame f = sim.Next();
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(s.ranges[i].name, f.ranges[i].name);
+    EXPECT_EQ(s.ranges[i].angles_rad, f.ranges[i].angles_rad);
+    EXPECT_EQ(s.ranges[i].max_range_m, f.ranges[i].max_range_m);
+  }
+  EXPECT_EQ(s.ranges[0].angles_rad.size(), 181u);
+  EXPECT_EQ(s.ranges[1].angles_rad.size(), 8u);
+}
+
+TEST(StreamInfo, IntrinsicsProjectWhereTheRendererDraws) {
+  // The robot's kinect (pinhole) and the quadrotor's front camera (170 deg fisheye) look at
+  // three balls; each ball's centre projected with the stream's intrinsics lands on its image.
+  for (bool fisheye : {false, true}) {
+    SimulationConfig c;
+    c.world_mjcf = kBalls;
+    c.world_name = "balls.xml";
+    c.vehicle = fisheye ? VehicleKind::kQuadrotor : VehicleKind::kDiffDrive;
+    c.route = {{0, 0}, {10, 0}};
+    c.route_options.closed = false;
+    CameraSpec cam;
+    cam.name = fisheye ? "camera_front" : "kinect";
+    cam.width_px = fisheye ? 240 : 320;
+    cam.height_px = fisheye ? 200 : 240;
+    cam.fovy_deg = fisheye ? 0 : 45;
+    cam.fisheye = fisheye;
+    cam.noise.read_noise_sigma = 0;
+    c.cameras = {cam};
+    Simulation sim(c);
+    const CameraInfo info = sim.stream_info().cameras[0];
+    EXPECT_EQ(info.model, fisheye ? "equidistant" : "pinhole");
+    const SensorFrame f = sim.Next();  // t = 0: standing at the start
+    const std::array<std::array<double, 3>, 3> balls = {{{3, 0.6, 1.0}, {4, -1.1, 0.45}, {0.9, 1.6, 0.3}}};
+    int seen = 0;
+    for (int b = 0; b < 3; ++b) {
+      const auto p = InCamera(f.cameras[0].pose, balls[b]);
+      const cv::Point2d expected = Project(info, p);
+      const bool inside = p[2] > 0 && expected.x > 2 && expected.y > 2 &&
+                          expected.x < info.width_px - 3 && expected.y < info.height_px - 3;
+      const int channel[3] = {2, 0, 1};  // red, blue, green in BGR
+      const cv::Point2d found = Blob(f.cameras[0].bgr, channel[b]);
+      if (!inside) continue;
+      ++seen;
+      EXPECT_NEAR(found.x, expected.x, 0.35) << cam.name << " ball " << b;
+      EXPECT_NEAR(found.y, expected.y, 0.35) << cam.name << " ball " << b;
+    }
+    EXPECT_EQ(seen, fisheye ? 3 : 2) << cam.name;  // the green one is 63 deg off the axis
+  }
+}
+
+TEST(StreamInfo, FisheyeIntrinsicsInvertTheRigsPixelRays) {
+  SimulationConfig c;
+  c.world_mjcf = kBalls;
+  c.vehicle = VehicleKind::kQuadrotor;
+  c.route = {{0, 0}, {10, 0}};
+  c.route_options.closed = false;
+  CameraSpec cam;
+  cam.name = "camera_back";
+  cam.width_px = 200;
+  cam.height_px = 150;
+  cam.fisheye = true;
+  cam.fisheye_fov_deg = 150;
+  c.cameras = {cam};
+  Simulation sim(c);
+  const CameraInfo info = sim.stream_info().cameras[0];
+  EXPECT_NEAR(info.fov_deg, 150, 1e-12);
+  const FisheyeRig rig(FisheyeModel{200, 150, 150, 0});
+  for (double u : {0.0, 17.0, 99.5, 150.25, 199.0}) {
+    for (double v : {0.0, 40.0, 74.5, 149.0}) {
+      std::array<double, 3> d;  // x right, y up, z forward; the rig's pixel centres at +0.5
+      if (!rig.PixelRay(u + 0.5, v + 0.5, &d)) continue;
+      const cv::Point2d p = Project(info, {d[0], -d[1], d[2]});
+      if (std::hypot(d[0], d[1]) < 1e-12) {
+        EXPECT_NEAR(u, info.cx_px, 1e-9);
+        EXPECT_NEAR(v, info.cy_px, 1e-9);
+        continue;
+      }
+      EXPECT_NEAR(p.x, u, 1e-9);
+      EXPECT_NEAR(p.y, v, 1e-9);
+    }
+  }
 }
 
 }  // namespace

@@ -11,8 +11,12 @@
 
 namespace ratsim::sim {
 
-// Intrinsics of one camera stream. Pinhole: fx, fy, cx, cy in pixels (OpenCV convention, pixel
-// centres at integer coordinates). Fisheye: the equidistant model r = f * theta about (cx, cy).
+// Intrinsics of one camera stream, in OpenCV's camera frame (x right, y down, z along the view;
+// CameraSample::pose has x along the view, y left, z up) with pixel centres at integer
+// coordinates. Pinhole: u = fx X / Z + cx. Fisheye: the equidistant model r = f * theta about
+// (cx, cy), theta the angle from the axis (OpenCV's fisheye model with k1..k4 = 0). Depth images:
+// pinhole depth is along the axis (Z), fisheye depth the range along each pixel's ray; 0 where
+// nothing returned within [depth_min_m, depth_max_m].
 struct CameraInfo {
   std::string name;
   std::string model = "pinhole";  // "pinhole" or "equidistant"
