@@ -8,7 +8,7 @@ cd "$(dirname "$0")"
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libeigen3-dev
+  libeigen3-dev zlib1g-dev
   libopencv-dev
   libmujoco-dev libosmesa6-dev libqhull-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libyaml-cpp-dev

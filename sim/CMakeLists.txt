@@ -13,10 +13,14 @@ add_library(ratsim_sim
   src/fisheye.cpp
   src/faults.cpp
   src/simulation.cpp
+  src/frame_log.cpp
 )
 add_library(ratsim::sim ALIAS ratsim_sim)
 target_include_directories(ratsim_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(ratsim_sim PUBLIC mujoco::mujoco PRIVATE PkgConfig::OSMESA)
 # Renderer frames are cv::Mat; the depth picture uses imgproc's colour maps.
 target_link_libraries(ratsim_sim PUBLIC opencv_core opencv_imgproc)
+# Frame logs: zlib for CRCs and compressed depth, PNG (imgcodecs) for colour images.
+find_package(ZLIB REQUIRED)
+target_link_libraries(ratsim_sim PRIVATE ZLIB::ZLIB opencv_imgcodecs)
 ratsim_target_options(ratsim_sim)

@@ -7,3 +7,6 @@ ratsim_unit_test(fisheye_test SOURCES fisheye_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(faults_test SOURCES faults_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(simulation_test SOURCES simulation_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(imu_test SOURCES imu_test.cpp LIBS ratsim_sim)
+# The test rewrites records itself (CRCs from zlib).
+find_package(ZLIB REQUIRED)
+ratsim_unit_test(frame_log_test SOURCES frame_log_test.cpp LIBS ratsim_sim ratsim_worlds ZLIB::ZLIB)
