@@ -103,11 +103,31 @@ std::vector<std::uint8_t> Deflate(const std::uint8_t* p, size_t n, int level) {
 // Byte k of every element goes to plane k: the high bytes of float depths repeat from pixel to
 // pixel, which zlib then finds (about a fifth smaller than the raw floats on lab depth).
 void ToPlanes(const std::uint8_t* p, size_t elements, size_t element_bytes, std::uint8_t* out) {
+  if (element_bytes == 4) {  // float depth: one pass with four outputs
+    std::uint8_t *o0 = out, *o1 = out + elements, *o2 = out + 2 * elements, *o3 = out + 3 * elements;
+    for (size_t i = 0; i < elements; ++i) {
+      o0[i] = p[4 * i];
+      o1[i] = p[4 * i + 1];
+      o2[i] = p[4 * i + 2];
+      o3[i] = p[4 * i + 3];
+    }
+    return;
+  }
   for (size_t i = 0; i < elements; ++i) {
     for (size_t k = 0; k < element_bytes; ++k) out[k * elements + i] = p[i * element_bytes + k];
   }
 }
 void FromPlanes(const std::uint8_t* p, size_t elements, size_t element_bytes, std::uint8_t* out) {
+  if (element_bytes == 4) {
+    const std::uint8_t *p0 = p, *p1 = p + elements, *p2 = p + 2 * elements, *p3 = p + 3 * elements;
+    for (size_t i = 0; i < elements; ++i) {
+      out[4 * i] = p0[i];
+      out[4 * i + 1] = p1[i];
+      out[4 * i + 2] = p2[i];
+      out[4 * i + 3] = p3[i];
+    }
+    return;
+  }
   for (size_t i = 0; i < elements; ++i) {
     for (size_t k = 0; k < element_bytes; ++k) out[i * element_bytes + k] = p[k * elements + i];
   }

@@ -10,3 +10,7 @@ ratsim_unit_test(imu_test SOURCES imu_test.cpp LIBS ratsim_sim)
 # The test rewrites records itself (CRCs from zlib).
 find_package(ZLIB REQUIRED)
 ratsim_unit_test(frame_log_test SOURCES frame_log_test.cpp LIBS ratsim_sim ratsim_worlds ZLIB::ZLIB)
+# Timed measurement of frame logs on rendered park and lab frames; not a test.
+add_executable(frame_log_measure frame_log_measure.cpp)
+target_link_libraries(frame_log_measure PRIVATE ratsim_sim ratsim_worlds)
+ratsim_target_options(frame_log_measure)
