@@ -73,6 +73,9 @@ std::string Pos(const Pose& p) {
 
 constexpr char kGroup[] = "group=\"3\"";
 
+// For bodies, type mjOBJ_XBODY: the body frame (origin and axes). mjOBJ_BODY would give the
+// centre of mass and the principal axes of inertia, which for the robot are turned away from its
+// x forward / z up (its yaw rate would show up on another axis).
 void FillVelocities(const World& world, int type, int id, FrameState& out) {
   double v[6];
   mj_objectVelocity(world.model(), world.data(), type, id, v, 1);  // local: [angular, linear]
@@ -103,7 +106,7 @@ FrameState BodyState(const World& world, int body_id) {
   FrameState s;
   s.pose = PoseFromRotation(d->xpos + 3 * body_id, d->xmat + 9 * body_id);
   for (int i = 0; i < 9; ++i) s.world_from_frame[i] = d->xmat[9 * body_id + i];
-  FillVelocities(world, mjOBJ_BODY, body_id, s);
+  FillVelocities(world, mjOBJ_XBODY, body_id, s);
   return s;
 }
 
@@ -235,7 +238,8 @@ VehicleMjcf DiffDriveMjcf(const DiffDriveSpec& s, const Pose& spawn_in) {
     // ARIA's sonar positions (Pioneer3dxFrontSonars) are relative to the centre of rotation,
     // the axle middle: the ring's frame sits there, at transducer height.
     << Mount("sonar_ring", 0, 0, 0.09, 0, 0, 0, false, "      ")
-    << Mount("kinect", 0.05, 0, 0.65, 0, 0, 0, true, "      ") << "    </body>\n";
+    << Mount("kinect", 0.05, 0, 0.65, 0, 0, 0, true, "      ")
+    << Mount("imu", 0, 0, 0, 0, 0, 0, false, "      ") << "    </body>\n";
   Xml a;
   for (const char* name : {"left", "right"}) {
     a << "    <velocity name=\"" << name << "_wheel_motor\" joint=\"" << name << "_wheel_joint\" kv=\""
@@ -279,7 +283,7 @@ VehicleMjcf CarMjcf(const CarSpec& s, const Pose& spawn) {
       << kGroup << " rgba=\"0.05 0.05 0.05 1\"/>\n";
   }
   b << Mount("windshield_camera", 0.55 * s.wheelbase_m, 0, 1.25, 0, 0, 0, true, "      ")
-    << "    </body>\n";
+    << Mount("imu", 0, 0, 0, 0, 0, 0, false, "      ") << "    </body>\n";
   const double kv_lin = s.mass_kg / s.servo_time_constant_s;
   const double kv_yaw = s.yaw_inertia_kg_m2 / s.servo_time_constant_s;
   Xml a;
