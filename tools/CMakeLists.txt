@@ -1,6 +1,8 @@
 # ratsim_cli: the command line's jobs (replay, inputs, run folders, plots) as a library, so tests
 # can drive them without a process.
 add_library(ratsim_cli
+  cli/dataset_export.cpp
+  cli/dataset_import.cpp
   cli/map_plot.cpp
   cli/progress.cpp
   cli/render.cpp

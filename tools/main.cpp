@@ -42,8 +42,11 @@ int main(int argc, char** argv) {
   bool demo = false;
   uint64_t seed = 1;
   auto* replay = app.add_subcommand(
-      "replay", "Run RatSLAM on an image folder (sorted by name) or a video file");
-  replay->add_option("input", input, "image folder or video file");
+      "replay",
+      "Run RatSLAM on an image folder (sorted by name), a video file, or a TUM RGB-D or EuRoC "
+      "dataset folder (images, timestamps and ground truth from its files)");
+  replay->add_option("input", input,
+                     "image folder, video file, TUM RGB-D folder (rgb.txt) or EuRoC folder (mav0/)");
   replay->add_flag("--demo", demo,
                    "generate the built-in sample sequence (two laps of a synthetic arena) into "
                    "OUT/input and replay it against its ground truth");
@@ -53,7 +56,8 @@ int main(int argc, char** argv) {
   replay->add_option("--odometry", odometry,
                      "odometry CSV (timestamp_s,translation_m,rotation_rad per frame); replaces "
                      "visual odometry");
-  replay->add_option("--groundtruth", groundtruth, "ground truth trajectory, TUM format");
+  replay->add_option("--groundtruth", groundtruth,
+                     "ground truth trajectory, TUM format (default for a dataset folder: its own)");
   replay->add_option("--preset", ro.preset, "parameter preset: aerial (seed 000) or road (seed 001)")
       ->default_val("aerial");
   replay->add_option("--params", params_files, "JSON parameter file(s), applied after the preset");

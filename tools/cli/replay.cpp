@@ -128,6 +128,9 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
       if (auto p = InterpolatePose(truth, in.timestamp_s, kMaxTruthGapS)) {
         gt = PlanarTruth{p->x, p->y, p->Yaw()};
       }
+    } else if (!seq.frame_truth().empty()) {
+      // A dataset folder's own ground truth, associated with each image by nearest timestamp.
+      if (const auto& p = seq.frame_truth()[n]) gt = PlanarTruth{p->x, p->y, p->Yaw()};
     }
     recorder.Add(r, name, gt);
     ++n;
@@ -140,6 +143,10 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   // 3. Map, picture, state, summary.
   json s;
   s["input"] = o.input_label.empty() ? o.input.string() : o.input_label;
+  if (seq.format() == "tum_rgbd" || seq.format() == "euroc") {
+    s["input_format"] = seq.format();
+    if (!o.groundtruth && !seq.frame_truth().empty()) s["groundtruth"] = seq.truth_file().string();
+  }
   s["command"] = o.command_line;
   s["preset"] = params.preset;
   return recorder.Finish(*pipeline, s, o.save_state, elapsed);

@@ -14,9 +14,9 @@
 namespace ratsim {
 
 struct ReplayOptions {
-  std::filesystem::path input;                       // image folder or video
+  std::filesystem::path input;                       // image folder, video or dataset folder
   std::optional<std::filesystem::path> odometry;     // odometry CSV (replaces visual odometry)
-  std::optional<std::filesystem::path> groundtruth;  // TUM trajectory
+  std::optional<std::filesystem::path> groundtruth;  // TUM trajectory (else a dataset's own)
   std::optional<std::filesystem::path> load_state;   // continue from a saved map state
   std::string preset = "aerial";
   std::vector<std::filesystem::path> params_files;   // JSON overrides, applied in order

@@ -10,6 +10,7 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli/dataset_import.h"
 #include "cli/errors.h"
 
 namespace ratsim {
@@ -56,7 +57,18 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
   seq.rate_hz_ = rate_hz;
   std::error_code ec;
   if (!fs::exists(input, ec)) throw InputError(input.string() + ": no such file or folder");
-  if (fs::is_directory(input, ec)) {
+  const std::string dataset = DetectDatasetFolder(input);
+  if (!dataset.empty()) {
+    DatasetListing listing = dataset == "tum_rgbd" ? ReadTumRgbdFolder(input) : ReadEurocFolder(input);
+    seq.format_ = listing.format;
+    seq.files_ = std::move(listing.images);
+    seq.timestamps_ = std::move(listing.timestamps_s);
+    if (!listing.groundtruth.empty()) {
+      seq.frame_truth_ = AssociateNearest(listing.groundtruth, seq.timestamps_, kDatasetTruthMaxGapS);
+      seq.truth_file_ = listing.groundtruth_file;
+    }
+    seq.size_ = static_cast<int64_t>(seq.files_.size());
+  } else if (fs::is_directory(input, ec)) {
     for (const auto& entry : fs::directory_iterator(input)) {
       if (entry.is_regular_file() && kImageExtensions.count(Lower(entry.path().extension().string()))) {
         seq.files_.push_back(entry.path());
@@ -66,8 +78,10 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
     if (seq.files_.empty()) {
       throw InputError(input.string() + ": folder holds no images (png, jpg, bmp, pgm, ppm, tif)");
     }
-    // Decimal-timestamp names ("1305031102.175304.png") give the timestamps; else frame / rate.
+    // Decimal-timestamp names ("1305031102.175304.png") give the timestamps and the order (by
+    // value: "9.5.png" before "10.0.png"); else frame / rate in name order.
     bool named = true;
+    std::vector<std::pair<double, fs::path>> stamped;
     for (const auto& f : seq.files_) {
       double t;
       const std::string stem = f.stem().string();
@@ -75,9 +89,16 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
         named = false;
         break;
       }
-      seq.timestamps_.push_back(t);
+      stamped.emplace_back(t, f);
     }
-    if (!named) {
+    if (named) {
+      std::stable_sort(stamped.begin(), stamped.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (size_t i = 0; i < stamped.size(); ++i) {
+        seq.files_[i] = stamped[i].second;
+        seq.timestamps_.push_back(stamped[i].first);
+      }
+    } else {
       seq.timestamps_.clear();
       for (size_t i = 0; i < seq.files_.size(); ++i) seq.timestamps_.push_back(i / rate_hz);
     }
@@ -96,6 +117,7 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
     // FFmpeg only: the GStreamer backend prints its own errors for files it cannot open and
     // differs between machines. OpenCV's logging is silenced so a bad file gives our one line.
     cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    seq.format_ = "video";
     seq.video_ = std::make_shared<cv::VideoCapture>(input.string(), cv::CAP_FFMPEG);
     if (!seq.video_->isOpened()) {
       throw InputError(input.string() + ": not an image folder and not a readable video");

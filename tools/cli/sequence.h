@@ -18,12 +18,22 @@ namespace ratsim {
 
 namespace fs = std::filesystem;
 
-// Frames in order: the images of a folder sorted by file name, or the frames of a video file.
+// A timestamped pose: position and unit quaternion (world-from-frame).
+struct PoseStamped {
+  double timestamp_s;
+  double x, y, z;
+  double qx, qy, qz, qw;
+  double Yaw() const;
+};
+
+// Frames in order: the images of a folder sorted by file name, the frames of a video file, or
+// the images a dataset folder lists (TUM RGB-D, EuRoC/ASL: see dataset_import.h).
 class ImageSequence {
  public:
   // rate_hz sets timestamps (frame / rate) where nothing better is known: for a folder whose
-  // file names are all decimal timestamps ("1305031102.175304.png") those are used instead; a
-  // video uses its own frame times when it reports a frame rate.
+  // file names are all decimal timestamps ("1305031102.175304.png") those are used instead (and
+  // give the order); a video uses its own frame times when it reports a frame rate; a dataset
+  // folder gives its own timestamps and ground truth.
   static ImageSequence Open(const fs::path& input, double rate_hz);
 
   // Next frame (8-bit BGR), or false at the end. Throws InputError on an unreadable or empty
@@ -36,9 +46,18 @@ class ImageSequence {
   cv::Size frame_size() const { return frame_size_; }
   // Timestamps of a folder sequence (empty for a video).
   const std::vector<double>& timestamps() const { return timestamps_; }
+  // "images", "video", "tum_rgbd" or "euroc".
+  const std::string& format() const { return format_; }
+  // Ground truth a dataset folder carries, one entry per frame (nothing where no sample is within
+  // kDatasetTruthMaxGapS of the image), in ratsim axes; empty when the input has none.
+  const std::vector<std::optional<PoseStamped>>& frame_truth() const { return frame_truth_; }
+  const fs::path& truth_file() const { return truth_file_; }
 
  private:
   fs::path input_;
+  std::string format_ = "images";
+  std::vector<std::optional<PoseStamped>> frame_truth_;
+  fs::path truth_file_;
   std::vector<fs::path> files_;
   std::vector<double> timestamps_;
   std::shared_ptr<cv::VideoCapture> video_;
@@ -57,12 +76,6 @@ struct OdometryRow {
 std::vector<OdometryRow> ReadOdometryCsv(const fs::path& file);
 
 // TUM trajectory: "timestamp tx ty tz qx qy qz qw" per line, '#' comments.
-struct PoseStamped {
-  double timestamp_s;
-  double x, y, z;
-  double qx, qy, qz, qw;
-  double Yaw() const;
-};
 std::vector<PoseStamped> ReadTumTrajectory(const fs::path& file);
 
 // Ground truth at time t: position interpolated linearly, orientation of the nearer sample;

@@ -1,0 +1,1102 @@
+#include "cli/dataset_export.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <set>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "cli/dataset_geometry.h"
+#include "cli/errors.h"
+#include "cli/run_folder.h"
+
+namespace ratsim {
+namespace {
+
+namespace fs = std::filesystem;
+using dataset::Rigid;
+
+// Depth PNGs (TUM's convention, used for every format that writes depth): 16-bit, 5000 = 1 m.
+constexpr double kDepthUnitsPerM = 5000;
+
+// Shortest round-trip representation: exact, and the same bytes on every run. -0 prints as 0.
+std::string Num(double v) {
+  if (std::isnan(v)) return "nan";
+  return fmt::format("{}", v == 0 ? 0.0 : v);
+}
+
+// TUM's timestamp style (and file names): seconds with microseconds.
+std::string Stamp6(double t) { return fmt::format("{:.6f}", t == 0 ? 0.0 : t); }
+std::int64_t Nanoseconds(double t) { return std::llround(t * 1e9); }
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string Join(const std::vector<std::string>& items, const char* sep) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+// A file name from a sensor name: letters, digits, '-', '_' and '.' kept, the rest '_'.
+std::string SafeName(const std::string& name) {
+  std::string out = name;
+  for (char& c : out) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  }
+  if (out.empty() || out[0] == '.') out = "_" + out;
+  return out;
+}
+
+void CreateDir(const fs::path& p) {
+  std::error_code ec;
+  fs::create_directories(p, ec);
+  if (ec) throw std::runtime_error(p.string() + ": cannot create folder: " + ec.message());
+}
+
+// A text file written row by row; every failure names the file.
+class TextFile {
+ public:
+  void Open(const fs::path& file) {
+    path_ = file;
+    out_.open(file, std::ios::binary);
+    if (!out_) throw std::runtime_error(file.string() + ": cannot create");
+  }
+  bool is_open() const { return out_.is_open(); }
+  void Write(const std::string& text) {
+    out_ << text;
+    if (!out_) throw std::runtime_error(path_.string() + ": write failed");
+  }
+  void Close() {
+    if (!out_.is_open()) return;
+    out_.close();
+    if (!out_) throw std::runtime_error(path_.string() + ": write failed");
+  }
+
+ private:
+  fs::path path_;
+  std::ofstream out_;
+};
+
+void WritePng(const fs::path& file, const cv::Mat& image, int compression) {
+  std::vector<uchar> bytes;
+  if (!cv::imencode(".png", image, bytes, {cv::IMWRITE_PNG_COMPRESSION, compression})) {
+    throw std::runtime_error(file.string() + ": PNG encoding failed");
+  }
+  std::ofstream out(file, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) throw std::runtime_error(file.string() + ": write failed");
+}
+
+// Metric depth -> 16-bit PNG values; 0 where nothing returned or the depth does not fit
+// (above 65535 / 5000 = 13.1 m).
+cv::Mat DepthImage(const cv::Mat& depth_m) {
+  cv::Mat out(depth_m.size(), CV_16UC1, cv::Scalar(0));
+  for (int r = 0; r < depth_m.rows; ++r) {
+    const float* in = depth_m.ptr<float>(r);
+    std::uint16_t* o = out.ptr<std::uint16_t>(r);
+    for (int c = 0; c < depth_m.cols; ++c) {
+      const double d = in[c];
+      if (!(d > 0) || !std::isfinite(d)) continue;
+      const double v = std::round(d * kDepthUnitsPerM);
+      if (v >= 1 && v <= 65535) o[c] = static_cast<std::uint16_t>(v);
+    }
+  }
+  return out;
+}
+
+// A sensor mount rounded to 1e-12 (m, or unit-matrix entries): the products of truth poses leave
+// 1e-16 residues on exact mounts (2.2e-16 for a zero, 0.05000000000000004 for 0.05).
+Rigid CleanMount(Rigid T) {
+  const auto clean = [](double v) { return std::round(v * 1e12) / 1e12 + 0.0; };
+  for (auto& row : T.R)
+    for (double& v : row) v = clean(v);
+  for (double& v : T.t) v = clean(v);
+  return T;
+}
+
+bool IsFisheye(const sim::CameraInfo& c) { return c.model == "equidistant"; }
+
+// One exported camera.
+struct Camera {
+  size_t index = 0;  // in StreamInfo::cameras and SensorFrame::cameras
+  sim::CameraInfo info;
+  std::int64_t images = 0, dropped = 0;
+};
+
+// What every writer reads: the stream, the selection, and the rigid mounts taken from the first
+// frame (sensors are fixed to the body).
+struct Context {
+  const sim::StreamInfo* info = nullptr;
+  const ExportOptions* options = nullptr;
+  fs::path root;
+  std::vector<Camera> cameras;
+  std::vector<Rigid> body_from_optical;  // per exported camera, optical axes
+  std::vector<Rigid> body_from_range;    // per range sensor, its own axes
+  double first_time_s = 0, last_time_s = 0;
+  std::int64_t frames = 0;
+
+  bool Delivered(const sim::SensorFrame& f, size_t k) const {
+    const auto& c = f.cameras[cameras[k].index];
+    return c.fault != sim::FrameFault::kDropped && !c.bgr.empty();
+  }
+  bool HasDepth(const sim::SensorFrame& f, size_t k) const {
+    return cameras[k].info.depth && !f.cameras[cameras[k].index].depth_m.empty();
+  }
+  void Png(const std::string& relative, const cv::Mat& image) const {
+    WritePng(root / relative, image, options->png_compression);
+  }
+};
+
+// 4x4 row-major matrix text of a rigid transform, EuRoC's T_BS layout.
+std::string MatrixData(const Rigid& T, const char* indent) {
+  std::string s = "[";
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      const double v = r == 3 ? (c == 3 ? 1.0 : 0.0) : (c == 3 ? T.t[r] : T.R[r][c]);
+      s += Num(v);
+      if (r < 3 || c < 3) s += c == 3 ? std::string(",\n") + indent : std::string(", ");
+    }
+  }
+  return s + "]";
+}
+
+std::string DistortionModel(const sim::CameraInfo& c) {
+  return IsFisheye(c) ? "equidistant" : "radial-tangential";
+}
+
+// camera.yaml for formats without a camera model of their own (TUM, KITTI, folder): one entry
+// per image folder, in the EuRoC/Kalibr vocabulary.
+std::string CameraYaml(const Context& ctx, const std::vector<std::string>& folders) {
+  std::string s =
+      "# Exported cameras, keyed by image folder. Intrinsics [fu, fv, cu, cv] in pixels, OpenCV\n"
+      "# convention (pixel centres at integer coordinates). equidistant: r = f * theta (the\n"
+      "# Kannala-Brandt / OpenCV fisheye model with all coefficients 0). T_BS: body-from-camera,\n"
+      "# camera in optical axes (x right, y down, z forward), row-major 4x4, from the first frame.\n";
+  for (size_t k = 0; k < ctx.cameras.size(); ++k) {
+    const sim::CameraInfo& c = ctx.cameras[k].info;
+    s += fmt::format("{}:\n", folders[k]);
+    s += fmt::format("  name: {}\n", c.name);
+    s += "  camera_model: pinhole\n";
+    s += fmt::format("  distortion_model: {}\n", DistortionModel(c));
+    s += "  distortion_coefficients: [0, 0, 0, 0]\n";
+    s += fmt::format("  intrinsics: [{}, {}, {}, {}]\n", Num(c.fx_px), Num(c.fy_px), Num(c.cx_px), Num(c.cy_px));
+    s += fmt::format("  resolution: [{}, {}]\n", c.width_px, c.height_px);
+    s += fmt::format("  fov_deg: {}\n", Num(c.fov_deg));
+    s += fmt::format("  depth: {}\n", c.depth ? "true" : "false");
+    if (c.depth) {
+      s += fmt::format("  depth_units_per_m: {}\n", Num(kDepthUnitsPerM));
+      s += fmt::format("  depth_meaning: {}\n", IsFisheye(c) ? "range along the pixel ray" : "distance along the optical axis (z)");
+      s += fmt::format("  depth_valid_m: [{}, {}]\n", Num(c.depth_min_m), Num(c.depth_max_m));
+    }
+    s += fmt::format("  rate_hz: {}\n", Num(ctx.info->frame_rate_hz));
+    s += fmt::format("  T_BS: {}\n", MatrixData(ctx.body_from_optical[k], "         "));
+  }
+  return s;
+}
+
+// Writes one format's files; the files shared by every format are written by the exporter.
+class FormatWriter {
+ public:
+  explicit FormatWriter(Context& ctx) : ctx_(ctx) {}
+  virtual ~FormatWriter() = default;
+  virtual void Begin() = 0;
+  // Writes the frame; (*files)[k] receives camera k's image path relative to the root.
+  virtual void Frame(const sim::SensorFrame& f, std::vector<std::string>* files) = 0;
+  virtual void End() = 0;
+  virtual std::string Readme() const = 0;  // the README section on this format's files
+
+ protected:
+  Context& ctx_;
+};
+
+// Increasing frame times at the resolution a format names files by.
+class TickCheck {
+ public:
+  TickCheck(const char* what, double per_s) : what_(what), per_s_(per_s) {}
+  std::int64_t Next(const sim::SensorFrame& f) {
+    const std::int64_t tick = std::llround(f.time_s * per_s_);
+    if (have_ && tick <= last_) {
+      throw InputError(fmt::format("stream: frame {}: time {} s is not after the previous frame at "
+                                   "the {} resolution of the file names", f.index, Num(f.time_s), what_));
+    }
+    have_ = true;
+    last_ = tick;
+    return tick;
+  }
+
+ private:
+  const char* what_;
+  double per_s_;
+  bool have_ = false;
+  std::int64_t last_ = 0;
+};
+
+// ---- TUM RGB-D ----------------------------------------------------------------------------
+
+class TumWriter : public FormatWriter {
+ public:
+  using FormatWriter::FormatWriter;
+  void Begin() override {
+    const sim::StreamInfo& info = *ctx_.info;
+    label_ = fmt::format("ratsim {} {} seed {}", info.world, info.vehicle, info.seed);
+    depth_ = ctx_.cameras[0].info.depth;
+    CreateDir(ctx_.root / "rgb");
+    rgb_.Open(ctx_.root / "rgb.txt");
+    rgb_.Write(fmt::format("# color images\n# file: '{}'\n# timestamp filename\n", label_));
+    if (depth_) {
+      CreateDir(ctx_.root / "depth");
+      depth_file_.Open(ctx_.root / "depth.txt");
+      depth_file_.Write(fmt::format("# depth maps\n# file: '{}'\n# timestamp filename\n", label_));
+      assoc_.Open(ctx_.root / "associations.txt");
+    }
+    gt_.Open(ctx_.root / "groundtruth.txt");
+    gt_.Write(fmt::format("# ground truth trajectory\n# file: '{}'\n# timestamp tx ty tz qx qy qz qw\n", label_));
+  }
+
+  void Frame(const sim::SensorFrame& f, std::vector<std::string>* files) override {
+    ticks_.Next(f);
+    const std::string t = Stamp6(f.time_s);
+    const sim::CameraSample& c = f.cameras[ctx_.cameras[0].index];
+    // The pose of the camera's optical frame, TUM's ground truth.
+    const Rigid T = dataset::OpticalPose(c.pose);
+    const dataset::Quat q = dataset::ToQuat(T.R);
+    gt_.Write(fmt::format("{} {} {} {} {} {} {} {}\n", t, Num(T.t[0]), Num(T.t[1]), Num(T.t[2]),
+                          Num(q.x), Num(q.y), Num(q.z), Num(q.w)));
+    if (!ctx_.Delivered(f, 0)) return;
+    const std::string rgb = "rgb/" + t + ".png";
+    ctx_.Png(rgb, c.bgr);
+    rgb_.Write(t + " " + rgb + "\n");
+    (*files)[0] = rgb;
+    if (depth_ && ctx_.HasDepth(f, 0)) {
+      const std::string depth = "depth/" + t + ".png";
+      ctx_.Png(depth, DepthImage(c.depth_m));
+      depth_file_.Write(t + " " + depth + "\n");
+      assoc_.Write(t + " " + rgb + " " + t + " " + depth + "\n");
+    }
+  }
+
+  void End() override {
+    rgb_.Close();
+    depth_file_.Close();
+    assoc_.Close();
+    gt_.Close();
+    WriteTextFile(ctx_.root / "camera.yaml", CameraYaml(ctx_, {"rgb"}));
+  }
+
+  std::string Readme() const override {
+    const sim::CameraInfo& c = ctx_.cameras[0].info;
+    std::string s =
+        "## TUM RGB-D files\n\n"
+        "- `rgb/<timestamp>.png`: colour images (8-bit, 3 channels) of camera `" + c.name + "`.\n";
+    if (c.depth) {
+      s += "- `depth/<timestamp>.png`: depth, 16-bit, 5000 = 1 m, 0 = no return (also depths beyond\n"
+           "  13.1 m, which 16 bits cannot hold). " +
+           std::string(IsFisheye(c) ? "This camera is a fisheye: depth is the range along each pixel's ray.\n"
+                                    : "Depth is the distance along the optical axis.\n") +
+           "- `depth.txt`: `timestamp filename` per depth image.\n"
+           "- `associations.txt`: `timestamp rgb/file timestamp depth/file` (colour and depth are\n"
+           "  taken at the same instant).\n";
+    } else {
+      s += "- No depth: the camera has none (no depth/, depth.txt or associations.txt).\n";
+    }
+    s += "- `rgb.txt`: `timestamp filename` per colour image, after 3 comment lines.\n"
+         "- `groundtruth.txt`: `timestamp tx ty tz qx qy qz qw`, the pose of the camera's optical\n"
+         "  frame (x right, y down, z forward) in the world frame, one line per frame (dropped\n"
+         "  frames included: the truth exists while the image does not).\n"
+         "- `camera.yaml`: the camera model and mount (TUM's own files do not carry one).\n";
+    if (IsFisheye(c)) {
+      s += "- The camera is a fisheye (equidistant, r = f * theta): TUM's tools assume a pinhole,\n"
+           "  so read the model from camera.yaml.\n";
+    }
+    return s + "\n";
+  }
+
+ private:
+  std::string label_;
+  bool depth_ = false;
+  TickCheck ticks_{"microsecond", 1e6};
+  TextFile rgb_, depth_file_, assoc_, gt_;
+};
+
+// ---- EuRoC / ASL --------------------------------------------------------------------------
+
+class EurocWriter : public FormatWriter {
+ public:
+  using FormatWriter::FormatWriter;
+  void Begin() override {
+    const fs::path mav = ctx_.root / "mav0";
+    cams_.resize(ctx_.cameras.size());
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      CreateDir(mav / fmt::format("cam{}", k) / "data");
+      cams_[k].Open(mav / fmt::format("cam{}", k) / "data.csv");
+      cams_[k].Write("#timestamp [ns],filename\n");
+    }
+    CreateDir(mav / "state_groundtruth_estimate0");
+    gt_.Open(mav / "state_groundtruth_estimate0" / "data.csv");
+    gt_.Write(
+        "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], "
+        "q_RS_z [], v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], b_w_RS_S_x [rad s^-1], "
+        "b_w_RS_S_y [rad s^-1], b_w_RS_S_z [rad s^-1], b_a_RS_S_x [m s^-2], b_a_RS_S_y [m s^-2], "
+        "b_a_RS_S_z [m s^-2]\n");
+  }
+
+  void Frame(const sim::SensorFrame& f, std::vector<std::string>* files) override {
+    const std::int64_t ns = ticks_.Next(f);
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      if (!ctx_.Delivered(f, k)) continue;
+      const std::string name = fmt::format("{}.png", ns);
+      const std::string rel = fmt::format("mav0/cam{}/data/{}", k, name);
+      ctx_.Png(rel, f.cameras[ctx_.cameras[k].index].bgr);
+      cams_[k].Write(fmt::format("{},{}\n", ns, name));
+      (*files)[k] = rel;
+    }
+    // The body's exact state; the stream does not carry the IMU biases, so bw and ba are 0.
+    const sim::TruthState& v = f.vehicle;
+    const dataset::Quat q = dataset::ToQuat(dataset::FromTruth(v).R);
+    gt_.Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},0,0,0,0,0,0\n", ns, Num(v.x_m), Num(v.y_m),
+                          Num(v.z_m), Num(q.w), Num(q.x), Num(q.y), Num(q.z), Num(v.vx_m_per_s),
+                          Num(v.vy_m_per_s), Num(v.vz_m_per_s)));
+    for (const sim::ImuSample& s : f.imu) {
+      if (!imu_.is_open()) {
+        CreateDir(ctx_.root / "mav0" / "imu0");
+        imu_.Open(ctx_.root / "mav0" / "imu0" / "data.csv");
+        imu_.Write("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+                   "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n");
+      }
+      const std::int64_t t = Nanoseconds(s.time_s);
+      if (imu_samples_ > 0 && t <= last_imu_ns_) {
+        throw InputError(fmt::format("stream: frame {}: IMU sample at {} s is not after the previous "
+                                     "one at nanosecond resolution", f.index, Num(s.time_s)));
+      }
+      if (imu_samples_ == 0) first_imu_s_ = s.time_s;
+      last_imu_s_ = s.time_s;
+      last_imu_ns_ = t;
+      ++imu_samples_;
+      imu_.Write(fmt::format("{},{},{},{},{},{},{}\n", t, Num(s.gyro_rad_per_s[0]), Num(s.gyro_rad_per_s[1]),
+                             Num(s.gyro_rad_per_s[2]), Num(s.accel_m_per_s2[0]), Num(s.accel_m_per_s2[1]),
+                             Num(s.accel_m_per_s2[2])));
+    }
+  }
+
+  void End() override {
+    for (auto& c : cams_) c.Close();
+    gt_.Close();
+    imu_.Close();
+    const fs::path mav = ctx_.root / "mav0";
+    const char* indent = "         ";
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      const sim::CameraInfo& c = ctx_.cameras[k].info;
+      WriteTextFile(
+          mav / fmt::format("cam{}", k) / "sensor.yaml",
+          fmt::format("# General sensor definitions.\nsensor_type: camera\ncomment: 'ratsim camera {}'\n\n"
+                      "# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: {}\n\n"
+                      "# Camera specific definitions.\nrate_hz: {}\nresolution: [{}, {}]\n"
+                      "camera_model: pinhole\nintrinsics: [{}, {}, {}, {}] #fu, fv, cu, cv\n"
+                      "distortion_model: {}\ndistortion_coefficients: [0, 0, 0, 0]\n",
+                      c.name, MatrixData(ctx_.body_from_optical[k], indent), Num(ctx_.info->frame_rate_hz),
+                      c.width_px, c.height_px, Num(c.fx_px), Num(c.fy_px), Num(c.cx_px), Num(c.cy_px),
+                      DistortionModel(c)));
+    }
+    if (imu_samples_ > 0) {
+      const sim::ImuNoiseConfig& n = ctx_.options->imu_noise;
+      double rate = ctx_.info->imu_rate_hz;
+      if (!(rate > 0) && imu_samples_ > 1) rate = (imu_samples_ - 1) / (last_imu_s_ - first_imu_s_);
+      WriteTextFile(
+          mav / "imu0" / "sensor.yaml",
+          fmt::format("#Default imu sensor yaml file\nsensor_type: imu\ncomment: 'ratsim IMU at the "
+                      "vehicle site imu'\n\n# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n"
+                      "  rows: 4\n  data: {}\nrate_hz: {}\n\n# inertial sensor noise model parameters (static)\n"
+                      "gyroscope_noise_density: {}     # [ rad / s / sqrt(Hz) ]   ( gyro \"white noise\" )\n"
+                      "gyroscope_random_walk: {}       # [ rad / s^2 / sqrt(Hz) ] ( gyro bias diffusion )\n"
+                      "accelerometer_noise_density: {}  # [ m / s^2 / sqrt(Hz) ]  ( accel \"white noise\" )\n"
+                      "accelerometer_random_walk: {}    # [ m / s^3 / sqrt(Hz) ]  ( accel bias diffusion )\n",
+                      MatrixData(Rigid{}, indent), Num(rate), Num(n.gyro_noise_density), Num(n.gyro_random_walk),
+                      Num(n.accel_noise_density), Num(n.accel_random_walk)));
+    }
+    WriteTextFile(mav / "state_groundtruth_estimate0" / "sensor.yaml",
+                  fmt::format("# The exact simulated state of the body frame.\nsensor_type: "
+                              "visual-inertial\ncomment: 'ratsim ground truth: exact body pose and "
+                              "velocity; biases not carried by the stream (0)'\n\nT_BS:\n  cols: 4\n"
+                              "  rows: 4\n  data: {}\n",
+                              MatrixData(Rigid{}, indent)));
+    WriteTextFile(mav / "body.yaml",
+                  "# The body frame is the vehicle's: x forward, y left, z up, at the vehicle's\n"
+                  "# origin. The IMU (site imu) has the body's axes and origin.\n"
+                  "comment: 'ratsim vehicle body frame'\n");
+  }
+
+  std::string Readme() const override {
+    std::string s =
+        "## EuRoC / ASL files\n\n"
+        "- `mav0/cam<k>/data/<timestamp ns>.png`: colour images (8-bit, 3 channels; EuRoC's own\n"
+        "  are grey), `mav0/cam<k>/data.csv`: `#timestamp [ns],filename`.\n"
+        "- `mav0/cam<k>/sensor.yaml`: intrinsics `[fu, fv, cu, cv]`, resolution, rate and `T_BS`,\n"
+        "  the body-from-camera transform (camera in optical axes: x right, y down, z forward) from\n"
+        "  the first frame's truth. Distortion: `radial-tangential` with zero coefficients for a\n"
+        "  pinhole camera, `equidistant` (r = f * theta, zero coefficients) for a fisheye.\n";
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      s += fmt::format("  - cam{}: `{}` ({})\n", k, ctx_.cameras[k].info.name, ctx_.cameras[k].info.model);
+    }
+    s += imu_samples_ > 0
+             ? "- `mav0/imu0/data.csv`: gyro (rad/s) and accelerometer (specific force, m/s^2) per sample,\n"
+               "  body axes; `sensor.yaml` holds the rate and the noise model (continuous-time\n"
+               "  densities and random walks, Kalibr's convention).\n"
+             : "- No `mav0/imu0`: the stream carries no IMU samples.\n";
+    s += "- `mav0/state_groundtruth_estimate0/data.csv`: per frame, the body's position, orientation\n"
+         "  (quaternion w x y z, world-from-body) and velocity (world axes), exact; the bias columns are\n"
+         "  0 (the stream does not carry the simulated biases).\n"
+         "- `mav0/body.yaml`: the body frame is the vehicle's (x forward, y left, z up).\n"
+         "- Depth images are not part of EuRoC: export `tum` or `folder` for depth.\n\n";
+    return s;
+  }
+
+ private:
+  TickCheck ticks_{"nanosecond", 1e9};
+  std::vector<TextFile> cams_;
+  TextFile gt_, imu_;
+  std::int64_t imu_samples_ = 0, last_imu_ns_ = 0;
+  double first_imu_s_ = 0, last_imu_s_ = 0;
+};
+
+// ---- KITTI odometry -------------------------------------------------------------------------
+
+class KittiWriter : public FormatWriter {
+ public:
+  using FormatWriter::FormatWriter;
+  void Begin() override {
+    const size_t n = ctx_.cameras.size();
+    poses_.resize(n);
+    times_.resize(n);
+    first_.resize(n);
+    count_.assign(n, 0);
+    for (size_t k = 0; k < n; ++k) {
+      CreateDir(ctx_.root / fmt::format("image_{}", k));
+      if (ctx_.cameras[k].info.depth) CreateDir(ctx_.root / fmt::format("depth_{}", k));
+      poses_[k].Open(ctx_.root / (k == 0 ? std::string("poses.txt") : fmt::format("poses_{}.txt", k)));
+      times_[k].Open(ctx_.root / (k == 0 ? std::string("times.txt") : fmt::format("times_{}.txt", k)));
+    }
+  }
+
+  void Frame(const sim::SensorFrame& f, std::vector<std::string>* files) override {
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      if (!ctx_.Delivered(f, k)) continue;
+      const sim::CameraSample& c = f.cameras[ctx_.cameras[k].index];
+      const std::string name = fmt::format("{:06d}.png", count_[k]);
+      const std::string rel = fmt::format("image_{}/{}", k, name);
+      ctx_.Png(rel, c.bgr);
+      if (ctx_.HasDepth(f, k)) ctx_.Png(fmt::format("depth_{}/{}", k, name), DepthImage(c.depth_m));
+      (*files)[k] = rel;
+      // Pose of this image's optical frame in the first image's optical frame (KITTI's axes).
+      const Rigid T = dataset::OpticalPose(c.pose);
+      Rigid rel_pose;  // identity, exactly, for the first image
+      if (count_[k] == 0) {
+        first_[k] = T;
+      } else {
+        rel_pose = dataset::Compose(dataset::Inverse(first_[k]), T);
+      }
+      std::vector<std::string> v;
+      for (int r = 0; r < 3; ++r) {
+        for (int col = 0; col < 3; ++col) v.push_back(fmt::format("{:.9e}", rel_pose.R[r][col] + 0.0));
+        v.push_back(fmt::format("{:.9e}", rel_pose.t[r] + 0.0));
+      }
+      poses_[k].Write(Join(v, " ") + "\n");
+      times_[k].Write(fmt::format("{:.6e}\n", f.time_s - ctx_.first_time_s + 0.0));
+      ++count_[k];
+    }
+  }
+
+  void End() override {
+    for (auto& p : poses_) p.Close();
+    for (auto& t : times_) t.Close();
+    // P_k = K_k [R | t], with [R | t] taking points from camera 0's optical frame into camera k's.
+    std::string calib;
+    std::vector<std::string> folders;
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      const sim::CameraInfo& c = ctx_.cameras[k].info;
+      const Rigid k_from_0 =
+          CleanMount(dataset::Compose(dataset::Inverse(ctx_.body_from_optical[k]), ctx_.body_from_optical[0]));
+      const double K[3][3] = {{c.fx_px, 0, c.cx_px}, {0, c.fy_px, c.cy_px}, {0, 0, 1}};
+      std::vector<std::string> v;
+      for (int r = 0; r < 3; ++r) {
+        for (int col = 0; col < 4; ++col) {
+          double sum = 0;
+          for (int i = 0; i < 3; ++i) sum += K[r][i] * (col < 3 ? (k == 0 ? (i == col ? 1.0 : 0.0) : k_from_0.R[i][col])
+                                                                : (k == 0 ? 0.0 : k_from_0.t[i]));
+          v.push_back(fmt::format("{:.12e}", sum + 0.0));
+        }
+      }
+      calib += fmt::format("P{}: {}\n", k, Join(v, " "));
+      folders.push_back(fmt::format("image_{}", k));
+    }
+    WriteTextFile(ctx_.root / "calib.txt", calib);
+    WriteTextFile(ctx_.root / "camera.yaml", CameraYaml(ctx_, folders));
+  }
+
+  std::string Readme() const override {
+    std::string s =
+        "## KITTI odometry files\n\n"
+        "- `image_<k>/NNNNNN.png`: colour images (8-bit, 3 channels), numbered consecutively over the\n"
+        "  images written (dropped frames leave no gap in the numbering; timeline.csv maps frames\n"
+        "  to files).\n"
+        "- `poses.txt` (camera 0) and `poses_<k>.txt` (camera k > 0): per image, the 3x4 matrix\n"
+        "  `r11 r12 r13 tx r21 r22 r23 ty r31 r32 r33 tz` (row-major) of the camera pose in the\n"
+        "  frame of that camera's first image, KITTI's camera axes (x right, y down, z forward).\n"
+        "  The first line is the identity.\n"
+        "- `times.txt` / `times_<k>.txt`: per image, seconds since the stream's first frame (" +
+        Num(ctx_.first_time_s) + " s of simulated time).\n"
+        "- `calib.txt`: `P<k>: ` the 3x4 projection K_k [R | t] taking points in camera 0's optical\n"
+        "  frame into image k (P0 = K_0 [I | 0]). No `Tr` (there is no Velodyne).\n"
+        "- `camera.yaml`: camera models and mounts.\n";
+    bool depth = false, fisheye = false;
+    for (const auto& c : ctx_.cameras) depth |= c.info.depth, fisheye |= IsFisheye(c.info);
+    if (depth) {
+      s += "- `depth_<k>/NNNNNN.png`: depth beside image_<k> (not a KITTI file): 16-bit, 5000 = 1 m,\n"
+           "  0 = no return.\n";
+    }
+    if (fisheye) {
+      s += "- A fisheye camera (equidistant, r = f * theta) is among them: its P matrix holds f and\n"
+           "  the centre only; read the model from camera.yaml.\n";
+    }
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      s += fmt::format("  - image_{}: `{}` ({})\n", k, ctx_.cameras[k].info.name, ctx_.cameras[k].info.model);
+    }
+    return s + "\n";
+  }
+
+ private:
+  std::vector<TextFile> poses_, times_;
+  std::vector<Rigid> first_;
+  std::vector<std::int64_t> count_;
+};
+
+// ---- plain folders --------------------------------------------------------------------------
+
+class FolderWriter : public FormatWriter {
+ public:
+  FolderWriter(Context& ctx, std::vector<std::string> names) : FormatWriter(ctx), names_(std::move(names)) {}
+  void Begin() override {
+    csv_.resize(ctx_.cameras.size());
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      CreateDir(ctx_.root / names_[k]);
+      if (ctx_.cameras[k].info.depth) CreateDir(ctx_.root / (names_[k] + "_depth"));
+      csv_[k].Open(ctx_.root / (names_[k] + ".csv"));
+      csv_[k].Write("frame,timestamp_s,fault,image,depth_image,x_m,y_m,z_m,qw,qx,qy,qz\n");
+    }
+    vehicle_.Open(ctx_.root / "vehicle.csv");
+    vehicle_.Write("frame,timestamp_s,lap,route_distance_m,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,qw,qx,"
+                   "qy,qz,vx_m_per_s,vy_m_per_s,vz_m_per_s,wx_rad_per_s,wy_rad_per_s,wz_rad_per_s\n");
+  }
+
+  void Frame(const sim::SensorFrame& f, std::vector<std::string>* files) override {
+    ticks_.Next(f);
+    const std::string t = Stamp6(f.time_s);
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      const sim::CameraSample& c = f.cameras[ctx_.cameras[k].index];
+      std::string image, depth;
+      if (ctx_.Delivered(f, k)) {
+        image = names_[k] + "/" + t + ".png";
+        ctx_.Png(image, c.bgr);
+        if (ctx_.HasDepth(f, k)) {
+          depth = names_[k] + "_depth/" + t + ".png";
+          ctx_.Png(depth, DepthImage(c.depth_m));
+        }
+        (*files)[k] = image;
+      }
+      const sim::TruthState& p = c.pose;
+      csv_[k].Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.index, Num(f.time_s),
+                                sim::FrameFaultName(c.fault), image, depth, Num(p.x_m), Num(p.y_m),
+                                Num(p.z_m), Num(p.qw), Num(p.qx), Num(p.qy), Num(p.qz)));
+    }
+    const sim::TruthState& v = f.vehicle;
+    vehicle_.Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", f.index,
+                               Num(f.time_s), f.lap, Num(f.route_distance_m), Num(v.x_m), Num(v.y_m),
+                               Num(v.z_m), Num(v.roll_rad), Num(v.pitch_rad), Num(v.yaw_rad), Num(v.qw),
+                               Num(v.qx), Num(v.qy), Num(v.qz), Num(v.vx_m_per_s), Num(v.vy_m_per_s),
+                               Num(v.vz_m_per_s), Num(v.wx_rad_per_s), Num(v.wy_rad_per_s),
+                               Num(v.wz_rad_per_s)));
+  }
+
+  void End() override {
+    for (auto& c : csv_) c.Close();
+    vehicle_.Close();
+    WriteTextFile(ctx_.root / "camera.yaml", CameraYaml(ctx_, names_));
+  }
+
+  std::string Readme() const override {
+    std::string s =
+        "## Folder files\n\n"
+        "- `<camera>/<timestamp>.png`: colour images (8-bit, 3 channels), named by their time in\n"
+        "  seconds (`ratsim replay <camera>` reads the times from the names).\n"
+        "- `<camera>_depth/<timestamp>.png` (depth cameras): 16-bit, 5000 = 1 m, 0 = no return;\n"
+        "  pinhole depth is along the optical axis, fisheye depth the range along the pixel ray.\n"
+        "- `<camera>.csv`: per frame `frame,timestamp_s,fault,image,depth_image` and the camera's\n"
+        "  exact pose (position, quaternion world-from-camera in ratsim axes: x forward, y left,\n"
+        "  z up); the image columns are empty for a dropped frame.\n"
+        "- `vehicle.csv`: per frame the vehicle's exact state (position, Z-Y-X Euler angles,\n"
+        "  quaternion world-from-body, linear velocity in world axes, angular velocity in body axes).\n"
+        "- `camera.yaml`: camera models and mounts.\n";
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      s += fmt::format("  - `{}`: `{}` ({})\n", names_[k], ctx_.cameras[k].info.name, ctx_.cameras[k].info.model);
+    }
+    return s + "\n";
+  }
+
+ private:
+  std::vector<std::string> names_;
+  TickCheck ticks_{"microsecond", 1e6};
+  std::vector<TextFile> csv_;
+  TextFile vehicle_;
+};
+
+// ---- the files every format shares ----------------------------------------------------------
+
+class CommonFiles {
+ public:
+  CommonFiles(Context& ctx, std::vector<std::string> range_files)
+      : ctx_(ctx), range_files_(std::move(range_files)) {}
+
+  void Begin() {
+    std::string header = "frame,timestamp_s,lap,route_distance_m,lights_on,light_gain";
+    for (const auto& c : ctx_.cameras) header += "," + CsvField(c.info.name + "_fault") + "," + CsvField(c.info.name + "_image");
+    header += ",silent_sensors,events,odometry_translation_m,odometry_rotation_rad,true_translation_m,"
+              "true_rotation_rad\n";
+    timeline_.Open(ctx_.root / "timeline.csv");
+    timeline_.Write(header);
+    odometry_.Open(ctx_.root / "odometry.csv");
+    odometry_.Write("timestamp_s,translation_m,rotation_rad\n");
+    ranges_.resize(range_files_.size());
+    for (size_t i = 0; i < range_files_.size(); ++i) {
+      ranges_[i].Open(ctx_.root / range_files_[i]);
+      ranges_[i].Write("frame,timestamp_s,beam,angle_rad,range_m,no_return\n");
+    }
+  }
+
+  void Frame(const sim::SensorFrame& f, const std::vector<std::string>& files) {
+    // Timeline: one row per frame, whatever arrived.
+    std::string row = fmt::format("{},{},{},{},{:d},{}", f.index, Num(f.time_s), f.lap,
+                                  Num(f.route_distance_m), f.lights_on, Num(f.light_gain));
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      row += fmt::format(",{},{}", sim::FrameFaultName(f.cameras[ctx_.cameras[k].index].fault), files[k]);
+    }
+    std::vector<std::string> silent;
+    for (const auto& r : f.ranges) if (r.silent) silent.push_back(r.name);
+    const auto odo = [](const std::optional<sim::OdometrySample>& o) {
+      return o ? fmt::format("{},{}", Num(o->translation_m), Num(o->rotation_rad)) : std::string(",");
+    };
+    row += fmt::format(",{},{},{},{}\n", CsvField(Join(silent, ";")), CsvField(Join(f.active_events, ";")),
+                       odo(f.odometry), odo(f.true_odometry));
+    timeline_.Write(row);
+
+    // Odometry aligned with the primary camera's images: the motion of frames without an image is
+    // carried into the next image's row, as a robot's log would hold it.
+    if (f.odometry) {
+      any_odometry_ = true;
+      pending_translation_m_ += f.odometry->translation_m;
+      pending_rotation_rad_ += f.odometry->rotation_rad;
+    }
+    if (ctx_.cameras.empty() || !files[0].empty()) {
+      odometry_.Write(fmt::format("{},{},{}\n", Num(f.time_s), Num(pending_translation_m_), Num(pending_rotation_rad_)));
+      pending_translation_m_ = pending_rotation_rad_ = 0;
+    }
+
+    for (size_t i = 0; i < f.ranges.size(); ++i) {
+      const sim::RangeSample& r = f.ranges[i];
+      if (r.silent) {
+        ++silent_scans_;
+        continue;
+      }
+      ++scans_;
+      std::string rows;
+      for (size_t b = 0; b < r.ranges_m.size(); ++b) {
+        rows += fmt::format("{},{},{},{},{},{:d}\n", f.index, Num(f.time_s), b, Num(r.angles_rad[b]),
+                            Num(r.ranges_m[b]), r.no_return[b] != 0);
+      }
+      ranges_[i].Write(rows);
+    }
+
+    for (const sim::ImuSample& s : f.imu) {
+      if (!imu_.is_open()) {
+        imu_.Open(ctx_.root / "imu.csv");
+        imu_.Write("timestamp_s,gyro_x_rad_per_s,gyro_y_rad_per_s,gyro_z_rad_per_s,accel_x_m_per_s2,"
+                   "accel_y_m_per_s2,accel_z_m_per_s2,true_gyro_x_rad_per_s,true_gyro_y_rad_per_s,"
+                   "true_gyro_z_rad_per_s,true_accel_x_m_per_s2,true_accel_y_m_per_s2,true_accel_z_m_per_s2\n");
+      }
+      ++imu_samples_;
+      std::string line = Num(s.time_s);
+      for (const auto* a : {&s.gyro_rad_per_s, &s.accel_m_per_s2, &s.true_gyro_rad_per_s, &s.true_accel_m_per_s2}) {
+        for (double v : *a) line += "," + Num(v);
+      }
+      imu_.Write(line + "\n");
+    }
+    if (!f.lights_on) ++lights_off_frames_;
+    if (!f.active_events.empty()) ++event_frames_;
+  }
+
+  void End() {
+    timeline_.Close();
+    odometry_.Close();
+    for (auto& r : ranges_) r.Close();
+    imu_.Close();
+    if (!any_odometry_) {
+      std::error_code ec;
+      fs::remove(ctx_.root / "odometry.csv", ec);
+    }
+  }
+
+  std::string Readme() const {
+    std::string s =
+        "## Files in every format\n\n"
+        "- `timeline.csv`: one row per frame, images or not: `frame,timestamp_s,lap,route_distance_m,\n"
+        "  lights_on,light_gain`, per camera `<camera>_fault` (none, dropped, noise_bands, tearing,\n"
+        "  frozen, colour_shift, snow) and `<camera>_image` (the file written, empty when dropped),\n"
+        "  `silent_sensors` and `events` (names in force, `;`-separated), the reported odometry and\n"
+        "  the exact odometry of the frame (motion since the previous frame: metres along the\n"
+        "  heading, radians counter-clockwise).\n";
+    if (any_odometry_) {
+      s += "- `odometry.csv`: `timestamp_s,translation_m,rotation_rad`, the file `ratsim replay\n"
+           "  --odometry` reads: " +
+           std::string(ctx_.cameras.empty() ? "one row per frame.\n"
+                                            : "one row per image of the primary camera `" + ctx_.cameras[0].info.name +
+                                                  "`, with\n  the motion since the previous image (that of frames "
+                                                  "without an image carried over).\n");
+    } else {
+      s += "- No `odometry.csv`: the stream carries no odometry.\n";
+    }
+    for (size_t i = 0; i < range_files_.size(); ++i) {
+      s += fmt::format("- `{}`: `frame,timestamp_s,beam,angle_rad,range_m,no_return`, one row per beam\n"
+                       "  ({} in the sensor frame, counter-clockwise from +x; range = {} m and no_return = 1\n"
+                       "  where nothing returned); a scan the sensor did not deliver (silent) has no rows.\n",
+                       range_files_[i], ctx_.info->ranges[i].name, Num(ctx_.info->ranges[i].max_range_m));
+    }
+    s += imu_samples_ > 0
+             ? "- `imu.csv`: per IMU sample the gyro (rad/s) and accelerometer (specific force, m/s^2,\n"
+               "  +9.81 on z at rest) as measured and exact, body axes (x forward, y left, z up).\n"
+             : "- No `imu.csv`: the stream carries no IMU samples.\n";
+    return s + "\n";
+  }
+
+  std::int64_t scans() const { return scans_; }
+  std::int64_t silent_scans() const { return silent_scans_; }
+  std::int64_t imu_samples() const { return imu_samples_; }
+  std::int64_t lights_off_frames() const { return lights_off_frames_; }
+  std::int64_t event_frames() const { return event_frames_; }
+
+ private:
+  Context& ctx_;
+  std::vector<std::string> range_files_;
+  TextFile timeline_, odometry_, imu_;
+  std::vector<TextFile> ranges_;
+  bool any_odometry_ = false;
+  double pending_translation_m_ = 0, pending_rotation_rad_ = 0;
+  std::int64_t scans_ = 0, silent_scans_ = 0, imu_samples_ = 0, lights_off_frames_ = 0, event_frames_ = 0;
+};
+
+// ---- checks on the stream ----------------------------------------------------------------
+
+void CheckPose(const sim::TruthState& s, std::int64_t frame, const std::string& what) {
+  const double v[] = {s.x_m, s.y_m, s.z_m, s.qw, s.qx, s.qy, s.qz, s.vx_m_per_s, s.vy_m_per_s, s.vz_m_per_s};
+  for (double x : v) {
+    if (!std::isfinite(x)) throw InputError(fmt::format("stream: frame {}: {} pose is not finite", frame, what));
+  }
+  const double n = std::sqrt(s.qw * s.qw + s.qx * s.qx + s.qy * s.qy + s.qz * s.qz);
+  if (std::fabs(n - 1) > 1e-6) {
+    throw InputError(fmt::format("stream: frame {}: {} quaternion norm {} is not 1", frame, what, Num(n)));
+  }
+}
+
+// Everything the writers rely on, checked before anything of the frame is written.
+void CheckFrame(const sim::SensorFrame& f, const Context& ctx, bool first, double previous_time_s,
+                double* last_imu_s) {
+  const auto err = [&](const std::string& what) {
+    return InputError(fmt::format("stream: frame {}: {}", f.index, what));
+  };
+  if (!std::isfinite(f.time_s)) throw err("time is not finite");
+  if (!first && !(f.time_s > previous_time_s)) {
+    throw err(fmt::format("time {} s does not increase (previous frame at {} s)", Num(f.time_s), Num(previous_time_s)));
+  }
+  CheckPose(f.vehicle, f.index, "vehicle");
+  const sim::StreamInfo& info = *ctx.info;
+  if (f.cameras.size() != info.cameras.size()) {
+    throw err(fmt::format("{} cameras but the stream info lists {}", f.cameras.size(), info.cameras.size()));
+  }
+  for (size_t i = 0; i < f.cameras.size(); ++i) {
+    if (f.cameras[i].name != info.cameras[i].name) {
+      throw err(fmt::format("camera {} is '{}' but the stream info says '{}'", i, f.cameras[i].name, info.cameras[i].name));
+    }
+  }
+  for (size_t k = 0; k < ctx.cameras.size(); ++k) {
+    const sim::CameraInfo& ci = ctx.cameras[k].info;
+    const sim::CameraSample& c = f.cameras[ctx.cameras[k].index];
+    CheckPose(c.pose, f.index, "camera " + ci.name);
+    if (!ctx.Delivered(f, k)) continue;
+    if (c.bgr.type() != CV_8UC3 || c.bgr.cols != ci.width_px || c.bgr.rows != ci.height_px) {
+      throw err(fmt::format("camera {}: image is {}x{} with {} channels, the stream info says {}x{} BGR", ci.name,
+                            c.bgr.cols, c.bgr.rows, c.bgr.channels(), ci.width_px, ci.height_px));
+    }
+    if (ci.depth && !c.depth_m.empty() &&
+        (c.depth_m.type() != CV_32FC1 || c.depth_m.size() != c.bgr.size())) {
+      throw err(fmt::format("camera {}: depth is not a {}x{} float image", ci.name, ci.width_px, ci.height_px));
+    }
+  }
+  if (f.ranges.size() != info.ranges.size()) {
+    throw err(fmt::format("{} range sensors but the stream info lists {}", f.ranges.size(), info.ranges.size()));
+  }
+  for (size_t i = 0; i < f.ranges.size(); ++i) {
+    const sim::RangeSample& r = f.ranges[i];
+    if (r.name != info.ranges[i].name) {
+      throw err(fmt::format("range sensor {} is '{}' but the stream info says '{}'", i, r.name, info.ranges[i].name));
+    }
+    CheckPose(r.pose, f.index, r.name);
+    if (r.silent) continue;
+    if (r.ranges_m.size() != r.angles_rad.size() || r.no_return.size() != r.ranges_m.size()) {
+      throw err(fmt::format("{}: {} ranges, {} angles and {} no-return flags differ", r.name, r.ranges_m.size(),
+                            r.angles_rad.size(), r.no_return.size()));
+    }
+    for (size_t b = 0; b < r.ranges_m.size(); ++b) {
+      if (!std::isfinite(r.ranges_m[b]) || !std::isfinite(r.angles_rad[b])) {
+        throw err(fmt::format("{}: beam {} is not finite", r.name, b));
+      }
+    }
+  }
+  for (const sim::ImuSample& s : f.imu) {
+    bool finite = std::isfinite(s.time_s);
+    for (const auto* a : {&s.gyro_rad_per_s, &s.accel_m_per_s2, &s.true_gyro_rad_per_s, &s.true_accel_m_per_s2}) {
+      for (double v : *a) finite = finite && std::isfinite(v);
+    }
+    if (!finite) throw err("an IMU sample is not finite");
+    if (!std::isnan(*last_imu_s) && !(s.time_s > *last_imu_s)) {
+      throw err(fmt::format("IMU sample at {} s does not increase", Num(s.time_s)));
+    }
+    *last_imu_s = s.time_s;
+  }
+}
+
+std::string LongName(DatasetFormat f) {
+  switch (f) {
+    case DatasetFormat::kTumRgbd: return "TUM RGB-D";
+    case DatasetFormat::kEuroc: return "EuRoC / ASL";
+    case DatasetFormat::kKitti: return "KITTI odometry";
+    case DatasetFormat::kFolder: return "plain folders";
+  }
+  return "";
+}
+
+// Where a sensor sits on the body, for the README.
+std::string MountLine(const std::string& what, const Rigid& T) {
+  const dataset::Quat q = dataset::ToQuat(T.R);
+  return fmt::format("| {} | {} {} {} | {} {} {} {} |\n", what, Num(T.t[0]), Num(T.t[1]), Num(T.t[2]),
+                     Num(q.w), Num(q.x), Num(q.y), Num(q.z));
+}
+
+}  // namespace
+
+DatasetFormat ParseDatasetFormat(const std::string& name) {
+  if (name == "tum") return DatasetFormat::kTumRgbd;
+  if (name == "euroc") return DatasetFormat::kEuroc;
+  if (name == "kitti") return DatasetFormat::kKitti;
+  if (name == "folder") return DatasetFormat::kFolder;
+  throw InputError("--format " + name + ": unknown; formats are tum, euroc, kitti, folder");
+}
+
+const char* DatasetFormatName(DatasetFormat f) {
+  switch (f) {
+    case DatasetFormat::kTumRgbd: return "tum";
+    case DatasetFormat::kEuroc: return "euroc";
+    case DatasetFormat::kKitti: return "kitti";
+    case DatasetFormat::kFolder: return "folder";
+  }
+  return "unknown";
+}
+
+ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
+  const sim::StreamInfo& info = source.info();
+  if (o.png_compression < 0 || o.png_compression > 9) throw InputError("png compression: must be 0..9");
+  if (o.out.empty()) throw InputError("--out: no output folder given");
+
+  // 1. Cameras to export.
+  Context ctx;
+  ctx.info = &info;
+  ctx.options = &o;
+  const auto known = [&] {
+    std::vector<std::string> names;
+    for (const auto& c : info.cameras) names.push_back(c.name);
+    return names.empty() ? std::string("none") : Join(names, ", ");
+  };
+  std::vector<std::string> wanted = o.cameras;
+  if (wanted.empty() && o.format == DatasetFormat::kTumRgbd && !info.cameras.empty()) {
+    auto it = std::find_if(info.cameras.begin(), info.cameras.end(), [](const auto& c) { return c.depth; });
+    wanted.push_back((it != info.cameras.end() ? *it : info.cameras.front()).name);
+  } else if (wanted.empty()) {
+    for (const auto& c : info.cameras) wanted.push_back(c.name);
+  }
+  std::set<std::string> seen;
+  for (const auto& name : wanted) {
+    size_t i = 0;
+    while (i < info.cameras.size() && info.cameras[i].name != name) ++i;
+    if (i == info.cameras.size()) throw InputError("--camera " + name + ": the stream's cameras are " + known());
+    if (!seen.insert(name).second) throw InputError("--camera " + name + ": given twice");
+    const sim::CameraInfo& c = info.cameras[i];
+    if (c.width_px <= 0 || c.height_px <= 0 || !(c.fx_px > 0) || !(c.fy_px > 0)) {
+      throw InputError(fmt::format("stream info: camera {}: intrinsics missing ({}x{}, fx {}, fy {})", name,
+                                   c.width_px, c.height_px, Num(c.fx_px), Num(c.fy_px)));
+    }
+    if (c.model != "pinhole" && c.model != "equidistant") {
+      throw InputError("stream info: camera " + name + ": model '" + c.model + "' is neither pinhole nor equidistant");
+    }
+    ctx.cameras.push_back({i, c});
+  }
+  if (o.format == DatasetFormat::kTumRgbd && ctx.cameras.size() != 1) {
+    throw InputError(fmt::format("--format tum holds one camera, {} given", ctx.cameras.size()));
+  }
+  if (o.format != DatasetFormat::kFolder && ctx.cameras.empty()) {
+    throw InputError(fmt::format("--format {}: the stream has no camera", DatasetFormatName(o.format)));
+  }
+
+  // 2. Root file names: the shared files, range sensors and (folder format) camera folders must
+  // not collide.
+  std::set<std::string> used = {"timeline", "odometry", "imu", "vehicle", "camera.yaml", "readme.md"};
+  const auto claim = [&](const std::string& name, const std::string& what) {
+    std::string lower = name;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (!used.insert(lower).second) {
+      throw InputError(fmt::format("stream info: {} '{}' would collide with another file of the export", what, name));
+    }
+  };
+  std::vector<std::string> range_files;
+  for (const auto& r : info.ranges) {
+    claim(SafeName(r.name), "range sensor");
+    range_files.push_back(SafeName(r.name) + ".csv");
+  }
+  std::vector<std::string> folder_names;
+  if (o.format == DatasetFormat::kFolder) {
+    for (const auto& c : ctx.cameras) {
+      folder_names.push_back(SafeName(c.info.name));
+      claim(folder_names.back(), "camera");
+      claim(folder_names.back() + "_depth", "camera");
+    }
+  }
+
+  // 3. Stream the frames into a temporary folder.
+  RunFolder folder(o.out);
+  ctx.root = folder.dir();
+  std::unique_ptr<FormatWriter> writer;
+  switch (o.format) {
+    case DatasetFormat::kTumRgbd: writer = std::make_unique<TumWriter>(ctx); break;
+    case DatasetFormat::kEuroc: writer = std::make_unique<EurocWriter>(ctx); break;
+    case DatasetFormat::kKitti: writer = std::make_unique<KittiWriter>(ctx); break;
+    case DatasetFormat::kFolder: writer = std::make_unique<FolderWriter>(ctx, folder_names); break;
+  }
+  CommonFiles common(ctx, range_files);
+  writer->Begin();
+  common.Begin();
+
+  ExportResult result;
+  result.out = folder.target();
+  double last_imu_s = std::nan("");
+  std::vector<std::string> files(ctx.cameras.size());
+  while (o.max_frames < 0 || ctx.frames < o.max_frames) {
+    if (o.stop && o.stop->load()) {
+      result.interrupted = true;
+      break;
+    }
+    std::optional<sim::SensorFrame> f = source.Next();
+    if (!f) break;
+    CheckFrame(*f, ctx, ctx.frames == 0, ctx.last_time_s, &last_imu_s);
+    if (ctx.frames == 0) {
+      // Sensors are rigidly mounted: their place on the body is read once.
+      ctx.first_time_s = f->time_s;
+      const Rigid world_from_body = dataset::FromTruth(f->vehicle);
+      const Rigid body_from_world = dataset::Inverse(world_from_body);
+      for (const auto& c : ctx.cameras) {
+        ctx.body_from_optical.push_back(
+            CleanMount(dataset::Compose(body_from_world, dataset::OpticalPose(f->cameras[c.index].pose))));
+      }
+      for (const auto& r : f->ranges) {
+        ctx.body_from_range.push_back(CleanMount(dataset::Compose(body_from_world, dataset::FromTruth(r.pose))));
+      }
+    }
+    ctx.last_time_s = f->time_s;
+    std::fill(files.begin(), files.end(), std::string());
+    writer->Frame(*f, &files);
+    common.Frame(*f, files);
+    for (size_t k = 0; k < ctx.cameras.size(); ++k) {
+      if (files[k].empty()) {
+        ++ctx.cameras[k].dropped;
+      } else {
+        ++ctx.cameras[k].images;
+      }
+    }
+    ++ctx.frames;
+    if (o.on_frame) o.on_frame(ctx.frames);
+  }
+  if (ctx.frames == 0) throw InputError("stream: no frames");
+  writer->End();
+  common.End();
+
+  // 4. README: what is where, in which units, and how to make it again.
+  std::string readme = fmt::format("# ratsim dataset export: {}\n\n", LongName(o.format));
+  readme += fmt::format(
+      "Stream: world `{}`, vehicle `{}`, seed {}, {} Hz frames{}.\n\n", info.world, info.vehicle, info.seed,
+      Num(info.frame_rate_hz), info.imu_rate_hz > 0 ? fmt::format(", {} Hz IMU", Num(info.imu_rate_hz)) : "");
+  readme += "Provenance:\n\n";
+  std::string prov = info.provenance.empty() ? "(not given)" : info.provenance;
+  for (size_t start = 0; start <= prov.size();) {
+    const size_t end = std::min(prov.find('\n', start), prov.size());
+    readme += "    " + prov.substr(start, end - start) + "\n";
+    start = end + 1;
+  }
+  readme += "\nRegenerate with:\n\n    " + (o.command_line.empty() ? std::string("(not given)") : o.command_line) + "\n\n";
+  readme += fmt::format("Frames: {}, simulated time {} s to {} s{}.\n", ctx.frames, Num(ctx.first_time_s),
+                        Num(ctx.last_time_s), result.interrupted ? " (interrupted before the end of the stream)" : "");
+  readme += fmt::format("Frames with the lights off: {}; with scheduled events in force: {}. Range scans: {} "
+                        "written, {} silent. IMU samples: {}.\n\n",
+                        common.lights_off_frames(), common.event_frames(), common.scans(), common.silent_scans(),
+                        common.imu_samples());
+  readme += "| camera | model | size px | fx fy cx cy px | fov deg | depth | images | dropped |\n"
+            "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : ctx.cameras) {
+    readme += fmt::format("| {} | {} | {}x{} | {} {} {} {} | {} | {} | {} | {} |\n", c.info.name, c.info.model,
+                          c.info.width_px, c.info.height_px, Num(c.info.fx_px), Num(c.info.fy_px), Num(c.info.cx_px),
+                          Num(c.info.cy_px), Num(c.info.fov_deg), c.info.depth ? "yes" : "no", c.images, c.dropped);
+  }
+  readme +=
+      "\n## Conventions\n\n"
+      "- Units: metres, seconds, radians; timestamps are simulated seconds (EuRoC: nanoseconds).\n"
+      "- World axes: x east, y north, z up. Body (vehicle) axes: x forward, y left, z up.\n"
+      "- Camera poses in ratsim's own files (timeline, folder CSVs) use ratsim's camera axes\n"
+      "  (x = viewing direction, y left, z up); the dataset files use the optical axes (x right,\n"
+      "  y down, z forward) as each format expects. Quaternions are unit, world-from-frame.\n"
+      "- Intrinsics follow OpenCV (pixel centres at integer coordinates). Pinhole cameras have no\n"
+      "  distortion; fisheye cameras are equidistant, r = f * theta about (cx, cy).\n"
+      "- Dropped frames (a lost radio frame, a silent camera) have no image: they are listed in\n"
+      "  timeline.csv with fault `dropped` and an empty file name. Other faults (noise bands,\n"
+      "  tearing, frozen, colour shift, snow) are in the images as delivered.\n\n";
+  readme += "## Sensor mounts (body-from-sensor, first frame)\n\n| sensor | position m | quaternion w x y z |\n|---|---|---|\n";
+  for (size_t k = 0; k < ctx.cameras.size(); ++k) {
+    readme += MountLine(ctx.cameras[k].info.name + " (optical axes)", ctx.body_from_optical[k]);
+  }
+  for (size_t i = 0; i < info.ranges.size(); ++i) readme += MountLine(info.ranges[i].name, ctx.body_from_range[i]);
+  readme += "\n" + writer->Readme() + common.Readme();
+  WriteTextFile(folder / "README.md", readme);
+
+  folder.Commit();
+  result.frames = ctx.frames;
+  for (const auto& c : ctx.cameras) {
+    result.images[c.info.name] = c.images;
+    result.dropped[c.info.name] = c.dropped;
+  }
+  result.imu_samples = common.imu_samples();
+  return result;
+}
+
+}  // namespace ratsim

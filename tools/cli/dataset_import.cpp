@@ -1,0 +1,225 @@
+#include "cli/dataset_import.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "cli/dataset_geometry.h"
+#include "cli/errors.h"
+
+namespace ratsim {
+namespace {
+
+// Strict decimal number: the whole text must parse and be finite.
+bool ParseNumber(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  std::istringstream in(text);
+  in.imbue(std::locale::classic());
+  in >> *value;
+  return in && in.peek() == std::char_traits<char>::eof() && std::isfinite(*value);
+}
+
+// Non-negative integer of at most 19 digits (EuRoC nanosecond timestamps).
+bool ParseNanoseconds(const std::string& text, std::int64_t* value) {
+  if (text.empty() || text.size() > 19 ||
+      !std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); })) {
+    return false;
+  }
+  if (text.size() == 19 && text > "9223372036854775807") return false;
+  *value = std::stoll(text);
+  return true;
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  const auto e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> SplitComma(const std::string& line) {
+  std::vector<std::string> out;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) out.push_back(Trim(field));
+  if (!line.empty() && Trim(line).back() == ',') out.push_back("");
+  return out;
+}
+
+// The image a list names: it must exist and hold something.
+void CheckImage(const fs::path& list, int line_no, const fs::path& image, const std::string& as_written) {
+  std::error_code ec;
+  if (!fs::is_regular_file(image, ec)) {
+    throw InputError(fmt::format("{}: line {}: {}: no such file", list.string(), line_no, as_written));
+  }
+  if (fs::file_size(image, ec) == 0) {
+    throw InputError(fmt::format("{}: line {}: {}: empty file", list.string(), line_no, as_written));
+  }
+}
+
+fs::path EurocRoot(const fs::path& folder) {
+  std::error_code ec;
+  if (fs::is_regular_file(folder / "mav0" / "cam0" / "data.csv", ec)) return folder / "mav0";
+  return folder;
+}
+
+}  // namespace
+
+std::string DetectDatasetFolder(const fs::path& folder) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return "";
+  if (fs::exists(folder / "rgb.txt", ec)) return "tum_rgbd";
+  if (fs::is_directory(folder / "mav0", ec) || fs::is_regular_file(folder / "cam0" / "data.csv", ec)) {
+    return "euroc";
+  }
+  return "";
+}
+
+DatasetListing ReadTumRgbdFolder(const fs::path& folder) {
+  DatasetListing out;
+  out.format = "tum_rgbd";
+  const fs::path list = folder / "rgb.txt";
+  std::ifstream in(list);
+  if (!in) throw InputError(list.string() + ": cannot open");
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string t = Trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    std::istringstream fields(t);
+    std::vector<std::string> tokens;
+    for (std::string s; fields >> s;) tokens.push_back(s);
+    if (tokens.size() != 2) {
+      throw InputError(fmt::format("{}: line {}: expected 2 values (timestamp filename), found {}", list.string(),
+                                   line_no, tokens.size()));
+    }
+    double stamp;
+    if (!ParseNumber(tokens[0], &stamp)) {
+      throw InputError(fmt::format("{}: line {}: timestamp '{}' is not a finite number", list.string(), line_no,
+                                   tokens[0]));
+    }
+    if (!out.timestamps_s.empty() && !(stamp > out.timestamps_s.back())) {
+      throw InputError(fmt::format("{}: line {}: timestamp does not increase", list.string(), line_no));
+    }
+    CheckImage(list, line_no, folder / tokens[1], tokens[1]);
+    out.images.push_back(folder / tokens[1]);
+    out.timestamps_s.push_back(stamp);
+  }
+  if (out.images.empty()) throw InputError(list.string() + ": no images listed");
+
+  // groundtruth.txt: the optical frame of the camera (x right, y down, z forward); replay wants
+  // ratsim's camera axes (x forward, y left, z up), whose yaw is the viewing direction's heading.
+  std::error_code ec;
+  const fs::path gt = folder / "groundtruth.txt";
+  if (fs::exists(gt, ec)) {
+    out.groundtruth = ReadTumTrajectory(gt);
+    out.groundtruth_file = gt;
+    const dataset::Mat3 optical_from_camera = dataset::Transpose(dataset::CameraFromOptical());
+    for (PoseStamped& p : out.groundtruth) {
+      const dataset::Mat3 R = dataset::Mul(dataset::FromQuat({p.qw, p.qx, p.qy, p.qz}), optical_from_camera);
+      const dataset::Quat q = dataset::ToQuat(R);
+      p.qw = q.w, p.qx = q.x, p.qy = q.y, p.qz = q.z;
+    }
+  }
+  return out;
+}
+
+DatasetListing ReadEurocFolder(const fs::path& folder) {
+  DatasetListing out;
+  out.format = "euroc";
+  const fs::path root = EurocRoot(folder);
+  const fs::path list = root / "cam0" / "data.csv";
+  std::ifstream in(list);
+  if (!in) throw InputError(list.string() + ": cannot open (an EuRoC folder holds mav0/cam0/data.csv)");
+  std::string line;
+  int line_no = 0;
+  std::int64_t last_ns = -1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string t = Trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    const auto fields = SplitComma(t);
+    if (fields.size() != 2) {
+      throw InputError(fmt::format("{}: line {}: expected 2 fields (timestamp [ns],filename), found {}",
+                                   list.string(), line_no, fields.size()));
+    }
+    std::int64_t ns;
+    if (!ParseNanoseconds(fields[0], &ns)) {
+      throw InputError(fmt::format("{}: line {}: timestamp '{}' is not an integer of nanoseconds", list.string(),
+                                   line_no, fields[0]));
+    }
+    if (ns <= last_ns) throw InputError(fmt::format("{}: line {}: timestamp does not increase", list.string(), line_no));
+    last_ns = ns;
+    CheckImage(list, line_no, root / "cam0" / "data" / fields[1], "data/" + fields[1]);
+    out.images.push_back(root / "cam0" / "data" / fields[1]);
+    out.timestamps_s.push_back(static_cast<double>(ns) / 1e9);
+  }
+  if (out.images.empty()) throw InputError(list.string() + ": no images listed");
+
+  // state_groundtruth_estimate0: timestamp, p (3), q (w x y z), v (3), bw (3), ba (3).
+  std::error_code ec;
+  const fs::path gt = root / "state_groundtruth_estimate0" / "data.csv";
+  if (!fs::exists(gt, ec)) return out;
+  std::ifstream g(gt);
+  if (!g) throw InputError(gt.string() + ": cannot open");
+  static const char* kNames[] = {"p_x", "p_y", "p_z", "q_w", "q_x", "q_y", "q_z"};
+  line_no = 0;
+  last_ns = -1;
+  while (std::getline(g, line)) {
+    ++line_no;
+    const std::string t = Trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    const auto fields = SplitComma(t);
+    if (fields.size() != 17) {
+      throw InputError(fmt::format("{}: line {}: expected 17 fields (timestamp, p, q, v, bw, ba), found {}",
+                                   gt.string(), line_no, fields.size()));
+    }
+    std::int64_t ns;
+    if (!ParseNanoseconds(fields[0], &ns)) {
+      throw InputError(fmt::format("{}: line {}: timestamp '{}' is not an integer of nanoseconds", gt.string(),
+                                   line_no, fields[0]));
+    }
+    if (ns <= last_ns) throw InputError(fmt::format("{}: line {}: timestamp does not increase", gt.string(), line_no));
+    last_ns = ns;
+    double v[17];
+    for (int i = 1; i < 17; ++i) {
+      if (!ParseNumber(fields[i], &v[i])) {
+        throw InputError(fmt::format("{}: line {}: {} '{}' is not a finite number", gt.string(), line_no,
+                                     i <= 7 ? kNames[i - 1] : fmt::format("field {}", i + 1), fields[i]));
+      }
+    }
+    const double qn = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
+    if (std::fabs(qn - 1) > 1e-3) {
+      throw InputError(fmt::format("{}: line {}: quaternion norm {:.6f} is not 1", gt.string(), line_no, qn));
+    }
+    out.groundtruth.push_back({static_cast<double>(ns) / 1e9, v[1], v[2], v[3], v[5], v[6], v[7], v[4]});
+  }
+  if (out.groundtruth.empty()) throw InputError(gt.string() + ": no poses");
+  out.groundtruth_file = gt;
+  return out;
+}
+
+std::vector<std::optional<PoseStamped>> AssociateNearest(const std::vector<PoseStamped>& tr,
+                                                         const std::vector<double>& timestamps_s,
+                                                         double max_gap_s) {
+  std::vector<std::optional<PoseStamped>> out;
+  out.reserve(timestamps_s.size());
+  for (double t : timestamps_s) {
+    auto it = std::lower_bound(tr.begin(), tr.end(), t,
+                               [](const PoseStamped& p, double v) { return p.timestamp_s < v; });
+    const PoseStamped* best = nullptr;
+    if (it != tr.end()) best = &*it;
+    if (it != tr.begin() && (!best || t - (it - 1)->timestamp_s <= best->timestamp_s - t)) best = &*(it - 1);
+    if (best && std::fabs(best->timestamp_s - t) <= max_gap_s) {
+      out.push_back(*best);
+    } else {
+      out.push_back(std::nullopt);
+    }
+  }
+  return out;
+}
+
+}  // namespace ratsim

@@ -1,0 +1,41 @@
+// Dataset folders as replay input: a TUM RGB-D folder (rgb.txt, groundtruth.txt) or an EuRoC/ASL
+// folder (mav0/cam0/data.csv, mav0/state_groundtruth_estimate0/data.csv), read into the images,
+// timestamps and ground truth ImageSequence hands to `ratsim replay`. Every reader checks its
+// files and throws InputError naming the file and line.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/sequence.h"
+
+namespace ratsim {
+
+struct DatasetListing {
+  std::string format;                  // "tum_rgbd" or "euroc"
+  std::vector<fs::path> images;        // in time order, each an existing non-empty file
+  std::vector<double> timestamps_s;    // strictly increasing
+  // Ground truth in ratsim axes (empty when the folder has none). TUM: the camera, converted from
+  // the optical axes of groundtruth.txt to x forward, y left, z up. EuRoC: the body as written.
+  std::vector<PoseStamped> groundtruth;
+  fs::path groundtruth_file;
+};
+
+// "tum_rgbd" (rgb.txt), "euroc" (mav0/cam0/data.csv, or cam0/data.csv inside mav0/) or "".
+std::string DetectDatasetFolder(const fs::path& folder);
+
+DatasetListing ReadTumRgbdFolder(const fs::path& folder);
+DatasetListing ReadEurocFolder(const fs::path& folder);  // the folder holding mav0/, or mav0/
+
+// Per timestamp, the trajectory sample nearest in time when within max_gap_s (the rule of TUM's
+// associate tool), else nothing. The trajectory must be sorted by time.
+std::vector<std::optional<PoseStamped>> AssociateNearest(const std::vector<PoseStamped>& trajectory,
+                                                         const std::vector<double>& timestamps_s,
+                                                         double max_gap_s);
+
+// Ground truth samples further than this from an image are not associated with it.
+constexpr double kDatasetTruthMaxGapS = 0.02;
+
+}  // namespace ratsim
