@@ -2,7 +2,9 @@
 # can drive them without a process.
 add_library(ratsim_cli
   cli/map_plot.cpp
+  cli/plots.cpp
   cli/progress.cpp
+  cli/report.cpp
   cli/render.cpp
   cli/replay.cpp
   cli/run.cpp

@@ -9,6 +9,7 @@
 
 #include "cli/errors.h"
 #include "cli/render.h"
+#include "cli/report.h"
 #include "cli/run.h"
 #include "cli/replay.h"
 #include "cli/run_folder.h"
@@ -113,6 +114,12 @@ int main(int argc, char** argv) {
       ->default_val(1000)->check(CLI::Range(64, 8000));
   render->add_flag("--shadows", rdo.shadows, "render shadows");
 
+  // report
+  std::string report_folder;
+  auto* report = app.add_subcommand(
+      "report", "Rewrite a run folder's figures (plots/) and its self-contained report.html");
+  report->add_option("run_folder", report_folder, "run folder written by replay or run")->required();
+
   // params
   std::string preset_name = "aerial";
   bool as_json = false;
@@ -176,6 +183,9 @@ int main(int argc, char** argv) {
       const auto s = ratsim::WriteSample(so, sample_out);
       std::cout << fmt::format("{} frames, {:.0f} m ({} laps of {:.0f} m) written to {}\n", s.frames,
                                s.route_length_m, so.laps, s.lap_length_m, sample_out);
+    } else if (*report) {
+      const fs::path page = ratsim::WriteRunReport(report_folder);
+      std::cout << "report: " << page.string() << "\n";
     } else if (*params) {
       const auto p = ratslam::PresetByName(preset_name);
       std::cout << (as_json ? ratslam::ToJson(p).dump(2) + "\n" : ratslam::ToText(p));

@@ -1,0 +1,1218 @@
+#include "cli/plots.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cli/errors.h"
+#include "ratsim/scenarios/evaluation.h"
+#include "ratsim/scenarios/geometry.h"
+
+namespace ratsim::plots {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+constexpr double kTickScale = 0.42, kLabelScale = 0.5, kTitleScale = 0.55;
+
+enum class Align { kLeft, kCenter, kRight };
+
+// Text with its baseline at org.y, aligned horizontally on org.x.
+void Text(cv::Mat& img, const std::string& s, cv::Point org, double scale, const cv::Scalar& c,
+          Align align = Align::kLeft, int thickness = 1) {
+  int base = 0;
+  const cv::Size sz = cv::getTextSize(s, kFont, scale, thickness, &base);
+  if (align == Align::kCenter) org.x -= sz.width / 2;
+  if (align == Align::kRight) org.x -= sz.width;
+  cv::putText(img, s, org, kFont, scale, c, thickness, cv::LINE_AA);
+}
+
+cv::Size TextSize(const std::string& s, double scale, int thickness = 1) {
+  int base = 0;
+  return cv::getTextSize(s, kFont, scale, thickness, &base);
+}
+
+int Px(double v) { return static_cast<int>(std::lround(std::clamp(v, -1e6, 1e6))); }
+
+}  // namespace
+
+cv::Scalar PaletteColor(size_t i) {
+  static const cv::Scalar kPalette[] = {color::kBlue,   color::kOrange, color::kGreen,
+                                        color::kRed,    color::kPurple, color::kBrown,
+                                        {194, 119, 227}, {34, 189, 188}, {207, 190, 23}};
+  return kPalette[i % (sizeof(kPalette) / sizeof(kPalette[0]))];
+}
+
+std::vector<double> NiceTicks(double lo, double hi, int target) {
+  std::vector<double> ticks;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return ticks;
+  // The step of 1, 2 or 5 x 10^k whose tick count is nearest the target (the finer on a tie).
+  const double p = std::pow(10.0, std::floor(std::log10((hi - lo) / std::max(1, target))));
+  auto count = [&](double step) { return std::floor(hi / step + 1e-9) - std::ceil(lo / step - 1e-9) + 1; };
+  double step = p;
+  for (double f : {0.5, 1.0, 2.0, 5.0, 10.0}) {
+    if (std::abs(count(f * p) - target) < std::abs(count(step) - target)) step = f * p;
+  }
+  for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step; k += 1) {
+    const double v = k * step;
+    ticks.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  }
+  return ticks;
+}
+
+std::string TickLabel(double v, double step) {
+  const int decimals = step > 0 ? std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9))) : 0;
+  std::string s = fmt::format("{:.{}f}", v, decimals);
+  if (s[0] == '-' && std::stod(s) == 0) s = s.substr(1);  // no "-0"
+  return s;
+}
+
+// ---- Chart ----
+
+Chart::Chart(cv::Mat& canvas, cv::Rect area, Options options) : canvas_(canvas), area_(area), o_(std::move(options)) {
+  const int left = o_.left_px > 0 ? o_.left_px : o_.y_label.empty() ? 55 : 75, bottom = o_.x_label.empty() ? 28 : 50;
+  const int top = o_.title.empty() ? 12 : 32, right = 18;
+  plot_ = cv::Rect(area.x + left, area.y + top, std::max(10, area.width - left - right),
+                   std::max(10, area.height - top - bottom));
+}
+
+void Chart::SetRange(double x0, double x1, double y0, double y1) {
+  auto widen = [](double& a, double& b) {
+    if (!std::isfinite(a) || !std::isfinite(b)) a = 0, b = 1;
+    if (b - a < 1e-9 * std::max(1.0, std::abs(a))) {
+      const double d = std::max(0.5, 0.05 * std::abs(a));
+      a -= d, b += d;
+    }
+  };
+  widen(x0, x1);
+  widen(y0, y1);
+  if (o_.equal_aspect) {
+    // Grow the range whose metres are longer in pixels, about its centre.
+    const double sx = plot_.width / (x1 - x0), sy = plot_.height / (y1 - y0);
+    if (sx > sy) {
+      const double half = 0.5 * plot_.width / sy, c = 0.5 * (x0 + x1);
+      x0 = c - half, x1 = c + half;
+    } else {
+      const double half = 0.5 * plot_.height / sx, c = 0.5 * (y0 + y1);
+      y0 = c - half, y1 = c + half;
+    }
+  }
+  x0_ = x0, x1_ = x1, y0_ = y0, y1_ = y1;
+}
+
+void Chart::FitRange(const std::vector<const std::vector<double>*>& xs,
+                     const std::vector<const std::vector<double>*>& ys, double pad) {
+  auto span = [](const std::vector<const std::vector<double>*>& sets, double& lo, double& hi) {
+    lo = INFINITY, hi = -INFINITY;
+    for (const auto* s : sets) {
+      for (double v : *s) {
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+      }
+    }
+  };
+  double x0, x1, y0, y1;
+  span(xs, x0, x1);
+  span(ys, y0, y1);
+  const double dx = std::isfinite(x1 - x0) ? pad * (x1 - x0) : 0;
+  const double dy = std::isfinite(y1 - y0) ? pad * (y1 - y0) : 0;
+  SetRange(x0 - dx, x1 + dx, y0 - dy, y1 + dy);
+}
+
+cv::Point Chart::ToPx(double x, double y) const {
+  return {Px(plot_.x + (x - x0_) / (x1_ - x0_) * plot_.width),
+          Px(plot_.y + plot_.height - (y - y0_) / (y1_ - y0_) * plot_.height)};
+}
+
+void Chart::DrawAxes() {
+  const cv::Scalar kGridColor(235, 235, 235);
+  const auto xt = NiceTicks(x0_, x1_, std::max(3, plot_.width / 100));
+  const auto yt = NiceTicks(y0_, y1_, std::max(2, plot_.height / 60));
+  const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1;
+  const int bottom = plot_.y + plot_.height;
+  for (double v : xt) {
+    const int x = ToPx(v, 0).x;
+    if (o_.grid) cv::line(canvas_, {x, plot_.y}, {x, bottom}, kGridColor, 1);
+    cv::line(canvas_, {x, bottom}, {x, bottom + 5}, color::kBlack, 1);
+    Text(canvas_, TickLabel(v, xstep), {x, bottom + 20}, kTickScale, color::kBlack, Align::kCenter);
+  }
+  for (double v : o_.y_ticks ? yt : std::vector<double>{}) {
+    const int y = ToPx(0, v).y;
+    if (o_.grid) cv::line(canvas_, {plot_.x, y}, {plot_.x + plot_.width, y}, kGridColor, 1);
+    cv::line(canvas_, {plot_.x - 5, y}, {plot_.x, y}, color::kBlack, 1);
+    Text(canvas_, TickLabel(v, ystep), {plot_.x - 8, y + 5}, kTickScale, color::kBlack, Align::kRight);
+  }
+  cv::rectangle(canvas_, plot_, color::kBlack, 1);
+  if (!o_.x_label.empty()) {
+    Text(canvas_, o_.x_label, {plot_.x + plot_.width / 2, bottom + 42}, kLabelScale, color::kBlack,
+         Align::kCenter);
+  }
+  if (!o_.y_label.empty()) {
+    // Vertical text: drawn flat on a white strip, rotated, then darkest-of blended in.
+    const cv::Size sz = TextSize(o_.y_label, kLabelScale);
+    cv::Mat flat(sz.height + 8, sz.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+    Text(flat, o_.y_label, {2, sz.height + 2}, kLabelScale, color::kBlack);
+    cv::Mat up;
+    cv::rotate(flat, up, cv::ROTATE_90_COUNTERCLOCKWISE);
+    cv::Rect at(area_.x + 4, plot_.y + plot_.height / 2 - up.rows / 2, up.cols, up.rows);
+    at &= cv::Rect(0, 0, canvas_.cols, canvas_.rows);
+    cv::Mat dst = canvas_(at);
+    cv::min(dst, up(cv::Rect(0, 0, at.width, at.height)), dst);
+  }
+  if (!o_.title.empty()) {
+    Text(canvas_, o_.title, {plot_.x, plot_.y - 10}, kTitleScale, color::kBlack);
+  }
+}
+
+void Chart::Remember(cv::Point p) {
+  if (plot_.contains(p)) drawn_.push_back(p);
+}
+
+void Chart::Line(const std::vector<double>& x, const std::vector<double>& y, const cv::Scalar& c,
+                 int thickness_px) {
+  cv::Mat roi = canvas_(plot_);
+  std::vector<std::vector<cv::Point>> runs(1);
+  const size_t n = std::min(x.size(), y.size());
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
+      if (!runs.back().empty()) runs.emplace_back();
+      continue;
+    }
+    const cv::Point p = ToPx(x[i], y[i]);
+    // Samples along the segment too, so labels and the legend keep off the line.
+    if (!runs.back().empty()) {
+      const cv::Point q = runs.back().back() + plot_.tl();
+      const int steps = static_cast<int>(cv::norm(p - q) / 5);
+      for (int k = 1; k < steps; ++k) Remember(q + (p - q) * (double(k) / steps));
+    }
+    Remember(p);
+    runs.back().push_back(p - plot_.tl());
+  }
+  for (const auto& r : runs) {
+    if (r.size() == 1) cv::circle(roi, r[0], std::max(1, thickness_px / 2), c, cv::FILLED, cv::LINE_AA);
+    if (r.size() > 1) cv::polylines(roi, r, false, c, thickness_px, cv::LINE_AA);
+  }
+}
+
+void Chart::Steps(const std::vector<double>& x, const std::vector<double>& y, const cv::Scalar& c,
+                  int thickness_px) {
+  std::vector<double> sx, sy;
+  const size_t n = std::min(x.size(), y.size());
+  for (size_t i = 0; i < n; ++i) {
+    if (i > 0) sx.push_back(x[i]), sy.push_back(y[i - 1]);
+    sx.push_back(x[i]), sy.push_back(y[i]);
+  }
+  Line(sx, sy, c, thickness_px);
+}
+
+void Chart::Dots(const std::vector<double>& x, const std::vector<double>& y, const cv::Scalar& c,
+                 int radius_px) {
+  cv::Mat roi = canvas_(plot_);
+  const size_t n = std::min(x.size(), y.size());
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
+    const cv::Point p = ToPx(x[i], y[i]);
+    Remember(p);
+    if (radius_px <= 1) {
+      cv::rectangle(roi, cv::Rect(p - plot_.tl(), cv::Size(radius_px + 1, radius_px + 1)), c, cv::FILLED);
+    } else {
+      cv::circle(roi, p - plot_.tl(), radius_px, c, cv::FILLED, cv::LINE_AA);
+    }
+  }
+}
+
+void Chart::Segment(double xa, double ya, double xb, double yb, const cv::Scalar& c, int thickness_px) {
+  cv::Mat roi = canvas_(plot_);
+  const cv::Point a = ToPx(xa, ya), b = ToPx(xb, yb);
+  Remember(a);
+  Remember(b);
+  Remember((a + b) / 2);
+  cv::line(roi, a - plot_.tl(), b - plot_.tl(), c, thickness_px, cv::LINE_AA);
+}
+
+void Chart::Marker(double x, double y, const cv::Scalar& c, int size_px, bool cross) {
+  cv::Mat roi = canvas_(plot_);
+  const cv::Point p = ToPx(x, y);
+  Remember(p);
+  cv::drawMarker(roi, p - plot_.tl(), c, cross ? cv::MARKER_CROSS : cv::MARKER_TRIANGLE_UP,
+                 2 * size_px, 2, cv::LINE_AA);
+}
+
+void Chart::HLine(double y, const cv::Scalar& c, const std::string& label, int thickness_px) {
+  const int py = ToPx(0, y).y;
+  if (py < plot_.y || py > plot_.y + plot_.height) return;
+  cv::line(canvas_, {plot_.x, py}, {plot_.x + plot_.width, py}, c, thickness_px, cv::LINE_AA);
+  if (!label.empty()) {
+    Text(canvas_, label, {plot_.x + plot_.width - 6, py - 6}, kTickScale, c, Align::kRight);
+    const cv::Size sz = TextSize(label, kTickScale);
+    labels_.emplace_back(plot_.x + plot_.width - 6 - sz.width, py - 6 - sz.height, sz.width, sz.height);
+  }
+}
+
+void Chart::VLine(double x, const cv::Scalar& c, int thickness_px) {
+  const int px = ToPx(x, 0).x;
+  if (px < plot_.x || px > plot_.x + plot_.width) return;
+  cv::line(canvas_, {px, plot_.y}, {px, plot_.y + plot_.height}, c, thickness_px);
+}
+
+void Chart::VBand(double xa, double xb, const cv::Scalar& c) {
+  cv::Rect r(cv::Point(ToPx(xa, 0).x, plot_.y), cv::Point(ToPx(xb, 0).x, plot_.y + plot_.height));
+  r &= plot_;
+  if (r.width <= 0) r.width = r.x < plot_.x + plot_.width ? 1 : 0;
+  if (r.area() > 0) cv::rectangle(canvas_, r, c, cv::FILLED);
+}
+
+bool Chart::Label(double x, double y, const std::string& text, const cv::Scalar& c, bool force) {
+  const cv::Point p = ToPx(x, y);
+  const cv::Size sz = TextSize(text, kTickScale);
+  // Right above, right below, left above, left below, above, below the point: the first place
+  // clear of the plot edge, earlier labels and drawn curves.
+  const int w = sz.width, h = sz.height + 4;
+  const cv::Point at[] = {{p.x + 6, p.y - 6 - h}, {p.x + 6, p.y + 6}, {p.x - 6 - w, p.y - 6 - h},
+                          {p.x - 6 - w, p.y + 6}, {p.x - w / 2, p.y - 9 - h}, {p.x - w / 2, p.y + 9}};
+  for (int pass = 0; pass < (force ? 2 : 1); ++pass) {
+    for (const auto& tl : at) {
+      const cv::Rect box(tl, cv::Size(w, h));
+      if ((box & plot_) != box) continue;
+      if (std::any_of(labels_.begin(), labels_.end(), [&](const cv::Rect& r) { return (r & box).area() > 0; })) continue;
+      if (pass == 0 && std::any_of(drawn_.begin(), drawn_.end(), [&](const cv::Point& q) { return box.contains(q); })) {
+        continue;
+      }
+      labels_.push_back(box);
+      Text(canvas_, text, {box.x, box.y + sz.height + 1}, kTickScale, c);
+      return true;
+    }
+  }
+  return false;
+}
+
+void Chart::Note(const std::string& text, cv::Point offset_px, const cv::Scalar& c) {
+  Text(canvas_, text, plot_.tl() + offset_px, kTickScale, c);
+}
+
+void Chart::Legend(const std::vector<LegendEntry>& entries) {
+  if (entries.empty()) return;
+  int w = 0;
+  for (const auto& e : entries) w = std::max(w, TextSize(e.name, kTickScale).width);
+  const int row = 18, width = w + 42, height = row * static_cast<int>(entries.size()) + 8, inset = 8;
+  const cv::Rect corners[] = {
+      {plot_.x + plot_.width - inset - width, plot_.y + inset, width, height},
+      {plot_.x + inset, plot_.y + inset, width, height},
+      {plot_.x + plot_.width - inset - width, plot_.y + plot_.height - inset - height, width, height},
+      {plot_.x + inset, plot_.y + plot_.height - inset - height, width, height}};
+  cv::Rect box = corners[0];
+  size_t best = SIZE_MAX;
+  for (const auto& r : corners) {
+    size_t n = 0;
+    for (const auto& p : drawn_) n += r.contains(p);
+    for (const auto& l : labels_) n += (l & r).area() > 0 ? 1000 : 0;
+    if (n < best) best = n, box = r;
+  }
+  cv::rectangle(canvas_, box, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(canvas_, box, color::kGrey, 1);
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const int y = box.y + 4 + row * static_cast<int>(i) + row / 2;
+    if (entries[i].dot) {
+      cv::circle(canvas_, {box.x + 18, y}, 4, entries[i].color, cv::FILLED, cv::LINE_AA);
+    } else {
+      cv::line(canvas_, {box.x + 6, y}, {box.x + 30, y}, entries[i].color, 3, cv::LINE_AA);
+    }
+    Text(canvas_, entries[i].name, {box.x + 36, y + 5}, kTickScale, color::kBlack);
+  }
+  labels_.push_back(box);
+}
+
+cv::Mat Canvas(int width_px, int height_px) {
+  return cv::Mat(height_px, width_px, CV_8UC3, cv::Scalar(255, 255, 255));
+}
+
+void WritePng(const cv::Mat& image, const fs::path& png) {
+  std::error_code ec;
+  if (!png.parent_path().empty()) fs::create_directories(png.parent_path(), ec);
+  if (!cv::imwrite(png.string(), image)) throw std::runtime_error(png.string() + ": write failed");
+}
+
+void CanvasTitle(cv::Mat& canvas, const std::string& text, int y_px) {
+  Text(canvas, text, {canvas.cols / 2, y_px}, 0.65, color::kBlack, Align::kCenter);
+}
+
+// ---- Reading a run folder ----
+
+const char* ClassName(Class c) {
+  switch (c) {
+    case Class::kTp: return "TP";
+    case Class::kFp: return "FP";
+    case Class::kTn: return "TN";
+    case Class::kFn: return "FN";
+    case Class::kLearnt: return "learnt";
+    case Class::kRecalled: return "recalled";
+    case Class::kRecalledNear: return "recalled within tolerance";
+    case Class::kRecalledFar: return "recalled beyond tolerance";
+    case Class::kSkipped: break;
+  }
+  return "skipped";
+}
+
+cv::Scalar ClassColor(Class c) {
+  switch (c) {
+    case Class::kTp: return color::kTp;
+    case Class::kFp: return color::kFp;
+    case Class::kTn: return color::kTn;
+    case Class::kFn: return color::kFn;
+    case Class::kLearnt: return color::kBlue;
+    case Class::kRecalled:
+    case Class::kRecalledNear: return color::kGreen;
+    case Class::kRecalledFar: return color::kRed;
+    case Class::kSkipped: break;
+  }
+  return color::kSkipped;
+}
+
+std::array<double, 2> Alignment::Apply(double x, double y) const {
+  return scenarios::Similarity2{scale, angle_rad, tx, ty}.Apply(x, y);
+}
+
+namespace {
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    out.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+// Reads a CSV with a header line: header(names), then row(fields, line_number) per data line.
+template <typename Header, typename Row>
+void ReadCsv(const fs::path& file, Header header_fn, Row row) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot open");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(file.string() + ": line 1: empty file, expected a header");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const auto header = SplitCsv(line);
+  header_fn(header);
+  int64_t n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    auto fields = SplitCsv(line);
+    if (fields.size() != header.size()) {
+      throw InputError(fmt::format("{}: line {}: {} fields, the header has {}", file.string(), n,
+                                   fields.size(), header.size()));
+    }
+    row(fields, n);
+  }
+}
+
+// One field of a CSV row, by column name, with the file and line for errors.
+struct Field {
+  const fs::path& file;
+  int64_t line;
+  const std::string& column;
+  const std::string& text;
+
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw InputError(fmt::format("{}: line {}: column {}: '{}' {}", file.string(), line, column, text, what));
+  }
+  double Number() const {  // empty or nan: NaN
+    if (text.empty() || text == "nan" || text == "NaN") return NAN;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() || *end != '\0') Fail("is not a number");
+    return v;
+  }
+  int64_t Integer(int64_t missing = -1) const {
+    if (text.empty()) return missing;
+    const double v = Number();
+    if (!std::isfinite(v) || v != std::floor(v)) Fail("is not an integer");
+    return static_cast<int64_t>(v);
+  }
+  bool Flag() const {
+    if (text.empty()) return false;
+    if (text == "0" || text == "false") return false;
+    if (text == "1" || text == "true") return true;
+    Fail("is not 0 or 1");
+  }
+};
+
+json ReadJsonIfPresent(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return nullptr;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot open");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(file.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+double JsonNumber(const json& j, const std::vector<std::string>& path, double fallback) {
+  const json* p = &j;
+  for (const auto& k : path) {
+    if (!p->is_object() || !p->contains(k)) return fallback;
+    p = &(*p)[k];
+  }
+  return p->is_number() ? p->get<double>() : fallback;
+}
+
+Class ClassFromText(const std::string& s) {
+  if (s == "TP" || s == "P") return Class::kTp;
+  if (s == "FP" || s == "p") return Class::kFp;
+  if (s == "TN" || s == "N") return Class::kTn;
+  if (s == "FN" || s == "n") return Class::kFn;
+  return Class::kSkipped;
+}
+
+// The exact seed 000 classes: the evaluation rerun on the frames with metrics.json's config,
+// accepted only when its counts reproduce metrics.json's.
+bool RecomputeClasses(RunData& run) {
+  const json& m = run.metrics;
+  if (!m.is_object() || !m.contains("config") || !m.contains("error_recall")) return false;
+  scenarios::EvaluationConfig c;
+  const json& cj = m["config"];
+  c.pr_distance_m = JsonNumber(cj, {"pr_distance_m"}, c.pr_distance_m);
+  c.pr_heading_rad = JsonNumber(cj, {"pr_heading_deg"}, c.pr_heading_rad * 180 / kPi) * kPi / 180;
+  c.er_distance_m = JsonNumber(cj, {"er_distance_m"}, c.er_distance_m);
+  c.er_heading_rad = JsonNumber(cj, {"er_heading_deg"}, c.er_heading_rad * 180 / kPi) * kPi / 180;
+  c.revisit_gap_s = JsonNumber(cj, {"revisit_gap_s"}, c.revisit_gap_s);
+  c.revisit_gap_path_m = JsonNumber(cj, {"revisit_gap_path_m"}, c.revisit_gap_path_m);
+  c.loop_gap_s = JsonNumber(cj, {"loop_gap_s"}, c.loop_gap_s);
+  std::vector<scenarios::FrameRecord> records;
+  for (const auto& f : run.frames) {
+    scenarios::FrameRecord r;
+    r.frame = f.frame;
+    r.timestamp_s = f.timestamp_s;
+    if (f.has_truth()) r.truth = scenarios::TruthPose{f.gt_x_m, f.gt_y_m, std::isfinite(f.gt_yaw_rad) ? f.gt_yaw_rad : 0};
+    r.corrupted = f.corrupted;
+    r.template_id = f.template_id;
+    r.learnt = f.learnt;
+    r.pass = f.lap;
+    r.experience_id = f.experience_id;
+    records.push_back(r);
+  }
+  scenarios::ErrorRecallResult er;
+  try {
+    er = scenarios::EvaluateErrorRecall(records, c);
+  } catch (const std::exception&) {
+    return false;
+  }
+  const json& e = m["error_recall"];
+  auto same = [&](const char* key, int64_t v) { return e.contains(key) && e[key].is_number() && e[key].get<int64_t>() == v; };
+  if (!same("tp", er.counts.tp) || !same("fp", er.counts.fp) || !same("tn", er.counts.tn) ||
+      !same("fn", er.counts.fn) || !same("skipped", er.counts.skipped)) {
+    return false;
+  }
+  for (size_t i = 0; i < run.frames.size(); ++i) {
+    run.frames[i].cls = static_cast<Class>(static_cast<int>(er.frames[i]));
+  }
+  return true;
+}
+
+void AssignClasses(RunData& run, bool class_column) {
+  if (class_column) {
+    run.class_source = "frames.csv";
+    return;
+  }
+  const json* per_frame = nullptr;
+  if (run.metrics.is_object() && run.metrics.contains("error_recall") &&
+      run.metrics["error_recall"].contains("frames")) {
+    per_frame = &run.metrics["error_recall"]["frames"];
+  }
+  if (per_frame && per_frame->is_string() && per_frame->get<std::string>().size() == run.frames.size()) {
+    const std::string s = per_frame->get<std::string>();
+    for (size_t i = 0; i < s.size(); ++i) run.frames[i].cls = ClassFromText(std::string(1, s[i]));
+    run.class_source = "metrics.json";
+    return;
+  }
+  if (run.has_truth && RecomputeClasses(run)) {
+    run.class_source = "recomputed";
+    return;
+  }
+  // Coarse: learnt, or recalled within / beyond tolerance of where the template was learnt.
+  run.class_source = run.has_truth ? "tolerance" : "learnt/recalled";
+  for (auto& f : run.frames) {
+    if (f.corrupted || f.template_id < 0) f.cls = Class::kSkipped;
+    else if (f.learnt) f.cls = Class::kLearnt;
+    else if (!run.has_truth) f.cls = Class::kRecalled;
+    else if (!std::isfinite(f.recall_error_m)) f.cls = Class::kSkipped;
+    else f.cls = f.recall_error_m <= run.tolerance_m ? Class::kRecalledNear : Class::kRecalledFar;
+  }
+}
+
+}  // namespace
+
+RunData ReadRunFolder(const fs::path& folder) {
+  RunData run;
+  run.folder = folder;
+  const fs::path frames_csv = folder / "frames.csv";
+  std::error_code ec;
+  if (!fs::exists(frames_csv, ec)) throw InputError(frames_csv.string() + ": missing (not a finished run folder?)");
+  run.summary = ReadJsonIfPresent(folder / "summary.json");
+  run.metrics = ReadJsonIfPresent(folder / "metrics.json");
+  run.params = ReadJsonIfPresent(folder / "params.json");
+  run.timing = ReadJsonIfPresent(folder / "timing.json");
+  run.tolerance_m = JsonNumber(run.metrics, {"config", "er_distance_m"},
+                               JsonNumber(run.summary, {"evaluation", "tolerance_m"}, 5.0));
+
+  // frames.csv, by column name so older and newer layouts both read.
+  std::map<std::string, size_t> col;
+  auto on_header = [&](const std::vector<std::string>& h) {
+    for (size_t i = 0; i < h.size(); ++i) col[h[i]] = i;
+    for (const char* required : {"frame", "template_id", "template_learnt"}) {
+      if (!col.count(required)) {
+        throw InputError(fmt::format("{}: line 1: no column '{}' in the header", frames_csv.string(), required));
+      }
+    }
+  };
+  auto on_row = [&](const std::vector<std::string>& v, int64_t line) {
+    Frame f;
+    auto field = [&](const char* name) -> std::optional<Field> {
+      auto it = col.find(name);
+      if (it == col.end()) return std::nullopt;
+      return Field{frames_csv, line, it->first, v[it->second]};
+    };
+    f.frame = field("frame")->Integer();
+    if (auto x = field("timestamp_s")) f.timestamp_s = x->Number();
+    if (auto x = field("image")) f.image = x->text;
+    if (auto x = field("corrupted")) f.corrupted = x->Flag();
+    f.template_id = static_cast<int>(field("template_id")->Integer());
+    f.learnt = field("template_learnt")->Flag();
+    if (auto x = field("template_score")) f.score = x->Number();
+    if (auto x = field("template_threshold")) f.threshold = x->Number();
+    if (auto x = field("experience_id")) f.experience_id = static_cast<int>(x->Integer());
+    if (auto x = field("experience_created")) f.experience_created = x->Flag();
+    if (auto x = field("map_x_m")) f.map_x_m = x->Number();
+    if (auto x = field("map_y_m")) f.map_y_m = x->Number();
+    if (auto x = field("gt_x_m")) f.gt_x_m = x->Number();
+    if (auto x = field("gt_y_m")) f.gt_y_m = x->Number();
+    if (auto x = field("gt_yaw_rad")) f.gt_yaw_rad = x->Number();
+    if (auto x = field("recall_error_m")) f.recall_error_m = x->Number();
+    if (auto x = field("lap")) f.lap = static_cast<int>(x->Integer());
+    if (auto x = field("camera_fault")) f.camera_fault = x->text;
+    if (auto x = field("lights_on")) f.lights_on = x->text.empty() ? -1 : x->Flag();
+    if (auto x = field("events")) f.events = x->text;
+    if (auto x = field("class")) {
+      f.cls = ClassFromText(x->text);
+      if (f.cls == Class::kSkipped && !x->text.empty() && x->text != "skipped" && x->text != ".") {
+        x->Fail("is not TP, FP, TN, FN or skipped");
+      }
+    }
+    run.frames.push_back(std::move(f));
+  };
+  ReadCsv(frames_csv, on_header, on_row);
+  if (run.frames.empty()) throw InputError(frames_csv.string() + ": line 2: no frames");
+  for (const auto& f : run.frames) {
+    run.has_truth |= f.has_truth();
+    run.has_lap |= f.lap >= 0;
+    run.has_lights |= f.lights_on >= 0;
+    run.has_fault |= !f.camera_fault.empty() && f.camera_fault != "none";
+  }
+  AssignClasses(run, col.count("class") > 0);
+
+  // experience_map.json: positions and links; creation frames from frames.csv.
+  const fs::path map_json = folder / "experience_map.json";
+  const json map = ReadJsonIfPresent(map_json);
+  if (map.is_object()) {
+    try {
+      for (const auto& e : map.at("experiences")) {
+        run.experiences.push_back({e.at("x_m").get<double>(), e.at("y_m").get<double>(), -1});
+      }
+      for (const auto& l : map.at("links")) {
+        const int a = l.at("from").get<int>(), b = l.at("to").get<int>();
+        if (a < 0 || b < 0 || a >= int(run.experiences.size()) || b >= int(run.experiences.size())) {
+          throw InputError(fmt::format("{}: link {} -> {} names a missing experience", map_json.string(), a, b));
+        }
+        run.links.emplace_back(a, b);
+      }
+    } catch (const json::exception& e) {
+      throw InputError(map_json.string() + ": " + e.what());
+    }
+  }
+  for (const auto& f : run.frames) {
+    if (f.experience_created && f.experience_id >= 0 && f.experience_id < int(run.experiences.size()) &&
+        run.experiences[size_t(f.experience_id)].created_frame < 0) {
+      run.experiences[size_t(f.experience_id)].created_frame = f.frame;
+    }
+  }
+  run.loop_link_min_frames = static_cast<int64_t>(JsonNumber(run.metrics, {"config", "loop_link_min_frames"}, 50));
+  run.link_tolerance_m = JsonNumber(run.metrics, {"map", "link_tolerance_m"}, 0);
+
+  // Map -> truth alignment: metrics.json's when present, else fitted as the recorder does.
+  run.alignment_source = "none";
+  if (run.metrics.is_object() && run.metrics.contains("map") && run.metrics["map"].is_object()) {
+    const json& m = run.metrics["map"];
+    run.alignment.scale = JsonNumber(m, {"scale"}, 1);
+    run.alignment.angle_rad = JsonNumber(m, {"rotation_deg"}, 0) * kPi / 180;
+    if (m.contains("translation_m") && m["translation_m"].is_array() && m["translation_m"].size() == 2) {
+      run.alignment.tx = m["translation_m"][0].get<double>();
+      run.alignment.ty = m["translation_m"][1].get<double>();
+    }
+    run.alignment_source = "metrics.json";
+  } else if (run.has_truth) {
+    std::map<int64_t, const Frame*> by_frame;
+    for (const auto& f : run.frames) by_frame[f.frame] = &f;
+    std::vector<std::array<double, 2>> a, b;
+    for (const auto& e : run.experiences) {
+      auto it = by_frame.find(e.created_frame);
+      if (it == by_frame.end() || !it->second->has_truth()) continue;
+      a.push_back({e.x_m, e.y_m});
+      b.push_back({it->second->gt_x_m, it->second->gt_y_m});
+    }
+    const auto s = scenarios::FitSimilarity(a, b);
+    run.alignment = {s.scale, s.angle_rad, s.tx, s.ty};
+    run.alignment_source = "fitted";
+  }
+  return run;
+}
+
+}  // namespace ratsim::plots
+
+// ---- The run's figures ----
+
+namespace ratsim::plots {
+namespace {
+
+std::string Percent(double v) { return std::isfinite(v) ? fmt::format("{:.1f} %", 100 * v) : "n/a"; }
+
+// Frames where a lap begins (after the first).
+std::vector<std::pair<double, int>> LapStarts(const RunData& run) {
+  std::vector<std::pair<double, int>> out;
+  for (size_t i = 1; i < run.frames.size(); ++i) {
+    if (run.frames[i].lap >= 0 && run.frames[i].lap != run.frames[i - 1].lap) {
+      out.emplace_back(double(run.frames[i].frame), run.frames[i].lap);
+    }
+  }
+  return out;
+}
+
+void DrawLaps(Chart& c, const RunData& run, bool labels) {
+  for (const auto& [x, lap] : LapStarts(run)) {
+    c.VLine(x, color::kGrey, 1);
+    if (labels) c.Label(x, c.y1(), fmt::format("lap {}", lap), color::kGrey, /*force=*/true);
+  }
+}
+
+// The classes a run's frames use, in legend order.
+std::vector<Class> ClassesInUse(const RunData& run) {
+  const bool exact = run.class_source == "frames.csv" || run.class_source == "metrics.json" ||
+                     run.class_source == "recomputed";
+  if (exact) return {Class::kTn, Class::kFn, Class::kTp, Class::kFp};
+  if (run.has_truth) return {Class::kLearnt, Class::kRecalledNear, Class::kRecalledFar};
+  return {Class::kLearnt, Class::kRecalled};
+}
+
+std::string ClassLegend(Class c, double tolerance_m) {
+  switch (c) {
+    case Class::kTn: return "TN: learnt, new place";
+    case Class::kFn: return "FN: learnt, place seen before";
+    case Class::kTp: return fmt::format("TP: recalled within {:g} m", tolerance_m);
+    case Class::kFp: return fmt::format("FP: recalled beyond {:g} m", tolerance_m);
+    case Class::kRecalledNear: return fmt::format("recalled within {:g} m", tolerance_m);
+    case Class::kRecalledFar: return fmt::format("recalled beyond {:g} m", tolerance_m);
+    default: return ClassName(c);
+  }
+}
+
+std::string ClassSourceNote(const RunData& run) {
+  if (run.class_source == "frames.csv") return "classes from frames.csv";
+  if (run.class_source == "metrics.json") return "classes from metrics.json";
+  if (run.class_source == "recomputed") return "seed 000 classes recomputed from frames.csv, counts as in metrics.json";
+  if (run.class_source == "tolerance") return "exact classes unavailable: recall error vs tolerance";
+  return "no ground truth";
+}
+
+size_t Count(const RunData& run, Class c) {
+  return static_cast<size_t>(std::count_if(run.frames.begin(), run.frames.end(),
+                                           [&](const Frame& f) { return f.cls == c; }));
+}
+
+// Where each template was first learnt (truth position), by template id.
+std::map<int, std::array<double, 2>> LearntAt(const RunData& run) {
+  std::map<int, std::array<double, 2>> out;
+  for (const auto& f : run.frames) {
+    if (f.learnt && !f.corrupted && f.template_id >= 0 && f.has_truth() && !out.count(f.template_id)) {
+      out[f.template_id] = {f.gt_x_m, f.gt_y_m};
+    }
+  }
+  return out;
+}
+
+void TruthPath(const RunData& run, std::vector<double>& x, std::vector<double>& y) {
+  for (const auto& f : run.frames) {
+    x.push_back(f.has_truth() ? f.gt_x_m : NAN);
+    y.push_back(f.has_truth() ? f.gt_y_m : NAN);
+  }
+}
+
+// 1. Ground truth with the aligned experience map and its loop closures.
+cv::Mat TrajectoryFigure(const RunData& run) {
+  cv::Mat img = Canvas(1000, 1000);
+  std::vector<double> tx, ty, ex, ey;
+  TruthPath(run, tx, ty);
+  for (const auto& e : run.experiences) {
+    const auto p = run.alignment.Apply(e.x_m, e.y_m);
+    ex.push_back(p[0]), ey.push_back(p[1]);
+  }
+  std::string title = run.has_truth ? "ground truth and experience map" : "experience map (no ground truth)";
+  if (run.alignment_source != "none") {
+    title += fmt::format(", map aligned ({}: scale {:.3f}, rotation {:.1f} deg)",
+                         run.alignment_source == "metrics.json" ? "metrics.json" : "fitted",
+                         run.alignment.scale, run.alignment.angle_rad * 180 / kPi);
+  }
+  Chart c(img, {0, 0, 1000, 1000}, {title, "x (m)", "y (m)", /*equal_aspect=*/true});
+  c.FitRange({&tx, &ex}, {&ty, &ey}, 0.04);
+  c.DrawAxes();
+  if (run.has_truth) c.Line(tx, ty, cv::Scalar(200, 200, 200), 5);
+  // Truth places of the experiences, for judging loop-closure links.
+  std::map<int64_t, const Frame*> by_frame;
+  for (const auto& f : run.frames) by_frame[f.frame] = &f;
+  auto truth_of = [&](int e) -> const Frame* {
+    auto it = by_frame.find(run.experiences[size_t(e)].created_frame);
+    return it != by_frame.end() && it->second->has_truth() ? it->second : nullptr;
+  };
+  int loops = 0, loops_ok = 0, loops_bad = 0;
+  std::vector<std::array<int, 2>> loop_links;
+  for (const auto& [a, b] : run.links) {
+    const int64_t fa = run.experiences[size_t(a)].created_frame, fb = run.experiences[size_t(b)].created_frame;
+    const bool loop = fa >= 0 && fb >= 0 && std::abs(fa - fb) > run.loop_link_min_frames;
+    if (loop) {
+      loop_links.push_back({a, b});
+      continue;
+    }
+    c.Segment(ex[size_t(a)], ey[size_t(a)], ex[size_t(b)], ey[size_t(b)], color::kBlue, 1);
+  }
+  c.Dots(ex, ey, color::kBlue, 2);
+  for (const auto& [a, b] : loop_links) {
+    ++loops;
+    cv::Scalar col = color::kPurple;
+    const Frame *ta = truth_of(a), *tb = truth_of(b);
+    if (ta && tb && run.link_tolerance_m > 0) {
+      const bool ok = std::hypot(ta->gt_x_m - tb->gt_x_m, ta->gt_y_m - tb->gt_y_m) <= run.link_tolerance_m;
+      col = ok ? color::kGreen : color::kRed;
+      (ok ? loops_ok : loops_bad) += 1;
+    }
+    c.Segment(ex[size_t(a)], ey[size_t(a)], ex[size_t(b)], ey[size_t(b)], col, 3);
+    c.Marker(ex[size_t(a)], ey[size_t(a)], col, 8, true);
+    c.Marker(ex[size_t(b)], ey[size_t(b)], col, 8, true);
+  }
+  for (const auto& f : run.frames) {
+    if (f.has_truth()) {
+      c.Marker(f.gt_x_m, f.gt_y_m, color::kBlack, 7);
+      c.Label(f.gt_x_m, f.gt_y_m, "start", color::kBlack, /*force=*/true);
+      break;
+    }
+  }
+  std::vector<Chart::LegendEntry> legend;
+  if (run.has_truth) legend.push_back({"ground truth", cv::Scalar(200, 200, 200)});
+  legend.push_back({fmt::format("experiences ({}) and links ({})", run.experiences.size(),
+                                run.links.size() - loop_links.size()), color::kBlue});
+  if (loops_ok) legend.push_back({fmt::format("loop closures, correct ({})", loops_ok), color::kGreen});
+  if (loops_bad) legend.push_back({fmt::format("loop closures, wrong ({})", loops_bad), color::kRed});
+  if (loops - loops_ok - loops_bad) {
+    legend.push_back({fmt::format("loop closures ({})", loops - loops_ok - loops_bad), color::kPurple});
+  }
+  if (!loops) legend.push_back({"no loop closures", color::kLightGrey});
+  c.Legend(legend);
+  return img;
+}
+
+// 2. Template id, score and threshold over the frames; a strip of conditions below.
+cv::Mat TemplatesFigure(const RunData& run) {
+  bool any_corrupted = false, any_dark = false, any_fault = false;
+  for (const auto& f : run.frames) {
+    any_corrupted |= f.corrupted;
+    any_dark |= f.lights_on == 0;
+    any_fault |= !f.camera_fault.empty() && f.camera_fault != "none";
+  }
+  const bool strip = run.has_lap || run.has_lights || run.has_fault || any_corrupted;
+  const int w = 1200, h1 = 440, h2 = 260, h3 = strip ? 150 : 0;
+  cv::Mat img = Canvas(w, h1 + h2 + h3);
+  std::vector<double> fx;
+  for (const auto& f : run.frames) fx.push_back(double(f.frame));
+  const double x0 = fx.front(), x1 = std::max(fx.back(), fx.front() + 1);
+
+  // Template id per frame, one colour per class.
+  std::vector<double> ids;
+  for (const auto& f : run.frames) ids.push_back(f.template_id >= 0 ? f.template_id : NAN);
+  std::string title = "template per frame";
+  if (!run.has_truth) title += " (learnt / recalled)";
+  else title += fmt::format(" ({})", ClassSourceNote(run));
+  constexpr int kLeft = 110;  // the same for every panel, so their frame axes line up
+  Chart a(img, {0, 0, w, h1}, {title, "", "template id", false, true, kLeft});
+  double id_max = 0;
+  for (double v : ids) if (std::isfinite(v)) id_max = std::max(id_max, v);
+  a.SetRange(x0, x1, -0.02 * (id_max + 1), 1.02 * (id_max + 1));
+  a.DrawAxes();
+  DrawLaps(a, run, true);
+  std::vector<Chart::LegendEntry> legend;
+  for (Class k : ClassesInUse(run)) {
+    std::vector<double> x, y;
+    for (size_t i = 0; i < run.frames.size(); ++i) {
+      if (run.frames[i].cls == k) x.push_back(fx[i]), y.push_back(ids[i]);
+    }
+    a.Dots(x, y, ClassColor(k), 2);
+    legend.push_back({fmt::format("{} ({})", ClassLegend(k, run.tolerance_m), x.size()), ClassColor(k), true});
+  }
+  {
+    std::vector<double> x, y;
+    for (size_t i = 0; i < run.frames.size(); ++i) {
+      if (run.frames[i].cls == Class::kSkipped && std::isfinite(ids[i])) x.push_back(fx[i]), y.push_back(ids[i]);
+    }
+    if (!x.empty()) {
+      a.Dots(x, y, color::kGrey, 2);
+      legend.push_back({fmt::format("skipped ({})", x.size()), color::kGrey, true});
+    }
+  }
+  a.Legend(legend);
+
+  // Score D of the best template against its threshold T: learnt when D >= T.
+  std::vector<double> score, thr;
+  for (const auto& f : run.frames) score.push_back(f.score), thr.push_back(f.threshold);
+  Chart b(img, {0, h1, w, h2}, {"difference to the best template (D) and its threshold (T): learnt when D >= T",
+                                strip ? "" : "frame", "D, T", false, true, kLeft});
+  b.FitRange({&fx}, {&score, &thr}, 0.05);
+  b.SetRange(x0, x1, std::min(0.0, b.y0()), b.y1());
+  b.DrawAxes();
+  DrawLaps(b, run, false);
+  b.Line(fx, score, color::kBlue, 1);
+  b.Line(fx, thr, color::kOrange, 2);
+  b.Legend({{"D (score)", color::kBlue}, {"T (threshold)", color::kOrange}});
+
+  if (strip) {
+    // Rows of the strip: lap, lights off, camera fault, corrupted.
+    struct Row {
+      std::string name;
+      std::vector<std::pair<size_t, cv::Scalar>> marks;
+    };
+    std::vector<Row> rows;
+    if (run.has_lap) {
+      Row r{"lap", {}};
+      for (size_t i = 0; i < run.frames.size(); ++i) {
+        r.marks.emplace_back(i, run.frames[i].lap % 2 ? cv::Scalar(200, 200, 200) : cv::Scalar(235, 235, 235));
+      }
+      rows.push_back(r);
+    }
+    if (run.has_lights) {
+      Row r{"lights off", {}};
+      for (size_t i = 0; i < run.frames.size(); ++i) {
+        if (run.frames[i].lights_on == 0) r.marks.emplace_back(i, cv::Scalar(60, 40, 40));
+      }
+      rows.push_back(r);
+    }
+    std::vector<std::string> fault_kinds;
+    if (run.has_fault || any_fault) {
+      Row r{"camera fault", {}};
+      for (size_t i = 0; i < run.frames.size(); ++i) {
+        const std::string& k = run.frames[i].camera_fault;
+        if (k.empty() || k == "none") continue;
+        auto it = std::find(fault_kinds.begin(), fault_kinds.end(), k);
+        if (it == fault_kinds.end()) it = fault_kinds.insert(fault_kinds.end(), k);
+        r.marks.emplace_back(i, PaletteColor(3 + size_t(it - fault_kinds.begin())));
+      }
+      rows.push_back(r);
+    } else if (run.has_lights) {
+      rows.push_back({"camera fault", {}});
+    }
+    {
+      Row r{"corrupted", {}};
+      for (size_t i = 0; i < run.frames.size(); ++i) {
+        if (run.frames[i].corrupted) r.marks.emplace_back(i, color::kBlack);
+      }
+      rows.push_back(r);
+    }
+    Chart s(img, {0, h1 + h2, w, h3}, {"", "frame", "", false, false, kLeft, false});
+    s.SetRange(x0, x1, 0, double(rows.size()));
+    s.DrawAxes();
+    const cv::Rect pa = s.plot_area();
+    for (size_t r = 0; r < rows.size(); ++r) {
+      const int top = pa.y + int(std::lround(pa.height * r / double(rows.size())));
+      const int bottom = pa.y + int(std::lround(pa.height * (r + 1) / double(rows.size())));
+      for (const auto& [i, col] : rows[r].marks) {
+        const double xa = fx[i], xb = i + 1 < fx.size() ? fx[i + 1] : fx[i] + 1;
+        const int pxa = s.ToPx(xa, 0).x, pxb = std::max(pxa + 1, s.ToPx(xb, 0).x);
+        cv::rectangle(img, cv::Rect(cv::Point(pxa, top + 2), cv::Point(pxb, bottom - 2)) & pa, col, cv::FILLED);
+      }
+      if (r > 0) cv::line(img, {pa.x, top}, {pa.x + pa.width, top}, color::kLightGrey, 1);
+      Text(img, rows[r].name, {pa.x - 8, (top + bottom) / 2 + 5}, kTickScale, color::kBlack, Align::kRight);
+      if (rows[r].marks.empty()) {
+        Text(img, "none", {pa.x + 6, (top + bottom) / 2 + 5}, kTickScale, color::kGrey);
+      }
+    }
+    DrawLaps(s, run, false);
+    if (!fault_kinds.empty()) {
+      std::vector<Chart::LegendEntry> fl;
+      for (size_t k = 0; k < fault_kinds.size(); ++k) fl.push_back({fault_kinds[k], PaletteColor(3 + k), true});
+      int x = pa.x + pa.width;
+      for (auto it = fl.rbegin(); it != fl.rend(); ++it) {
+        x -= TextSize(it->name, kTickScale).width + 22;
+        cv::circle(img, {x, pa.y + pa.height + 30}, 4, it->color, cv::FILLED, cv::LINE_AA);
+        Text(img, it->name, {x + 8, pa.y + pa.height + 35}, kTickScale, color::kBlack);
+      }
+    }
+  }
+  return img;
+}
+
+// 3. Recall error per recalled frame against the tolerance, and its cumulative distribution.
+cv::Mat RecallErrorFigure(const RunData& run) {
+  const int w = 1200, h = 480, wl = 820;
+  cv::Mat img = Canvas(w, h);
+  std::vector<double> fx_in, e_in, fx_out, e_out, all;
+  for (const auto& f : run.frames) {
+    if (!std::isfinite(f.recall_error_m)) continue;
+    all.push_back(f.recall_error_m);
+    auto& x = f.recall_error_m <= run.tolerance_m ? fx_in : fx_out;
+    auto& y = f.recall_error_m <= run.tolerance_m ? e_in : e_out;
+    x.push_back(double(f.frame)), y.push_back(f.recall_error_m);
+  }
+  std::sort(all.begin(), all.end());
+  double mean = 0;
+  for (double v : all) mean += v;
+  mean = all.empty() ? NAN : mean / double(all.size());
+  // The y range shows the tolerance and most recalls; the rest are drawn on the top edge.
+  const double p98 = all.empty() ? 0 : all[std::min(all.size() - 1, size_t(0.98 * double(all.size())))];
+  const double top = std::max(1.6 * run.tolerance_m, 1.1 * p98);
+  const double max = all.empty() ? 0 : all.back();
+  const double ymax = max <= top ? std::max(1.1 * max, 1.3 * run.tolerance_m) : top;
+  const std::string title = all.empty()
+      ? "recall error: no recall with a known learning place"
+      : fmt::format("recall error: {} recalls, {} within {:g} m ({}), mean {:.2f} m, max {:.2f} m",
+                    all.size(), fx_in.size(), run.tolerance_m,
+                    Percent(double(fx_in.size()) / double(all.size())), mean, max);
+  Chart a(img, {0, 0, wl, h}, {title, "frame", "distance to where the template was learnt (m)"});
+  const double x0 = double(run.frames.front().frame), x1 = std::max(double(run.frames.back().frame), x0 + 1);
+  a.SetRange(x0, x1, 0, ymax);
+  a.DrawAxes();
+  DrawLaps(a, run, true);
+  a.HLine(run.tolerance_m, color::kBlack, fmt::format("tolerance {:g} m", run.tolerance_m), 1);
+  a.Dots(fx_in, e_in, color::kGreen, 2);
+  std::vector<double> clipped_x, clipped_y, far_x, far_y;
+  for (size_t i = 0; i < e_out.size(); ++i) {
+    (e_out[i] > ymax ? clipped_x : far_x).push_back(fx_out[i]);
+    (e_out[i] > ymax ? clipped_y : far_y).push_back(e_out[i] > ymax ? ymax : e_out[i]);
+  }
+  a.Dots(far_x, far_y, color::kRed, 2);
+  for (size_t i = 0; i < clipped_x.size(); ++i) a.Marker(clipped_x[i], ymax - 0.02 * ymax, color::kRed, 4);
+  std::vector<Chart::LegendEntry> legend = {
+      {fmt::format("within tolerance ({})", fx_in.size()), color::kGreen, true},
+      {fmt::format("beyond tolerance ({})", fx_out.size()), color::kRed, true}};
+  if (!clipped_x.empty()) {
+    legend.push_back({fmt::format("{} above {:.3g} m, drawn at the top", clipped_x.size(), ymax), color::kRed, true});
+  }
+  a.Legend(legend);
+
+  // Share of recalls with an error up to e.
+  // Its own error range (up to the largest shown), so small errors keep their detail.
+  Chart b(img, {wl, 0, w - wl, h}, {"recalls with error <= e", "e (m)", "share of recalls (%)"});
+  b.SetRange(0, std::min(ymax, std::max(1.05 * max, 1e-3)), 0, 100);
+  b.DrawAxes();
+  std::vector<double> cx, cy;
+  for (size_t i = 0; i < all.size(); ++i) {
+    cx.push_back(std::min(all[i], ymax));
+    cy.push_back(100.0 * double(i + 1) / double(all.size()));
+  }
+  if (!all.empty()) cx.insert(cx.begin(), 0.0), cy.insert(cy.begin(), 0.0);
+  b.Steps(cx, cy, color::kBlue, 2);
+  b.VLine(run.tolerance_m, color::kBlack, 1);
+  return img;
+}
+
+// 4. The frames' classes on the ground-truth path, one panel per class (revisits overlap, so one
+// map would hide the first pass under the second); FP frames joined to where their template was
+// learnt (seed 001 Fig. 8).
+cv::Mat ClassMapFigure(const RunData& run) {
+  const int side = 600, title_h = 40;
+  cv::Mat img = Canvas(2 * side, 2 * side + title_h);
+  CanvasTitle(img, fmt::format("frame classes on the ground truth ({})", ClassSourceNote(run)), 26);
+  std::vector<double> tx, ty;
+  TruthPath(run, tx, ty);
+  const auto learnt_at = LearntAt(run);
+  std::vector<Class> panels = ClassesInUse(run);
+  const bool exact = panels.size() == 4;
+  for (size_t p = 0; p < 4; ++p) {
+    const cv::Rect area(int(p % 2) * side, title_h + int(p / 2) * side, side, side);
+    const bool all_panel = p >= panels.size();
+    std::vector<double> x, y;
+    for (const auto& f : run.frames) {
+      if (!f.has_truth()) continue;
+      if (all_panel ? f.cls != Class::kSkipped : f.cls == panels[p]) x.push_back(f.gt_x_m), y.push_back(f.gt_y_m);
+    }
+    const std::string name = all_panel ? "all classes" : ClassLegend(panels[p], run.tolerance_m);
+    // Every panel has the same labels, so all four get the same plot size and range.
+    Chart c(img, area, {fmt::format("{}: {} frames", name, all_panel ? x.size() : Count(run, panels[p])),
+                        "x (m)", "y (m)", true});
+    c.FitRange({&tx}, {&ty}, 0.04);
+    c.DrawAxes();
+    c.Line(tx, ty, color::kLightGrey, 2);
+    if (all_panel) {
+      for (const auto& f : run.frames) {
+        if (f.has_truth() && f.cls != Class::kSkipped) c.Dots({f.gt_x_m}, {f.gt_y_m}, ClassColor(f.cls), 2);
+      }
+      continue;
+    }
+    const Class k = panels[p];
+    if (k == Class::kFp || k == Class::kRecalledFar) {
+      for (const auto& f : run.frames) {
+        auto it = learnt_at.find(f.template_id);
+        if (f.cls != k || !f.has_truth() || it == learnt_at.end()) continue;
+        c.Segment(f.gt_x_m, f.gt_y_m, it->second[0], it->second[1], cv::Scalar(150, 150, 240), 1);
+      }
+    }
+    c.Dots(x, y, ClassColor(k), 3);
+    if ((k == Class::kFp || k == Class::kRecalledFar) && !x.empty()) {
+      c.Legend({{"frame", ClassColor(k), true}, {"to where its template was learnt", cv::Scalar(150, 150, 240)}});
+    }
+  }
+  (void)exact;
+  return img;
+}
+
+}  // namespace
+
+std::vector<fs::path> WriteRunPlots(const RunData& run, const fs::path& out_dir) {
+  std::vector<fs::path> out;
+  auto write = [&](const cv::Mat& img, const char* name) {
+    WritePng(img, out_dir / name);
+    out.push_back(out_dir / name);
+  };
+  write(TrajectoryFigure(run), "trajectory.png");
+  write(TemplatesFigure(run), "templates.png");
+  if (run.has_truth) {
+    write(RecallErrorFigure(run), "recall_error.png");
+    write(ClassMapFigure(run), "template_graph.png");
+  }
+  return out;
+}
+
+}  // namespace ratsim::plots
+
+// ---- Sweep figures ----
+
+namespace ratsim::plots {
+
+std::vector<Trial> ReadTrials(const fs::path& trials_csv) {
+  std::error_code ec;
+  if (!fs::exists(trials_csv, ec)) throw InputError(trials_csv.string() + ": missing");
+  std::map<std::string, size_t> col;
+  std::vector<Trial> out;
+  auto on_header = [&](const std::vector<std::string>& h) {
+    for (size_t i = 0; i < h.size(); ++i) col[h[i]] = i;
+    for (const char* c : {"label", "group", "td", "precision", "recall", "mean_error_m", "template_radius_m"}) {
+      if (!col.count(c)) throw InputError(fmt::format("{}: line 1: no column '{}' in the header", trials_csv.string(), c));
+    }
+  };
+  auto on_row = [&](const std::vector<std::string>& v, int64_t line) {
+    auto num = [&](const char* name) {
+      const auto it = col.find(name);
+      return Field{trials_csv, line, it->first, v[it->second]}.Number();
+    };
+    Trial t;
+    t.label = v[col["label"]];
+    t.group = v[col["group"]];
+    t.td = num("td");
+    t.precision = num("precision");
+    t.recall = num("recall");
+    t.mean_error_m = num("mean_error_m");
+    t.template_radius_m = num("template_radius_m");
+    out.push_back(std::move(t));
+  };
+  ReadCsv(trials_csv, on_header, on_row);
+  if (out.empty()) throw InputError(trials_csv.string() + ": line 2: no trials");
+  return out;
+}
+
+namespace {
+
+// One curve per group through its trials in order of increasing td, arrows pointing that way.
+cv::Mat SweepFigure(const std::vector<Trial>& trials, const std::string& title, const std::string& y_label,
+                    double y_scale, double Trial::*y_field) {
+  cv::Mat img = Canvas(900, 650);
+  std::vector<std::string> groups;
+  for (const auto& t : trials) {
+    if (std::find(groups.begin(), groups.end(), t.group) == groups.end()) groups.push_back(t.group);
+  }
+  std::vector<double> xs, ys;
+  for (const auto& t : trials) {
+    if (std::isfinite(t.recall) && std::isfinite(t.*y_field)) xs.push_back(100 * t.recall), ys.push_back(y_scale * t.*y_field);
+  }
+  Chart c(img, {0, 0, 900, 650}, {title, "recall (%)", y_label});
+  c.FitRange({&xs}, {&ys}, 0.08);
+  if (y_scale == 100) c.SetRange(c.x0(), c.x1(), c.y0(), std::min(c.y1(), 100.0 + 0.08 * (c.y1() - c.y0())));
+  else c.SetRange(c.x0(), c.x1(), std::max(0.0, c.y0()), c.y1());
+  c.DrawAxes();
+  std::vector<Chart::LegendEntry> legend;
+  std::vector<std::tuple<double, double, std::string, cv::Scalar>> labels;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    std::vector<const Trial*> ts;
+    for (const auto& t : trials) {
+      if (t.group == groups[g] && std::isfinite(t.recall) && std::isfinite(t.*y_field)) ts.push_back(&t);
+    }
+    std::stable_sort(ts.begin(), ts.end(), [](const Trial* a, const Trial* b) { return a->td < b->td; });
+    const cv::Scalar col = PaletteColor(g);
+    std::vector<double> x, y;
+    for (const auto* t : ts) x.push_back(100 * t->recall), y.push_back(y_scale * t->*y_field);
+    c.Line(x, y, col, 2);
+    cv::Mat roi = img(c.plot_area());
+    for (size_t i = 1; i < x.size(); ++i) {
+      // An arrow head halfway along each segment: the direction of increasing td.
+      const cv::Point a = c.ToPx(x[i - 1], y[i - 1]) - c.plot_area().tl(), b = c.ToPx(x[i], y[i]) - c.plot_area().tl();
+      const double len = std::hypot(b.x - a.x, b.y - a.y);
+      if (len < 14) continue;
+      const cv::Point2d m = 0.5 * (cv::Point2d(a) + cv::Point2d(b)), u = (cv::Point2d(b) - cv::Point2d(a)) / len;
+      cv::arrowedLine(roi, cv::Point(m - 5 * u), cv::Point(m + 5 * u), col, 2, cv::LINE_AA, 0, 1.2);
+    }
+    c.Dots(x, y, col, 4);
+    for (const auto* t : ts) {
+      const std::string text = std::isfinite(t->td) ? fmt::format("{:g}", t->td) : t->label;
+      labels.emplace_back(100 * t->recall, y_scale * t->*y_field, text, col);
+    }
+    legend.push_back({fmt::format("{} ({} trials)", groups[g].empty() ? "(no group)" : groups[g], ts.size()), col});
+  }
+  c.Legend(legend);
+  // Labels last, each only where it overlaps no earlier one: sparse, never a smear.
+  for (const auto& [x, y, text, col] : labels) c.Label(x, y, text, col);
+  Text(img, "labels: TD; arrows: towards increasing TD", {8, img.rows - 10}, kTickScale, color::kGrey);
+  return img;
+}
+
+}  // namespace
+
+std::vector<fs::path> WriteSweepPlots(const fs::path& trials_csv, const fs::path& out_dir) {
+  const auto trials = ReadTrials(trials_csv);
+  std::vector<fs::path> out;
+  auto write = [&](const cv::Mat& img, const char* name) {
+    WritePng(img, out_dir / name);
+    out.push_back(out_dir / name);
+  };
+  write(SweepFigure(trials, "precision-recall over the TD sweep (seed 001 Fig. 7, 11)", "precision (%)", 100,
+                    &Trial::precision),
+        "sweep_precision_recall.png");
+  write(SweepFigure(trials, "mean recall error over recall (seed 000 Fig. 6)", "mean recall error (m)", 1,
+                    &Trial::mean_error_m),
+        "sweep_error_recall.png");
+  write(SweepFigure(trials, "template radius over recall (seed 000 Fig. 7)", "mean template radius (m)", 1,
+                    &Trial::template_radius_m),
+        "sweep_radius_recall.png");
+  return out;
+}
+
+}  // namespace ratsim::plots
