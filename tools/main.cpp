@@ -119,6 +119,10 @@ int main(int argc, char** argv) {
   auto* report = app.add_subcommand(
       "report", "Rewrite a run folder's figures (plots/) and its self-contained report.html");
   report->add_option("run_folder", report_folder, "run folder written by replay or run")->required();
+  report->footer(
+      "Writes plots/trajectory.png, templates.png, recall_error.png, template_graph.png and "
+      "report.html (figures, metrics and sample frames embedded; see docs/report.md). A trials.csv "
+      "in the folder adds the sweep figures.");
 
   // params
   std::string preset_name = "aerial";

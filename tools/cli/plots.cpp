@@ -711,6 +711,14 @@ void DrawLaps(Chart& c, const RunData& run, bool labels) {
   }
 }
 
+// Fault kinds get palette colours other than the four class colours.
+cv::Scalar FaultColor(size_t k) { return PaletteColor(4 + k % 5); }
+
+// Dots large enough to see in short runs, small enough not to merge in long ones.
+int DotRadius(size_t n) { return n < 300 ? 3 : 2; }
+
+std::string Frames(size_t n) { return fmt::format("{} frame{}", n, n == 1 ? "" : "s"); }
+
 // The classes a run's frames use, in legend order.
 std::vector<Class> ClassesInUse(const RunData& run) {
   const bool exact = run.class_source == "frames.csv" || run.class_source == "metrics.json" ||
@@ -800,7 +808,7 @@ cv::Mat TrajectoryFigure(const RunData& run) {
     }
     c.Segment(ex[size_t(a)], ey[size_t(a)], ex[size_t(b)], ey[size_t(b)], color::kBlue, 1);
   }
-  c.Dots(ex, ey, color::kBlue, 2);
+  c.Dots(ex, ey, color::kBlue, DotRadius(ex.size()));
   for (const auto& [a, b] : loop_links) {
     ++loops;
     cv::Scalar col = color::kPurple;
@@ -869,7 +877,7 @@ cv::Mat TemplatesFigure(const RunData& run) {
     for (size_t i = 0; i < run.frames.size(); ++i) {
       if (run.frames[i].cls == k) x.push_back(fx[i]), y.push_back(ids[i]);
     }
-    a.Dots(x, y, ClassColor(k), 2);
+    a.Dots(x, y, ClassColor(k), DotRadius(run.frames.size()));
     legend.push_back({fmt::format("{} ({})", ClassLegend(k, run.tolerance_m), x.size()), ClassColor(k), true});
   }
   {
@@ -878,7 +886,7 @@ cv::Mat TemplatesFigure(const RunData& run) {
       if (run.frames[i].cls == Class::kSkipped && std::isfinite(ids[i])) x.push_back(fx[i]), y.push_back(ids[i]);
     }
     if (!x.empty()) {
-      a.Dots(x, y, color::kGrey, 2);
+      a.Dots(x, y, color::kGrey, DotRadius(run.frames.size()));
       legend.push_back({fmt::format("skipped ({})", x.size()), color::kGrey, true});
     }
   }
@@ -926,7 +934,7 @@ cv::Mat TemplatesFigure(const RunData& run) {
         if (k.empty() || k == "none") continue;
         auto it = std::find(fault_kinds.begin(), fault_kinds.end(), k);
         if (it == fault_kinds.end()) it = fault_kinds.insert(fault_kinds.end(), k);
-        r.marks.emplace_back(i, PaletteColor(3 + size_t(it - fault_kinds.begin())));
+        r.marks.emplace_back(i, FaultColor(size_t(it - fault_kinds.begin())));
       }
       rows.push_back(r);
     } else if (run.has_lights) {
@@ -960,7 +968,7 @@ cv::Mat TemplatesFigure(const RunData& run) {
     DrawLaps(s, run, false);
     if (!fault_kinds.empty()) {
       std::vector<Chart::LegendEntry> fl;
-      for (size_t k = 0; k < fault_kinds.size(); ++k) fl.push_back({fault_kinds[k], PaletteColor(3 + k), true});
+      for (size_t k = 0; k < fault_kinds.size(); ++k) fl.push_back({fault_kinds[k], FaultColor(k), true});
       int x = pa.x + pa.width;
       for (auto it = fl.rbegin(); it != fl.rend(); ++it) {
         x -= TextSize(it->name, kTickScale).width + 22;
@@ -1004,13 +1012,13 @@ cv::Mat RecallErrorFigure(const RunData& run) {
   a.DrawAxes();
   DrawLaps(a, run, true);
   a.HLine(run.tolerance_m, color::kBlack, fmt::format("tolerance {:g} m", run.tolerance_m), 1);
-  a.Dots(fx_in, e_in, color::kGreen, 2);
+  a.Dots(fx_in, e_in, color::kGreen, DotRadius(all.size()));
   std::vector<double> clipped_x, clipped_y, far_x, far_y;
   for (size_t i = 0; i < e_out.size(); ++i) {
     (e_out[i] > ymax ? clipped_x : far_x).push_back(fx_out[i]);
     (e_out[i] > ymax ? clipped_y : far_y).push_back(e_out[i] > ymax ? ymax : e_out[i]);
   }
-  a.Dots(far_x, far_y, color::kRed, 2);
+  a.Dots(far_x, far_y, color::kRed, DotRadius(all.size()));
   for (size_t i = 0; i < clipped_x.size(); ++i) a.Marker(clipped_x[i], ymax - 0.02 * ymax, color::kRed, 4);
   std::vector<Chart::LegendEntry> legend = {
       {fmt::format("within tolerance ({})", fx_in.size()), color::kGreen, true},
@@ -1058,7 +1066,7 @@ cv::Mat ClassMapFigure(const RunData& run) {
     }
     const std::string name = all_panel ? "all classes" : ClassLegend(panels[p], run.tolerance_m);
     // Every panel has the same labels, so all four get the same plot size and range.
-    Chart c(img, area, {fmt::format("{}: {} frames", name, all_panel ? x.size() : Count(run, panels[p])),
+    Chart c(img, area, {fmt::format("{}: {}", name, Frames(all_panel ? x.size() : Count(run, panels[p]))),
                         "x (m)", "y (m)", true});
     c.FitRange({&tx}, {&ty}, 0.04);
     c.DrawAxes();
@@ -1075,11 +1083,12 @@ cv::Mat ClassMapFigure(const RunData& run) {
         auto it = learnt_at.find(f.template_id);
         if (f.cls != k || !f.has_truth() || it == learnt_at.end()) continue;
         c.Segment(f.gt_x_m, f.gt_y_m, it->second[0], it->second[1], cv::Scalar(150, 150, 240), 1);
+        c.Marker(it->second[0], it->second[1], color::kBlack, 5, /*cross=*/true);
       }
     }
     c.Dots(x, y, ClassColor(k), 3);
     if ((k == Class::kFp || k == Class::kRecalledFar) && !x.empty()) {
-      c.Legend({{"frame", ClassColor(k), true}, {"to where its template was learnt", cv::Scalar(150, 150, 240)}});
+      c.Legend({{"frame", ClassColor(k), true}, {"to where (x) its template was learnt", cv::Scalar(150, 150, 240)}});
     }
   }
   (void)exact;

@@ -5,3 +5,7 @@ ratsim_unit_test(cli_test
 # The command-line tests run the real executable.
 target_compile_definitions(cli_test PRIVATE RATSIM_EXE="$<TARGET_FILE:ratsim>")
 add_dependencies(cli_test ratsim)
+ratsim_unit_test(report_test SOURCES report_test.cpp LIBS ratsim_cli)
+# The subcommand's exit codes are tested on the real executable.
+target_compile_definitions(report_test PRIVATE RATSIM_EXE="$<TARGET_FILE:ratsim>")
+add_dependencies(report_test ratsim)
