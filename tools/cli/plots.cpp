@@ -852,7 +852,9 @@ cv::Mat TemplatesFigure(const RunData& run) {
     any_fault |= !f.camera_fault.empty() && f.camera_fault != "none";
   }
   const bool strip = run.has_lap || run.has_lights || run.has_fault || any_corrupted;
-  const int w = 1200, h1 = 440, h2 = 260, h3 = strip ? 150 : 0;
+  // Strip rows: lap, lights off, camera fault (also shown empty when lights are known), corrupted.
+  const int strip_rows = run.has_lap + run.has_lights + (run.has_fault || any_fault || run.has_lights) + 1;
+  const int w = 1200, h1 = 440, h2 = 260, h3 = strip ? 62 + 22 * strip_rows : 0;
   cv::Mat img = Canvas(w, h1 + h2 + h3);
   std::vector<double> fx;
   for (const auto& f : run.frames) fx.push_back(double(f.frame));
@@ -1031,7 +1033,7 @@ cv::Mat RecallErrorFigure(const RunData& run) {
   // Share of recalls with an error up to e.
   // Its own error range (up to the largest shown), so small errors keep their detail.
   Chart b(img, {wl, 0, w - wl, h}, {"recalls with error <= e", "e (m)", "share of recalls (%)"});
-  b.SetRange(0, std::min(ymax, std::max(1.05 * max, 1e-3)), 0, 100);
+  b.SetRange(0, all.empty() ? ymax : std::min(ymax, std::max(1.05 * max, 1e-3)), 0, 100);
   b.DrawAxes();
   std::vector<double> cx, cy;
   for (size_t i = 0; i < all.size(); ++i) {
