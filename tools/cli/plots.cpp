@@ -527,9 +527,42 @@ bool RecomputeClasses(RunData& run) {
   return true;
 }
 
+// frame_classes.csv (frame,pr_class,er_class,scored): the recorder's own classes, by frame.
+bool ReadFrameClasses(RunData& run) {
+  const fs::path file = run.folder / "frame_classes.csv";
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return false;
+  std::map<std::string, size_t> col;
+  std::map<int64_t, std::pair<Class, bool>> by_frame;
+  auto on_header = [&](const std::vector<std::string>& h) {
+    for (size_t i = 0; i < h.size(); ++i) col[h[i]] = i;
+    for (const char* c : {"frame", "er_class"}) {
+      if (!col.count(c)) throw InputError(fmt::format("{}: line 1: no column '{}' in the header", file.string(), c));
+    }
+  };
+  auto on_row = [&](const std::vector<std::string>& v, int64_t line) {
+    auto field = [&](const char* name) { return Field{file, line, col.find(name)->first, v[col[name]]}; };
+    const Field cls = field("er_class");
+    const Class c = ClassFromText(cls.text);
+    if (c == Class::kSkipped && cls.text != "skipped" && !cls.text.empty()) cls.Fail("is not TP, FP, TN, FN or skipped");
+    by_frame[field("frame").Integer()] = {c, col.count("scored") ? field("scored").Flag() : true};
+  };
+  ReadCsv(file, on_header, on_row);
+  for (auto& f : run.frames) {
+    auto it = by_frame.find(f.frame);
+    f.cls = it == by_frame.end() ? Class::kSkipped : it->second.first;
+    if (it != by_frame.end()) f.scored = it->second.second;
+  }
+  return true;
+}
+
 void AssignClasses(RunData& run, bool class_column) {
   if (class_column) {
     run.class_source = "frames.csv";
+    return;
+  }
+  if (ReadFrameClasses(run)) {
+    run.class_source = "frame_classes.csv";
     return;
   }
   const json* per_frame = nullptr;
@@ -570,6 +603,12 @@ RunData ReadRunFolder(const fs::path& folder) {
   run.metrics = ReadJsonIfPresent(folder / "metrics.json");
   run.params = ReadJsonIfPresent(folder / "params.json");
   run.timing = ReadJsonIfPresent(folder / "timing.json");
+  if (fs::exists(folder / "scenario.yaml", ec)) {
+    std::ifstream in(folder / "scenario.yaml", std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    run.scenario_yaml = text.str();
+  }
   run.tolerance_m = JsonNumber(run.metrics, {"config", "er_distance_m"},
                                JsonNumber(run.summary, {"evaluation", "tolerance_m"}, 5.0));
 
@@ -607,6 +646,7 @@ RunData ReadRunFolder(const fs::path& folder) {
     if (auto x = field("gt_yaw_rad")) f.gt_yaw_rad = x->Number();
     if (auto x = field("recall_error_m")) f.recall_error_m = x->Number();
     if (auto x = field("lap")) f.lap = static_cast<int>(x->Integer());
+    if (auto x = field("phase")) f.phase = x->text;
     if (auto x = field("camera_fault")) f.camera_fault = x->text;
     if (auto x = field("lights_on")) f.lights_on = x->text.empty() ? -1 : x->Flag();
     if (auto x = field("events")) f.events = x->text;
@@ -625,6 +665,7 @@ RunData ReadRunFolder(const fs::path& folder) {
     run.has_lap |= f.lap >= 0;
     run.has_lights |= f.lights_on >= 0;
     run.has_fault |= !f.camera_fault.empty() && f.camera_fault != "none";
+    run.has_phases |= f.phase != run.frames.front().phase;
   }
   AssignClasses(run, col.count("class") > 0);
 
@@ -704,7 +745,13 @@ std::vector<std::pair<double, int>> LapStarts(const RunData& run) {
   return out;
 }
 
+// Lap starts as grey lines, phase starts (a scenario run after another) as dark ones.
 void DrawLaps(Chart& c, const RunData& run, bool labels) {
+  for (size_t i = 1; i < run.frames.size(); ++i) {
+    if (run.frames[i].phase == run.frames[i - 1].phase) continue;
+    c.VLine(double(run.frames[i].frame), color::kBlack, 2);
+    if (labels) c.Label(double(run.frames[i].frame), c.y1(), run.frames[i].phase, color::kBlack, /*force=*/true);
+  }
   for (const auto& [x, lap] : LapStarts(run)) {
     c.VLine(x, color::kGrey, 1);
     if (labels) c.Label(x, c.y1(), fmt::format("lap {}", lap), color::kGrey, /*force=*/true);
@@ -721,8 +768,8 @@ std::string Frames(size_t n) { return fmt::format("{} frame{}", n, n == 1 ? "" :
 
 // The classes a run's frames use, in legend order.
 std::vector<Class> ClassesInUse(const RunData& run) {
-  const bool exact = run.class_source == "frames.csv" || run.class_source == "metrics.json" ||
-                     run.class_source == "recomputed";
+  const bool exact = run.class_source == "frames.csv" || run.class_source == "frame_classes.csv" ||
+                     run.class_source == "metrics.json" || run.class_source == "recomputed";
   if (exact) return {Class::kTn, Class::kFn, Class::kTp, Class::kFp};
   if (run.has_truth) return {Class::kLearnt, Class::kRecalledNear, Class::kRecalledFar};
   return {Class::kLearnt, Class::kRecalled};
@@ -742,6 +789,7 @@ std::string ClassLegend(Class c, double tolerance_m) {
 
 std::string ClassSourceNote(const RunData& run) {
   if (run.class_source == "frames.csv") return "classes from frames.csv";
+  if (run.class_source == "frame_classes.csv") return "seed 000 classes from frame_classes.csv";
   if (run.class_source == "metrics.json") return "classes from metrics.json";
   if (run.class_source == "recomputed") return "seed 000 classes recomputed from frames.csv, counts as in metrics.json";
   if (run.class_source == "tolerance") return "exact classes unavailable: recall error vs tolerance";
@@ -851,9 +899,9 @@ cv::Mat TemplatesFigure(const RunData& run) {
     any_dark |= f.lights_on == 0;
     any_fault |= !f.camera_fault.empty() && f.camera_fault != "none";
   }
-  const bool strip = run.has_lap || run.has_lights || run.has_fault || any_corrupted;
+  const bool strip = run.has_phases || run.has_lap || run.has_lights || run.has_fault || any_corrupted;
   // Strip rows: lap, lights off, camera fault (also shown empty when lights are known), corrupted.
-  const int strip_rows = run.has_lap + run.has_lights + (run.has_fault || any_fault || run.has_lights) + 1;
+  const int strip_rows = run.has_phases + run.has_lap + run.has_lights + (run.has_fault || any_fault || run.has_lights) + 1;
   const int w = 1200, h1 = 440, h2 = 260, h3 = strip ? 62 + 22 * strip_rows : 0;
   cv::Mat img = Canvas(w, h1 + h2 + h3);
   std::vector<double> fx;
@@ -882,15 +930,16 @@ cv::Mat TemplatesFigure(const RunData& run) {
     a.Dots(x, y, ClassColor(k), DotRadius(run.frames.size()));
     legend.push_back({fmt::format("{} ({})", ClassLegend(k, run.tolerance_m), x.size()), ClassColor(k), true});
   }
-  {
+  for (const bool scored : {true, false}) {
     std::vector<double> x, y;
     for (size_t i = 0; i < run.frames.size(); ++i) {
-      if (run.frames[i].cls == Class::kSkipped && std::isfinite(ids[i])) x.push_back(fx[i]), y.push_back(ids[i]);
+      const auto& f = run.frames[i];
+      if (f.cls == Class::kSkipped && f.scored == scored && std::isfinite(ids[i])) x.push_back(fx[i]), y.push_back(ids[i]);
     }
-    if (!x.empty()) {
-      a.Dots(x, y, color::kGrey, DotRadius(run.frames.size()));
-      legend.push_back({fmt::format("skipped ({})", x.size()), color::kGrey, true});
-    }
+    if (x.empty()) continue;
+    const cv::Scalar col = scored ? color::kGrey : color::kLightGrey;
+    a.Dots(x, y, col, DotRadius(run.frames.size()));
+    legend.push_back({fmt::format("{} ({})", scored ? "skipped" : "not scored: run first, history", x.size()), col, true});
   }
   a.Legend(legend);
 
@@ -914,6 +963,15 @@ cv::Mat TemplatesFigure(const RunData& run) {
       std::vector<std::pair<size_t, cv::Scalar>> marks;
     };
     std::vector<Row> rows;
+    std::vector<std::pair<size_t, std::string>> phase_starts;
+    if (run.has_phases) {
+      Row r{"phase", {}};
+      for (size_t i = 0; i < run.frames.size(); ++i) {
+        if (i == 0 || run.frames[i].phase != run.frames[i - 1].phase) phase_starts.emplace_back(i, run.frames[i].phase);
+        r.marks.emplace_back(i, phase_starts.size() % 2 ? cv::Scalar(225, 215, 200) : cv::Scalar(200, 185, 160));
+      }
+      rows.push_back(r);
+    }
     if (run.has_lap) {
       Row r{"lap", {}};
       for (size_t i = 0; i < run.frames.size(); ++i) {
@@ -966,6 +1024,11 @@ cv::Mat TemplatesFigure(const RunData& run) {
       if (rows[r].marks.empty()) {
         Text(img, "none", {pa.x + 6, (top + bottom) / 2 + 5}, kTickScale, color::kGrey);
       }
+      if (rows[r].name == "phase") {
+        for (const auto& [i, name] : phase_starts) {
+          Text(img, name, {s.ToPx(fx[i], 0).x + 4, (top + bottom) / 2 + 5}, kTickScale, color::kBlack);
+        }
+      }
     }
     DrawLaps(s, run, false);
     if (!fault_kinds.empty()) {
@@ -986,9 +1049,13 @@ cv::Mat TemplatesFigure(const RunData& run) {
 cv::Mat RecallErrorFigure(const RunData& run) {
   const int w = 1200, h = 480, wl = 820;
   cv::Mat img = Canvas(w, h);
-  std::vector<double> fx_in, e_in, fx_out, e_out, all;
+  std::vector<double> fx_in, e_in, fx_out, e_out, all, fx_history, e_history;
   for (const auto& f : run.frames) {
     if (!std::isfinite(f.recall_error_m)) continue;
+    if (!f.scored) {
+      fx_history.push_back(double(f.frame)), e_history.push_back(f.recall_error_m);
+      continue;
+    }
     all.push_back(f.recall_error_m);
     auto& x = f.recall_error_m <= run.tolerance_m ? fx_in : fx_out;
     auto& y = f.recall_error_m <= run.tolerance_m ? e_in : e_out;
@@ -1014,6 +1081,9 @@ cv::Mat RecallErrorFigure(const RunData& run) {
   a.DrawAxes();
   DrawLaps(a, run, true);
   a.HLine(run.tolerance_m, color::kBlack, fmt::format("tolerance {:g} m", run.tolerance_m), 1);
+  std::vector<double> eh_clipped;
+  for (double e : e_history) eh_clipped.push_back(std::min(e, ymax));
+  a.Dots(fx_history, eh_clipped, color::kLightGrey, DotRadius(all.size()));
   a.Dots(fx_in, e_in, color::kGreen, DotRadius(all.size()));
   std::vector<double> clipped_x, clipped_y, far_x, far_y;
   for (size_t i = 0; i < e_out.size(); ++i) {
@@ -1025,6 +1095,9 @@ cv::Mat RecallErrorFigure(const RunData& run) {
   std::vector<Chart::LegendEntry> legend = {
       {fmt::format("within tolerance ({})", fx_in.size()), color::kGreen, true},
       {fmt::format("beyond tolerance ({})", fx_out.size()), color::kRed, true}};
+  if (!fx_history.empty()) {
+    legend.push_back({fmt::format("not scored: run first, history ({})", fx_history.size()), color::kLightGrey, true});
+  }
   if (!clipped_x.empty()) {
     legend.push_back({fmt::format("{} above {:.3g} m, drawn at the top", clipped_x.size(), ymax), color::kRed, true});
   }

@@ -132,6 +132,8 @@ struct Frame {
   double gt_x_m = NAN, gt_y_m = NAN, gt_yaw_rad = NAN;  // NaN: no truth
   double recall_error_m = NAN;
   int lap = -1;              // -1: unknown
+  std::string phase;         // scenario phase ("" when the run has one)
+  bool scored = true;        // false: history only (a phase run first, not scored)
   std::string camera_fault;  // "" or "none": none
   int lights_on = -1;        // -1: unknown
   std::string events;
@@ -153,8 +155,10 @@ struct RunData {
   std::filesystem::path folder;
   std::vector<Frame> frames;
   bool has_truth = false, has_lap = false, has_lights = false, has_fault = false;
-  // Where the per-frame classes came from: "frames.csv", "metrics.json", "recomputed" (the
-  // evaluation rerun on frames.csv, counts checked against metrics.json) or "tolerance" (coarse).
+  bool has_phases = false;   // more than one phase
+  // Where the per-frame classes came from: "frames.csv" (a class column), "frame_classes.csv"
+  // (its er_class), "metrics.json", "recomputed" (the evaluation rerun on frames.csv, counts
+  // checked against metrics.json), "tolerance" or "learnt/recalled" (coarse).
   std::string class_source;
   double tolerance_m = 5;  // recall tolerance (metrics.json config, else summary.json, else 5)
   std::vector<Experience> experiences;             // experience_map.json
@@ -164,6 +168,7 @@ struct RunData {
   int64_t loop_link_min_frames = 50;
   double link_tolerance_m = 0;                     // <= 0 unknown
   nlohmann::json summary, metrics, params, timing;  // null when the file is absent
+  std::string scenario_yaml;                        // scenario.yaml, "" when absent
 };
 
 // Reads a run folder. frames.csv is required (InputError naming the file and line when it is

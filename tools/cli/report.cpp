@@ -109,6 +109,26 @@ std::string Table(const std::vector<std::pair<std::string, std::string>>& rows, 
   return s + "</table>\n";
 }
 
+// An array of objects as a table with one column per key (in order of first appearance).
+std::string GridTable(const json& rows) {
+  std::vector<std::string> keys;
+  for (const auto& r : rows) {
+    if (!r.is_object()) continue;
+    for (auto it = r.begin(); it != r.end(); ++it) {
+      if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) keys.push_back(it.key());
+    }
+  }
+  std::string s = "<table class=\"grid\">\n<tr>";
+  for (const auto& k : keys) s += "<th>" + HtmlEscape(k) + "</th>";
+  s += "</tr>\n";
+  for (const auto& r : rows) {
+    s += "<tr>";
+    for (const auto& k : keys) s += "<td>" + HtmlEscape(r.is_object() && r.contains(k) ? ValueText(r[k]) : "") + "</td>";
+    s += "</tr>\n";
+  }
+  return s + "</table>\n";
+}
+
 const json& At(const json& j, std::initializer_list<const char*> path) {
   static const json kNull = nullptr;
   const json* p = &j;
@@ -273,6 +293,15 @@ std::string RunTitle(const json& summary) {
     if (!sub.empty()) kind = sub;
   }
   const json& world = At(summary, {"world"});
+  const json& scenario = At(summary, {"scenario"});
+  if (scenario.is_string() && world.is_string()) {
+    std::string t = "ratsim " + kind + ": " + scenario.get<std::string>() + " (" + world.get<std::string>();
+    const json& variant = At(summary, {"world_variant"});
+    if (variant.is_string() && !variant.get<std::string>().empty()) t += ", " + variant.get<std::string>();
+    const json& seed = At(summary, {"random_seed"});
+    if (!seed.is_null()) t += ", seed " + ValueText(seed);
+    return t + ")";
+  }
   if (world.is_string()) {
     std::string t = "ratsim " + kind + ": " + world.get<std::string>();
     const json& variant = At(summary, {"variant"});
@@ -303,6 +332,7 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
 
   // What was run: the summary's own fields (counts and evaluation are shown below).
   std::vector<std::pair<std::string, std::string>> setup, counts;
+  std::string lists;  // arrays of objects (e.g. the phases of a scenario run) as their own tables
   static const std::vector<std::string> kCounts = {"frames", "corrupted_frames", "templates_learnt", "frames_recalled",
                                                    "templates", "experiences", "links", "frames_simulated",
                                                    "frames_dropped", "simulated_s"};
@@ -310,6 +340,10 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
     for (auto it = s.begin(); it != s.end(); ++it) {
       if (it.key() == "text" || it.key() == "command" || it.key() == "evaluation") continue;
       if (it->is_object()) continue;
+      if (it->is_array() && !it->empty() && (*it)[0].is_object()) {
+        lists += "<div><h3>" + HtmlEscape(it.key()) + "</h3>\n" + GridTable(*it) + "</div>\n";
+        continue;
+      }
       const bool is_count = std::find(kCounts.begin(), kCounts.end(), it.key()) != kCounts.end();
       (is_count ? counts : setup).emplace_back(it.key(), ValueText(*it));
     }
@@ -341,6 +375,7 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
   if (!key.empty()) h += "<div><h3>Results</h3>\n" + Table(key) + "</div>\n";
   if (!setup.empty()) h += "<div><h3>Setup</h3>\n" + Table(setup) + "</div>\n";
   if (!counts.empty()) h += "<div><h3>Counts</h3>\n" + Table(counts) + "</div>\n";
+  h += lists;
   h += "</div>\n";
 
   if (!figures.empty()) h += "<h2>Figures</h2>\n";
@@ -352,6 +387,10 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
   h += SampleFrames(run);
   h += extra_html;
   h += "<h2>Metrics</h2>\n" + MetricsTables(m);
+  if (!run.scenario_yaml.empty()) {
+    h += "<h2>Scenario</h2>\n<details><summary>scenario.yaml (the effective scenario; it reproduces the run)</summary>\n<pre>" +
+         HtmlEscape(run.scenario_yaml) + "</pre></details>\n";
+  }
   if (run.params.is_object()) {
     h += "<h2>Parameters</h2>\n<details><summary>params.json</summary>\n<pre>" + HtmlEscape(run.params.dump(2)) +
          "</pre></details>\n";

@@ -206,6 +206,45 @@ TEST(ReadRunFolder, ClassesFallBackWhenCountsDisagreeAndComeFromAClassColumn) {
   EXPECT_EQ(run.frames[4].cls, plots::Class::kTn);
 }
 
+TEST(ReadRunFolder, FrameClassesCsvAndPhases) {
+  ScratchDir d;
+  WriteRunFolder(d.path());
+  // The recorder's frame_classes.csv: frames 0..4 are history (not scored), the rest as computed.
+  std::string classes = "frame,pr_class,er_class,scored\n";
+  for (int i = 0; i < 2 * kLapFrames; ++i) {
+    const char* c = i < 5 ? "skipped" : i < kLapFrames ? "TN" : i == 30 ? "FP" : "TP";
+    classes += fmt::format("{},{},{},{:d}\n", i, c, c, i >= 5);
+  }
+  WriteFile(d / "frame_classes.csv", classes);
+  // Two phases: the first five frames belong to a scenario run first.
+  std::string csv = ReadFile(d / "frames.csv"), out;
+  std::istringstream in(csv);
+  std::string line;
+  for (int n = 0; std::getline(in, line); ++n) out += line + (n == 0 ? ",phase" : n <= 5 ? ",first" : ",second") + "\n";
+  WriteFile(d / "frames.csv", out);
+  WriteFile(d / "scenario.yaml", "name: second\nafter: first.yaml\n");
+  const auto run = plots::ReadRunFolder(d.path());
+  EXPECT_EQ(run.class_source, "frame_classes.csv");
+  EXPECT_TRUE(run.has_phases);
+  EXPECT_FALSE(run.frames[2].scored);
+  EXPECT_EQ(run.frames[2].cls, plots::Class::kSkipped);
+  EXPECT_EQ(run.frames[7].cls, plots::Class::kTn);
+  EXPECT_EQ(run.frames[30].cls, plots::Class::kFp);
+  EXPECT_EQ(run.frames[7].phase, "second");
+  plots::WriteRunPlots(run, d / "plots");
+  // One more strip row (phase) than the run without phases.
+  EXPECT_EQ(cv::imread((d / "plots" / "templates.png").string()).rows, 850 + 22);
+  // History frames are drawn in light grey, apart from the scored classes.
+  const cv::Mat tmpl = cv::imread((d / "plots" / "templates.png").string());
+  EXPECT_GT(CountColorIn(tmpl, cv::Rect(110, 300, 150, 120), plots::color::kLightGrey), 20);  // below the legend
+  EXPECT_NE(ReadFile(WriteRunReport(d.path())).find("after: first.yaml"), std::string::npos);
+
+  WriteFile(d / "frame_classes.csv", "frame,pr_class,er_class,scored\n0,TN,TN,1\n1,TN,maybe,1\n");
+  const std::string m = Message([&] { plots::ReadRunFolder(d.path()); });
+  EXPECT_NE(m.find("frame_classes.csv: line 3: column er_class: 'maybe' is not TP, FP, TN, FN or skipped"),
+            std::string::npos) << m;
+}
+
 TEST(RunPlots, FiguresHaveTheirSizesAndCurveColours) {
   ScratchDir d;
   WriteRunFolder(d.path());
