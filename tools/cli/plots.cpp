@@ -1,17 +1,17 @@
 #include "cli/plots.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "cli/errors.h"
 #include "ratsim/scenarios/evaluation.h"
@@ -50,8 +50,8 @@ int Px(double v) { return static_cast<int>(std::lround(std::clamp(v, -1e6, 1e6))
 }  // namespace
 
 cv::Scalar PaletteColor(size_t i) {
-  static const cv::Scalar kPalette[] = {color::kBlue,   color::kOrange, color::kGreen,
-                                        color::kRed,    color::kPurple, color::kBrown,
+  static const cv::Scalar kPalette[] = {color::kBlue,    color::kOrange, color::kGreen,
+                                        color::kRed,     color::kPurple, color::kBrown,
                                         {194, 119, 227}, {34, 189, 188}, {207, 190, 23}};
   return kPalette[i % (sizeof(kPalette) / sizeof(kPalette[0]))];
 }
@@ -61,7 +61,9 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
   if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return ticks;
   // The step of 1, 2 or 5 x 10^k whose tick count is nearest the target (the finer on a tie).
   const double p = std::pow(10.0, std::floor(std::log10((hi - lo) / std::max(1, target))));
-  auto count = [&](double step) { return std::floor(hi / step + 1e-9) - std::ceil(lo / step - 1e-9) + 1; };
+  auto count = [&](double step) {
+    return std::floor(hi / step + 1e-9) - std::ceil(lo / step - 1e-9) + 1;
+  };
   double step = p;
   for (double f : {0.5, 1.0, 2.0, 5.0, 10.0}) {
     if (std::abs(count(f * p) - target) < std::abs(count(step) - target)) step = f * p;
@@ -74,7 +76,8 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
 }
 
 std::string TickLabel(double v, double step) {
-  const int decimals = step > 0 ? std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9))) : 0;
+  const int decimals =
+      step > 0 ? std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9))) : 0;
   std::string s = fmt::format("{:.{}f}", v, decimals);
   if (s[0] == '-' && std::stod(s) == 0) s = s.substr(1);  // no "-0"
   return s;
@@ -82,8 +85,12 @@ std::string TickLabel(double v, double step) {
 
 // ---- Chart ----
 
-Chart::Chart(cv::Mat& canvas, cv::Rect area, Options options) : canvas_(canvas), area_(area), o_(std::move(options)) {
-  const int left = o_.left_px > 0 ? o_.left_px : o_.y_label.empty() ? 55 : 75, bottom = o_.x_label.empty() ? 28 : 50;
+Chart::Chart(cv::Mat& canvas, cv::Rect area, Options options)
+    : canvas_(canvas), area_(area), o_(std::move(options)) {
+  const int left = o_.left_px > 0       ? o_.left_px
+                   : o_.y_label.empty() ? 55
+                                        : 75,
+            bottom = o_.x_label.empty() ? 28 : 50;
   const int top = o_.title.empty() ? 12 : 32, right = 18;
   plot_ = cv::Rect(area.x + left, area.y + top, std::max(10, area.width - left - right),
                    std::max(10, area.height - top - bottom));
@@ -152,7 +159,8 @@ void Chart::DrawAxes() {
     const int y = ToPx(0, v).y;
     if (o_.grid) cv::line(canvas_, {plot_.x, y}, {plot_.x + plot_.width, y}, kGridColor, 1);
     cv::line(canvas_, {plot_.x - 5, y}, {plot_.x, y}, color::kBlack, 1);
-    Text(canvas_, TickLabel(v, ystep), {plot_.x - 8, y + 5}, kTickScale, color::kBlack, Align::kRight);
+    Text(canvas_, TickLabel(v, ystep), {plot_.x - 8, y + 5}, kTickScale, color::kBlack,
+         Align::kRight);
   }
   cv::rectangle(canvas_, plot_, color::kBlack, 1);
   if (!o_.x_label.empty()) {
@@ -201,7 +209,8 @@ void Chart::Line(const std::vector<double>& x, const std::vector<double>& y, con
     runs.back().push_back(p - plot_.tl());
   }
   for (const auto& r : runs) {
-    if (r.size() == 1) cv::circle(roi, r[0], std::max(1, thickness_px / 2), c, cv::FILLED, cv::LINE_AA);
+    if (r.size() == 1)
+      cv::circle(roi, r[0], std::max(1, thickness_px / 2), c, cv::FILLED, cv::LINE_AA);
     if (r.size() > 1) cv::polylines(roi, r, false, c, thickness_px, cv::LINE_AA);
   }
 }
@@ -226,14 +235,16 @@ void Chart::Dots(const std::vector<double>& x, const std::vector<double>& y, con
     const cv::Point p = ToPx(x[i], y[i]);
     Remember(p);
     if (radius_px <= 1) {
-      cv::rectangle(roi, cv::Rect(p - plot_.tl(), cv::Size(radius_px + 1, radius_px + 1)), c, cv::FILLED);
+      cv::rectangle(roi, cv::Rect(p - plot_.tl(), cv::Size(radius_px + 1, radius_px + 1)), c,
+                    cv::FILLED);
     } else {
       cv::circle(roi, p - plot_.tl(), radius_px, c, cv::FILLED, cv::LINE_AA);
     }
   }
 }
 
-void Chart::Segment(double xa, double ya, double xb, double yb, const cv::Scalar& c, int thickness_px) {
+void Chart::Segment(double xa, double ya, double xb, double yb, const cv::Scalar& c,
+                    int thickness_px) {
   cv::Mat roi = canvas_(plot_);
   const cv::Point a = ToPx(xa, ya), b = ToPx(xb, yb);
   Remember(a);
@@ -257,7 +268,8 @@ void Chart::HLine(double y, const cv::Scalar& c, const std::string& label, int t
   if (!label.empty()) {
     Text(canvas_, label, {plot_.x + plot_.width - 6, py - 6}, kTickScale, c, Align::kRight);
     const cv::Size sz = TextSize(label, kTickScale);
-    labels_.emplace_back(plot_.x + plot_.width - 6 - sz.width, py - 6 - sz.height, sz.width, sz.height);
+    labels_.emplace_back(plot_.x + plot_.width - 6 - sz.width, py - 6 - sz.height, sz.width,
+                         sz.height);
   }
 }
 
@@ -267,27 +279,24 @@ void Chart::VLine(double x, const cv::Scalar& c, int thickness_px) {
   cv::line(canvas_, {px, plot_.y}, {px, plot_.y + plot_.height}, c, thickness_px);
 }
 
-void Chart::VBand(double xa, double xb, const cv::Scalar& c) {
-  cv::Rect r(cv::Point(ToPx(xa, 0).x, plot_.y), cv::Point(ToPx(xb, 0).x, plot_.y + plot_.height));
-  r &= plot_;
-  if (r.width <= 0) r.width = r.x < plot_.x + plot_.width ? 1 : 0;
-  if (r.area() > 0) cv::rectangle(canvas_, r, c, cv::FILLED);
-}
-
 bool Chart::Label(double x, double y, const std::string& text, const cv::Scalar& c, bool force) {
   const cv::Point p = ToPx(x, y);
   const cv::Size sz = TextSize(text, kTickScale);
   // Right above, right below, left above, left below, above, below the point: the first place
   // clear of the plot edge, earlier labels and drawn curves.
   const int w = sz.width, h = sz.height + 4;
-  const cv::Point at[] = {{p.x + 6, p.y - 6 - h}, {p.x + 6, p.y + 6}, {p.x - 6 - w, p.y - 6 - h},
-                          {p.x - 6 - w, p.y + 6}, {p.x - w / 2, p.y - 9 - h}, {p.x - w / 2, p.y + 9}};
+  const cv::Point at[] = {{p.x + 6, p.y - 6 - h},     {p.x + 6, p.y + 6},
+                          {p.x - 6 - w, p.y - 6 - h}, {p.x - 6 - w, p.y + 6},
+                          {p.x - w / 2, p.y - 9 - h}, {p.x - w / 2, p.y + 9}};
   for (int pass = 0; pass < (force ? 2 : 1); ++pass) {
     for (const auto& tl : at) {
       const cv::Rect box(tl, cv::Size(w, h));
       if ((box & plot_) != box) continue;
-      if (std::any_of(labels_.begin(), labels_.end(), [&](const cv::Rect& r) { return (r & box).area() > 0; })) continue;
-      if (pass == 0 && std::any_of(drawn_.begin(), drawn_.end(), [&](const cv::Point& q) { return box.contains(q); })) {
+      if (std::any_of(labels_.begin(), labels_.end(),
+                      [&](const cv::Rect& r) { return (r & box).area() > 0; }))
+        continue;
+      if (pass == 0 && std::any_of(drawn_.begin(), drawn_.end(),
+                                   [&](const cv::Point& q) { return box.contains(q); })) {
         continue;
       }
       labels_.push_back(box);
@@ -298,19 +307,17 @@ bool Chart::Label(double x, double y, const std::string& text, const cv::Scalar&
   return false;
 }
 
-void Chart::Note(const std::string& text, cv::Point offset_px, const cv::Scalar& c) {
-  Text(canvas_, text, plot_.tl() + offset_px, kTickScale, c);
-}
-
 void Chart::Legend(const std::vector<LegendEntry>& entries) {
   if (entries.empty()) return;
   int w = 0;
   for (const auto& e : entries) w = std::max(w, TextSize(e.name, kTickScale).width);
-  const int row = 18, width = w + 42, height = row * static_cast<int>(entries.size()) + 8, inset = 8;
+  const int row = 18, width = w + 42, height = row * static_cast<int>(entries.size()) + 8,
+            inset = 8;
   const cv::Rect corners[] = {
       {plot_.x + plot_.width - inset - width, plot_.y + inset, width, height},
       {plot_.x + inset, plot_.y + inset, width, height},
-      {plot_.x + plot_.width - inset - width, plot_.y + plot_.height - inset - height, width, height},
+      {plot_.x + plot_.width - inset - width, plot_.y + plot_.height - inset - height, width,
+       height},
       {plot_.x + inset, plot_.y + plot_.height - inset - height, width, height}};
   cv::Rect box = corners[0];
   size_t best = SIZE_MAX;
@@ -352,30 +359,47 @@ void CanvasTitle(cv::Mat& canvas, const std::string& text, int y_px) {
 
 const char* ClassName(Class c) {
   switch (c) {
-    case Class::kTp: return "TP";
-    case Class::kFp: return "FP";
-    case Class::kTn: return "TN";
-    case Class::kFn: return "FN";
-    case Class::kLearnt: return "learnt";
-    case Class::kRecalled: return "recalled";
-    case Class::kRecalledNear: return "recalled within tolerance";
-    case Class::kRecalledFar: return "recalled beyond tolerance";
-    case Class::kSkipped: break;
+    case Class::kTp:
+      return "TP";
+    case Class::kFp:
+      return "FP";
+    case Class::kTn:
+      return "TN";
+    case Class::kFn:
+      return "FN";
+    case Class::kLearnt:
+      return "learnt";
+    case Class::kRecalled:
+      return "recalled";
+    case Class::kRecalledNear:
+      return "recalled within tolerance";
+    case Class::kRecalledFar:
+      return "recalled beyond tolerance";
+    case Class::kSkipped:
+      break;
   }
   return "skipped";
 }
 
 cv::Scalar ClassColor(Class c) {
   switch (c) {
-    case Class::kTp: return color::kTp;
-    case Class::kFp: return color::kFp;
-    case Class::kTn: return color::kTn;
-    case Class::kFn: return color::kFn;
-    case Class::kLearnt: return color::kBlue;
+    case Class::kTp:
+      return color::kTp;
+    case Class::kFp:
+      return color::kFp;
+    case Class::kTn:
+      return color::kTn;
+    case Class::kFn:
+      return color::kFn;
+    case Class::kLearnt:
+      return color::kBlue;
     case Class::kRecalled:
-    case Class::kRecalledNear: return color::kGreen;
-    case Class::kRecalledFar: return color::kRed;
-    case Class::kSkipped: break;
+    case Class::kRecalledNear:
+      return color::kGreen;
+    case Class::kRecalledFar:
+      return color::kRed;
+    case Class::kSkipped:
+      break;
   }
   return color::kSkipped;
 }
@@ -391,7 +415,8 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   size_t start = 0;
   while (true) {
     const size_t comma = line.find(',', start);
-    out.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    out.push_back(
+        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -404,7 +429,8 @@ void ReadCsv(const fs::path& file, Header header_fn, Row row) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot open");
   std::string line;
-  if (!std::getline(in, line)) throw InputError(file.string() + ": line 1: empty file, expected a header");
+  if (!std::getline(in, line))
+    throw InputError(file.string() + ": line 1: empty file, expected a header");
   if (!line.empty() && line.back() == '\r') line.pop_back();
   const auto header = SplitCsv(line);
   header_fn(header);
@@ -430,7 +456,8 @@ struct Field {
   const std::string& text;
 
   [[noreturn]] void Fail(const std::string& what) const {
-    throw InputError(fmt::format("{}: line {}: column {}: '{}' {}", file.string(), line, column, text, what));
+    throw InputError(
+        fmt::format("{}: line {}: column {}: '{}' {}", file.string(), line, column, text, what));
   }
   double Number() const {  // empty or nan: NaN
     if (text.empty() || text == "nan" || text == "NaN") return NAN;
@@ -501,7 +528,9 @@ bool RecomputeClasses(RunData& run) {
     scenarios::FrameRecord r;
     r.frame = f.frame;
     r.timestamp_s = f.timestamp_s;
-    if (f.has_truth()) r.truth = scenarios::TruthPose{f.gt_x_m, f.gt_y_m, std::isfinite(f.gt_yaw_rad) ? f.gt_yaw_rad : 0};
+    if (f.has_truth())
+      r.truth =
+          scenarios::TruthPose{f.gt_x_m, f.gt_y_m, std::isfinite(f.gt_yaw_rad) ? f.gt_yaw_rad : 0};
     r.corrupted = f.corrupted;
     r.template_id = f.template_id;
     r.learnt = f.learnt;
@@ -516,7 +545,9 @@ bool RecomputeClasses(RunData& run) {
     return false;
   }
   const json& e = m["error_recall"];
-  auto same = [&](const char* key, int64_t v) { return e.contains(key) && e[key].is_number() && e[key].get<int64_t>() == v; };
+  auto same = [&](const char* key, int64_t v) {
+    return e.contains(key) && e[key].is_number() && e[key].get<int64_t>() == v;
+  };
   if (!same("tp", er.counts.tp) || !same("fp", er.counts.fp) || !same("tn", er.counts.tn) ||
       !same("fn", er.counts.fn) || !same("skipped", er.counts.skipped)) {
     return false;
@@ -537,14 +568,18 @@ bool ReadFrameClasses(RunData& run) {
   auto on_header = [&](const std::vector<std::string>& h) {
     for (size_t i = 0; i < h.size(); ++i) col[h[i]] = i;
     for (const char* c : {"frame", "er_class"}) {
-      if (!col.count(c)) throw InputError(fmt::format("{}: line 1: no column '{}' in the header", file.string(), c));
+      if (!col.count(c))
+        throw InputError(fmt::format("{}: line 1: no column '{}' in the header", file.string(), c));
     }
   };
   auto on_row = [&](const std::vector<std::string>& v, int64_t line) {
-    auto field = [&](const char* name) { return Field{file, line, col.find(name)->first, v[col[name]]}; };
+    auto field = [&](const char* name) {
+      return Field{file, line, col.find(name)->first, v[col[name]]};
+    };
     const Field cls = field("er_class");
     const Class c = ClassFromText(cls.text);
-    if (c == Class::kSkipped && cls.text != "skipped" && !cls.text.empty()) cls.Fail("is not TP, FP, TN, FN or skipped");
+    if (c == Class::kSkipped && cls.text != "skipped" && !cls.text.empty())
+      cls.Fail("is not TP, FP, TN, FN or skipped");
     by_frame[field("frame").Integer()] = {c, col.count("scored") ? field("scored").Flag() : true};
   };
   ReadCsv(file, on_header, on_row);
@@ -570,7 +605,8 @@ void AssignClasses(RunData& run, bool class_column) {
       run.metrics["error_recall"].contains("frames")) {
     per_frame = &run.metrics["error_recall"]["frames"];
   }
-  if (per_frame && per_frame->is_string() && per_frame->get<std::string>().size() == run.frames.size()) {
+  if (per_frame && per_frame->is_string() &&
+      per_frame->get<std::string>().size() == run.frames.size()) {
     const std::string s = per_frame->get<std::string>();
     for (size_t i = 0; i < s.size(); ++i) run.frames[i].cls = ClassFromText(std::string(1, s[i]));
     run.class_source = "metrics.json";
@@ -583,11 +619,16 @@ void AssignClasses(RunData& run, bool class_column) {
   // Coarse: learnt, or recalled within / beyond tolerance of where the template was learnt.
   run.class_source = run.has_truth ? "tolerance" : "learnt/recalled";
   for (auto& f : run.frames) {
-    if (f.corrupted || f.template_id < 0) f.cls = Class::kSkipped;
-    else if (f.learnt) f.cls = Class::kLearnt;
-    else if (!run.has_truth) f.cls = Class::kRecalled;
-    else if (!std::isfinite(f.recall_error_m)) f.cls = Class::kSkipped;
-    else f.cls = f.recall_error_m <= run.tolerance_m ? Class::kRecalledNear : Class::kRecalledFar;
+    if (f.corrupted || f.template_id < 0)
+      f.cls = Class::kSkipped;
+    else if (f.learnt)
+      f.cls = Class::kLearnt;
+    else if (!run.has_truth)
+      f.cls = Class::kRecalled;
+    else if (!std::isfinite(f.recall_error_m))
+      f.cls = Class::kSkipped;
+    else
+      f.cls = f.recall_error_m <= run.tolerance_m ? Class::kRecalledNear : Class::kRecalledFar;
   }
 }
 
@@ -598,7 +639,8 @@ RunData ReadRunFolder(const fs::path& folder) {
   run.folder = folder;
   const fs::path frames_csv = folder / "frames.csv";
   std::error_code ec;
-  if (!fs::exists(frames_csv, ec)) throw InputError(frames_csv.string() + ": missing (not a finished run folder?)");
+  if (!fs::exists(frames_csv, ec))
+    throw InputError(frames_csv.string() + ": missing (not a finished run folder?)");
   run.summary = ReadJsonIfPresent(folder / "summary.json");
   run.metrics = ReadJsonIfPresent(folder / "metrics.json");
   run.params = ReadJsonIfPresent(folder / "params.json");
@@ -618,7 +660,8 @@ RunData ReadRunFolder(const fs::path& folder) {
     for (size_t i = 0; i < h.size(); ++i) col[h[i]] = i;
     for (const char* required : {"frame", "template_id", "template_learnt"}) {
       if (!col.count(required)) {
-        throw InputError(fmt::format("{}: line 1: no column '{}' in the header", frames_csv.string(), required));
+        throw InputError(
+            fmt::format("{}: line 1: no column '{}' in the header", frames_csv.string(), required));
       }
     }
   };
@@ -679,8 +722,10 @@ RunData ReadRunFolder(const fs::path& folder) {
       }
       for (const auto& l : map.at("links")) {
         const int a = l.at("from").get<int>(), b = l.at("to").get<int>();
-        if (a < 0 || b < 0 || a >= int(run.experiences.size()) || b >= int(run.experiences.size())) {
-          throw InputError(fmt::format("{}: link {} -> {} names a missing experience", map_json.string(), a, b));
+        if (a < 0 || b < 0 || a >= int(run.experiences.size()) ||
+            b >= int(run.experiences.size())) {
+          throw InputError(
+              fmt::format("{}: link {} -> {} names a missing experience", map_json.string(), a, b));
         }
         run.links.emplace_back(a, b);
       }
@@ -689,12 +734,14 @@ RunData ReadRunFolder(const fs::path& folder) {
     }
   }
   for (const auto& f : run.frames) {
-    if (f.experience_created && f.experience_id >= 0 && f.experience_id < int(run.experiences.size()) &&
+    if (f.experience_created && f.experience_id >= 0 &&
+        f.experience_id < int(run.experiences.size()) &&
         run.experiences[size_t(f.experience_id)].created_frame < 0) {
       run.experiences[size_t(f.experience_id)].created_frame = f.frame;
     }
   }
-  run.loop_link_min_frames = static_cast<int64_t>(JsonNumber(run.metrics, {"config", "loop_link_min_frames"}, 50));
+  run.loop_link_min_frames =
+      static_cast<int64_t>(JsonNumber(run.metrics, {"config", "loop_link_min_frames"}, 50));
   run.link_tolerance_m = JsonNumber(run.metrics, {"map", "link_tolerance_m"}, 0);
 
   // Map -> truth alignment: metrics.json's when present, else fitted as the recorder does.
@@ -703,7 +750,8 @@ RunData ReadRunFolder(const fs::path& folder) {
     const json& m = run.metrics["map"];
     run.alignment.scale = JsonNumber(m, {"scale"}, 1);
     run.alignment.angle_rad = JsonNumber(m, {"rotation_deg"}, 0) * kPi / 180;
-    if (m.contains("translation_m") && m["translation_m"].is_array() && m["translation_m"].size() == 2) {
+    if (m.contains("translation_m") && m["translation_m"].is_array() &&
+        m["translation_m"].size() == 2) {
       run.alignment.tx = m["translation_m"][0].get<double>();
       run.alignment.ty = m["translation_m"][1].get<double>();
     }
@@ -732,7 +780,9 @@ RunData ReadRunFolder(const fs::path& folder) {
 namespace ratsim::plots {
 namespace {
 
-std::string Percent(double v) { return std::isfinite(v) ? fmt::format("{:.1f} %", 100 * v) : "n/a"; }
+std::string Percent(double v) {
+  return std::isfinite(v) ? fmt::format("{:.1f} %", 100 * v) : "n/a";
+}
 
 // Frames where a lap begins (after the first).
 std::vector<std::pair<double, int>> LapStarts(const RunData& run) {
@@ -750,7 +800,9 @@ void DrawLaps(Chart& c, const RunData& run, bool labels) {
   for (size_t i = 1; i < run.frames.size(); ++i) {
     if (run.frames[i].phase == run.frames[i - 1].phase) continue;
     c.VLine(double(run.frames[i].frame), color::kBlack, 2);
-    if (labels) c.Label(double(run.frames[i].frame), c.y1(), run.frames[i].phase, color::kBlack, /*force=*/true);
+    if (labels)
+      c.Label(double(run.frames[i].frame), c.y1(), run.frames[i].phase, color::kBlack,
+              /*force=*/true);
   }
   for (const auto& [x, lap] : LapStarts(run)) {
     c.VLine(x, color::kGrey, 1);
@@ -777,13 +829,20 @@ std::vector<Class> ClassesInUse(const RunData& run) {
 
 std::string ClassLegend(Class c, double tolerance_m) {
   switch (c) {
-    case Class::kTn: return "TN: learnt, new place";
-    case Class::kFn: return "FN: learnt, place seen before";
-    case Class::kTp: return fmt::format("TP: recalled within {:g} m", tolerance_m);
-    case Class::kFp: return fmt::format("FP: recalled beyond {:g} m", tolerance_m);
-    case Class::kRecalledNear: return fmt::format("recalled within {:g} m", tolerance_m);
-    case Class::kRecalledFar: return fmt::format("recalled beyond {:g} m", tolerance_m);
-    default: return ClassName(c);
+    case Class::kTn:
+      return "TN: learnt, new place";
+    case Class::kFn:
+      return "FN: learnt, place seen before";
+    case Class::kTp:
+      return fmt::format("TP: recalled within {:g} m", tolerance_m);
+    case Class::kFp:
+      return fmt::format("FP: recalled beyond {:g} m", tolerance_m);
+    case Class::kRecalledNear:
+      return fmt::format("recalled within {:g} m", tolerance_m);
+    case Class::kRecalledFar:
+      return fmt::format("recalled beyond {:g} m", tolerance_m);
+    default:
+      return ClassName(c);
   }
 }
 
@@ -791,8 +850,10 @@ std::string ClassSourceNote(const RunData& run) {
   if (run.class_source == "frames.csv") return "classes from frames.csv";
   if (run.class_source == "frame_classes.csv") return "seed 000 classes from frame_classes.csv";
   if (run.class_source == "metrics.json") return "classes from metrics.json";
-  if (run.class_source == "recomputed") return "seed 000 classes recomputed from frames.csv, counts as in metrics.json";
-  if (run.class_source == "tolerance") return "exact classes unavailable: recall error vs tolerance";
+  if (run.class_source == "recomputed")
+    return "seed 000 classes recomputed from frames.csv, counts as in metrics.json";
+  if (run.class_source == "tolerance")
+    return "exact classes unavailable: recall error vs tolerance";
   return "no ground truth";
 }
 
@@ -805,7 +866,8 @@ size_t Count(const RunData& run, Class c) {
 std::map<int, std::array<double, 2>> LearntAt(const RunData& run) {
   std::map<int, std::array<double, 2>> out;
   for (const auto& f : run.frames) {
-    if (f.learnt && !f.corrupted && f.template_id >= 0 && f.has_truth() && !out.count(f.template_id)) {
+    if (f.learnt && !f.corrupted && f.template_id >= 0 && f.has_truth() &&
+        !out.count(f.template_id)) {
       out[f.template_id] = {f.gt_x_m, f.gt_y_m};
     }
   }
@@ -828,7 +890,8 @@ cv::Mat TrajectoryFigure(const RunData& run) {
     const auto p = run.alignment.Apply(e.x_m, e.y_m);
     ex.push_back(p[0]), ey.push_back(p[1]);
   }
-  std::string title = run.has_truth ? "ground truth and experience map" : "experience map (no ground truth)";
+  std::string title =
+      run.has_truth ? "ground truth and experience map" : "experience map (no ground truth)";
   if (run.alignment_source != "none") {
     title += fmt::format(", map aligned ({}: scale {:.3f}, rotation {:.1f} deg)",
                          run.alignment_source == "metrics.json" ? "metrics.json" : "fitted",
@@ -848,7 +911,8 @@ cv::Mat TrajectoryFigure(const RunData& run) {
   int loops = 0, loops_ok = 0, loops_bad = 0;
   std::vector<std::array<int, 2>> loop_links;
   for (const auto& [a, b] : run.links) {
-    const int64_t fa = run.experiences[size_t(a)].created_frame, fb = run.experiences[size_t(b)].created_frame;
+    const int64_t fa = run.experiences[size_t(a)].created_frame,
+                  fb = run.experiences[size_t(b)].created_frame;
     const bool loop = fa >= 0 && fb >= 0 && std::abs(fa - fb) > run.loop_link_min_frames;
     if (loop) {
       loop_links.push_back({a, b});
@@ -862,7 +926,8 @@ cv::Mat TrajectoryFigure(const RunData& run) {
     cv::Scalar col = color::kPurple;
     const Frame *ta = truth_of(a), *tb = truth_of(b);
     if (ta && tb && run.link_tolerance_m > 0) {
-      const bool ok = std::hypot(ta->gt_x_m - tb->gt_x_m, ta->gt_y_m - tb->gt_y_m) <= run.link_tolerance_m;
+      const bool ok =
+          std::hypot(ta->gt_x_m - tb->gt_x_m, ta->gt_y_m - tb->gt_y_m) <= run.link_tolerance_m;
       col = ok ? color::kGreen : color::kRed;
       (ok ? loops_ok : loops_bad) += 1;
     }
@@ -880,11 +945,15 @@ cv::Mat TrajectoryFigure(const RunData& run) {
   std::vector<Chart::LegendEntry> legend;
   if (run.has_truth) legend.push_back({"ground truth", cv::Scalar(200, 200, 200)});
   legend.push_back({fmt::format("experiences ({}) and links ({})", run.experiences.size(),
-                                run.links.size() - loop_links.size()), color::kBlue});
-  if (loops_ok) legend.push_back({fmt::format("loop closures, correct ({})", loops_ok), color::kGreen});
-  if (loops_bad) legend.push_back({fmt::format("loop closures, wrong ({})", loops_bad), color::kRed});
+                                run.links.size() - loop_links.size()),
+                    color::kBlue});
+  if (loops_ok)
+    legend.push_back({fmt::format("loop closures, correct ({})", loops_ok), color::kGreen});
+  if (loops_bad)
+    legend.push_back({fmt::format("loop closures, wrong ({})", loops_bad), color::kRed});
   if (loops - loops_ok - loops_bad) {
-    legend.push_back({fmt::format("loop closures ({})", loops - loops_ok - loops_bad), color::kPurple});
+    legend.push_back(
+        {fmt::format("loop closures ({})", loops - loops_ok - loops_bad), color::kPurple});
   }
   if (!loops) legend.push_back({"no loop closures", color::kLightGrey});
   c.Legend(legend);
@@ -899,9 +968,11 @@ cv::Mat TemplatesFigure(const RunData& run) {
     any_dark |= f.lights_on == 0;
     any_fault |= !f.camera_fault.empty() && f.camera_fault != "none";
   }
-  const bool strip = run.has_phases || run.has_lap || run.has_lights || run.has_fault || any_corrupted;
+  const bool strip =
+      run.has_phases || run.has_lap || run.has_lights || run.has_fault || any_corrupted;
   // Strip rows: lap, lights off, camera fault (also shown empty when lights are known), corrupted.
-  const int strip_rows = run.has_phases + run.has_lap + run.has_lights + (run.has_fault || any_fault || run.has_lights) + 1;
+  const int strip_rows = run.has_phases + run.has_lap + run.has_lights +
+                         (run.has_fault || any_fault || run.has_lights) + 1;
   const int w = 1200, h1 = 440, h2 = 260, h3 = strip ? 62 + 22 * strip_rows : 0;
   cv::Mat img = Canvas(w, h1 + h2 + h3);
   std::vector<double> fx;
@@ -912,12 +983,15 @@ cv::Mat TemplatesFigure(const RunData& run) {
   std::vector<double> ids;
   for (const auto& f : run.frames) ids.push_back(f.template_id >= 0 ? f.template_id : NAN);
   std::string title = "template per frame";
-  if (!run.has_truth) title += " (learnt / recalled)";
-  else title += fmt::format(" ({})", ClassSourceNote(run));
+  if (!run.has_truth)
+    title += " (learnt / recalled)";
+  else
+    title += fmt::format(" ({})", ClassSourceNote(run));
   constexpr int kLeft = 110;  // the same for every panel, so their frame axes line up
   Chart a(img, {0, 0, w, h1}, {title, "", "template id", false, true, kLeft});
   double id_max = 0;
-  for (double v : ids) if (std::isfinite(v)) id_max = std::max(id_max, v);
+  for (double v : ids)
+    if (std::isfinite(v)) id_max = std::max(id_max, v);
   a.SetRange(x0, x1, -0.02 * (id_max + 1), 1.02 * (id_max + 1));
   a.DrawAxes();
   DrawLaps(a, run, true);
@@ -928,26 +1002,31 @@ cv::Mat TemplatesFigure(const RunData& run) {
       if (run.frames[i].cls == k) x.push_back(fx[i]), y.push_back(ids[i]);
     }
     a.Dots(x, y, ClassColor(k), DotRadius(run.frames.size()));
-    legend.push_back({fmt::format("{} ({})", ClassLegend(k, run.tolerance_m), x.size()), ClassColor(k), true});
+    legend.push_back(
+        {fmt::format("{} ({})", ClassLegend(k, run.tolerance_m), x.size()), ClassColor(k), true});
   }
   for (const bool scored : {true, false}) {
     std::vector<double> x, y;
     for (size_t i = 0; i < run.frames.size(); ++i) {
       const auto& f = run.frames[i];
-      if (f.cls == Class::kSkipped && f.scored == scored && std::isfinite(ids[i])) x.push_back(fx[i]), y.push_back(ids[i]);
+      if (f.cls == Class::kSkipped && f.scored == scored && std::isfinite(ids[i]))
+        x.push_back(fx[i]), y.push_back(ids[i]);
     }
     if (x.empty()) continue;
     const cv::Scalar col = scored ? color::kGrey : color::kLightGrey;
     a.Dots(x, y, col, DotRadius(run.frames.size()));
-    legend.push_back({fmt::format("{} ({})", scored ? "skipped" : "not scored: run first, history", x.size()), col, true});
+    legend.push_back(
+        {fmt::format("{} ({})", scored ? "skipped" : "not scored: run first, history", x.size()),
+         col, true});
   }
   a.Legend(legend);
 
   // Score D of the best template against its threshold T: learnt when D >= T.
   std::vector<double> score, thr;
   for (const auto& f : run.frames) score.push_back(f.score), thr.push_back(f.threshold);
-  Chart b(img, {0, h1, w, h2}, {"difference to the best template (D) and its threshold (T): learnt when D >= T",
-                                strip ? "" : "frame", "D, T", false, true, kLeft});
+  Chart b(img, {0, h1, w, h2},
+          {"difference to the best template (D) and its threshold (T): learnt when D >= T",
+           strip ? "" : "frame", "D, T", false, true, kLeft});
   b.FitRange({&fx}, {&score, &thr}, 0.05);
   b.SetRange(x0, x1, std::min(0.0, b.y0()), b.y1());
   b.DrawAxes();
@@ -967,15 +1046,18 @@ cv::Mat TemplatesFigure(const RunData& run) {
     if (run.has_phases) {
       Row r{"phase", {}};
       for (size_t i = 0; i < run.frames.size(); ++i) {
-        if (i == 0 || run.frames[i].phase != run.frames[i - 1].phase) phase_starts.emplace_back(i, run.frames[i].phase);
-        r.marks.emplace_back(i, phase_starts.size() % 2 ? cv::Scalar(225, 215, 200) : cv::Scalar(200, 185, 160));
+        if (i == 0 || run.frames[i].phase != run.frames[i - 1].phase)
+          phase_starts.emplace_back(i, run.frames[i].phase);
+        r.marks.emplace_back(
+            i, phase_starts.size() % 2 ? cv::Scalar(225, 215, 200) : cv::Scalar(200, 185, 160));
       }
       rows.push_back(r);
     }
     if (run.has_lap) {
       Row r{"lap", {}};
       for (size_t i = 0; i < run.frames.size(); ++i) {
-        r.marks.emplace_back(i, run.frames[i].lap % 2 ? cv::Scalar(200, 200, 200) : cv::Scalar(235, 235, 235));
+        r.marks.emplace_back(
+            i, run.frames[i].lap % 2 ? cv::Scalar(200, 200, 200) : cv::Scalar(235, 235, 235));
       }
       rows.push_back(r);
     }
@@ -1017,23 +1099,27 @@ cv::Mat TemplatesFigure(const RunData& run) {
       for (const auto& [i, col] : rows[r].marks) {
         const double xa = fx[i], xb = i + 1 < fx.size() ? fx[i + 1] : fx[i] + 1;
         const int pxa = s.ToPx(xa, 0).x, pxb = std::max(pxa + 1, s.ToPx(xb, 0).x);
-        cv::rectangle(img, cv::Rect(cv::Point(pxa, top + 2), cv::Point(pxb, bottom - 2)) & pa, col, cv::FILLED);
+        cv::rectangle(img, cv::Rect(cv::Point(pxa, top + 2), cv::Point(pxb, bottom - 2)) & pa, col,
+                      cv::FILLED);
       }
       if (r > 0) cv::line(img, {pa.x, top}, {pa.x + pa.width, top}, color::kLightGrey, 1);
-      Text(img, rows[r].name, {pa.x - 8, (top + bottom) / 2 + 5}, kTickScale, color::kBlack, Align::kRight);
+      Text(img, rows[r].name, {pa.x - 8, (top + bottom) / 2 + 5}, kTickScale, color::kBlack,
+           Align::kRight);
       if (rows[r].marks.empty()) {
         Text(img, "none", {pa.x + 6, (top + bottom) / 2 + 5}, kTickScale, color::kGrey);
       }
       if (rows[r].name == "phase") {
         for (const auto& [i, name] : phase_starts) {
-          Text(img, name, {s.ToPx(fx[i], 0).x + 4, (top + bottom) / 2 + 5}, kTickScale, color::kBlack);
+          Text(img, name, {s.ToPx(fx[i], 0).x + 4, (top + bottom) / 2 + 5}, kTickScale,
+               color::kBlack);
         }
       }
     }
     DrawLaps(s, run, false);
     if (!fault_kinds.empty()) {
       std::vector<Chart::LegendEntry> fl;
-      for (size_t k = 0; k < fault_kinds.size(); ++k) fl.push_back({fault_kinds[k], FaultColor(k), true});
+      for (size_t k = 0; k < fault_kinds.size(); ++k)
+        fl.push_back({fault_kinds[k], FaultColor(k), true});
       int x = pa.x + pa.width;
       for (auto it = fl.rbegin(); it != fl.rend(); ++it) {
         x -= TextSize(it->name, kTickScale).width + 22;
@@ -1066,17 +1152,21 @@ cv::Mat RecallErrorFigure(const RunData& run) {
   for (double v : all) mean += v;
   mean = all.empty() ? NAN : mean / double(all.size());
   // The y range shows the tolerance and most recalls; the rest are drawn on the top edge.
-  const double p98 = all.empty() ? 0 : all[std::min(all.size() - 1, size_t(0.98 * double(all.size())))];
+  const double p98 =
+      all.empty() ? 0 : all[std::min(all.size() - 1, size_t(0.98 * double(all.size())))];
   const double top = std::max(1.6 * run.tolerance_m, 1.1 * p98);
   const double max = all.empty() ? 0 : all.back();
   const double ymax = max <= top ? std::max(1.1 * max, 1.3 * run.tolerance_m) : top;
-  const std::string title = all.empty()
-      ? "recall error: no recall with a known learning place"
-      : fmt::format("recall error: {} recalls, {} within {:g} m ({}), mean {:.2f} m, max {:.2f} m",
-                    all.size(), fx_in.size(), run.tolerance_m,
-                    Percent(double(fx_in.size()) / double(all.size())), mean, max);
+  const std::string title =
+      all.empty()
+          ? "recall error: no recall with a known learning place"
+          : fmt::format(
+                "recall error: {} recalls, {} within {:g} m ({}), mean {:.2f} m, max {:.2f} m",
+                all.size(), fx_in.size(), run.tolerance_m,
+                Percent(double(fx_in.size()) / double(all.size())), mean, max);
   Chart a(img, {0, 0, wl, h}, {title, "frame", "distance to where the template was learnt (m)"});
-  const double x0 = double(run.frames.front().frame), x1 = std::max(double(run.frames.back().frame), x0 + 1);
+  const double x0 = double(run.frames.front().frame),
+               x1 = std::max(double(run.frames.back().frame), x0 + 1);
   a.SetRange(x0, x1, 0, ymax);
   a.DrawAxes();
   DrawLaps(a, run, true);
@@ -1091,15 +1181,18 @@ cv::Mat RecallErrorFigure(const RunData& run) {
     (e_out[i] > ymax ? clipped_y : far_y).push_back(e_out[i] > ymax ? ymax : e_out[i]);
   }
   a.Dots(far_x, far_y, color::kRed, DotRadius(all.size()));
-  for (size_t i = 0; i < clipped_x.size(); ++i) a.Marker(clipped_x[i], ymax - 0.02 * ymax, color::kRed, 4);
+  for (size_t i = 0; i < clipped_x.size(); ++i)
+    a.Marker(clipped_x[i], ymax - 0.02 * ymax, color::kRed, 4);
   std::vector<Chart::LegendEntry> legend = {
       {fmt::format("within tolerance ({})", fx_in.size()), color::kGreen, true},
       {fmt::format("beyond tolerance ({})", fx_out.size()), color::kRed, true}};
   if (!fx_history.empty()) {
-    legend.push_back({fmt::format("not scored: run first, history ({})", fx_history.size()), color::kLightGrey, true});
+    legend.push_back({fmt::format("not scored: run first, history ({})", fx_history.size()),
+                      color::kLightGrey, true});
   }
   if (!clipped_x.empty()) {
-    legend.push_back({fmt::format("{} above {:.3g} m, drawn at the top", clipped_x.size(), ymax), color::kRed, true});
+    legend.push_back({fmt::format("{} above {:.3g} m, drawn at the top", clipped_x.size(), ymax),
+                      color::kRed, true});
   }
   a.Legend(legend);
 
@@ -1130,25 +1223,27 @@ cv::Mat ClassMapFigure(const RunData& run) {
   TruthPath(run, tx, ty);
   const auto learnt_at = LearntAt(run);
   std::vector<Class> panels = ClassesInUse(run);
-  const bool exact = panels.size() == 4;
   for (size_t p = 0; p < 4; ++p) {
     const cv::Rect area(int(p % 2) * side, title_h + int(p / 2) * side, side, side);
     const bool all_panel = p >= panels.size();
     std::vector<double> x, y;
     for (const auto& f : run.frames) {
       if (!f.has_truth()) continue;
-      if (all_panel ? f.cls != Class::kSkipped : f.cls == panels[p]) x.push_back(f.gt_x_m), y.push_back(f.gt_y_m);
+      if (all_panel ? f.cls != Class::kSkipped : f.cls == panels[p])
+        x.push_back(f.gt_x_m), y.push_back(f.gt_y_m);
     }
     const std::string name = all_panel ? "all classes" : ClassLegend(panels[p], run.tolerance_m);
     // Every panel has the same labels, so all four get the same plot size and range.
-    Chart c(img, area, {fmt::format("{}: {}", name, Frames(all_panel ? x.size() : Count(run, panels[p]))),
-                        "x (m)", "y (m)", true});
+    Chart c(img, area,
+            {fmt::format("{}: {}", name, Frames(all_panel ? x.size() : Count(run, panels[p]))),
+             "x (m)", "y (m)", true});
     c.FitRange({&tx}, {&ty}, 0.04);
     c.DrawAxes();
     c.Line(tx, ty, color::kLightGrey, 2);
     if (all_panel) {
       for (const auto& f : run.frames) {
-        if (f.has_truth() && f.cls != Class::kSkipped) c.Dots({f.gt_x_m}, {f.gt_y_m}, ClassColor(f.cls), 2);
+        if (f.has_truth() && f.cls != Class::kSkipped)
+          c.Dots({f.gt_x_m}, {f.gt_y_m}, ClassColor(f.cls), 2);
       }
       continue;
     }
@@ -1163,10 +1258,10 @@ cv::Mat ClassMapFigure(const RunData& run) {
     }
     c.Dots(x, y, ClassColor(k), 3);
     if ((k == Class::kFp || k == Class::kRecalledFar) && !x.empty()) {
-      c.Legend({{"frame", ClassColor(k), true}, {"to where (x) its template was learnt", cv::Scalar(150, 150, 240)}});
+      c.Legend({{"frame", ClassColor(k), true},
+                {"to where (x) its template was learnt", cv::Scalar(150, 150, 240)}});
     }
   }
-  (void)exact;
   return img;
 }
 
@@ -1200,8 +1295,11 @@ std::vector<Trial> ReadTrials(const fs::path& trials_csv) {
   std::vector<Trial> out;
   auto on_header = [&](const std::vector<std::string>& h) {
     for (size_t i = 0; i < h.size(); ++i) col[h[i]] = i;
-    for (const char* c : {"label", "group", "td", "precision", "recall", "mean_error_m", "template_radius_m"}) {
-      if (!col.count(c)) throw InputError(fmt::format("{}: line 1: no column '{}' in the header", trials_csv.string(), c));
+    for (const char* c :
+         {"label", "group", "td", "precision", "recall", "mean_error_m", "template_radius_m"}) {
+      if (!col.count(c))
+        throw InputError(
+            fmt::format("{}: line 1: no column '{}' in the header", trials_csv.string(), c));
     }
   };
   auto on_row = [&](const std::vector<std::string>& v, int64_t line) {
@@ -1227,8 +1325,8 @@ std::vector<Trial> ReadTrials(const fs::path& trials_csv) {
 namespace {
 
 // One curve per group through its trials in order of increasing td, arrows pointing that way.
-cv::Mat SweepFigure(const std::vector<Trial>& trials, const std::string& title, const std::string& y_label,
-                    double y_scale, double Trial::*y_field) {
+cv::Mat SweepFigure(const std::vector<Trial>& trials, const std::string& title,
+                    const std::string& y_label, double y_scale, double Trial::*y_field) {
   cv::Mat img = Canvas(900, 650);
   std::vector<std::string> groups;
   for (const auto& t : trials) {
@@ -1236,21 +1334,26 @@ cv::Mat SweepFigure(const std::vector<Trial>& trials, const std::string& title, 
   }
   std::vector<double> xs, ys;
   for (const auto& t : trials) {
-    if (std::isfinite(t.recall) && std::isfinite(t.*y_field)) xs.push_back(100 * t.recall), ys.push_back(y_scale * t.*y_field);
+    if (std::isfinite(t.recall) && std::isfinite(t.*y_field))
+      xs.push_back(100 * t.recall), ys.push_back(y_scale * t.*y_field);
   }
   Chart c(img, {0, 0, 900, 650}, {title, "recall (%)", y_label});
   c.FitRange({&xs}, {&ys}, 0.08);
-  if (y_scale == 100) c.SetRange(c.x0(), c.x1(), c.y0(), std::min(c.y1(), 100.0 + 0.08 * (c.y1() - c.y0())));
-  else c.SetRange(c.x0(), c.x1(), std::max(0.0, c.y0()), c.y1());
+  if (y_scale == 100)
+    c.SetRange(c.x0(), c.x1(), c.y0(), std::min(c.y1(), 100.0 + 0.08 * (c.y1() - c.y0())));
+  else
+    c.SetRange(c.x0(), c.x1(), std::max(0.0, c.y0()), c.y1());
   c.DrawAxes();
   std::vector<Chart::LegendEntry> legend;
   std::vector<std::tuple<double, double, std::string, cv::Scalar>> labels;
   for (size_t g = 0; g < groups.size(); ++g) {
     std::vector<const Trial*> ts;
     for (const auto& t : trials) {
-      if (t.group == groups[g] && std::isfinite(t.recall) && std::isfinite(t.*y_field)) ts.push_back(&t);
+      if (t.group == groups[g] && std::isfinite(t.recall) && std::isfinite(t.*y_field))
+        ts.push_back(&t);
     }
-    std::stable_sort(ts.begin(), ts.end(), [](const Trial* a, const Trial* b) { return a->td < b->td; });
+    std::stable_sort(ts.begin(), ts.end(),
+                     [](const Trial* a, const Trial* b) { return a->td < b->td; });
     const cv::Scalar col = PaletteColor(g);
     std::vector<double> x, y;
     for (const auto* t : ts) x.push_back(100 * t->recall), y.push_back(y_scale * t->*y_field);
@@ -1258,10 +1361,12 @@ cv::Mat SweepFigure(const std::vector<Trial>& trials, const std::string& title, 
     cv::Mat roi = img(c.plot_area());
     for (size_t i = 1; i < x.size(); ++i) {
       // An arrow head halfway along each segment: the direction of increasing td.
-      const cv::Point a = c.ToPx(x[i - 1], y[i - 1]) - c.plot_area().tl(), b = c.ToPx(x[i], y[i]) - c.plot_area().tl();
+      const cv::Point a = c.ToPx(x[i - 1], y[i - 1]) - c.plot_area().tl(),
+                      b = c.ToPx(x[i], y[i]) - c.plot_area().tl();
       const double len = std::hypot(b.x - a.x, b.y - a.y);
       if (len < 14) continue;
-      const cv::Point2d m = 0.5 * (cv::Point2d(a) + cv::Point2d(b)), u = (cv::Point2d(b) - cv::Point2d(a)) / len;
+      const cv::Point2d m = 0.5 * (cv::Point2d(a) + cv::Point2d(b)),
+                        u = (cv::Point2d(b) - cv::Point2d(a)) / len;
       cv::arrowedLine(roi, cv::Point(m - 5 * u), cv::Point(m + 5 * u), col, 2, cv::LINE_AA, 0, 1.2);
     }
     c.Dots(x, y, col, 4);
@@ -1269,12 +1374,15 @@ cv::Mat SweepFigure(const std::vector<Trial>& trials, const std::string& title, 
       const std::string text = std::isfinite(t->td) ? fmt::format("{:g}", t->td) : t->label;
       labels.emplace_back(100 * t->recall, y_scale * t->*y_field, text, col);
     }
-    legend.push_back({fmt::format("{} ({} trials)", groups[g].empty() ? "(no group)" : groups[g], ts.size()), col});
+    legend.push_back(
+        {fmt::format("{} ({} trials)", groups[g].empty() ? "(no group)" : groups[g], ts.size()),
+         col});
   }
   c.Legend(legend);
   // Labels last, each only where it overlaps no earlier one: sparse, never a smear.
   for (const auto& [x, y, text, col] : labels) c.Label(x, y, text, col);
-  Text(img, "labels: TD; arrows: towards increasing TD", {8, img.rows - 10}, kTickScale, color::kGrey);
+  Text(img, "labels: TD; arrows: towards increasing TD", {8, img.rows - 10}, kTickScale,
+       color::kGrey);
   return img;
 }
 
@@ -1287,14 +1395,14 @@ std::vector<fs::path> WriteSweepPlots(const fs::path& trials_csv, const fs::path
     WritePng(img, out_dir / name);
     out.push_back(out_dir / name);
   };
-  write(SweepFigure(trials, "precision-recall over the TD sweep (seed 001 Fig. 7, 11)", "precision (%)", 100,
-                    &Trial::precision),
+  write(SweepFigure(trials, "precision-recall over the TD sweep (seed 001 Fig. 7, 11)",
+                    "precision (%)", 100, &Trial::precision),
         "sweep_precision_recall.png");
-  write(SweepFigure(trials, "mean recall error over recall (seed 000 Fig. 6)", "mean recall error (m)", 1,
-                    &Trial::mean_error_m),
+  write(SweepFigure(trials, "mean recall error over recall (seed 000 Fig. 6)",
+                    "mean recall error (m)", 1, &Trial::mean_error_m),
         "sweep_error_recall.png");
-  write(SweepFigure(trials, "template radius over recall (seed 000 Fig. 7)", "mean template radius (m)", 1,
-                    &Trial::template_radius_m),
+  write(SweepFigure(trials, "template radius over recall (seed 000 Fig. 7)",
+                    "mean template radius (m)", 1, &Trial::template_radius_m),
         "sweep_radius_recall.png");
   return out;
 }

@@ -7,11 +7,10 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <string>
-#include <vector>
-
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <string>
+#include <vector>
 
 namespace ratsim::plots {
 
@@ -39,8 +38,8 @@ class Chart {
     std::string title, x_label, y_label;
     bool equal_aspect = false;  // one metre is as long on x as on y (maps)
     bool grid = true;
-    int left_px = 0;       // room left of the plot; 0: enough for ticks and the y label
-    bool y_ticks = true;   // false: no y ticks or tick labels (strips of rows)
+    int left_px = 0;      // room left of the plot; 0: enough for ticks and the y label
+    bool y_ticks = true;  // false: no y ticks or tick labels (strips of rows)
   };
   Chart(cv::Mat& canvas, cv::Rect area, Options options);
 
@@ -68,18 +67,15 @@ class Chart {
              int thickness_px = 2);
   void Dots(const std::vector<double>& x, const std::vector<double>& y, const cv::Scalar& c,
             int radius_px = 2);
-  void Segment(double xa, double ya, double xb, double yb, const cv::Scalar& c, int thickness_px = 1);
+  void Segment(double xa, double ya, double xb, double yb, const cv::Scalar& c,
+               int thickness_px = 1);
   void Marker(double x, double y, const cv::Scalar& c, int size_px = 6, bool cross = false);
   // A horizontal reference line across the plot, labelled at its right end.
   void HLine(double y, const cv::Scalar& c, const std::string& label, int thickness_px = 1);
   void VLine(double x, const cv::Scalar& c, int thickness_px = 1);
-  // A filled band from x0 to x1 over the whole height.
-  void VBand(double xa, double xb, const cv::Scalar& c);
   // A text next to a data point where it overlaps no earlier label and no drawn curve (with
   // `force`, curves may be covered); returns whether it was drawn.
   bool Label(double x, double y, const std::string& text, const cv::Scalar& c, bool force = false);
-  // A text at a pixel offset from the plot area's top left.
-  void Note(const std::string& text, cv::Point offset_px, const cv::Scalar& c = color::kBlack);
 
   struct LegendEntry {
     std::string name;
@@ -111,9 +107,16 @@ void CanvasTitle(cv::Mat& canvas, const std::string& text, int y_px = 24);
 // Frame classes of the seed 000 error-recall rule (scenarios/evaluation.h), plus the coarse
 // classes used when the exact ones cannot be had.
 enum class Class : int8_t {
-  kSkipped = 0, kTp, kFp, kTn, kFn,
+  kSkipped = 0,
+  kTp,
+  kFp,
+  kTn,
+  kFn,
   // Coarse: learnt; recalled (no truth); recalled within / beyond tolerance of where learnt.
-  kLearnt, kRecalled, kRecalledNear, kRecalledFar
+  kLearnt,
+  kRecalled,
+  kRecalledNear,
+  kRecalledFar
 };
 const char* ClassName(Class c);
 cv::Scalar ClassColor(Class c);
@@ -132,7 +135,7 @@ struct Frame {
   double gt_x_m = NAN, gt_y_m = NAN, gt_yaw_rad = NAN;  // NaN: no truth
   double recall_error_m = NAN;
   int lap = -1;              // -1: unknown
-  std::string phase;         // scenario phase ("" when the run has one)
+  std::string phase;         // scenario phase ("" without phases)
   bool scored = true;        // false: history only (a phase run first, not scored)
   std::string camera_fault;  // "" or "none": none
   int lights_on = -1;        // -1: unknown
@@ -155,18 +158,18 @@ struct RunData {
   std::filesystem::path folder;
   std::vector<Frame> frames;
   bool has_truth = false, has_lap = false, has_lights = false, has_fault = false;
-  bool has_phases = false;   // more than one phase
+  bool has_phases = false;  // more than one phase
   // Where the per-frame classes came from: "frames.csv" (a class column), "frame_classes.csv"
   // (its er_class), "metrics.json", "recomputed" (the evaluation rerun on frames.csv, counts
   // checked against metrics.json), "tolerance" or "learnt/recalled" (coarse).
   std::string class_source;
   double tolerance_m = 5;  // recall tolerance (metrics.json config, else summary.json, else 5)
-  std::vector<Experience> experiences;             // experience_map.json
-  std::vector<std::pair<int, int>> links;          // (from, to)
-  Alignment alignment;                             // identity without truth
-  std::string alignment_source;                    // "metrics.json", "fitted" or "none"
+  std::vector<Experience> experiences;     // experience_map.json
+  std::vector<std::pair<int, int>> links;  // (from, to)
+  Alignment alignment;                     // identity without truth
+  std::string alignment_source;            // "metrics.json", "fitted" or "none"
   int64_t loop_link_min_frames = 50;
-  double link_tolerance_m = 0;                     // <= 0 unknown
+  double link_tolerance_m = 0;                      // <= 0 unknown
   nlohmann::json summary, metrics, params, timing;  // null when the file is absent
   std::string scenario_yaml;                        // scenario.yaml, "" when absent
 };
@@ -178,7 +181,8 @@ RunData ReadRunFolder(const std::filesystem::path& folder);
 // Writes the run's figures into out_dir and returns their paths (in page order):
 // trajectory.png, templates.png, recall_error.png, template_graph.png (the latter two only with
 // ground truth).
-std::vector<std::filesystem::path> WriteRunPlots(const RunData& run, const std::filesystem::path& out_dir);
+std::vector<std::filesystem::path> WriteRunPlots(const RunData& run,
+                                                 const std::filesystem::path& out_dir);
 
 // ---- A sweep of trials ----
 

@@ -1,15 +1,15 @@
 #include "cli/report.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <optional>
-#include <sstream>
-
-#include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
+#include <sstream>
 
 #include "cli/errors.h"
 #include "cli/run_folder.h"
@@ -25,24 +25,37 @@ std::string HtmlEscape(const std::string& text) {
   out.reserve(text.size());
   for (char ch : text) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += ch;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;
 }
 
 std::string Base64(const std::string& bytes) {
-  static const char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static const char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   out.reserve((bytes.size() + 2) / 3 * 4);
   size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const uint32_t v = uint32_t(uint8_t(bytes[i])) << 16 | uint32_t(uint8_t(bytes[i + 1])) << 8 | uint8_t(bytes[i + 2]);
+    const uint32_t v = uint32_t(uint8_t(bytes[i])) << 16 | uint32_t(uint8_t(bytes[i + 1])) << 8 |
+                       uint8_t(bytes[i + 2]);
     for (int k = 18; k >= 0; k -= 6) out += kAlphabet[(v >> k) & 63];
   }
   if (i < bytes.size()) {
@@ -68,8 +81,9 @@ std::string ReadBytes(const fs::path& file) {
 
 std::string DataImage(const std::string& mime, const std::string& bytes, const std::string& alt,
                       const std::string& cls = "") {
-  return fmt::format("<img{} alt=\"{}\" src=\"data:{};base64,{}\">", cls.empty() ? "" : " class=\"" + cls + "\"",
-                     HtmlEscape(alt), mime, Base64(bytes));
+  return fmt::format("<img{} alt=\"{}\" src=\"data:{};base64,{}\">",
+                     cls.empty() ? "" : " class=\"" + cls + "\"", HtmlEscape(alt), mime,
+                     Base64(bytes));
 }
 
 // A JSON value as table text: null/NaN "n/a", numbers with 4 significant digits.
@@ -95,17 +109,22 @@ std::string ValueText(const json& v) {
 }
 
 // Rows of an object, nested objects flattened to "a.b".
-void Flatten(const json& j, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& rows) {
+void Flatten(const json& j, const std::string& prefix,
+             std::vector<std::pair<std::string, std::string>>& rows) {
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
-    if (it->is_object()) Flatten(*it, key, rows);
-    else rows.emplace_back(key, ValueText(*it));
+    if (it->is_object())
+      Flatten(*it, key, rows);
+    else
+      rows.emplace_back(key, ValueText(*it));
   }
 }
 
-std::string Table(const std::vector<std::pair<std::string, std::string>>& rows, const std::string& cls = "kv") {
+std::string Table(const std::vector<std::pair<std::string, std::string>>& rows,
+                  const std::string& cls = "kv") {
   std::string s = "<table class=\"" + cls + "\">\n";
-  for (const auto& [k, v] : rows) s += "<tr><th>" + HtmlEscape(k) + "</th><td>" + HtmlEscape(v) + "</td></tr>\n";
+  for (const auto& [k, v] : rows)
+    s += "<tr><th>" + HtmlEscape(k) + "</th><td>" + HtmlEscape(v) + "</td></tr>\n";
   return s + "</table>\n";
 }
 
@@ -123,7 +142,8 @@ std::string GridTable(const json& rows) {
   s += "</tr>\n";
   for (const auto& r : rows) {
     s += "<tr>";
-    for (const auto& k : keys) s += "<td>" + HtmlEscape(r.is_object() && r.contains(k) ? ValueText(r[k]) : "") + "</td>";
+    for (const auto& k : keys)
+      s += "<td>" + HtmlEscape(r.is_object() && r.contains(k) ? ValueText(r[k]) : "") + "</td>";
     s += "</tr>\n";
   }
   return s + "</table>\n";
@@ -140,13 +160,17 @@ const json& At(const json& j, std::initializer_list<const char*> path) {
 }
 
 std::string Pct(const json& v) {
-  return v.is_number() && std::isfinite(v.get<double>()) ? fmt::format("{:.1f} %", 100 * v.get<double>()) : "n/a";
+  return v.is_number() && std::isfinite(v.get<double>())
+             ? fmt::format("{:.1f} %", 100 * v.get<double>())
+             : "n/a";
 }
 std::string Metres(const json& v) {
-  return v.is_number() && std::isfinite(v.get<double>()) ? fmt::format("{:.2f} m", v.get<double>()) : "n/a";
+  return v.is_number() && std::isfinite(v.get<double>()) ? fmt::format("{:.2f} m", v.get<double>())
+                                                         : "n/a";
 }
 
-constexpr char kCss[] = R"(body{font-family:sans-serif;margin:1.5em auto;max-width:1240px;color:#222;line-height:1.4}
+constexpr char kCss[] =
+    R"(body{font-family:sans-serif;margin:1.5em auto;max-width:1240px;color:#222;line-height:1.4}
 h1{font-size:1.5em;margin-bottom:.2em}h2{font-size:1.2em;border-bottom:1px solid #ccc;margin-top:1.6em}
 h3{font-size:1em;margin:1em 0 .3em}code{background:#f3f3f3;padding:.1em .3em;word-break:break-all}
 table{border-collapse:collapse;margin:.3em 0}th,td{padding:.15em .7em;border-bottom:1px solid #e4e4e4;text-align:left;vertical-align:top}
@@ -159,16 +183,21 @@ figcaption{color:#555;font-size:.9em}.frames{display:flex;flex-wrap:wrap;gap:.8e
 // Captions of the run figures, by file name.
 std::string FigureCaption(const std::string& name, const plots::RunData& run) {
   if (name == "trajectory.png") {
-    return "Ground truth (grey) and the final experience map (blue) mapped onto it by the similarity of "
-           "metrics.json (or fitted to the experiences' creation places). Thick links join experiences "
-           "created more than " + std::to_string(run.loop_link_min_frames) +
+    return "Ground truth (grey) and the final experience map (blue) mapped onto it by the "
+           "similarity of "
+           "metrics.json (or fitted to the experiences' creation places). Thick links join "
+           "experiences "
+           "created more than " +
+           std::to_string(run.loop_link_min_frames) +
            " frames apart (loop closures): green when their creation places are within the link "
            "tolerance, red when not.";
   }
   if (name == "templates.png") {
-    return "Top: the template each frame recalled or learnt, coloured by frame class (seed 000 Fig. 9, "
+    return "Top: the template each frame recalled or learnt, coloured by frame class (seed 000 "
+           "Fig. 9, "
            "seed 001 Fig. 9). Middle: difference D to the best template and that template's "
-           "threshold T; a frame learns a new template when D >= T. Bottom (live runs): laps, lights, "
+           "threshold T; a frame learns a new template when D >= T. Bottom (live runs): laps, "
+           "lights, "
            "camera faults and corrupted frames.";
   }
   if (name == "recall_error.png") {
@@ -184,8 +213,10 @@ std::string FigureCaption(const std::string& name, const plots::RunData& run) {
 
 // Where a frames.csv image name points to, if the file is there.
 std::optional<fs::path> FindImage(const plots::RunData& run, const std::string& image) {
-  if (image.empty() || image.find('#') != std::string::npos) return std::nullopt;  // video / camera frames
-  std::vector<fs::path> candidates = {fs::path(image), run.folder / image, run.folder / "input" / "images" / image};
+  if (image.empty() || image.find('#') != std::string::npos)
+    return std::nullopt;  // video / camera frames
+  std::vector<fs::path> candidates = {fs::path(image), run.folder / image,
+                                      run.folder / "input" / "images" / image};
   const json& input = At(run.summary, {"input"});
   if (input.is_string()) candidates.push_back(fs::path(input.get<std::string>()) / image);
   std::error_code ec;
@@ -201,8 +232,10 @@ std::string Thumbnail(const fs::path& file) {
   if (img.empty()) return "";
   cv::Mat small;
   const double f = std::min(1.0, 320.0 / img.cols);
-  if (f < 1) cv::resize(img, small, cv::Size(), f, f, cv::INTER_AREA);
-  else small = img;
+  if (f < 1)
+    cv::resize(img, small, cv::Size(), f, f, cv::INTER_AREA);
+  else
+    small = img;
   std::vector<uchar> buf;
   cv::imencode(".jpg", small, buf, {cv::IMWRITE_JPEG_QUALITY, 85});
   return std::string(buf.begin(), buf.end());
@@ -214,7 +247,8 @@ std::string SampleFrames(const plots::RunData& run) {
   const size_t n = run.frames.size(), want = std::min<size_t>(6, n);
   std::map<int, size_t> learnt_by;  // template id -> frame index that learnt it
   for (size_t i = 0; i < n; ++i) {
-    if (run.frames[i].learnt && run.frames[i].template_id >= 0 && !learnt_by.count(run.frames[i].template_id)) {
+    if (run.frames[i].learnt && run.frames[i].template_id >= 0 &&
+        !learnt_by.count(run.frames[i].template_id)) {
       learnt_by[run.frames[i].template_id] = i;
     }
   }
@@ -227,12 +261,15 @@ std::string SampleFrames(const plots::RunData& run) {
     const std::string jpg = Thumbnail(*file);
     if (jpg.empty()) continue;
     std::string caption = fmt::format("frame {}, t = {:.1f} s: ", f.frame, f.timestamp_s);
-    caption += f.corrupted ? "corrupted" : f.learnt ? fmt::format("learnt template {}", f.template_id)
-                                                    : fmt::format("recalled template {}", f.template_id);
-    if (f.cls != plots::Class::kSkipped && f.cls != plots::Class::kLearnt && f.cls != plots::Class::kRecalled) {
+    caption += f.corrupted ? "corrupted"
+               : f.learnt  ? fmt::format("learnt template {}", f.template_id)
+                           : fmt::format("recalled template {}", f.template_id);
+    if (f.cls != plots::Class::kSkipped && f.cls != plots::Class::kLearnt &&
+        f.cls != plots::Class::kRecalled) {
       caption += fmt::format(" ({})", plots::ClassName(f.cls));
     }
-    if (std::isfinite(f.recall_error_m)) caption += fmt::format(", error {:.2f} m", f.recall_error_m);
+    if (std::isfinite(f.recall_error_m))
+      caption += fmt::format(", error {:.2f} m", f.recall_error_m);
     std::string imgs = DataImage("image/jpeg", jpg, "frame " + std::to_string(f.frame));
     auto it = learnt_by.find(f.template_id);
     if (!f.learnt && it != learnt_by.end()) {
@@ -241,7 +278,8 @@ std::string SampleFrames(const plots::RunData& run) {
         const std::string ljpg = Thumbnail(*lf);
         if (!ljpg.empty()) {
           imgs += DataImage("image/jpeg", ljpg, "frame " + std::to_string(l.frame));
-          caption += fmt::format("; below: frame {}, where template {} was learnt", l.frame, f.template_id);
+          caption += fmt::format("; below: frame {}, where template {} was learnt", l.frame,
+                                 f.template_id);
         }
       }
     }
@@ -252,7 +290,8 @@ std::string SampleFrames(const plots::RunData& run) {
 }
 
 std::string MetricsTables(const json& metrics) {
-  if (!metrics.is_object()) return "<p class=\"note\">No metrics.json (a run without ground truth).</p>\n";
+  if (!metrics.is_object())
+    return "<p class=\"note\">No metrics.json (a run without ground truth).</p>\n";
   static const std::vector<std::pair<std::string, std::string>> kSections = {
       {"precision_recall", "Precision-recall (seed 001, section 6)"},
       {"error_recall", "Error-recall and template area (seed 000)"},
@@ -269,18 +308,22 @@ std::string MetricsTables(const json& metrics) {
   // Anything else a newer evaluation writes.
   std::vector<std::pair<std::string, std::string>> rest;
   for (auto it = metrics.begin(); it != metrics.end(); ++it) {
-    const bool known = std::any_of(kSections.begin(), kSections.end(), [&](const auto& p) { return p.first == it.key(); });
+    const bool known = std::any_of(kSections.begin(), kSections.end(),
+                                   [&](const auto& p) { return p.first == it.key(); });
     if (known) continue;
-    if (it->is_object()) Flatten(*it, it.key(), rest);
-    else rest.emplace_back(it.key(), ValueText(*it));
+    if (it->is_object())
+      Flatten(*it, it.key(), rest);
+    else
+      rest.emplace_back(it.key(), ValueText(*it));
   }
   if (!rest.empty()) s += "<div><h3>Other</h3>\n" + Table(rest) + "</div>\n";
   return s + "</div>\n";
 }
 
 std::string PageStart(const std::string& title) {
-  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + HtmlEscape(title) +
-         "</title>\n<style>\n" + kCss + "</style>\n</head>\n<body>\n<h1>" + HtmlEscape(title) + "</h1>\n";
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
+         HtmlEscape(title) + "</title>\n<style>\n" + kCss + "</style>\n</head>\n<body>\n<h1>" +
+         HtmlEscape(title) + "</h1>\n";
 }
 
 std::string RunTitle(const json& summary) {
@@ -295,9 +338,11 @@ std::string RunTitle(const json& summary) {
   const json& world = At(summary, {"world"});
   const json& scenario = At(summary, {"scenario"});
   if (scenario.is_string() && world.is_string()) {
-    std::string t = "ratsim " + kind + ": " + scenario.get<std::string>() + " (" + world.get<std::string>();
+    std::string t =
+        "ratsim " + kind + ": " + scenario.get<std::string>() + " (" + world.get<std::string>();
     const json& variant = At(summary, {"world_variant"});
-    if (variant.is_string() && !variant.get<std::string>().empty()) t += ", " + variant.get<std::string>();
+    if (variant.is_string() && !variant.get<std::string>().empty())
+      t += ", " + variant.get<std::string>();
     const json& seed = At(summary, {"random_seed"});
     if (!seed.is_null()) t += ", seed " + ValueText(seed);
     return t + ")";
@@ -305,7 +350,8 @@ std::string RunTitle(const json& summary) {
   if (world.is_string()) {
     std::string t = "ratsim " + kind + ": " + world.get<std::string>();
     const json& variant = At(summary, {"variant"});
-    if (variant.is_string() && !variant.get<std::string>().empty()) t += " (" + variant.get<std::string>() + ")";
+    if (variant.is_string() && !variant.get<std::string>().empty())
+      t += " (" + variant.get<std::string>() + ")";
     const json& seed = At(summary, {"seed"});
     if (!seed.is_null()) t += ", seed " + ValueText(seed);
     return t;
@@ -319,8 +365,10 @@ std::string RunTitle(const json& summary) {
 
 std::string HtmlImage(const fs::path& file, const std::string& alt) {
   std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return DataImage(ext == ".jpg" || ext == ".jpeg" ? "image/jpeg" : "image/png", ReadBytes(file), alt);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return DataImage(ext == ".jpg" || ext == ".jpeg" ? "image/jpeg" : "image/png", ReadBytes(file),
+                   alt);
 }
 
 std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>& figures,
@@ -328,14 +376,17 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
   const json& s = run.summary;
   std::string h = PageStart(RunTitle(s));
   const json& command = At(s, {"command"});
-  if (command.is_string()) h += "<p><code>" + HtmlEscape(command.get<std::string>()) + "</code></p>\n";
+  if (command.is_string())
+    h += "<p><code>" + HtmlEscape(command.get<std::string>()) + "</code></p>\n";
 
   // What was run: the summary's own fields (counts and evaluation are shown below).
   std::vector<std::pair<std::string, std::string>> setup, counts;
   std::string lists;  // arrays of objects (e.g. the phases of a scenario run) as their own tables
-  static const std::vector<std::string> kCounts = {"frames", "corrupted_frames", "templates_learnt", "frames_recalled",
-                                                   "templates", "experiences", "links", "frames_simulated",
-                                                   "frames_dropped", "simulated_s"};
+  static const std::vector<std::string> kCounts = {
+      "frames",          "corrupted_frames", "templates_learnt",
+      "frames_recalled", "templates",        "experiences",
+      "links",           "frames_simulated", "frames_dropped",
+      "simulated_s"};
   if (s.is_object()) {
     for (auto it = s.begin(); it != s.end(); ++it) {
       if (it.key() == "text" || it.key() == "command" || it.key() == "evaluation") continue;
@@ -352,7 +403,8 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
   }
   const json& t = run.timing;
   if (t.is_object()) {
-    if (t.contains("frames_per_s")) counts.emplace_back("frames_per_s", ValueText(t["frames_per_s"]));
+    if (t.contains("frames_per_s"))
+      counts.emplace_back("frames_per_s", ValueText(t["frames_per_s"]));
     if (t.contains("elapsed_s")) counts.emplace_back("elapsed_s", ValueText(t["elapsed_s"]));
   }
 
@@ -362,10 +414,12 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
   if (m.is_object()) {
     key.emplace_back("precision (seed 001 rule)", Pct(At(m, {"precision_recall", "precision"})));
     key.emplace_back("recall (seed 001 rule)", Pct(At(m, {"precision_recall", "recall"})));
-    key.emplace_back("precision / recall (seed 000 rule)",
-                     Pct(At(m, {"error_recall", "precision"})) + " / " + Pct(At(m, {"error_recall", "recall"})));
+    key.emplace_back(
+        "precision / recall (seed 000 rule)",
+        Pct(At(m, {"error_recall", "precision"})) + " / " + Pct(At(m, {"error_recall", "recall"})));
     key.emplace_back("mean recall error", Metres(At(m, {"error_recall", "mean_error_m"})));
-    key.emplace_back("mean template radius", Metres(At(m, {"error_recall", "mean_template_radius_m"})));
+    key.emplace_back("mean template radius",
+                     Metres(At(m, {"error_recall", "mean_template_radius_m"})));
     key.emplace_back("loop-closure recall", Pct(At(m, {"loop_closure", "recall"})));
     key.emplace_back("map error after alignment (RMS)", Metres(At(m, {"map", "rms_error_m"})));
     key.emplace_back("correct links", Pct(At(m, {"map", "link_correct_share"})));
@@ -381,21 +435,23 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
   if (!figures.empty()) h += "<h2>Figures</h2>\n";
   for (const auto& f : figures) {
     const std::string name = f.filename().string();
-    h += "<figure>" + HtmlImage(f, name) + "<figcaption>" + HtmlEscape("plots/" + name + ": " + FigureCaption(name, run)) +
-         "</figcaption></figure>\n";
+    h += "<figure>" + HtmlImage(f, name) + "<figcaption>" +
+         HtmlEscape("plots/" + name + ": " + FigureCaption(name, run)) + "</figcaption></figure>\n";
   }
   h += SampleFrames(run);
   h += extra_html;
   h += "<h2>Metrics</h2>\n" + MetricsTables(m);
   if (!run.scenario_yaml.empty()) {
-    h += "<h2>Scenario</h2>\n<details><summary>scenario.yaml (the effective scenario; it reproduces the run)</summary>\n<pre>" +
+    h += "<h2>Scenario</h2>\n<details><summary>scenario.yaml (the effective scenario; it "
+         "reproduces the run)</summary>\n<pre>" +
          HtmlEscape(run.scenario_yaml) + "</pre></details>\n";
   }
   if (run.params.is_object()) {
-    h += "<h2>Parameters</h2>\n<details><summary>params.json</summary>\n<pre>" + HtmlEscape(run.params.dump(2)) +
-         "</pre></details>\n";
+    h += "<h2>Parameters</h2>\n<details><summary>params.json</summary>\n<pre>" +
+         HtmlEscape(run.params.dump(2)) + "</pre></details>\n";
   }
-  h += "<p class=\"note\">Written by ratsim report from the run folder's files.</p>\n</body>\n</html>\n";
+  h += "<p class=\"note\">Written by ratsim report from the run folder's "
+       "files.</p>\n</body>\n</html>\n";
   return h;
 }
 
@@ -408,27 +464,34 @@ std::string SweepHtmlSection(const fs::path& trials_csv, const fs::path& out_dir
   for (const auto& t : trials) {
     if (std::find(groups.begin(), groups.end(), t.group) == groups.end()) groups.push_back(t.group);
   }
-  s += "<table class=\"grid\">\n<tr><th>group</th><th>trials</th><th>PR area</th><th>recall range</th>"
+  s += "<table class=\"grid\">\n<tr><th>group</th><th>trials</th><th>PR area</th><th>recall "
+       "range</th>"
        "<th>best recall at precision &gt;= 99 %</th></tr>\n";
   for (const auto& g : groups) {
     std::vector<scenarios::TrialPoint> pts;
     for (const auto& t : trials) {
-      if (t.group == g) pts.push_back({t.label, t.precision, t.recall, t.mean_error_m, t.template_radius_m});
+      if (t.group == g)
+        pts.push_back({t.label, t.precision, t.recall, t.mean_error_m, t.template_radius_m});
     }
     const auto sum = scenarios::SummarizeSweep(pts, 0.99);
     s += "<tr><td>" + HtmlEscape(g) + "</td><td>" + std::to_string(pts.size()) + "</td><td>" +
-         ValueText(sum.pr_auc) + "</td><td>" + HtmlEscape(ValueText(sum.recall_min) + " to " + ValueText(sum.recall_max)) +
-         "</td><td>" + (sum.found ? HtmlEscape(Pct(sum.recall_at_precision) + " (" + sum.best_label + ")") : "none") +
+         ValueText(sum.pr_auc) + "</td><td>" +
+         HtmlEscape(ValueText(sum.recall_min) + " to " + ValueText(sum.recall_max)) + "</td><td>" +
+         (sum.found ? HtmlEscape(Pct(sum.recall_at_precision) + " (" + sum.best_label + ")")
+                    : "none") +
          "</td></tr>\n";
   }
   s += "</table>\n";
   for (const auto& f : files) s += "<figure>" + HtmlImage(f, f.filename().string()) + "</figure>\n";
-  s += "<details><summary>trials (" + std::to_string(trials.size()) + ")</summary>\n<table class=\"grid\">\n"
-       "<tr><th>label</th><th>group</th><th>TD</th><th>precision</th><th>recall</th><th>mean error (m)</th>"
+  s += "<details><summary>trials (" + std::to_string(trials.size()) +
+       ")</summary>\n<table class=\"grid\">\n"
+       "<tr><th>label</th><th>group</th><th>TD</th><th>precision</th><th>recall</th><th>mean error "
+       "(m)</th>"
        "<th>template radius (m)</th></tr>\n";
   for (const auto& t : trials) {
     s += "<tr><td>" + HtmlEscape(t.label) + "</td><td>" + HtmlEscape(t.group) + "</td>";
-    for (double v : {t.td, t.precision, t.recall, t.mean_error_m, t.template_radius_m}) s += "<td>" + ValueText(v) + "</td>";
+    for (double v : {t.td, t.precision, t.recall, t.mean_error_m, t.template_radius_m})
+      s += "<td>" + ValueText(v) + "</td>";
     s += "</tr>\n";
   }
   return s + "</table></details>\n</section>\n";

@@ -20,12 +20,14 @@ std::string HtmlImage(const std::filesystem::path& file, const std::string& alt)
 
 // The page for a run read by plots::ReadRunFolder; `figures` are the PNGs to embed (from
 // plots::WriteRunPlots), `extra_html` is appended before the metrics (e.g. a sweep section).
-std::string RunReportHtml(const plots::RunData& run, const std::vector<std::filesystem::path>& figures,
+std::string RunReportHtml(const plots::RunData& run,
+                          const std::vector<std::filesystem::path>& figures,
                           const std::string& extra_html = "");
 
 // Writes the sweep figures of trials_csv (plots::WriteSweepPlots) into out_dir and returns a
 // <section> with them and a table of the trials, for any HTML page.
-std::string SweepHtmlSection(const std::filesystem::path& trials_csv, const std::filesystem::path& out_dir);
+std::string SweepHtmlSection(const std::filesystem::path& trials_csv,
+                             const std::filesystem::path& out_dir);
 
 // Rewrites run_folder/plots/ and run_folder/report.html. A trials.csv in the folder adds the
 // sweep section (and is enough on its own: a sweep folder needs no frames.csv). Throws

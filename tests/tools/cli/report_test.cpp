@@ -2,16 +2,15 @@
 // embedded images only, stable bytes, errors naming the file and line; the sweep figures.
 #include "cli/report.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cmath>
 #include <functional>
+#include <opencv2/imgcodecs.hpp>
 #include <regex>
 #include <sstream>
-
-#include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "cli/errors.h"
 #include "cli/plots.h"
@@ -58,18 +57,19 @@ void WriteRunFolder(const fs::path& dir, bool images = false, int metrics_fp = 1
     const double err = learnt ? NAN : std::hypot(p[0] - l[0], p[1] - l[1]);
     const std::string err_text = std::isnan(err) ? "" : fmt::format("{}", err);
     csv += fmt::format(
-        "{},{},{:06d}.png,0,0.01,1,0.3,0,0.3,0,0,{},{:d},{},0.05,{},0,0,1,1,1,{},{:d},{},{},0,{},{},{},{},{},0,{},{},"
+        "{},{},{:06d}.png,0,0.01,1,0.3,0,0.3,0,0,{},{:d},{},0.05,{},0,0,1,1,1,{},{:d},{},{},0,{},{}"
+        ",{},{},{},0,{},{},"
         "{},{},{}\n",
         i, 0.1 * i, i, tid, learnt, learnt ? 0.07 : 0.02, tid, i % kLapFrames, learnt, p[0], p[1],
-        std::min(i + 1, kLapFrames), std::min(i + 1, kLapFrames), std::min(i, kLapFrames), p[0], p[1],
-        err_text, lap, i == 33 ? "tearing" : "none", i >= 24 && i <= 27 ? 0 : 1, "");
+        std::min(i + 1, kLapFrames), std::min(i + 1, kLapFrames), std::min(i, kLapFrames), p[0],
+        p[1], err_text, lap, i == 33 ? "tearing" : "none", i >= 24 && i <= 27 ? 0 : 1, "");
   }
   WriteFile(dir / "frames.csv", csv);
   std::string exps, links;
   for (int i = 0; i < kLapFrames; ++i) {
     const auto p = Place(i);
-    exps += fmt::format("{}{{\"id\":{},\"x_m\":{},\"y_m\":{},\"th_rad\":0,\"template_id\":{}}}", i ? "," : "", i,
-                        p[0], p[1], i);
+    exps += fmt::format("{}{{\"id\":{},\"x_m\":{},\"y_m\":{},\"th_rad\":0,\"template_id\":{}}}",
+                        i ? "," : "", i, p[0], p[1], i);
     links += fmt::format("{{\"from\":{},\"to\":{}}},", i, (i + 1) % kLapFrames);
   }
   links.pop_back();
@@ -90,8 +90,9 @@ void WriteRunFolder(const fs::path& dir, bool images = false, int metrics_fp = 1
 })";
   metrics.replace(metrics.find("@FP@"), 4, std::to_string(metrics_fp));
   WriteFile(dir / "metrics.json", metrics);
-  WriteFile(dir / "summary.json",
-            R"({"command": "ratsim run --world park <b>&amp;", "world": "park", "seed": 3, "frames": 40})");
+  WriteFile(
+      dir / "summary.json",
+      R"({"command": "ratsim run --world park <b>&amp;", "world": "park", "seed": 3, "frames": 40})");
   WriteFile(dir / "params.json", R"({"templates": {"default_threshold": 0.05}})");
   if (images) {
     fs::create_directories(dir / "input" / "images");
@@ -110,7 +111,9 @@ int CountColor(const cv::Mat& img, const cv::Scalar& c) {
 }
 
 // Pixels exactly of colour c inside r.
-int CountColorIn(const cv::Mat& img, const cv::Rect& r, const cv::Scalar& c) { return CountColor(img(r), c); }
+int CountColorIn(const cv::Mat& img, const cv::Rect& r, const cv::Scalar& c) {
+  return CountColor(img(r), c);
+}
 
 // Mean column of the pixels of colour c (-1 without any).
 double MeanColumn(const cv::Mat& img, const cv::Scalar& c) {
@@ -130,7 +133,8 @@ std::string Message(const std::function<void()>& f) {
 }
 
 TEST(NiceTicks, RoundStepsCoverTheRange) {
-  EXPECT_EQ(plots::NiceTicks(0, 1, 5), (std::vector<double>{0, 0.2, 0.4, 0.6000000000000001, 0.8, 1}));
+  EXPECT_EQ(plots::NiceTicks(0, 1, 5),
+            (std::vector<double>{0, 0.2, 0.4, 0.6000000000000001, 0.8, 1}));
   const auto t = plots::NiceTicks(-3, 17, 4);
   EXPECT_EQ(t, (std::vector<double>{0, 5, 10, 15}));
   EXPECT_TRUE(plots::NiceTicks(2, 2).empty());
@@ -198,7 +202,8 @@ TEST(ReadRunFolder, ClassesFallBackWhenCountsDisagreeAndComeFromAClassColumn) {
   std::string csv = ReadFile(d / "frames.csv"), out;
   std::istringstream in(csv);
   std::string line;
-  for (int n = 0; std::getline(in, line); ++n) out += line + (n == 0 ? ",class" : n == 4 ? ",FN" : ",TN") + "\n";
+  for (int n = 0; std::getline(in, line); ++n)
+    out += line + (n == 0 ? ",class" : n == 4 ? ",FN" : ",TN") + "\n";
   WriteFile(d / "frames.csv", out);
   run = plots::ReadRunFolder(d.path());
   EXPECT_EQ(run.class_source, "frames.csv");
@@ -220,7 +225,8 @@ TEST(ReadRunFolder, FrameClassesCsvAndPhases) {
   std::string csv = ReadFile(d / "frames.csv"), out;
   std::istringstream in(csv);
   std::string line;
-  for (int n = 0; std::getline(in, line); ++n) out += line + (n == 0 ? ",phase" : n <= 5 ? ",first" : ",second") + "\n";
+  for (int n = 0; std::getline(in, line); ++n)
+    out += line + (n == 0 ? ",phase" : n <= 5 ? ",first" : ",second") + "\n";
   WriteFile(d / "frames.csv", out);
   WriteFile(d / "scenario.yaml", "name: second\nafter: first.yaml\n");
   const auto run = plots::ReadRunFolder(d.path());
@@ -236,13 +242,17 @@ TEST(ReadRunFolder, FrameClassesCsvAndPhases) {
   EXPECT_EQ(cv::imread((d / "plots" / "templates.png").string()).rows, 850 + 22);
   // History frames are drawn in light grey, apart from the scored classes.
   const cv::Mat tmpl = cv::imread((d / "plots" / "templates.png").string());
-  EXPECT_GT(CountColorIn(tmpl, cv::Rect(110, 300, 150, 120), plots::color::kLightGrey), 20);  // below the legend
+  EXPECT_GT(CountColorIn(tmpl, cv::Rect(110, 300, 150, 120), plots::color::kLightGrey),
+            20);  // below the legend
   EXPECT_NE(ReadFile(WriteRunReport(d.path())).find("after: first.yaml"), std::string::npos);
 
   WriteFile(d / "frame_classes.csv", "frame,pr_class,er_class,scored\n0,TN,TN,1\n1,TN,maybe,1\n");
   const std::string m = Message([&] { plots::ReadRunFolder(d.path()); });
-  EXPECT_NE(m.find("frame_classes.csv: line 3: column er_class: 'maybe' is not TP, FP, TN, FN or skipped"),
-            std::string::npos) << m;
+  EXPECT_NE(
+      m.find(
+          "frame_classes.csv: line 3: column er_class: 'maybe' is not TP, FP, TN, FN or skipped"),
+      std::string::npos)
+      << m;
 }
 
 TEST(RunPlots, FiguresHaveTheirSizesAndCurveColours) {
@@ -268,12 +278,18 @@ TEST(RunPlots, FiguresHaveTheirSizesAndCurveColours) {
   // Known points. The plot is 907 x 918 px at (75, 32); the data spans +-10 m, +-4 % margin,
   // so x is the binding axis at 907 / 21.6 px/m and (0, 0) is the plot's centre.
   const double px_per_m = 907 / 21.6;
-  auto px = [&](double x, double y) { return cv::Point2d(75 + 907 / 2.0 + x * px_per_m, 32 + 918 / 2.0 - y * px_per_m); };
-  auto near = [&](double x, double y) { return cv::Rect(cv::Point(px(x, y)) - cv::Point(6, 6), cv::Size(13, 13)); };
-  const auto e1 = Place(1), mid_loop = std::array<double, 2>{(Place(19)[0] + Place(0)[0]) / 2, (Place(19)[1] + Place(0)[1]) / 2};
-  EXPECT_GT(CountColorIn(traj, near(e1[0], e1[1]), plots::color::kBlue), 5);                   // experience 1
-  EXPECT_GT(CountColorIn(traj, near(mid_loop[0], mid_loop[1]), plots::color::kGreen), 5);      // loop link
-  EXPECT_EQ(CountColorIn(traj, near(0, 0), plots::color::kBlue), 0);                           // the centre
+  auto px = [&](double x, double y) {
+    return cv::Point2d(75 + 907 / 2.0 + x * px_per_m, 32 + 918 / 2.0 - y * px_per_m);
+  };
+  auto near = [&](double x, double y) {
+    return cv::Rect(cv::Point(px(x, y)) - cv::Point(6, 6), cv::Size(13, 13));
+  };
+  const auto e1 = Place(1), mid_loop = std::array<double, 2>{(Place(19)[0] + Place(0)[0]) / 2,
+                                                             (Place(19)[1] + Place(0)[1]) / 2};
+  EXPECT_GT(CountColorIn(traj, near(e1[0], e1[1]), plots::color::kBlue), 5);  // experience 1
+  EXPECT_GT(CountColorIn(traj, near(mid_loop[0], mid_loop[1]), plots::color::kGreen),
+            5);                                                       // loop link
+  EXPECT_EQ(CountColorIn(traj, near(0, 0), plots::color::kBlue), 0);  // the centre
 
   // Templates (plot from x = 110, 1072 px for frames 0..39): TN (blue) on the frames of lap 0,
   // TP (green) on lap 1, and the one FP (red) at frame 30, template 0 (the panel's lower half).
@@ -292,10 +308,12 @@ TEST(RunPlots, FiguresHaveTheirSizesAndCurveColours) {
   // Recall error: the FP (frame 30, 20 m; plot 727 x 398 px at (75, 32), 0..22 m) in red, the
   // others in green.
   const cv::Point fp(75 + 727 * 30 / 39, 32 + int(398 * (1 - 20 / 22.0)));
-  EXPECT_GT(CountColorIn(err, cv::Rect(fp - cv::Point(8, 8), cv::Size(17, 17)), plots::color::kFp), 5);
+  EXPECT_GT(CountColorIn(err, cv::Rect(fp - cv::Point(8, 8), cv::Size(17, 17)), plots::color::kFp),
+            5);
   EXPECT_GT(CountColor(err, plots::color::kTp), 100);
   // Class map: one panel per class, all present.
-  for (const auto& c : {plots::color::kTp, plots::color::kFp, plots::color::kTn}) EXPECT_GT(CountColor(classes, c), 10);
+  for (const auto& c : {plots::color::kTp, plots::color::kFp, plots::color::kTn})
+    EXPECT_GT(CountColor(classes, c), 10);
 }
 
 TEST(RunReport, HtmlIsSelfContainedWithTheMetricsAndStable) {
@@ -314,8 +332,12 @@ TEST(RunReport, HtmlIsSelfContainedWithTheMetricsAndStable) {
   EXPECT_EQ(html.find("<b>"), std::string::npos);
   // Four figures and six sample frames (three of them recalls, shown with their learning frame).
   const std::regex png("data:image/png;base64,"), jpeg("data:image/jpeg;base64,");
-  EXPECT_EQ(std::distance(std::sregex_iterator(html.begin(), html.end(), png), std::sregex_iterator()), 4);
-  EXPECT_EQ(std::distance(std::sregex_iterator(html.begin(), html.end(), jpeg), std::sregex_iterator()), 9);
+  EXPECT_EQ(
+      std::distance(std::sregex_iterator(html.begin(), html.end(), png), std::sregex_iterator()),
+      4);
+  EXPECT_EQ(
+      std::distance(std::sregex_iterator(html.begin(), html.end(), jpeg), std::sregex_iterator()),
+      9);
   // Nothing outside the page.
   EXPECT_FALSE(std::regex_search(html, std::regex(R"(src\s*=\s*"(?!data:))")));
   EXPECT_EQ(html.find("href"), std::string::npos);
@@ -352,10 +374,14 @@ TEST(RunReport, ErrorsNameTheFileAndLine) {
 
   WriteFile(d / "frames.csv", "frame,template_id,template_learnt\n0,0,1\n1,1,1\n2,1\n");
   m = Message([&] { WriteRunReport(d.path()); });
-  EXPECT_NE(m.find((d / "frames.csv").string() + ": line 4: 2 fields, the header has 3"), std::string::npos) << m;
+  EXPECT_NE(m.find((d / "frames.csv").string() + ": line 4: 2 fields, the header has 3"),
+            std::string::npos)
+      << m;
   WriteFile(d / "frames.csv", "frame,template_id,template_learnt\n0,0,1\n1,x1,1\n");
   m = Message([&] { WriteRunReport(d.path()); });
-  EXPECT_NE(m.find("frames.csv: line 3: column template_id: 'x1' is not a number"), std::string::npos) << m;
+  EXPECT_NE(m.find("frames.csv: line 3: column template_id: 'x1' is not a number"),
+            std::string::npos)
+      << m;
   WriteFile(d / "frames.csv", "frame,template\n");
   m = Message([&] { WriteRunReport(d.path()); });
   EXPECT_NE(m.find("frames.csv: line 1: no column 'template_id'"), std::string::npos) << m;
@@ -370,9 +396,10 @@ void WriteTrials(const fs::path& csv) {
   std::string s = "label,group,td,precision,recall,mean_error_m,template_radius_m\n";
   for (int i = 0; i < 8; ++i) {
     const double td = 0.03 + 0.01 * i;
-    s += fmt::format("e{},expectation,{},{},{},{},{}\n", i, td, 1 - 0.01 * i, 0.5 + 0.06 * i, 0.3 + 0.1 * i, 1 + 0.5 * i);
-    s += fmt::format("n{},no expectation,{},{},{},{},{}\n", i, td, 1 - 0.04 * i, 0.45 + 0.05 * i, 0.5 + 0.4 * i,
-                     2 + 1.5 * i);
+    s += fmt::format("e{},expectation,{},{},{},{},{}\n", i, td, 1 - 0.01 * i, 0.5 + 0.06 * i,
+                     0.3 + 0.1 * i, 1 + 0.5 * i);
+    s += fmt::format("n{},no expectation,{},{},{},{},{}\n", i, td, 1 - 0.04 * i, 0.45 + 0.05 * i,
+                     0.5 + 0.4 * i, 2 + 1.5 * i);
   }
   WriteFile(csv, s);
 }
@@ -417,9 +444,12 @@ TEST(Sweep, MalformedTrialsNameTheLine) {
   s += "bad,expectation,0.1,high,0.5,1,1\n";
   WriteFile(d / "trials.csv", s);
   const std::string m = Message([&] { plots::ReadTrials(d / "trials.csv"); });
-  EXPECT_NE(m.find("trials.csv: line 18: column precision: 'high' is not a number"), std::string::npos) << m;
+  EXPECT_NE(m.find("trials.csv: line 18: column precision: 'high' is not a number"),
+            std::string::npos)
+      << m;
   WriteFile(d / "trials.csv", "label,group,td\n");
-  EXPECT_NE(Message([&] { plots::ReadTrials(d / "trials.csv"); }).find("no column 'precision'"), std::string::npos);
+  EXPECT_NE(Message([&] { plots::ReadTrials(d / "trials.csv"); }).find("no column 'precision'"),
+            std::string::npos);
 }
 
 // The subcommand: exit 0 and a page for a run folder, exit 2 and one line for anything else.
@@ -427,7 +457,8 @@ TEST(ReportCommand, ExitCodes) {
   ScratchDir d;
   WriteRunFolder(d / "run");
   auto run = [&](const std::string& args) {
-    const std::string cmd = std::string(RATSIM_EXE) + " report " + args + " > /dev/null 2> " + (d / "err.txt").string();
+    const std::string cmd =
+        std::string(RATSIM_EXE) + " report " + args + " > /dev/null 2> " + (d / "err.txt").string();
     const int status = std::system(cmd.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   };
@@ -436,7 +467,9 @@ TEST(ReportCommand, ExitCodes) {
   fs::create_directories(d / "other");
   EXPECT_EQ(run((d / "other").string()), 2);
   const std::string err = ReadFile(d / "err.txt");
-  EXPECT_NE(err.find("ratsim report: error: " + (d / "other").string() + ": not a run folder"), std::string::npos) << err;
+  EXPECT_NE(err.find("ratsim report: error: " + (d / "other").string() + ": not a run folder"),
+            std::string::npos)
+      << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1);
   EXPECT_EQ(run(""), 2);
 }
