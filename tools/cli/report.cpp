@@ -215,10 +215,12 @@ std::string FigureCaption(const std::string& name, const plots::RunData& run) {
 std::optional<fs::path> FindImage(const plots::RunData& run, const std::string& image) {
   if (image.empty() || image.find('#') != std::string::npos)
     return std::nullopt;  // video / camera frames
-  std::vector<fs::path> candidates = {fs::path(image), run.folder / image,
-                                      run.folder / "input" / "images" / image};
+  // Inside the run folder first (replay --demo writes its input there), then the replay's input
+  // folder as summary.json names it; a bare name is never looked up in the working directory.
+  std::vector<fs::path> candidates = {run.folder / image, run.folder / "input" / "images" / image};
   const json& input = At(run.summary, {"input"});
   if (input.is_string()) candidates.push_back(fs::path(input.get<std::string>()) / image);
+  if (fs::path(image).is_absolute()) candidates.insert(candidates.begin(), fs::path(image));
   std::error_code ec;
   for (const auto& c : candidates) {
     if (fs::is_regular_file(c, ec)) return c;
