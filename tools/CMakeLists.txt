@@ -4,7 +4,9 @@ add_library(ratsim_cli
   cli/dataset_export.cpp
   cli/dataset_import.cpp
   cli/map_plot.cpp
+  cli/plots.cpp
   cli/progress.cpp
+  cli/report.cpp
   cli/render.cpp
   cli/replay.cpp
   cli/run.cpp
