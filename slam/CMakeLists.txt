@@ -1,6 +1,7 @@
 # ratslam: the SLAM core. Depends on Eigen and OpenCV core/imgproc only: no simulator, no parser.
 add_library(ratslam
   src/experience_map.cpp
+  src/fusion.cpp
   src/image.cpp
   src/params.cpp
   src/pipeline.cpp

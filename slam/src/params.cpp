@@ -1,6 +1,7 @@
 #include "ratslam/params.h"
 
 #include <cmath>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -33,6 +34,14 @@ PipelineParams RoadPreset() {
   return p;
 }
 
+std::vector<SensorSpec> Seed002Sensors() {
+  // Table 1: sthresh kinect 0.07, laser 0.07, sonar 0.15, camera 0.15.
+  return {{"kinect", 108, 0.07, 4.5},
+          {"laser", 181, 0.07, 8.0},
+          {"sonar", 8, 0.15, 5.0},
+          {"camera", 108, 0.15, 255.0}};
+}
+
 std::vector<std::string> PresetNames() { return {"aerial", "road"}; }
 
 PipelineParams PresetByName(const std::string& name) {
@@ -58,6 +67,10 @@ class Checker {
     prefix_ += std::string(name) + ".";
     s.Visit(*this);
     prefix_ = saved;
+  }
+  template <class S>
+  void List(const char* name, std::vector<S>& list, const char*) {
+    for (size_t i = 0; i < list.size(); ++i) Group((std::string(name) + "." + std::to_string(i)).c_str(), list[i]);
   }
   void Fail(const std::string& field, const std::string& problem) {
     if (error.empty()) error = field + " " + problem;
@@ -132,6 +145,53 @@ void Validate(const PipelineParams& params) {
   require(em.correction >= 0 && em.correction <= 0.5, "experience_map.correction",
           "must be in [0, 0.5]");
   require(em.loops >= 0, "experience_map.loops", "must be >= 0");
+  if (c.error.empty()) {
+    try {
+      Validate(p.fusion);
+    } catch (const std::invalid_argument& e) {
+      c.error = e.what();
+    }
+  }
+  if (!c.error.empty()) throw std::invalid_argument(c.error);
+}
+
+void Validate(const FusionParams& params) {
+  FusionParams p = params;
+  Checker c;
+  c.Group("fusion", p);
+  auto require = [&](bool ok, const std::string& field, const std::string& problem) {
+    if (!ok) c.Fail("fusion." + field, problem);
+  };
+  for (auto [name, k] : {std::pair{"k1", p.k1}, {"k2", p.k2}, {"k3", p.k3}}) {
+    require(k >= 0 && k <= 1, name, "must be in [0, 1], got " + Str(k));
+  }
+  require(p.learn_interval_frames >= 1, "learn_interval_frames", "must be >= 1");
+  require(p.novelty_fraction > 0 && p.novelty_fraction <= 1, "novelty_fraction",
+          "must be in (0, 1], got " + Str(p.novelty_fraction));
+  require(p.super_threshold > 0 && p.super_threshold <= 1, "super_threshold",
+          "must be in (0, 1], got " + Str(p.super_threshold));
+  require(p.recency_frames >= 0, "recency_frames", "must be >= 0");
+  require(p.dthresh_m > 0, "dthresh_m", "must be > 0");
+  require(p.srecall > 0 && p.srecall <= 1, "srecall", "must be in (0, 1], got " + Str(p.srecall));
+  require(p.min_coherence >= 0 && p.min_coherence <= 1, "min_coherence", "must be in [0, 1]");
+  require(!p.enabled || !p.sensors.empty(), "sensors", "must list at least one sensor when fusion.enabled");
+  std::set<std::string> names;
+  for (size_t i = 0; i < p.sensors.size(); ++i) {
+    const SensorSpec& s = p.sensors[i];
+    const std::string field = "sensors." + std::to_string(i) + ".";
+    const std::string which = " (sensor '" + s.name + "')";
+    require(!s.name.empty(), field + "name", "must not be empty");
+    require(s.name.find('.') == std::string::npos && s.name.find('=') == std::string::npos,
+            field + "name", "must not contain '.' or '='" + which);
+    require(s.name.find_first_not_of("0123456789") != std::string::npos, field + "name",
+            "must not be a number (numbers address sensors by index)" + which);
+    require(names.insert(s.name).second, field + "name", "repeats an earlier sensor" + which);
+    require(s.length >= 1 && s.length <= (1 << 20), field + "length",
+            "must be in [1, 1048576], got " + Str(s.length) + which);
+    require(s.sthresh > 0 && s.sthresh <= 1, field + "sthresh",
+            "must be in (0, 1], got " + Str(s.sthresh) + which);
+    require(s.max_reading > 0, field + "max_reading", "must be > 0, got " + Str(s.max_reading) + which);
+  }
   if (!c.error.empty()) throw std::invalid_argument(c.error);
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "ratslam/params.h"
 #include "ratslam/serialization.h"
@@ -27,6 +28,12 @@ class BinaryParamWriter {
     w_.WriteString(name);
     s.Visit(*this);
   }
+  template <class S>
+  void List(const char* name, std::vector<S>& list, const char*) {
+    w_.WriteString(name);
+    w_.Write<uint64_t>(list.size());
+    for (S& s : list) s.Visit(*this);
+  }
 
  private:
   BinaryWriter& w_;
@@ -50,6 +57,12 @@ class BinaryParamReader {
   void Group(const char* name, S& s) {
     Expect(name);
     s.Visit(*this);
+  }
+  template <class S>
+  void List(const char* name, std::vector<S>& list, const char*) {
+    Expect(name);
+    list.assign(r_.Count(64), S{});
+    for (S& s : list) s.Visit(*this);
   }
 
  private:

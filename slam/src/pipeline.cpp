@@ -13,6 +13,7 @@ namespace ratslam {
 Pipeline::Pipeline(const PipelineParams& params)
     : params_((Validate(params), params)),
       templates_(params.templates),
+      fusion_(params.fusion),
       vo_(params.odometry),
       pose_cells_(params.pose_cells),
       map_(params.experience_map) {}
@@ -27,15 +28,36 @@ FrameResult Pipeline::Process(const FrameInput& input) {
   r.timestamp_s = input.timestamp_s;
 
   // 1. Local view: gate, recall or learn.
-  const cv::Mat gray =
-      ToGray(input.image, params_.odometry.image_width_px, params_.odometry.image_height_px);
-  r.view = templates_.Process(templates_.Prepare(gray), frame_);
-  r.corrupted = r.view.corrupted;
-  r.frame_difference = r.view.frame_difference;
+  cv::Mat gray;
+  if (!params_.fusion.enabled) {
+    gray = ToGray(input.image, params_.odometry.image_width_px, params_.odometry.image_height_px);
+    r.view = templates_.Process(templates_.Prepare(gray), frame_);
+    r.corrupted = r.view.corrupted;
+    r.frame_difference = r.view.frame_difference;
+  } else {
+    // Fused super templates. The visual corrupted-frame gate does not apply: a sensor that
+    // delivers nonsense is what the weighting is for.
+    if (!input.image.empty()) {
+      gray = ToGray(input.image, params_.odometry.image_width_px, params_.odometry.image_height_px);
+    } else if (!input.odometry) {
+      throw std::invalid_argument("fusion: a frame needs an image (visual odometry) or odometry");
+    }
+    r.fusion = fusion_.Process(input.sensors, [this](int id, double* x, double* y) {
+      if (id < 0 || id >= map_.size()) return false;
+      *x = map_.experience(id).x_m;
+      *y = map_.experience(id).y_m;
+      return true;
+    });
+    r.view.id = r.fusion.super_id;
+    r.view.learnt = r.fusion.super_learnt;
+    r.view.best_id = r.fusion.super_best_id;
+    r.view.score = r.fusion.super_distance;
+    r.view.threshold = params_.fusion.super_threshold;
+  }
 
   // 2. Self-motion. A corrupted frame is not shown to visual odometry, so the next good frame
   // is compared with the last good one.
-  if (!r.corrupted) {
+  if (!r.corrupted && !gray.empty()) {
     const VisualOdometryResult vo = vo_.Process(gray);
     r.vo_valid = vo.valid;
     r.vo = vo.odometry;
@@ -62,22 +84,28 @@ FrameResult Pipeline::Process(const FrameInput& input) {
     UpdateExperience(r.view.id, r.pose_cells, &r);
     current_view_ = r.view.id;
   }
+  // Sensor templates learnt this frame belong to the experience the frame ended in.
+  if (params_.fusion.enabled) fusion_.LinkLearnt(map_.current());
   map_.Relax(params_.experience_map.loops);
 
   r.experience_id = map_.current();
   map_.CurrentPose(&r.map_x_m, &r.map_y_m, &r.map_th_rad);
-  r.templates = templates_.size();
+  r.templates = ViewCount();
   r.experiences = map_.size();
   r.links = static_cast<int>(map_.links().size());
   ++frame_;
   return r;
 }
 
+int Pipeline::ViewCount() const {
+  return params_.fusion.enabled ? fusion_.super_templates() : templates_.size();
+}
+
 void Pipeline::InjectView(int template_id) {
   // Recently learnt templates do not inject: their pose-cell link is what the packet already
   // says. A view that stays active fades (OpenRatSLAM's decay), so a robot parked in front of
   // one scene does not pin the packet forever.
-  if (template_id >= templates_.size() - params_.pose_cells.inject_min_template_age) return;
+  if (template_id >= ViewCount() - params_.pose_cells.inject_min_template_age) return;
   ViewCell& cell = view_cells_[template_id];
   if (template_id == current_view_) cell.decay += params_.pose_cells.view_active_decay;
   const double energy =
@@ -120,7 +148,8 @@ void Pipeline::UpdateExperience(int template_id, const PoseCellPose& best, Frame
 }
 
 namespace {
-constexpr char kMagic[] = "RATSLAM-STATE-1\n";
+// 2: parameters and state of the multi-sensor fusion added.
+constexpr char kMagic[] = "RATSLAM-STATE-2\n";
 }
 
 void Pipeline::Save(std::ostream& out) const {
@@ -131,6 +160,7 @@ void Pipeline::Save(std::ostream& out) const {
   w.Write(frame_);
   w.Write<int32_t>(current_view_);
   templates_.Save(w);
+  fusion_.Save(w);
   w.Write<uint64_t>(view_cells_.size());
   for (const ViewCell& c : view_cells_) {
     w.Write(c.pose.x); w.Write(c.pose.y); w.Write(c.pose.th); w.Write(c.decay);
@@ -153,6 +183,7 @@ Pipeline Pipeline::Load(std::istream& in) {
   r.Read(p.frame_);
   p.current_view_ = r.Read<int32_t>();
   p.templates_.Load(r);
+  p.fusion_.Load(r);
   p.view_cells_.assign(r.Count(32), ViewCell{});
   for (ViewCell& c : p.view_cells_) {
     r.Read(c.pose.x); r.Read(c.pose.y); r.Read(c.pose.th); r.Read(c.decay);
@@ -163,8 +194,7 @@ Pipeline Pipeline::Load(std::istream& in) {
   p.pose_cells_.Load(r);
   p.map_.Load(r);
   r.ExpectTag("END\n");
-  if (static_cast<int>(p.view_cells_.size()) != p.templates_.size() ||
-      p.current_view_ >= p.templates_.size()) {
+  if (static_cast<int>(p.view_cells_.size()) != p.ViewCount() || p.current_view_ >= p.ViewCount()) {
     throw std::runtime_error("map state corrupt: view cells disagree with templates");
   }
   for (const ViewCell& c : p.view_cells_) {

@@ -3,6 +3,8 @@ foreach(module pose_cells view_templates visual_odometry experience_map pipeline
   ratsim_unit_test(${module}_test SOURCES ${module}_test.cpp LIBS ratsim::ratslam)
 endforeach()
 ratsim_unit_test(params_json_test SOURCES io/params_json_test.cpp LIBS ratsim::ratslam_io)
+# Fusion also checks its fields' JSON overrides, hence ratslam_io.
+ratsim_unit_test(fusion_test SOURCES fusion_test.cpp LIBS ratsim::ratslam_io)
 
 # The SAD kernel is chosen once per process; run the SAD tests again with each slower kernel
 # forced, so every code path is compared with the scalar reference on this CPU.

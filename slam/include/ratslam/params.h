@@ -133,12 +133,80 @@ struct ExperienceMapParams {
   }
 };
 
+// One sensor of the multi-sensor fusion (seed 002): any sensor that delivers a fixed-length vector
+// of readings. Readings are divided by max_reading and clamped to [0, 1] before matching, so a
+// camera pixel (max 255) and a laser range (max 8 m) become comparable.
+struct SensorSpec {
+  std::string name;          // key of the reading in FrameInput::sensors; no '.', not a number
+  int length = 0;            // values per reading
+  double sthresh = 0.1;      // per-element mean absolute difference below which a match is familiar
+  double max_reading = 1;    // largest possible reading, in the sensor's units
+
+  template <class V>
+  void Visit(V&& v) {
+    v("name", name, "sensor name, the key of its readings");
+    v("length", length, "values per reading");
+    v("sthresh", sthresh, "sthresh: familiar below this mean absolute difference");
+    v("max_reading", max_reading, "readings are divided by this");
+  }
+};
+
+// The robot of seed 002 as the simulator's lab robot carries it: Kinect depth 12x9 (0.5-4.5 m),
+// SICK-like laser (181 beams, 8 m), 8 front sonars (5 m), Kinect RGB 12x9 grey; Table 1 sthresh.
+std::vector<SensorSpec> Seed002Sensors();
+
+// Multi-sensor fusion with dynamic sensor weighting (seed 002; docs/fusion.md). When enabled,
+// weighted super templates replace the visual templates as the local view cells.
+struct FusionParams {
+  bool enabled = false;
+  bool dynamic_weights = true;    // false: every sensor weight stays 1 (the paper's comparison)
+  bool expectation = true;        // template expectation v(i,j) in the coherence (paper: always)
+  // false: every sensor learns a template every learn_interval_frames frames (the paper);
+  // true: each sensor learns only when its reading is novel, cross-indexed (paper sec. 6.2).
+  bool novelty_learning = false;
+  int learn_interval_frames = 1;  // fixed learning rate
+  // Novelty learning: a sensor learns when its nearest template is at least this fraction of its
+  // sthresh away. Below 1 so that templates are dense enough for a match to say where it is.
+  double novelty_fraction = 0.5;
+  double k1 = 0.95;               // recognition rate filter
+  double k2 = 0.95;               // sensor coherence filter
+  double k3 = 0.95;               // sensor weight filter
+  double super_threshold = 0.07;  // S: weighted mean difference above which a super template is learnt
+  int recency_frames = 50;        // sigma: templates younger than this are not recognised
+  double dthresh_m = 0.5;         // experience-map distance within which two matches agree
+  double srecall = 0.15;          // expected and matched template agree below this difference
+  // Below this best mean coherence no sensor has a consensus to be trusted over the others, and
+  // weights drift to 1 as when most sensors see the unfamiliar.
+  double min_coherence = 0.01;
+  std::vector<SensorSpec> sensors = Seed002Sensors();
+
+  template <class V>
+  void Visit(V&& v) {
+    v("enabled", enabled, "super templates replace the visual templates");
+    v("dynamic_weights", dynamic_weights, "weight sensors by coherence (false: all weights 1)");
+    v("expectation", expectation, "template expectation v(i,j) in the coherence");
+    v("novelty_learning", novelty_learning, "learn sensor templates only when novel");
+    v("learn_interval_frames", learn_interval_frames, "fixed rate: a template every N frames");
+    v("novelty_fraction", novelty_fraction, "novelty learning: learn beyond this share of sthresh");
+    v("k1", k1, "k1: recognition rate filter");
+    v("k2", k2, "k2: sensor coherence filter");
+    v("k3", k3, "k3: sensor weight filter");
+    v("super_threshold", super_threshold, "S: super template matching threshold");
+    v("recency_frames", recency_frames, "sigma: recency threshold, frames");
+    v("dthresh_m", dthresh_m, "dthresh: location match threshold");
+    v("srecall", srecall, "srecall: recall check threshold");
+    v("min_coherence", min_coherence, "best mean coherence below which weights drift to 1");
+    v.List("sensors", sensors, "the fused sensors");
+  }
+};
+
 struct PipelineParams {
   std::string preset = "aerial";
   VisualOdometryParams odometry;
   ViewTemplateParams templates;
   PoseCellParams pose_cells;
   ExperienceMapParams experience_map;
+  FusionParams fusion;
 
   template <class V>
   void Visit(V&& v) {
@@ -147,6 +215,7 @@ struct PipelineParams {
     v.Group("templates", templates);
     v.Group("pose_cells", pose_cells);
     v.Group("experience_map", experience_map);
+    v.Group("fusion", fusion);
   }
 };
 
@@ -160,5 +229,7 @@ std::vector<std::string> PresetNames();
 
 // Throws std::invalid_argument naming the first field out of range ("templates.subframe_px ...").
 void Validate(const PipelineParams& params);
+// The fusion group alone, fields named "fusion.k1", "fusion.sensors.laser.length", ...
+void Validate(const FusionParams& params);
 
 }  // namespace ratslam

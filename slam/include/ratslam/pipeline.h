@@ -1,5 +1,6 @@
 // The RatSLAM stack, one frame at a time: visual templates (local view cells) with expectation,
-// visual or external odometry, pose cells and the experience map.
+// visual or external odometry, pose cells and the experience map. With fusion.enabled the local
+// view cells are the fused super templates of seed 002 instead (ratslam/fusion.h).
 //
 // Results depend only on the sequence of inputs, never on wall-clock time or on how fast frames
 // arrive: each Process() call runs every stage to completion, and odometry is per frame, not a
@@ -15,6 +16,7 @@
 #include <opencv2/core.hpp>
 
 #include "ratslam/experience_map.h"
+#include "ratslam/fusion.h"
 #include "ratslam/params.h"
 #include "ratslam/pose_cells.h"
 #include "ratslam/view_templates.h"
@@ -24,8 +26,12 @@ namespace ratslam {
 
 struct FrameInput {
   double timestamp_s = 0;            // carried through to the result, never used to compute
-  cv::Mat image;                     // 8-bit gray, BGR or BGRA, any size
+  // 8-bit gray, BGR or BGRA, any size. With fusion it only feeds visual odometry and may be
+  // empty when odometry is given.
+  cv::Mat image;
   std::optional<Odometry> odometry;  // replaces visual odometry when given (motion since last frame)
+  // With fusion: a reading of every sensor in fusion.sensors, by name (ignored without fusion).
+  SensorReadings sensors;
 };
 
 struct FrameResult {
@@ -38,7 +44,10 @@ struct FrameResult {
   Odometry vo;
   Odometry odometry;        // what drove pose cells and map: external if given, else vo
   bool external_odometry = false;
-  TemplateMatch view;       // recalled or learnt template, its score and threshold
+  // Recalled or learnt local view cell, its score and threshold. With fusion: the super
+  // template, D of the nearest one and S.
+  TemplateMatch view;
+  FusionResult fusion;      // per-sensor matches, weights and the super template (fusion only)
   PoseCellPose pose_cells;  // decoded best pose, in cells
   int experience_id = -1;
   bool experience_created = false;
@@ -57,28 +66,33 @@ class Pipeline {
  public:
   explicit Pipeline(const PipelineParams& params);
 
-  // Throws std::invalid_argument on an empty or unsupported image, or non-finite odometry.
+  // Throws std::invalid_argument on an empty or unsupported image, or non-finite odometry; with
+  // fusion, on missing, unknown or malformed sensor readings, or no image and no odometry.
   FrameResult Process(const FrameInput& input);
 
-  // Whole state: parameters, templates with thresholds, view cells, pose cells, experiences,
-  // links, odometry memory. Load(Save(x)) continues bit-identically.
+  // Whole state: parameters, templates with thresholds, fusion state, view cells, pose cells,
+  // experiences, links, odometry memory. Load(Save(x)) continues bit-identically.
   void Save(std::ostream& out) const;
   static Pipeline Load(std::istream& in);
 
   const PipelineParams& params() const { return params_; }
-  const ViewTemplates& templates() const { return templates_; }
+  const ViewTemplates& templates() const { return templates_; }  // unused with fusion
+  const Fusion& fusion() const { return fusion_; }
   const std::vector<ViewCell>& view_cells() const { return view_cells_; }
   const PoseCellNetwork& pose_cells() const { return pose_cells_; }
   const ExperienceMap& experience_map() const { return map_; }
   int64_t frames() const { return frame_; }
 
  private:
+  // Local view cells: visual templates, or super templates with fusion.
+  int ViewCount() const;
   void InjectView(int template_id);
   // RatSLAM's choice of experience after a view: stay, move to a matching one, or create one.
   void UpdateExperience(int template_id, const PoseCellPose& best, FrameResult* result);
 
   PipelineParams params_;
   ViewTemplates templates_;
+  Fusion fusion_;
   VisualOdometry vo_;
   PoseCellNetwork pose_cells_;
   ExperienceMap map_;

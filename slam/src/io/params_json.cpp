@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace ratslam {
 namespace {
@@ -22,6 +23,17 @@ class ToJsonVisitor {
   void Group(const char* name, S& s) {
     ToJsonVisitor sub(&(*out_)[name]);
     s.Visit(sub);
+  }
+  template <class S>
+  void List(const char* name, std::vector<S>& list, const char*) {
+    json array = json::array();
+    for (S& s : list) {
+      json item = json::object();
+      ToJsonVisitor sub(&item);
+      s.Visit(sub);
+      array.push_back(std::move(item));
+    }
+    (*out_)[name] = std::move(array);
   }
 
  private:
@@ -69,6 +81,45 @@ class FromJsonVisitor {
     s.Visit(sub);
     sub.RejectUnknown();
   }
+  // An array replaces the whole list, each element starting from the element type's defaults. An
+  // object changes elements in place, addressed by index or by their "name" field, which is what
+  // "--set fusion.sensors.laser.sthresh=0.1" produces.
+  template <class S>
+  void List(const char* name, std::vector<S>& list, const char*) {
+    known_.insert(name);
+    auto it = in_.find(name);
+    if (it == in_.end()) return;
+    const std::string field = path_ + name;
+    if (it->is_array()) {
+      std::vector<S> fresh;
+      for (size_t i = 0; i < it->size(); ++i) {
+        const json& item = (*it)[i];
+        const std::string item_field = field + "." + std::to_string(i);
+        if (!item.is_object()) Fail(item_field, "must be an object");
+        S s{};
+        FromJsonVisitor sub(item, item_field + ".", source_);
+        s.Visit(sub);
+        sub.RejectUnknown();
+        fresh.push_back(std::move(s));
+      }
+      list = std::move(fresh);
+    } else if (it->is_object()) {
+      for (auto el = it->begin(); el != it->end(); ++el) {
+        const std::string item_field = field + "." + el.key();
+        if (!el->is_object()) Fail(item_field, "must be an object");
+        S* target = Find(list, el.key());
+        if (!target) {
+          Fail(item_field, "names no element (" + std::to_string(list.size()) +
+                               " listed; use an index or a name)");
+        }
+        FromJsonVisitor sub(*el, item_field + ".", source_);
+        target->Visit(sub);
+        sub.RejectUnknown();
+      }
+    } else {
+      Fail(field, "must be an array of objects, or an object keyed by index or name");
+    }
+  }
   void RejectUnknown() const {
     for (auto it = in_.begin(); it != in_.end(); ++it) {
       if (!known_.count(it.key())) Fail(path_ + it.key(), "is not a known parameter");
@@ -76,6 +127,17 @@ class FromJsonVisitor {
   }
 
  private:
+  template <class S>
+  static S* Find(std::vector<S>& list, const std::string& key) {
+    if (!key.empty() && key.find_first_not_of("0123456789") == std::string::npos) {
+      const size_t i = key.size() > 9 ? list.size() : std::stoul(key);
+      return i < list.size() ? &list[i] : nullptr;
+    }
+    for (S& s : list) {
+      if (s.name == key) return &s;
+    }
+    return nullptr;
+  }
   [[noreturn]] void Fail(const std::string& field, const std::string& problem) const {
     throw std::invalid_argument(source_ + ": " + field + " " + problem);
   }
@@ -106,6 +168,15 @@ class TextVisitor {
     prefix_ += std::string(name) + ".";
     s.Visit(*this);
     prefix_ = saved;
+  }
+  template <class S>
+  void List(const char* name, std::vector<S>& list, const char* doc) {
+    if (list.empty()) {
+      *out_ << std::left << std::setw(48) << (prefix_ + name + " = []") << " # " << doc << "\n";
+    }
+    for (size_t i = 0; i < list.size(); ++i) {
+      Group((std::string(name) + "." + std::to_string(i)).c_str(), list[i]);
+    }
   }
 
  private:
