@@ -7,6 +7,7 @@ add_executable(ratsim_bench
   bench_experience_map.cpp
   bench_pipeline.cpp
   bench_visual_odometry.cpp
+  bench_fusion.cpp
 )
 target_link_libraries(ratsim_bench PRIVATE ratsim::ratslam benchmark::benchmark
                                            benchmark::benchmark_main)
