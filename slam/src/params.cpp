@@ -1,6 +1,8 @@
 #include "ratslam/params.h"
 
 #include <cmath>
+#include <iomanip>
+#include <locale>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -40,6 +42,66 @@ std::vector<SensorSpec> Seed002Sensors() {
           {"laser", 181, 0.07, 8.0},
           {"sonar", 8, 0.15, 5.0},
           {"camera", 108, 0.15, 255.0}};
+}
+
+namespace {
+
+// Shortest decimal form that reads back to the same double.
+std::string Exact(double v) {
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::ostringstream s;
+    s.imbue(std::locale::classic());
+    s << std::setprecision(precision) << v;
+    if (std::stod(s.str()) == v) return s.str();
+  }
+  return std::to_string(v);
+}
+
+std::string Trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t") - a + 1);
+}
+
+}  // namespace
+
+std::string FormatSensors(const std::vector<SensorSpec>& sensors) {
+  std::string out;
+  for (const SensorSpec& s : sensors) {
+    if (!out.empty()) out += ',';
+    out += s.name + ':' + std::to_string(s.length) + ':' + Exact(s.sthresh) + ':' + Exact(s.max_reading);
+  }
+  return out;
+}
+
+std::vector<SensorSpec> ParseSensors(const std::string& text) {
+  std::vector<SensorSpec> out;
+  if (Trim(text).empty()) return out;
+  std::stringstream entries(text);
+  std::string entry;
+  while (std::getline(entries, entry, ',')) {
+    entry = Trim(entry);
+    std::vector<std::string> parts;
+    std::stringstream fields(entry);
+    for (std::string f; std::getline(fields, f, ':');) parts.push_back(Trim(f));
+    const std::string which = "sensor " + std::to_string(out.size()) + " '" + entry + "'";
+    if (parts.size() != 4) throw std::invalid_argument(which + " is not name:length:sthresh:max_reading");
+    SensorSpec s;
+    s.name = parts[0];
+    size_t used = 0;
+    try {
+      s.length = std::stoi(parts[1], &used);
+      if (used != parts[1].size()) throw std::invalid_argument("");
+      s.sthresh = std::stod(parts[2], &used);
+      if (used != parts[2].size()) throw std::invalid_argument("");
+      s.max_reading = std::stod(parts[3], &used);
+      if (used != parts[3].size()) throw std::invalid_argument("");
+    } catch (const std::logic_error&) {
+      throw std::invalid_argument(which + ": length, sthresh and max_reading must be numbers");
+    }
+    out.push_back(s);
+  }
+  return out;
 }
 
 std::vector<std::string> PresetNames() { return {"aerial", "road"}; }
@@ -181,8 +243,9 @@ void Validate(const FusionParams& params) {
     const std::string field = "sensors." + std::to_string(i) + ".";
     const std::string which = " (sensor '" + s.name + "')";
     require(!s.name.empty(), field + "name", "must not be empty");
-    require(s.name.find('.') == std::string::npos && s.name.find('=') == std::string::npos,
-            field + "name", "must not contain '.' or '='" + which);
+    require(s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                     "0123456789_-") == std::string::npos,
+            field + "name", "may hold only letters, digits, '_' and '-'" + which);
     require(s.name.find_first_not_of("0123456789") != std::string::npos, field + "name",
             "must not be a number (numbers address sensors by index)" + which);
     require(names.insert(s.name).second, field + "name", "repeats an earlier sensor" + which);

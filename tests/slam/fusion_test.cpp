@@ -548,8 +548,14 @@ TEST(Fusion, OverridesAndJsonReachEveryField) {
   EXPECT_NE(message("fusion.sensors.0.range=3").find("fusion.sensors.0.range is not a known parameter"),
             std::string::npos);
   EXPECT_NE(message("fusion.sensors=[{\"name\":\"x\"}]").find("fusion.sensors.0.length"), std::string::npos);
-  EXPECT_NE(message("fusion.sensors=3").find("fusion.sensors must be an array"), std::string::npos);
+  EXPECT_NE(message("fusion.sensors=3").find("fusion.sensors must be a string"), std::string::npos);
   EXPECT_NE(message("fusion.sensors=[]").find("at least one sensor"), std::string::npos);
+  EXPECT_NE(message("fusion.sensors=").find("at least one sensor"), std::string::npos);
+  EXPECT_NE(message("fusion.sensors=a:1:0.1").find("fusion.sensors sensor 0 'a:1:0.1' is not name:length"),
+            std::string::npos);
+  EXPECT_NE(message("fusion.sensors=a:1:0.1:1,b:x:0.1:1").find("sensor 1 'b:x:0.1:1': length"),
+            std::string::npos);
+  EXPECT_NE(message("fusion.sensors=a b:1:0.1:1").find("may hold only letters"), std::string::npos);
   EXPECT_EQ(ToJson(p), ToJson(before)) << "rejected overrides leave the parameters untouched";
 
   // JSON round trip and the text listing.
@@ -560,12 +566,23 @@ TEST(Fusion, OverridesAndJsonReachEveryField) {
   ApplyJson(nlohmann::json::parse(ToJson(q).dump()), &loaded, "test");
   EXPECT_EQ(ToJson(loaded), ToJson(q));
   EXPECT_EQ(loaded.fusion.sensors[3].sthresh, 0.2);
+  EXPECT_EQ(ToJson(q).at("fusion").at("sensors"),
+            "kinect:108:0.07:4.5,laser:181:0.07:8,sonar:8:0.15:5,camera:108:0.2:255");
   const std::string text = ToText(q);
   EXPECT_NE(text.find("fusion.k1 = 0.95"), std::string::npos) << text;
-  EXPECT_NE(text.find("fusion.sensors.1.name = laser"), std::string::npos) << text;
-  EXPECT_NE(text.find("fusion.sensors.3.sthresh = 0.2"), std::string::npos) << text;
+  EXPECT_NE(text.find("fusion.sensors = kinect:108:0.07:4.5,laser:181"), std::string::npos) << text;
+  // The one-string form: a whole list in one --set, numbers read back exactly.
+  ApplyOverride("fusion.sensors=lidar:360:0.05:30, sonar_ring:16:0.1234567890123:5.5", &q);
+  ASSERT_EQ(q.fusion.sensors.size(), 2u);
+  EXPECT_EQ(q.fusion.sensors[1].name, "sonar_ring");
+  EXPECT_EQ(q.fusion.sensors[1].sthresh, 0.1234567890123);
+  EXPECT_EQ(ParseSensors(FormatSensors(q.fusion.sensors))[1].sthresh, 0.1234567890123);
+  q.fusion.sensors[0].max_reading = 1.0 / 3.0;
+  EXPECT_EQ(ParseSensors(FormatSensors(q.fusion.sensors))[0].max_reading, 1.0 / 3.0);
+  q.fusion.enabled = false;
   q.fusion.sensors.clear();
-  EXPECT_NE(ToText(q).find("fusion.sensors = []"), std::string::npos);
+  EXPECT_NE(ToText(q).find("fusion.sensors =  "), std::string::npos);
+  EXPECT_TRUE(ParseSensors(" ").empty());
 }
 
 TEST(Fusion, SaveLoadContinuesBitIdentically) {

@@ -137,7 +137,7 @@ struct ExperienceMapParams {
 // of readings. Readings are divided by max_reading and clamped to [0, 1] before matching, so a
 // camera pixel (max 255) and a laser range (max 8 m) become comparable.
 struct SensorSpec {
-  std::string name;          // key of the reading in FrameInput::sensors; no '.', not a number
+  std::string name;          // key of its readings in FrameInput::sensors: letters, digits, _ -
   int length = 0;            // values per reading
   double sthresh = 0.1;      // per-element mean absolute difference below which a match is familiar
   double max_reading = 1;    // largest possible reading, in the sensor's units
@@ -150,6 +150,13 @@ struct SensorSpec {
     v("max_reading", max_reading, "readings are divided by this");
   }
 };
+
+// The sensor list as one value, "name:length:sthresh:max_reading" entries joined by ',': the form
+// JSON, scenario files, --set and printouts carry, so every consumer of the parameters can pass
+// it on as a plain string. Numbers are written so that they read back exactly.
+std::string FormatSensors(const std::vector<SensorSpec>& sensors);
+// Throws std::invalid_argument naming the malformed entry.
+std::vector<SensorSpec> ParseSensors(const std::string& text);
 
 // The robot of seed 002 as the simulator's lab robot carries it: Kinect depth 12x9 (0.5-4.5 m),
 // SICK-like laser (181 beams, 8 m), 8 front sonars (5 m), Kinect RGB 12x9 grey; Table 1 sthresh.

@@ -24,16 +24,10 @@ class ToJsonVisitor {
     ToJsonVisitor sub(&(*out_)[name]);
     s.Visit(sub);
   }
-  template <class S>
-  void List(const char* name, std::vector<S>& list, const char*) {
-    json array = json::array();
-    for (S& s : list) {
-      json item = json::object();
-      ToJsonVisitor sub(&item);
-      s.Visit(sub);
-      array.push_back(std::move(item));
-    }
-    (*out_)[name] = std::move(array);
+  // One string, not an array: whoever passes the parameters on (scenario files) needs to know
+  // only objects and scalars.
+  void List(const char* name, std::vector<SensorSpec>& list, const char*) {
+    (*out_)[name] = FormatSensors(list);
   }
 
  private:
@@ -81,16 +75,22 @@ class FromJsonVisitor {
     s.Visit(sub);
     sub.RejectUnknown();
   }
-  // An array replaces the whole list, each element starting from the element type's defaults. An
-  // object changes elements in place, addressed by index or by their "name" field, which is what
-  // "--set fusion.sensors.laser.sthresh=0.1" produces.
+  // A string (FormatSensors) or an array of objects replaces the whole list, each array element
+  // starting from the element type's defaults. An object changes elements in place, addressed by
+  // index or by their "name" field, which is what "--set fusion.sensors.laser.sthresh=0.1" makes.
   template <class S>
   void List(const char* name, std::vector<S>& list, const char*) {
     known_.insert(name);
     auto it = in_.find(name);
     if (it == in_.end()) return;
     const std::string field = path_ + name;
-    if (it->is_array()) {
+    if (it->is_string()) {
+      try {
+        list = ParseSensors(it->template get<std::string>());
+      } catch (const std::invalid_argument& e) {
+        Fail(field, e.what());
+      }
+    } else if (it->is_array()) {
       std::vector<S> fresh;
       for (size_t i = 0; i < it->size(); ++i) {
         const json& item = (*it)[i];
@@ -117,7 +117,8 @@ class FromJsonVisitor {
         sub.RejectUnknown();
       }
     } else {
-      Fail(field, "must be an array of objects, or an object keyed by index or name");
+      Fail(field, "must be a string name:length:sthresh:max_reading,..., an array of objects, or an "
+                  "object keyed by index or name");
     }
   }
   void RejectUnknown() const {
@@ -169,14 +170,9 @@ class TextVisitor {
     s.Visit(*this);
     prefix_ = saved;
   }
-  template <class S>
-  void List(const char* name, std::vector<S>& list, const char* doc) {
-    if (list.empty()) {
-      *out_ << std::left << std::setw(48) << (prefix_ + name + " = []") << " # " << doc << "\n";
-    }
-    for (size_t i = 0; i < list.size(); ++i) {
-      Group((std::string(name) + "." + std::to_string(i)).c_str(), list[i]);
-    }
+  void List(const char* name, std::vector<SensorSpec>& list, const char* doc) {
+    *out_ << std::left << std::setw(48) << (prefix_ + name + " = " + FormatSensors(list)) << " # "
+          << doc << " (name:length:sthresh:max_reading,...)\n";
   }
 
  private:
