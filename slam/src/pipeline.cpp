@@ -202,6 +202,14 @@ Pipeline Pipeline::Load(std::istream& in) {
       if (id < 0 || id >= p.map_.size()) throw std::runtime_error("map state corrupt: experience id");
     }
   }
+  for (int i = 0; i < p.fusion_.sensor_count(); ++i) {
+    for (int t = 0; t < p.fusion_.templates(i); ++t) {
+      const int id = p.fusion_.template_experience(i, t);
+      if (id < -1 || id >= p.map_.size()) {
+        throw std::runtime_error("map state corrupt: fusion template experience id");
+      }
+    }
+  }
   return p;
 }
 
