@@ -13,6 +13,7 @@ packages=(
   libmujoco-dev libosmesa6-dev libqhull-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libyaml-cpp-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
+  parallel  # GNU parallel: runs the job lists of `ratsim sweep --emit gnu-parallel`
 )
 
 missing=()

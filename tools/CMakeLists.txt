@@ -2,10 +2,12 @@
 # can drive them without a process.
 add_library(ratsim_cli
   cli/dataset_export.cpp
+  cli/export.cpp
   cli/dataset_import.cpp
   cli/map_plot.cpp
   cli/plots.cpp
   cli/progress.cpp
+  cli/record.cpp
   cli/report.cpp
   cli/render.cpp
   cli/replay.cpp
@@ -13,6 +15,7 @@ add_library(ratsim_cli
   cli/run_folder.cpp
   cli/run_recorder.cpp
   cli/sequence.cpp
+  cli/sweep.cpp
 )
 target_include_directories(ratsim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ratsim_cli PUBLIC ratslam ratslam_io ratsim::sim ratsim::worlds ratsim::scenarios opencv_imgcodecs opencv_videoio

@@ -8,6 +8,9 @@
 #include <iostream>
 
 #include "cli/errors.h"
+#include "cli/export.h"
+#include "cli/record.h"
+#include "cli/sweep.h"
 #include "cli/render.h"
 #include "cli/report.h"
 #include "cli/run.h"
@@ -27,6 +30,15 @@ std::string JoinArgs(int argc, char** argv) {
   std::string s = "ratsim";
   for (int i = 1; i < argc; ++i) s += std::string(" ") + argv[i];
   return s;
+}
+
+// The figures and report.html of a finished run; a failure there does not lose the run.
+void Report(const ratsim::RunFolder& folder) {
+  try {
+    ratsim::WriteRunReport(folder.dir());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ratsim: warning: no report.html: %s\n", e.what());
+  }
 }
 
 }  // namespace
@@ -89,6 +101,8 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand(
       "run", "Simulate a scenario and run RatSLAM on it live (default: the built-in park flight)");
   run->add_option("scenario", run_scenario, "scenario file (YAML, see docs/scenarios.md)");
+  std::string run_replay;
+  run->add_option("--replay", run_replay, "run slam on a recording folder (ratsim record) instead of simulating");
   run->add_option("--world", rno.world, "without a scenario file: the defaults of park, suburb, lab or campus");
   run->add_option("--out", run_out, "run folder to write (replaced if it holds an earlier run)")
       ->required();
@@ -102,6 +116,53 @@ int main(int argc, char** argv) {
   run->add_option("--max-frames", rno.max_frames, "stop after N simulated frames")->default_val(-1);
   run->add_flag("--check", run_check, "exit 1 when a bound of the scenario fails");
   run->add_flag("--quiet", rno.quiet, "no progress bar");
+
+  // record
+  ratsim::RecordOptions rco;
+  std::string record_out, record_scenario;
+  uint64_t record_seed = 0;
+  double record_duration = 0;
+  auto* record = app.add_subcommand(
+      "record", "Simulate a scenario and store its whole sensor stream for `run --replay` and `export`");
+  record->add_option("scenario", record_scenario, "scenario file (default: the built-in park flight)");
+  record->add_option("--world", rco.world, "without a scenario file: the defaults of park, suburb, lab or campus");
+  record->add_option("--out", record_out, "recording folder to write (replaced if it holds an earlier one)")
+      ->required();
+  auto* record_seed_opt = record->add_option("--seed", record_seed, "random_seed of the scenario");
+  auto* record_duration_opt = record->add_option("--duration", record_duration, "simulated seconds once under way");
+  record->add_flag("--quiet", rco.quiet, "no progress bar");
+
+  // sweep
+  ratsim::SweepOptions swo;
+  std::string sweep_out, sweep_scenario, sweep_recording, sweep_merge;
+  std::vector<std::string> sweep_params;
+  auto* sweep = app.add_subcommand(
+      "sweep", "Run a grid of slam parameters over one recording of a scenario, with the seeds' figures");
+  sweep->add_option("scenario", sweep_scenario, "scenario file (default: the built-in park flight)");
+  sweep->add_option("--out", sweep_out, "sweep folder to write");
+  sweep->add_option("--param", sweep_params,
+                    "swept parameter: group.field=start:stop:step or group.field=a,b,c (repeatable; the "
+                    "first is the curve's x, the others make groups)");
+  sweep->add_option("--set", swo.fixed_overrides, "fixed parameter for every trial: group.field=value");
+  sweep->add_option("--recording", sweep_recording, "reuse a recording folder instead of recording");
+  sweep->add_option("--jobs", swo.jobs, "local trials at once (default: one per core)")->default_val(0);
+  sweep->add_option("--emit", swo.emit, "write job lists instead of running: gnu-parallel or slurm");
+  sweep->add_option("--merge", sweep_merge, "merge the trial folders of a sweep folder (after --emit)");
+  sweep->add_option("--min-precision", swo.min_precision, "precision floor for 'best recall'")
+      ->default_val(0.99)->check(CLI::Range(0.0, 1.0));
+  sweep->add_flag("--quiet", swo.quiet, "no progress bar");
+
+  // export
+  ratsim::ExportCommandOptions exo;
+  std::string export_source, export_out;
+  auto* exp = app.add_subcommand(
+      "export", "Write a dataset (TUM RGB-D, EuRoC, KITTI odometry, folders) from a recording or a scenario");
+  exp->add_option("source", export_source,
+                  "recording folder (ratsim record) or scenario file (simulated live); default: the built-in park flight");
+  exp->add_option("--format", exo.format, "tum, euroc, kitti or folder")->default_val("tum");
+  exp->add_option("--out", export_out, "dataset folder to write (replaced if it holds an earlier export)")->required();
+  exp->add_option("--camera", exo.cameras, "camera(s) to export, the first the primary (default: the format's choice)");
+  exp->add_flag("--quiet", exo.quiet, "no progress bar");
 
   // render
   ratsim::RenderOptions rdo;
@@ -166,20 +227,57 @@ int main(int argc, char** argv) {
         ro.input = input;
       }
       const auto summary = ratsim::RunReplay(ro, folder);
+      Report(folder);
       folder.Commit();
       std::cout << summary["text"].get<std::string>() << "run folder: " << out << "\n";
     } else if (*run) {
       rno.command_line = JoinArgs(argc, argv);
       rno.scenario = run_scenario;
+      rno.replay = run_replay;
       if (*seed_opt) rno.seed = run_seed;
       if (*duration_opt) rno.duration_s = run_duration;
       rno.stop = &g_stop;
       std::signal(SIGINT, OnInterrupt);  // Ctrl-C: finish the frame, write what was done
       ratsim::RunFolder folder(run_out);
       const auto summary = ratsim::RunLive(rno, folder);
+      Report(folder);
       folder.Commit();
       std::cout << summary["text"].get<std::string>() << "run folder: " << run_out << "\n";
       if (run_check && !summary["bounds_pass"].get<bool>()) return 1;
+    } else if (*record) {
+      rco.command_line = JoinArgs(argc, argv);
+      rco.scenario = record_scenario;
+      if (*record_seed_opt) rco.seed = record_seed;
+      if (*record_duration_opt) rco.duration_s = record_duration;
+      rco.stop = &g_stop;
+      std::signal(SIGINT, OnInterrupt);
+      ratsim::RunFolder folder(record_out);
+      const auto r = ratsim::RecordScenario(rco, folder);
+      folder.Commit();
+      std::cout << r["text"].get<std::string>() << "recording: " << record_out << "\n";
+    } else if (*sweep) {
+      if (!sweep_merge.empty()) {
+        const auto r = ratsim::MergeSweep(sweep_merge, swo.min_precision);
+        std::cout << r["text"].get<std::string>() << "sweep folder: " << sweep_merge << "\n";
+        return 0;
+      }
+      if (sweep_out.empty()) throw ratsim::InputError("--out is required (or --merge DIR)");
+      swo.command_line = JoinArgs(argc, argv);
+      swo.scenario = sweep_scenario;
+      swo.recording = sweep_recording;
+      for (const auto& p : sweep_params) swo.params.push_back(ratsim::ParseSweepParam(p));
+      swo.stop = &g_stop;
+      std::signal(SIGINT, OnInterrupt);
+      const auto r = ratsim::RunSweep(swo, sweep_out);
+      std::cout << r["text"].get<std::string>() << "sweep folder: " << sweep_out << "\n";
+    } else if (*exp) {
+      exo.command_line = JoinArgs(argc, argv);
+      exo.source = export_source;
+      exo.out = export_out;
+      exo.stop = &g_stop;
+      std::signal(SIGINT, OnInterrupt);
+      const auto r = ratsim::RunExport(exo);
+      std::cout << r["text"].get<std::string>() << "dataset: " << export_out << "\n";
     } else if (*render) {
       ratsim::RunFolder folder(render_out);
       const auto r = ratsim::RunRender(rdo, folder);

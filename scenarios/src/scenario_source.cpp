@@ -3,19 +3,6 @@
 #include <cmath>
 
 namespace ratsim::scenarios {
-namespace {
-
-const char* VehicleName(sim::VehicleKind k) {
-  switch (k) {
-    case sim::VehicleKind::kQuadrotor: return "quadrotor";
-    case sim::VehicleKind::kDiffDrive: return "diff_drive";
-    case sim::VehicleKind::kCar: return "car";
-  }
-  return "?";
-}
-
-}  // namespace
-
 SimulatedSource::SimulatedSource(const Scenario& scenario, const std::filesystem::path& asset_dir)
     : scenario_(scenario) {
   simulation_ = std::make_unique<sim::Simulation>(SimulationOf(scenario, asset_dir));
@@ -30,21 +17,9 @@ SimulatedSource::SimulatedSource(const Scenario& scenario, const std::filesystem
   if (scenario.laps > 0 && speed > 0) seconds = std::min(seconds, end_distance_m_ / speed);
   expected_ = std::isfinite(seconds) ? static_cast<std::int64_t>(seconds * rate) : 0;
 
+  info_ = simulation_->stream_info();
   info_.world = scenario.world;
-  info_.vehicle = VehicleName(scenario.simulation.vehicle);
-  info_.seed = scenario.random_seed;
-  info_.frame_rate_hz = rate;
-  info_.imu_rate_hz = scenario.simulation.imu_rate_hz;
-  info_.provenance = "scenario " + scenario.name;
-  for (const auto& c : scenario.simulation.cameras) {
-    sim::CameraInfo ci;
-    ci.name = c.name;
-    ci.width_px = c.width_px;
-    ci.height_px = c.height_px;
-    ci.depth = c.depth;
-    ci.radio_link = c.radio_link;
-    info_.cameras.push_back(ci);
-  }
+  info_.provenance = "scenario " + scenario.name + (scenario.source.empty() ? "" : " (" + scenario.source.string() + ")");
 }
 
 double SimulatedSource::under_way_s() const { return simulation_->time_s() - scenario_.settle_s; }

@@ -31,3 +31,9 @@ add_test(NAME determinism.lab_noise_frames
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/determinism -DTWICE=1
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_scenario.cmake)
 set_tests_properties(determinism.lab_noise_frames PROPERTIES LABELS "scenario;determinism" TIMEOUT 1200)
+add_test(NAME scenario.expectation_sweep_aerial_park_short
+         COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
+                 -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/ci/aerial_park_short.yaml
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/expectation_sweep -DFLOOR=0.95
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_expectation.cmake)
+set_tests_properties(scenario.expectation_sweep_aerial_park_short PROPERTIES LABELS scenario TIMEOUT 1800)

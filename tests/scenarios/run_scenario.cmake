@@ -3,7 +3,7 @@
 # - `ratsim run --check` exits non-zero when a bound of the scenario fails (or on any error);
 # - the experience-map trajectory holds no NaN or infinity;
 # - TWICE: a second run of the same scenario and seed gives identical bytes in every output
-#   except timing.json (wall-clock times).
+#   except timing.json (wall-clock times) and report.html, which shows them.
 function(run_once out)
   execute_process(COMMAND ${RATSIM} run ${SCENARIO} --check --quiet --out ${out}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
@@ -28,7 +28,9 @@ if(TWICE)
   file(GLOB_RECURSE files RELATIVE ${OUT} ${OUT}/*)
   list(LENGTH files n)
   foreach(f ${files})
-    if(f STREQUAL "timing.json")
+    # timing.json holds wall-clock times; report.html shows them (its figures are compared as
+    # the files in plots/).
+    if(f STREQUAL "timing.json" OR f STREQUAL "report.html")
       continue()
     endif()
     file(SHA256 ${OUT}/${f} a)

@@ -10,6 +10,7 @@
 #include "cli/run_recorder.h"
 #include "ratslam/io/params_json.h"
 #include "ratsim/scenarios/scenario_source.h"
+#include "ratsim/sim/frame_log.h"
 
 namespace ratsim {
 namespace {
@@ -25,11 +26,43 @@ auto AsInput(F&& f) -> decltype(f()) {
   }
 }
 
-// One stream fed into the pipeline: the scenario itself, or the one it runs `after`.
+// One stream fed into the pipeline: the scenario itself, or the one it runs `after`; simulated
+// live, or read from a recording.
 struct Phase {
   scenarios::Scenario scenario;
   bool scored = true;
+  std::filesystem::path log;  // "": simulate
 };
+
+// A recording's frames as a source, its errors as bad input.
+class LogSource : public sim::FrameSource {
+ public:
+  explicit LogSource(const std::filesystem::path& log) {
+    try {
+      reader_ = std::make_unique<sim::FrameLogReader>(log);
+    } catch (const sim::SimError& e) {
+      throw InputError(e.what());
+    }
+  }
+  const sim::StreamInfo& info() const override { return reader_->info(); }
+  std::optional<sim::SensorFrame> Next() override {
+    try {
+      return reader_->Next();
+    } catch (const sim::SimError& e) {
+      throw InputError(e.what());
+    }
+  }
+
+ private:
+  std::unique_ptr<sim::FrameLogReader> reader_;
+};
+
+scenarios::Scenario LoadRecorded(const std::filesystem::path& yaml) {
+  if (!std::filesystem::exists(yaml)) {
+    throw InputError(yaml.parent_path().string() + ": not a recording folder (no " + yaml.filename().string() + ")");
+  }
+  return AsInput([&] { return scenarios::LoadScenario(yaml); });
+}
 
 size_t CameraIndex(const scenarios::Scenario& s, const std::string& name) {
   if (name.empty()) return 0;
@@ -43,7 +76,11 @@ size_t CameraIndex(const scenarios::Scenario& s, const std::string& name) {
 
 scenarios::Scenario ResolveScenario(const RunOptions& o) {
   scenarios::Scenario s;
-  if (!o.scenario.empty()) {
+  if (!o.replay.empty()) {
+    if (!o.scenario.empty() || !o.world.empty()) throw InputError("--replay: give no scenario file or --world");
+    if (o.seed || o.duration_s) throw InputError("--replay: a recording's frames are fixed (no --seed or --duration)");
+    s = LoadRecorded(o.replay / "scenario.yaml");
+  } else if (!o.scenario.empty()) {
     if (!o.world.empty()) throw InputError("give a scenario file or --world, not both");
     s = AsInput([&] { return scenarios::LoadScenario(o.scenario); });
   } else if (!o.world.empty()) {
@@ -79,14 +116,21 @@ scenarios::Scenario ResolveScenario(const RunOptions& o) {
 json RunLive(const RunOptions& o, const RunFolder& folder) {
   const scenarios::Scenario s = ResolveScenario(o);
   std::vector<Phase> phases;
-  if (!s.after.empty()) {
+  if (!o.replay.empty()) {
+    if (std::filesystem::exists(o.replay / "after.rlog")) {
+      phases.push_back({LoadRecorded(o.replay / "after.yaml"), false, o.replay / "after.rlog"});
+    }
+    phases.push_back({s, true, o.replay / "frames.rlog"});
+  } else if (!s.after.empty()) {
     scenarios::Scenario prior = AsInput([&] { return scenarios::LoadScenario(s.after); });
     if (!prior.after.empty()) {
       throw InputError(s.after.string() + ": after: a scenario run first cannot itself have 'after'");
     }
-    phases.push_back({prior, false});
+    phases.push_back({prior, false, {}});
+    phases.push_back({s, true, {}});
+  } else {
+    phases.push_back({s, true, {}});
   }
-  phases.push_back({s, true});
   WriteTextFile(folder / "scenario.yaml", scenarios::EffectiveYaml(s));
 
   ratslam::Pipeline pipeline(s.slam.params);
@@ -103,10 +147,19 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
   for (size_t p = 0; p < phases.size() && !interrupted; ++p) {
     const scenarios::Scenario& ps = phases[p].scenario;
     const size_t cam = CameraIndex(ps, s.slam.camera.empty() ? "" : s.slam.camera);
-    scenarios::SimulatedSource source = AsInput([&] {
-      return scenarios::SimulatedSource(ps, folder / "world" / ps.name);
-    });
-    const int64_t expected = source.expected_frames();
+    std::unique_ptr<sim::FrameSource> source_ptr;
+    int64_t expected = 0;
+    if (phases[p].log.empty()) {
+      auto live = AsInput([&] {
+        return std::make_unique<scenarios::SimulatedSource>(ps, folder / "world" / ps.name);
+      });
+      expected = live->expected_frames();
+      source_ptr = std::move(live);
+    } else {
+      source_ptr = std::make_unique<LogSource>(phases[p].log);
+    }
+    sim::FrameSource& source = *source_ptr;
+    double first_s = -1, last_s = 0;
     Progress progress(fmt::format("run {}{}", ps.name, phases[p].scored ? "" : " (learning first)"),
                       o.max_frames >= 0 ? std::min<int64_t>(o.max_frames, expected) : expected, o.quiet);
     ratslam::Odometry pending;  // odometry of frames that never arrived, carried to the next one
@@ -120,6 +173,8 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
       std::optional<sim::SensorFrame> next = source.Next();
       if (!next) break;
       const sim::SensorFrame& f = *next;
+      if (first_s < 0) first_s = f.time_s;
+      last_s = f.time_s;
       ++simulated;
       ++phase_frames;
       progress.Update(phase_frames);
@@ -150,8 +205,8 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
     }
     progress.Finish();
     phase_info.push_back({{"scenario", ps.name}, {"scored", phases[p].scored}, {"frames", phase_frames},
-                          {"simulated_s", source.under_way_s()}, {"laps_started", max_lap + 1}});
-    simulated_s += source.under_way_s();
+                          {"frames_s", last_s - std::max(0.0, first_s)}, {"laps_started", max_lap + 1}});
+    simulated_s += last_s - std::max(0.0, first_s);
     pass_offset += max_lap + 1;
   }
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -160,6 +215,7 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
   json summary;
   summary["scenario"] = s.name;
   summary["scenario_file"] = s.source.string();
+  summary["source"] = o.replay.empty() ? "simulation" : "recording " + o.replay.string();
   summary["world"] = s.world;
   summary["world_variant"] = s.world_variant;
   summary["world_seed"] = s.world_seed;

@@ -20,6 +20,7 @@ namespace ratsim {
 
 struct RunOptions {
   std::filesystem::path scenario;  // "": the built-in default (or --world's defaults)
+  std::filesystem::path replay;    // a recording folder (`ratsim record`) instead of simulating
   std::string world;               // without a scenario file: that world's defaults
   std::optional<std::uint64_t> seed;   // overrides random_seed
   std::optional<double> duration_s;    // overrides run.duration_s (and clears run.laps)

@@ -1,0 +1,110 @@
+#include "cli/export.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "cli/dataset_export.h"
+#include "cli/errors.h"
+#include "cli/progress.h"
+#include "cli/run.h"
+#include "ratsim/scenarios/scenario_source.h"
+#include "ratsim/sim/frame_log.h"
+
+namespace ratsim {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A scratch folder for the generated world's textures, removed afterwards.
+class ScratchAssets {
+ public:
+  explicit ScratchAssets(const fs::path& out)
+      : dir_(fs::absolute(out).parent_path() / ("." + out.filename().string() + ".world-" + std::to_string(::getpid()))) {}
+  ~ScratchAssets() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  const fs::path& dir() const { return dir_; }
+
+ private:
+  fs::path dir_;
+};
+
+}  // namespace
+
+json RunExport(const ExportCommandOptions& o) {
+  ExportOptions e;
+  e.format = ParseDatasetFormat(o.format);
+  e.out = o.out;
+  e.cameras = o.cameras;
+  e.command_line = o.command_line;
+  e.stop = o.stop;
+
+  std::unique_ptr<sim::FrameSource> source;
+  std::unique_ptr<ScratchAssets> assets;
+  int64_t expected = 0;
+  std::string what;
+  if (!o.source.empty() && fs::is_directory(o.source)) {
+    const fs::path log = o.source / "frames.rlog";
+    if (!fs::exists(log)) throw InputError(o.source.string() + ": not a recording folder (no frames.rlog)");
+    try {
+      source = std::make_unique<sim::FrameLogReader>(log);
+    } catch (const sim::SimError& err) {
+      throw InputError(err.what());
+    }
+    // The IMU noise the recording was made with, for the formats that state it.
+    RunOptions ro;
+    ro.replay = o.source;
+    e.imu_noise = ResolveScenario(ro).simulation.imu_noise;
+    what = "recording " + o.source.string();
+  } else {
+    RunOptions ro;
+    ro.scenario = o.source;
+    const scenarios::Scenario s = ResolveScenario(ro);
+    if (!s.after.empty()) {
+      std::fprintf(stderr, "ratsim export: note: exporting %s only, not the scenario it runs after\n",
+                   s.name.c_str());
+    }
+    assets = std::make_unique<ScratchAssets>(o.out);
+    try {
+      auto live = std::make_unique<scenarios::SimulatedSource>(s, assets->dir());
+      expected = live->expected_frames();
+      source = std::move(live);
+    } catch (const scenarios::ScenarioError& err) {
+      throw InputError(err.what());
+    }
+    e.imu_noise = s.simulation.imu_noise;
+    what = "scenario " + s.name;
+  }
+  Progress progress("export " + o.format, expected, o.quiet);
+  e.on_frame = [&](int64_t n) { progress.Update(n); };
+  const auto start = std::chrono::steady_clock::now();
+  ExportResult r;
+  try {
+    r = ExportDataset(*source, e);
+  } catch (const sim::SimError& err) {
+    throw InputError(err.what());
+  }
+  progress.Finish();
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  json out;
+  out["frames"] = r.frames;
+  out["imu_samples"] = r.imu_samples;
+  out["interrupted"] = r.interrupted;
+  std::string images;
+  for (const auto& [cam, n] : r.images) {
+    images += fmt::format("{}{} {} images ({} dropped)", images.empty() ? "" : ", ", cam, n, r.dropped[cam]);
+  }
+  out["text"] = fmt::format("{}{} as {}: {} frames, {}; {:.1f} frames/s\n", r.interrupted ? "interrupted: " : "",
+                            what, DatasetFormatName(e.format), r.frames, images,
+                            elapsed > 0 ? double(r.frames) / elapsed : 0.0);
+  return out;
+}
+
+}  // namespace ratsim
