@@ -319,7 +319,7 @@ json MergeSweep(const fs::path& out, double min_precision) {
   summary["groups"] = by_group;
   summary["text"] = text;
   WriteTextFile(out / "sweep.json", summary.dump(2) + "\n");
-  plots::WriteSweepPlots(out / "trials.csv", out / "plots");
+  if (!groups.empty()) plots::WriteSweepPlots(out / "trials.csv", out / "plots");
   return summary;
 }
 

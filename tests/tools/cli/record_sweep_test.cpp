@@ -1,0 +1,142 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "cli/errors.h"
+#include "cli/export.h"
+#include "cli/record.h"
+#include "cli/run.h"
+#include "cli/sweep.h"
+#include "test_util.h"
+
+namespace ratsim {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ReadFile;
+using testing::ScratchDir;
+
+// A two-second lab scenario with lights going out for half a second: every sensor, an event.
+fs::path WriteScenario(const fs::path& dir) {
+  const fs::path f = dir / "lab_tiny.yaml";
+  std::ofstream(f) << "world: {name: lab}\n"
+                      "run: {duration_s: 2}\n"
+                      "slam: {odometry: wheel}\n"
+                      "events:\n  - {kind: lights_off, start: 1.5, end: 2.0}\n";
+  return f;
+}
+
+TEST(Record, ReplayGivesTheLiveRunsResultsByteForByte) {
+  ScratchDir d;
+  const fs::path scenario = WriteScenario(d.path());
+  {
+    RecordOptions ro;
+    ro.scenario = scenario;
+    ro.quiet = true;
+    RunFolder folder(d / "rec");
+    const auto r = RecordScenario(ro, folder);
+    folder.Commit();
+    EXPECT_EQ(r["frames"].get<int>(), 20);  // 2 s at 10 Hz
+  }
+  EXPECT_TRUE(fs::exists(d / "rec" / "frames.rlog"));
+  EXPECT_TRUE(fs::exists(d / "rec" / "scenario.yaml"));
+  auto run = [&](RunOptions o, const std::string& name) {
+    o.quiet = true;
+    RunFolder folder(d / name);
+    RunLive(o, folder);
+    folder.Commit();
+  };
+  RunOptions live;
+  live.scenario = scenario;
+  run(live, "live");
+  RunOptions replay;
+  replay.replay = d / "rec";
+  run(replay, "replay");
+  for (const char* f : {"frames.csv", "trajectory.txt", "groundtruth.txt", "experience_map.json",
+                        "map_state.bin", "metrics.json", "frame_classes.csv", "scenario.yaml"}) {
+    EXPECT_EQ(ReadFile(d / "live" / f), ReadFile(d / "replay" / f)) << f;
+  }
+  // Frames that cannot change in a replay are refused.
+  replay.seed = 3;
+  EXPECT_THROW(run(replay, "bad"), InputError);
+  RunOptions missing;
+  missing.replay = d / "nothing";
+  EXPECT_THROW(run(missing, "bad2"), InputError);
+}
+
+TEST(Sweep, ParsesRangesAndListsIntoACartesianGrid) {
+  const SweepParam td = ParseSweepParam("templates.default_threshold=0.02:0.05:0.01");
+  EXPECT_EQ(td.field, "templates.default_threshold");
+  EXPECT_EQ(td.values, (std::vector<std::string>{"0.02", "0.03", "0.04", "0.05"}));
+  const SweepParam ex = ParseSweepParam("templates.expectation=true,false");
+  EXPECT_EQ(ex.values, (std::vector<std::string>{"true", "false"}));
+  const auto trials = SweepTrials({td, ex});
+  ASSERT_EQ(trials.size(), 8u);
+  EXPECT_EQ(trials[0].name, "000");
+  EXPECT_EQ(trials[1].overrides[0], "templates.default_threshold=0.03");  // first varies fastest
+  EXPECT_EQ(trials[4].group, "templates.expectation=false");
+  EXPECT_EQ(trials[4].x, "0.02");
+  for (const char* bad : {"templates.default_threshold", "=1", "a=1:2", "a=2:1:0.1", "a=0:1:0", "a=x:1:0.1", "a=1,,2"}) {
+    EXPECT_THROW(ParseSweepParam(bad), InputError) << bad;
+  }
+}
+
+TEST(Sweep, LocalTrialsAndEmittedJobsMergeToTheSameTable) {
+  ScratchDir d;
+  const fs::path scenario = WriteScenario(d.path());
+  SweepOptions o;
+  o.scenario = scenario;
+  o.params = {ParseSweepParam("templates.default_threshold=0.03,0.06")};
+  o.jobs = 2;
+  o.quiet = true;
+  const auto local = RunSweep(o, d / "local");
+  EXPECT_EQ(local["trials"].get<int>(), 2);
+  EXPECT_EQ(local["missing"].get<int>(), 0);
+  for (const char* f : {"trials.csv", "sweep.json", "plan.json", "jobs.txt", "plots/sweep_precision_recall.png"}) {
+    EXPECT_TRUE(fs::exists(d / "local" / f)) << f;
+  }
+  // Emitting writes the job list (one line per trial) and runs nothing; merging before the jobs
+  // ran reports them missing.
+  o.recording = d / "local" / "recording";
+  o.emit = "slurm";
+  RunSweep(o, d / "emitted");
+  const std::string jobs = ReadFile(d / "emitted" / "jobs.txt");
+  EXPECT_EQ(std::count(jobs.begin(), jobs.end(), '\n'), 2);
+  EXPECT_NE(ReadFile(d / "emitted" / "sweep.slurm").find("#SBATCH --array=0-1"), std::string::npos);
+  EXPECT_EQ(MergeSweep(d / "emitted", 0.99)["missing"].get<int>(), 2);
+  // A folder that is not a sweep's is never overwritten.
+  fs::create_directories(d / "data");
+  std::ofstream(d / "data" / "keep.txt") << "x";
+  EXPECT_THROW(RunSweep(o, d / "data"), InputError);
+  EXPECT_TRUE(fs::exists(d / "data" / "keep.txt"));
+}
+
+TEST(Export, WritesADatasetFromARecordingAndNamesBadSources) {
+  ScratchDir d;
+  const fs::path scenario = WriteScenario(d.path());
+  {
+    RecordOptions ro;
+    ro.scenario = scenario;
+    ro.quiet = true;
+    RunFolder folder(d / "rec");
+    RecordScenario(ro, folder);
+    folder.Commit();
+  }
+  ExportCommandOptions e;
+  e.source = d / "rec";
+  e.format = "euroc";
+  e.out = d / "euroc";
+  e.quiet = true;
+  const auto r = RunExport(e);
+  EXPECT_EQ(r["frames"].get<int>(), 20);
+  EXPECT_TRUE(fs::exists(d / "euroc" / "mav0" / "cam0" / "data.csv"));
+  EXPECT_TRUE(fs::exists(d / "euroc" / "mav0" / "state_groundtruth_estimate0" / "data.csv"));
+  e.format = "betamax";
+  EXPECT_THROW(RunExport(e), InputError);
+  e.format = "tum";
+  e.source = d / "euroc";  // a folder, but not a recording
+  EXPECT_THROW(RunExport(e), InputError);
+}
+
+}  // namespace
+}  // namespace ratsim
