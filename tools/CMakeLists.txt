@@ -1,9 +1,11 @@
 # ratsim_cli: the command line's jobs (replay, inputs, run folders, plots) as a library, so tests
 # can drive them without a process.
 add_library(ratsim_cli
+  cli/batch.cpp
   cli/dataset_export.cpp
   cli/export.cpp
   cli/dataset_import.cpp
+  cli/jobs.cpp
   cli/map_plot.cpp
   cli/plots.cpp
   cli/progress.cpp
@@ -19,7 +21,7 @@ add_library(ratsim_cli
 )
 target_include_directories(ratsim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ratsim_cli PUBLIC ratslam ratslam_io ratsim::sim ratsim::worlds ratsim::scenarios opencv_imgcodecs opencv_videoio
-                                        fmt::fmt nlohmann_json::nlohmann_json)
+                                        fmt::fmt nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 ratsim_target_options(ratsim_cli)
 
 add_subdirectory(sample)

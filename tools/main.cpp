@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cli/batch.h"
 #include "cli/errors.h"
 #include "cli/export.h"
 #include "cli/record.h"
@@ -164,6 +165,17 @@ int main(int argc, char** argv) {
   exp->add_option("--camera", exo.cameras, "camera(s) to export, the first the primary (default: the format's choice)");
   exp->add_flag("--quiet", exo.quiet, "no progress bar");
 
+  // batch
+  ratsim::BatchOptions bao;
+  std::string batch_manifest, batch_out;
+  auto* batch = app.add_subcommand(
+      "batch", "Generate many datasets from a manifest of scenarios x seeds x variants (see docs/datasets.md)");
+  batch->add_option("manifest", batch_manifest, "manifest file (YAML)")->required();
+  batch->add_option("--out", batch_out, "batch folder to write")->required();
+  batch->add_option("--jobs", bao.jobs, "local exports at once (default: one per core)")->default_val(0);
+  batch->add_option("--emit", bao.emit, "write job lists instead of running: gnu-parallel or slurm");
+  batch->add_flag("--quiet", bao.quiet, "no progress bar");
+
   // render
   ratsim::RenderOptions rdo;
   std::string render_out;
@@ -278,6 +290,12 @@ int main(int argc, char** argv) {
       std::signal(SIGINT, OnInterrupt);
       const auto r = ratsim::RunExport(exo);
       std::cout << r["text"].get<std::string>() << "dataset: " << export_out << "\n";
+    } else if (*batch) {
+      bao.manifest = batch_manifest;
+      bao.stop = &g_stop;
+      std::signal(SIGINT, OnInterrupt);
+      const auto r = ratsim::RunBatch(bao, batch_out);
+      std::cout << r["text"].get<std::string>();
     } else if (*render) {
       ratsim::RunFolder folder(render_out);
       const auto r = ratsim::RunRender(rdo, folder);

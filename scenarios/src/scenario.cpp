@@ -785,6 +785,46 @@ std::string EffectiveYaml(const Scenario& scenario) {
   return std::string("# Effective scenario: every field with the value the run used.\n") + out.c_str() + "\n";
 }
 
+namespace {
+
+void Merge(YAML::Node base, const YAML::Node& over, const std::string& key) {
+  if (over.IsMap() && base.IsMap()) {
+    for (const auto& kv : over) {
+      const std::string k = kv.first.as<std::string>();
+      if (base[k]) {
+        Merge(base[k], kv.second, k);
+      } else {
+        base[k] = kv.second;
+      }
+    }
+  } else if (key == "events" && over.IsSequence() && base.IsSequence()) {
+    for (const auto& e : over) base.push_back(e);
+  } else {
+    base = over;  // assigns into the document (yaml-cpp's reference semantics)
+  }
+}
+
+}  // namespace
+
+Scenario OverlayScenario(const Scenario& base, const std::string& overlay_yaml, const std::string& source) {
+  YAML::Node doc = YAML::Load(EffectiveYaml(base));
+  YAML::Node over;
+  try {
+    over = YAML::Load(overlay_yaml);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(Where(source, e.mark) + ": malformed YAML: " + e.msg);
+  }
+  if (!over.IsNull()) {
+    if (!over.IsMap()) throw ScenarioError(source + ": an overlay is a mapping of scenario fields");
+    Merge(doc, over, "");
+  }
+  YAML::Emitter out;
+  out << doc;
+  Scenario s = ParseScenario(out.c_str(), source);
+  s.source = base.source;
+  return s;
+}
+
 sim::SimulationConfig SimulationOf(const Scenario& s, const std::filesystem::path& asset_dir) {
   sim::SimulationConfig c = s.simulation;
   c.seed = s.random_seed;

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "cli/errors.h"
+#include "cli/jobs.h"
 #include "cli/progress.h"
 #include "cli/record.h"
 #include "cli/plots.h"
@@ -50,24 +51,12 @@ double Metric(const json& m, std::initializer_list<const char*> path) {
 
 std::string Csv(double v) { return std::isnan(v) ? "" : Num(v); }
 
-fs::path SelfExe() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path("ratsim") : p;
-}
-
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 // The command that runs one trial (what the local runner does in-process).
 std::string TrialCommand(const fs::path& out, const SweepTrial& t, const std::vector<std::string>& fixed) {
-  std::string cmd = Quote(SelfExe().string()) + " run --replay " + Quote((out / "recording").string());
-  for (const auto& o : fixed) cmd += " --set " + Quote(o);
-  for (const auto& o : t.overrides) cmd += " --set " + Quote(o);
-  cmd += " --quiet --out " + Quote((out / "trials" / t.name).string());
+  std::string cmd = ShellQuote(SelfExecutable().string()) + " run --replay " + ShellQuote((out / "recording").string());
+  for (const auto& o : fixed) cmd += " --set " + ShellQuote(o);
+  for (const auto& o : t.overrides) cmd += " --set " + ShellQuote(o);
+  cmd += " --quiet --out " + ShellQuote((out / "trials" / t.name).string());
   return cmd;
 }
 
@@ -190,38 +179,17 @@ json RunSweep(const SweepOptions& o, const fs::path& out) {
   for (const auto& p : o.params) params.push_back({{"field", p.field}, {"values", p.values}});
   plan["params"] = params;
   json list = json::array();
-  std::string jobs;
   for (const auto& t : trials) {
     list.push_back({{"name", t.name}, {"overrides", t.overrides}, {"group", t.group}, {"x", t.x}});
-    jobs += TrialCommand(out, t, o.fixed_overrides) + "\n";
   }
   plan["trials"] = list;
   WriteTextFile(out / "plan.json", plan.dump(2) + "\n");
-  WriteTextFile(out / "jobs.txt", jobs);
-  const std::string merge = Quote(SelfExe().string()) + " sweep --merge " + Quote(out.string());
+  const std::string merge = ShellQuote(SelfExecutable().string()) + " sweep --merge " + ShellQuote(out.string());
 
-  if (o.emit == "gnu-parallel") {
-    return {{"text", fmt::format("{} trials written to {}\nrun them with:\n  parallel -j {} < {} && {}\n",
-                                 trials.size(), (out / "jobs.txt").string(),
-                                 std::max(1u, std::thread::hardware_concurrency()),
-                                 Quote((out / "jobs.txt").string()), merge)}};
-  }
-  if (o.emit == "slurm") {
-    const std::string script = fmt::format(
-        "#!/bin/bash\n"
-        "# One array task per trial of {0}; submit with: sbatch {1}\n"
-        "#SBATCH --job-name=ratsim-sweep\n"
-        "#SBATCH --array=0-{2}\n"
-        "#SBATCH --cpus-per-task=1\n"
-        "#SBATCH --output={3}/trials/slurm-%a.log\n"
-        "set -euo pipefail\n"
-        "sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" {4} | bash\n"
-        "# When every task is done: {5}\n",
-        out.string(), (out / "sweep.slurm").string(), trials.size() - 1, out.string(),
-        Quote((out / "jobs.txt").string()), merge);
-    WriteTextFile(out / "sweep.slurm", script);
-    return {{"text", fmt::format("{} trials: submit with `sbatch {}`, then merge with `{}`\n", trials.size(),
-                                 (out / "sweep.slurm").string(), merge)}};
+  if (!o.emit.empty()) {
+    std::vector<std::string> commands;
+    for (const auto& t : trials) commands.push_back(TrialCommand(out, t, o.fixed_overrides));
+    return {{"text", EmitJobs(out, "sweep", commands, o.emit, merge)}};
   }
 
   // Local: a pool of threads, each trial a replay in-process.

@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include "cli/batch.h"
 #include "cli/errors.h"
 #include "cli/export.h"
 #include "cli/record.h"
@@ -92,7 +93,7 @@ TEST(Sweep, LocalTrialsAndEmittedJobsMergeToTheSameTable) {
   const auto local = RunSweep(o, d / "local");
   EXPECT_EQ(local["trials"].get<int>(), 2);
   EXPECT_EQ(local["missing"].get<int>(), 0);
-  for (const char* f : {"trials.csv", "sweep.json", "plan.json", "jobs.txt", "plots/sweep_precision_recall.png"}) {
+  for (const char* f : {"trials.csv", "sweep.json", "plan.json", "plots/sweep_precision_recall.png"}) {
     EXPECT_TRUE(fs::exists(d / "local" / f)) << f;
   }
   // Emitting writes the job list (one line per trial) and runs nothing; merging before the jobs
@@ -136,6 +137,46 @@ TEST(Export, WritesADatasetFromARecordingAndNamesBadSources) {
   e.format = "tum";
   e.source = d / "euroc";  // a folder, but not a recording
   EXPECT_THROW(RunExport(e), InputError);
+}
+
+TEST(Batch, ScenariosTimesSeedsTimesVariantsBecomeDatasets) {
+  ScratchDir d;
+  WriteScenario(d.path());
+  std::ofstream(d / "manifest.yaml") << "format: folder\n"
+                                        "scenarios: [lab_tiny.yaml]\n"
+                                        "seeds: [1, 2]\n"
+                                        "variants:\n"
+                                        "  clean: {}\n"
+                                        "  drops: {events: [{kind: frame_fault, target: dropped, value: 0.5}]}\n";
+  BatchOptions o;
+  o.manifest = d / "manifest.yaml";
+  o.emit = "gnu-parallel";
+  const auto emitted = RunBatch(o, d / "jobs");
+  EXPECT_EQ(emitted["datasets"].get<int>(), 4);
+  const std::string jobs = ReadFile(d / "jobs" / "jobs.txt");
+  EXPECT_EQ(std::count(jobs.begin(), jobs.end(), '\n'), 4);
+  // The derived scenario keeps the base's events and gains the variant's, with its seed.
+  const std::string derived = ReadFile(d / "jobs" / "scenarios" / "lab_tiny_s2_drops.yaml");
+  EXPECT_NE(derived.find("random_seed: 2"), std::string::npos);
+  EXPECT_NE(derived.find("lights_off"), std::string::npos);
+  EXPECT_NE(derived.find("dropped"), std::string::npos);
+  // Run locally: one dataset per combination.
+  o.emit.clear();
+  o.quiet = true;
+  o.jobs = 2;
+  RunBatch(o, d / "local");
+  for (const char* n : {"lab_tiny_s1_clean", "lab_tiny_s1_drops", "lab_tiny_s2_clean", "lab_tiny_s2_drops"}) {
+    EXPECT_TRUE(fs::exists(d / "local" / "datasets" / n / "README.md")) << n;
+  }
+  // A bad variant is named with the manifest.
+  std::ofstream(d / "bad.yaml") << "scenarios: [lab_tiny.yaml]\nvariants:\n  odd: {sensors: {frame_rate_hz: -3}}\n";
+  o.manifest = d / "bad.yaml";
+  try {
+    RunBatch(o, d / "bad");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("variants.odd"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

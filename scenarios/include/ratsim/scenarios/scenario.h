@@ -78,6 +78,11 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
 // Every field with its value, as YAML that ParseScenario reads back to the same scenario.
 std::string EffectiveYaml(const Scenario& scenario);
 
+// `base` with the fields of `overlay_yaml` (a partial scenario) laid over it: mappings merge key
+// by key, `events` are appended to the base's, other values and lists replace the base's. The
+// result is validated like a file; errors name `source`.
+Scenario OverlayScenario(const Scenario& base, const std::string& overlay_yaml, const std::string& source);
+
 // The world's MJCF and hook attached (textures into asset_dir): ready for sim::Simulation.
 sim::SimulationConfig SimulationOf(const Scenario& scenario, const std::filesystem::path& asset_dir);
 

@@ -1,0 +1,160 @@
+#include "cli/batch.h"
+
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "cli/errors.h"
+#include "cli/export.h"
+#include "cli/jobs.h"
+#include "cli/progress.h"
+#include "cli/run_folder.h"
+#include "ratsim/scenarios/scenario.h"
+
+namespace ratsim {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct Job {
+  std::string name;
+  fs::path scenario_file;  // effective, in DIR/scenarios
+};
+
+[[noreturn]] void Fail(const fs::path& file, const YAML::Node& n, const std::string& what) {
+  const auto m = n.Mark();
+  throw InputError(m.line >= 0 ? fmt::format("{}:{}:{}: {}", file.string(), m.line + 1, m.column + 1, what)
+                               : file.string() + ": " + what);
+}
+
+}  // namespace
+
+json RunBatch(const BatchOptions& o, const fs::path& out) {
+  YAML::Node doc;
+  try {
+    doc = YAML::LoadFile(o.manifest.string());
+  } catch (const YAML::BadFile&) {
+    throw InputError(o.manifest.string() + ": cannot read the manifest");
+  } catch (const YAML::Exception& e) {
+    throw InputError(fmt::format("{}:{}:{}: malformed YAML: {}", o.manifest.string(), e.mark.line + 1,
+                                 e.mark.column + 1, e.msg));
+  }
+  if (!doc.IsMap()) throw InputError(o.manifest.string() + ": a manifest is a mapping (format, scenarios, seeds, variants)");
+  for (const auto& kv : doc) {
+    const std::string k = kv.first.as<std::string>();
+    if (k != "format" && k != "scenarios" && k != "seeds" && k != "variants") {
+      Fail(o.manifest, kv.first, k + ": unknown key (known: format, scenarios, seeds, variants)");
+    }
+  }
+  const std::string format = doc["format"] ? doc["format"].as<std::string>() : "tum";
+  if (!doc["scenarios"] || !doc["scenarios"].IsSequence() || doc["scenarios"].size() == 0) {
+    Fail(o.manifest, doc, "scenarios: a non-empty list of scenario files");
+  }
+  std::vector<std::uint64_t> seeds;
+  if (doc["seeds"]) {
+    if (!doc["seeds"].IsSequence()) Fail(o.manifest, doc["seeds"], "seeds: a list of whole numbers");
+    for (const auto& s : doc["seeds"]) {
+      try {
+        seeds.push_back(s.as<std::uint64_t>());
+      } catch (const YAML::Exception&) {
+        Fail(o.manifest, s, "seeds: '" + s.as<std::string>() + "' is not a whole number");
+      }
+    }
+  }
+  std::vector<std::pair<std::string, std::string>> variants;  // name, overlay YAML
+  if (doc["variants"]) {
+    if (!doc["variants"].IsMap()) Fail(o.manifest, doc["variants"], "variants: a mapping name: {scenario fields}");
+    for (const auto& kv : doc["variants"]) {
+      YAML::Emitter e;
+      e << kv.second;
+      variants.emplace_back(kv.first.as<std::string>(), e.c_str());
+    }
+  }
+  if (variants.empty()) variants.emplace_back("default", "{}");
+
+  std::error_code ec;
+  if (fs::exists(out) && !fs::is_empty(out, ec) && !fs::exists(out / ".ratsim-batch")) {
+    throw InputError(out.string() + ": exists and is not a batch folder; choose another --out");
+  }
+  fs::create_directories(out / "scenarios");
+  fs::create_directories(out / "datasets");
+  std::ofstream(out / ".ratsim-batch");
+
+  // Every derived scenario is parsed and validated before anything runs.
+  std::vector<Job> jobs;
+  for (const auto& f : doc["scenarios"]) {
+    const fs::path file = o.manifest.parent_path() / f.as<std::string>();
+    scenarios::Scenario base;
+    try {
+      base = scenarios::LoadScenario(file);
+    } catch (const scenarios::ScenarioError& e) {
+      throw InputError(e.what());
+    }
+    const std::vector<std::uint64_t> ss = seeds.empty() ? std::vector<std::uint64_t>{base.random_seed} : seeds;
+    for (const std::uint64_t seed : ss) {
+      for (const auto& [vname, overlay] : variants) {
+        scenarios::Scenario s;
+        try {
+          s = scenarios::OverlayScenario(base, overlay, o.manifest.string() + ": variants." + vname);
+        } catch (const scenarios::ScenarioError& e) {
+          throw InputError(e.what());
+        }
+        s.random_seed = seed;
+        s.name = fmt::format("{}_s{}_{}", base.name, seed, vname);
+        Job j{s.name, out / "scenarios" / (s.name + ".yaml")};
+        WriteTextFile(j.scenario_file, scenarios::EffectiveYaml(s));
+        jobs.push_back(j);
+      }
+    }
+  }
+  auto command = [&](const Job& j) {
+    return fmt::format("{} export {} --format {} --quiet --out {}", ShellQuote(SelfExecutable().string()),
+                       ShellQuote(j.scenario_file.string()), format,
+                       ShellQuote((out / "datasets" / j.name).string()));
+  };
+  if (!o.emit.empty()) {
+    std::vector<std::string> commands;
+    for (const auto& j : jobs) commands.push_back(command(j));
+    return {{"datasets", jobs.size()}, {"text", EmitJobs(out, "batch", commands, o.emit, "")}};
+  }
+  const int n = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<size_t> next{0};
+  std::mutex mutex;
+  std::string first_error;
+  size_t done = 0;
+  Progress progress("batch", static_cast<int64_t>(jobs.size()), o.quiet);
+  auto worker = [&] {
+    for (size_t i; (i = next++) < jobs.size();) {
+      if (o.stop && o.stop->load()) return;
+      try {
+        ExportCommandOptions e;
+        e.source = jobs[i].scenario_file;
+        e.format = format;
+        e.out = out / "datasets" / jobs[i].name;
+        e.quiet = true;
+        e.stop = o.stop;
+        e.command_line = command(jobs[i]);
+        RunExport(e);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (first_error.empty()) first_error = jobs[i].name + ": " + e.what();
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      progress.Update(static_cast<int64_t>(++done));
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  progress.Finish();
+  if (!first_error.empty()) throw std::runtime_error(first_error);
+  return {{"datasets", jobs.size()},
+          {"text", fmt::format("{} datasets ({}) in {}\n", jobs.size(), format, (out / "datasets").string())}};
+}
+
+}  // namespace ratsim

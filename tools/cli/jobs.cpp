@@ -1,0 +1,58 @@
+#include "cli/jobs.h"
+
+#include <algorithm>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "cli/errors.h"
+#include "cli/run_folder.h"
+
+namespace ratsim {
+
+namespace fs = std::filesystem;
+
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+fs::path SelfExecutable() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path("ratsim") : p;
+}
+
+std::string EmitJobs(const fs::path& dir, const std::string& name, const std::vector<std::string>& commands,
+                     const std::string& emit, const std::string& then) {
+  if (emit != "gnu-parallel" && emit != "slurm") {
+    throw InputError("--emit: '" + emit + "' is not gnu-parallel or slurm");
+  }
+  std::string jobs;
+  for (const auto& c : commands) jobs += c + "\n";
+  const fs::path list = dir / "jobs.txt";
+  WriteTextFile(list, jobs);
+  const std::string after = then.empty() ? "" : " && " + then;
+  if (emit == "gnu-parallel") {
+    return fmt::format("{} jobs written to {}\nrun them with:\n  parallel -j {} < {}{}\n", commands.size(),
+                       list.string(), std::max(1u, std::thread::hardware_concurrency()),
+                       ShellQuote(list.string()), after);
+  }
+  const fs::path script = dir / (name + ".slurm");
+  WriteTextFile(script, fmt::format("#!/bin/bash\n"
+                                    "# One array task per line of {0}; submit with: sbatch {1}\n"
+                                    "#SBATCH --job-name=ratsim-{2}\n"
+                                    "#SBATCH --array=0-{3}\n"
+                                    "#SBATCH --cpus-per-task=1\n"
+                                    "#SBATCH --output={4}/slurm-%a.log\n"
+                                    "set -euo pipefail\n"
+                                    "sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" {5} | bash\n"
+                                    "{6}",
+                                    list.string(), script.string(), name, commands.size() - 1, dir.string(),
+                                    ShellQuote(list.string()), then.empty() ? "" : "# When every task is done: " + then + "\n"));
+  return fmt::format("{} jobs: submit with `sbatch {}`{}\n", commands.size(), script.string(),
+                     then.empty() ? "" : ", then run `" + then + "`");
+}
+
+}  // namespace ratsim
