@@ -12,5 +12,5 @@ find_package(ZLIB REQUIRED)
 ratsim_unit_test(frame_log_test SOURCES frame_log_test.cpp LIBS ratsim_sim ratsim_worlds ZLIB::ZLIB)
 # Timed measurement of frame logs on rendered park and lab frames; not a test.
 add_executable(frame_log_measure frame_log_measure.cpp)
-target_link_libraries(frame_log_measure PRIVATE ratsim_sim ratsim_worlds)
+target_link_libraries(frame_log_measure PRIVATE ratsim_sim ratsim_worlds ratsim_scenarios)
 ratsim_target_options(frame_log_measure)

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/frame_log.h"
 #include "ratsim/sim/simulation.h"
 #include "ratsim/worlds/world_catalog.h"
@@ -35,53 +36,12 @@ double CpuSeconds() {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-// The live-run setups of the park and the lab (as the ratsim command line builds them).
+// The live-run setups of the park and the lab, as `ratsim run` builds them, with a 200 Hz IMU.
 sim::SimulationConfig Setup(const std::string& world, const fs::path& assets, double* settle_s) {
-  sim::SimulationConfig c;
-  c.world_mjcf = worlds::WorldMjcf(world, 1, assets / world);
-  c.world_name = world + ".xml";
-  c.on_load = [world](sim::World& w) { worlds::FinishWorld(w, world, 1); };
-  const worlds::WorldRoute r = worlds::WorldRouteOf(world);
-  c.route = r.waypoints;
-  c.route_options = r.options;
-  c.variation = r.variation;
-  c.speed_m_per_s = r.speed_m_per_s;
-  c.imu_rate_hz = 200;
-  *settle_s = 0;
-  if (world == "park") {
-    c.vehicle = sim::VehicleKind::kQuadrotor;
-    c.frame_rate_hz = 12;
-    c.frame_interval_jitter = 0.2;
-    for (const char* name : {"camera_front", "camera_back"}) {
-      sim::CameraSpec cam;
-      cam.name = name;
-      cam.width_px = 240;
-      cam.height_px = 200;
-      cam.fisheye = true;
-      cam.fisheye_fov_deg = 170;
-      cam.radio_link = true;
-      c.cameras.push_back(cam);
-    }
-    c.radio = sim::RadioLinkConfig{};
-    *settle_s = 8;
-  } else {
-    c.vehicle = sim::VehicleKind::kDiffDrive;
-    c.frame_rate_hz = 10;
-    sim::CameraSpec cam;
-    cam.name = "kinect";
-    cam.width_px = 640;
-    cam.height_px = 480;
-    cam.fovy_deg = 43;
-    cam.depth = true;
-    c.cameras.push_back(cam);
-    sim::GeomGroups proxies{};
-    proxies[4] = true;
-    c.laser = sim::LaserConfig{};
-    c.laser->hit_groups = proxies;
-    c.sonar = sim::SonarConfig{};
-    c.sonar->hit_groups = proxies;
-  }
-  return c;
+  scenarios::WorldSetup setup = scenarios::DefaultWorldSetup(world, 1, assets / world);
+  setup.simulation.imu_rate_hz = 200;
+  *settle_s = setup.settle_s;
+  return setup.simulation;
 }
 
 bool SameImage(const cv::Mat& a, const cv::Mat& b) {

@@ -13,14 +13,6 @@
 namespace ratsim {
 namespace {
 
-// Strict decimal number: the whole text must parse and be finite.
-bool ParseNumber(const std::string& text, double* value) {
-  if (text.empty()) return false;
-  std::istringstream in(text);
-  in.imbue(std::locale::classic());
-  in >> *value;
-  return in && in.peek() == std::char_traits<char>::eof() && std::isfinite(*value);
-}
 
 // Non-negative integer of at most 19 digits (EuRoC nanosecond timestamps).
 bool ParseNanoseconds(const std::string& text, std::int64_t* value) {

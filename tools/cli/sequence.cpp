@@ -24,14 +24,6 @@ std::string Lower(std::string s) {
   return s;
 }
 
-// Strict decimal number: the whole text must parse and be finite.
-bool ParseNumber(const std::string& text, double* value) {
-  if (text.empty()) return false;
-  std::istringstream in(text);
-  in.imbue(std::locale::classic());
-  in >> *value;
-  return in && in.peek() == std::char_traits<char>::eof() && std::isfinite(*value);
-}
 
 std::vector<std::string> Split(const std::string& line, char sep) {
   std::vector<std::string> out;
@@ -47,6 +39,14 @@ std::vector<std::string> Split(const std::string& line, char sep) {
 }
 
 }  // namespace
+
+bool ParseNumber(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  std::istringstream in(text);
+  in.imbue(std::locale::classic());
+  in >> *value;
+  return in && in.peek() == std::char_traits<char>::eof() && std::isfinite(*value);
+}
 
 ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) {

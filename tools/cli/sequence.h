@@ -18,6 +18,9 @@ namespace ratsim {
 
 namespace fs = std::filesystem;
 
+// Strict decimal number: the whole text must parse (classic locale) and be finite.
+bool ParseNumber(const std::string& text, double* value);
+
 // A timestamped pose: position and unit quaternion (world-from-frame).
 struct PoseStamped {
   double timestamp_s;
