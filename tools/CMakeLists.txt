@@ -4,6 +4,7 @@ add_library(ratsim_cli
   cli/batch.cpp
   cli/dataset_export.cpp
   cli/export.cpp
+  cli/fusion_recorder.cpp
   cli/dataset_import.cpp
   cli/jobs.cpp
   cli/map_plot.cpp

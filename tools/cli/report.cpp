@@ -208,6 +208,11 @@ std::string FigureCaption(const std::string& name, const plots::RunData& run) {
     return "Frame classes on the ground-truth path, one panel per class (seed 001 Fig. 8); false "
            "positives are joined to where the template they recalled was learnt.";
   }
+  if (name == "fusion_weights.png") {
+    return "Multi-sensor fusion (seed 002 Fig. 9): each sensor's weight w and recognition rate r "
+           "per frame from fusion.csv; frames with the lights off are shaded. A sensor that stops "
+           "agreeing with the others on where the robot is loses weight in the super template match.";
+  }
   return "";
 }
 

@@ -1,11 +1,13 @@
 #include "cli/run.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
 
 #include "cli/errors.h"
+#include "cli/fusion_recorder.h"
 #include "cli/progress.h"
 #include "cli/run_recorder.h"
 #include "ratslam/io/params_json.h"
@@ -138,6 +140,10 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
   RunRecorder recorder(folder, s.evaluation, {"phase", "lap", "camera_fault", "lights_on", "events"});
 
   const bool wheel = s.slam.odometry == "wheel";
+  // Fusion (docs/fusion.md): every sensor's reading goes in, and its outputs to fusion.csv.
+  const bool fusion = s.slam.params.fusion.enabled;
+  std::optional<FusionRecorder> fusion_recorder;
+  if (fusion) fusion_recorder.emplace(folder, s.slam.params.fusion, s.evaluation.er_distance_m);
   const auto start = std::chrono::steady_clock::now();
   int64_t simulated = 0, dropped = 0;
   bool interrupted = false;
@@ -184,7 +190,8 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
         pending.rotation_rad += f.odometry->rotation_rad;
       }
       const sim::CameraSample& c = f.cameras.at(cam);
-      if (c.fault == sim::FrameFault::kDropped || c.bgr.empty()) {
+      // With fusion and wheel odometry the other sensors carry a frame the camera missed.
+      if ((c.fault == sim::FrameFault::kDropped || c.bgr.empty()) && !(fusion && wheel)) {
         ++dropped;
         continue;
       }
@@ -193,7 +200,12 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
       in.image = c.bgr;
       if (wheel) in.odometry = pending;
       pending = {};
+      if (fusion) in.sensors = FusionReadings(f, source.info(), s.slam.params.fusion, cam);
       const ratslam::FrameResult r = pipeline.Process(in);
+      if (fusion_recorder) {
+        fusion_recorder->Add(r, f.lap, f.lights_on, phases[p].scored,
+                             std::array<double, 2>{f.vehicle.x_m, f.vehicle.y_m});
+      }
       std::string events;
       for (const auto& e : f.active_events) events += (events.empty() ? "" : ";") + e;
       recorder.set_scored(phases[p].scored);
@@ -229,11 +241,30 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
   summary["frames_dropped"] = dropped;
   summary["simulated_s"] = simulated_s;
   summary["interrupted"] = interrupted;
+  json fusion_summary;
+  if (fusion_recorder) summary["fusion"] = fusion_summary = fusion_recorder->Finish();
   json out = recorder.Finish(pipeline, summary, /*save_state=*/true, elapsed);
+  if (fusion_recorder) {
+    std::string w;
+    for (const auto& [name, v] : fusion_summary["dark"]["mean_weight"].items()) {
+      w += fmt::format(" {} {}", name, v.is_number() ? fmt::format("{:.2f}", v.get<double>()) : "-");
+    }
+    const json& d = fusion_summary["dark"];
+    out["text"] = out["text"].get<std::string>() +
+                  fmt::format("fusion: {} dark frames, recall of lit super templates {} (within {:g} m; any {}); "
+                              "mean weight in the dark:{} (fusion.csv, fusion.json)\n",
+                              d["frames"].get<int64_t>(),
+                              d["recall"].is_number() ? fmt::format("{:.3f}", d["recall"].get<double>()) : "-",
+                              s.evaluation.er_distance_m,
+                              d["recall_any"].is_number() ? fmt::format("{:.3f}", d["recall_any"].get<double>()) : "-",
+                              w);
+  }
 
   // The scenario's pass bounds against the metrics just written.
   if (!s.bounds.empty()) {
-    const auto checks = scenarios::CheckBounds(s.bounds, recorder.metrics());
+    json metrics = recorder.metrics();
+    if (fusion_recorder) metrics["fusion"] = fusion_summary;  // bounds on fusion.dark.recall etc.
+    const auto checks = scenarios::CheckBounds(s.bounds, metrics);
     json list = json::array();
     bool all = true;
     std::string text;
