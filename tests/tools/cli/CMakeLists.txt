@@ -10,3 +10,4 @@ ratsim_unit_test(report_test SOURCES report_test.cpp LIBS ratsim_cli)
 # The subcommand's exit codes are tested on the real executable.
 target_compile_definitions(report_test PRIVATE RATSIM_EXE="$<TARGET_FILE:ratsim>")
 add_dependencies(report_test ratsim)
+ratsim_unit_test(fusion_recorder_test SOURCES fusion_recorder_test.cpp LIBS ratsim_cli)

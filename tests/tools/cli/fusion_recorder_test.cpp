@@ -1,0 +1,157 @@
+#include "cli/fusion_recorder.h"
+
+#include <gtest/gtest.h>
+
+#include "cli/errors.h"
+#include "test_util.h"
+
+namespace ratsim {
+namespace {
+
+using nlohmann::json;
+using testing::ReadFile;
+using testing::ScratchDir;
+
+// The lab robot as the simulator streams it: one RGB-D camera "kinect", a 181-beam laser and
+// 8 sonars; the camera grey 100, depth 2 m except one hole, the laser at 3 m with one miss.
+struct LabFrame {
+  sim::StreamInfo info;
+  sim::SensorFrame frame;
+  LabFrame() {
+    sim::CameraInfo cam;
+    cam.name = "kinect";
+    cam.width_px = 64;
+    cam.height_px = 48;
+    cam.depth = true;
+    info.cameras = {cam};
+    sim::CameraSample c;
+    c.name = "kinect";
+    c.bgr = cv::Mat(48, 64, CV_8UC3, cv::Scalar(100, 100, 100));
+    c.depth_m = cv::Mat(48, 64, CV_32F, cv::Scalar(2.0f));
+    frame.cameras = {c};
+    sim::RangeSample laser;
+    laser.name = "laser";
+    laser.max_range_m = 8;
+    laser.ranges_m.assign(181, 3.0);
+    laser.no_return.assign(181, 0);
+    laser.ranges_m[90] = 8.0;
+    laser.no_return[90] = 1;
+    sim::RangeSample sonar;
+    sonar.name = "sonar";
+    sonar.max_range_m = 5;
+    sonar.ranges_m.assign(8, 1.5);
+    sonar.no_return.assign(8, 0);
+    frame.ranges = {laser, sonar};
+  }
+};
+
+TEST(FusionReadings, ReadingGridFollowsTheImageAspect) {
+  EXPECT_EQ(ReadingGrid(108, 640, 480, "x"), (std::pair<int, int>{12, 9}));
+  EXPECT_EQ(ReadingGrid(108, 480, 640, "x"), (std::pair<int, int>{9, 12}));
+  EXPECT_EQ(ReadingGrid(7, 640, 480, "x"), (std::pair<int, int>{7, 1}));  // a prime: one row
+  EXPECT_THROW(ReadingGrid(0, 640, 480, "x"), InputError);
+}
+
+TEST(FusionReadings, Seed002SensorsFromTheLabRobot) {
+  LabFrame lab;
+  const ratslam::FusionParams p;  // Seed002Sensors(): kinect depth, laser, sonar, camera image
+  const ratslam::SensorReadings r = FusionReadings(lab.frame, lab.info, p, 0);
+  ASSERT_EQ(r.size(), 4u);
+  ASSERT_EQ(r.at("kinect").size(), 108u);
+  ASSERT_EQ(r.at("camera").size(), 108u);
+  ASSERT_EQ(r.at("laser").size(), 181u);
+  ASSERT_EQ(r.at("sonar").size(), 8u);
+  for (float v : r.at("kinect")) EXPECT_FLOAT_EQ(v, 2.0f);   // the depth, not the image
+  for (float v : r.at("camera")) EXPECT_FLOAT_EQ(v, 100.0f); // the grey image
+  EXPECT_FLOAT_EQ(r.at("laser")[0], 3.0f);
+  EXPECT_FLOAT_EQ(r.at("laser")[90], 8.0f);  // the miss reads as out of range
+  for (float v : r.at("sonar")) EXPECT_FLOAT_EQ(v, 1.5f);
+}
+
+TEST(FusionReadings, SilentAndDroppedSensorsReadAsNothing) {
+  LabFrame lab;
+  lab.frame.ranges[1].silent = true;
+  lab.frame.ranges[1].ranges_m.clear();
+  lab.frame.ranges[1].no_return.clear();
+  lab.frame.cameras[0].fault = sim::FrameFault::kDropped;
+  lab.frame.cameras[0].bgr = cv::Mat();
+  lab.frame.cameras[0].depth_m = cv::Mat();
+  const ratslam::SensorReadings r = FusionReadings(lab.frame, lab.info, ratslam::FusionParams{}, 0);
+  for (float v : r.at("sonar")) EXPECT_FLOAT_EQ(v, 5.0f);   // out of range on every beam
+  for (float v : r.at("kinect")) EXPECT_FLOAT_EQ(v, 4.5f);  // no depth return
+  for (float v : r.at("camera")) EXPECT_FLOAT_EQ(v, 0.0f);  // black
+  EXPECT_FLOAT_EQ(r.at("laser")[0], 3.0f);
+}
+
+TEST(FusionReadings, ExplicitCameraChannelsAndErrors) {
+  LabFrame lab;
+  ratslam::FusionParams p;
+  p.sensors = ratslam::ParseSensors("kinect_image:12:0.1:255,kinect_depth:12:0.1:4.5");
+  const ratslam::SensorReadings r = FusionReadings(lab.frame, lab.info, p, 0);
+  EXPECT_FLOAT_EQ(r.at("kinect_image")[0], 100.0f);
+  EXPECT_FLOAT_EQ(r.at("kinect_depth")[0], 2.0f);
+  p.sensors = ratslam::ParseSensors("radar:10:0.1:30");
+  EXPECT_THROW(FusionReadings(lab.frame, lab.info, p, 0), InputError);
+  p.sensors = ratslam::ParseSensors("laser:180:0.07:8");
+  EXPECT_THROW(FusionReadings(lab.frame, lab.info, p, 0), InputError);
+}
+
+ratslam::FrameResult Result(int64_t frame, int super_id, bool learnt, double camera_weight) {
+  ratslam::FrameResult r;
+  r.frame = frame;
+  r.timestamp_s = 0.1 * double(frame);
+  r.fusion.sensors.resize(4);
+  for (auto& m : r.fusion.sensors) m.weight = 1;
+  r.fusion.sensors[3].weight = camera_weight;  // Seed002Sensors order: kinect laser sonar camera
+  r.fusion.super_id = super_id;
+  r.fusion.super_learnt = learnt;
+  return r;
+}
+
+TEST(FusionRecorder, DarkRecallCountsLitTemplatesNearWhereTheyWereLearnt) {
+  ScratchDir d;
+  json out;
+  {
+    RunFolder folder(d / "run");
+    FusionRecorder rec(folder, ratslam::FusionParams{}, 1.0);
+    rec.Add(Result(0, 0, true, 1.0), 0, true, true, std::array<double, 2>{0, 0});    // lit, learns 0
+    rec.Add(Result(1, 0, false, 0.2), 1, false, true, std::array<double, 2>{0.5, 0});  // recalls 0 nearby
+    rec.Add(Result(2, 0, false, 0.2), 1, false, true, std::array<double, 2>{3, 0});    // recalls 0 far away
+    rec.Add(Result(3, 1, true, 0.2), 1, false, true, std::array<double, 2>{4, 0});     // learns 1 in the dark
+    rec.Add(Result(4, 1, false, 0.0), 2, false, true, std::array<double, 2>{4, 0});    // recalls a dark one
+    EXPECT_EQ(rec.frames(), 5);
+    out = rec.Finish();
+    const std::string csv = ReadFile(folder / "fusion.csv");
+    EXPECT_EQ(csv.substr(0, csv.find('\n')),
+              "frame,timestamp_s,lap,lights_on,chi,kinect_template,kinect_distance,kinect_familiar,kinect_r,"
+              "kinect_weight,laser_template,laser_distance,laser_familiar,laser_r,laser_weight,sonar_template,"
+              "sonar_distance,sonar_familiar,sonar_r,sonar_weight,camera_template,camera_distance,"
+              "camera_familiar,camera_r,camera_weight,super_id,super_learnt,super_best_id,super_distance");
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
+    EXPECT_EQ(json::parse(ReadFile(folder / "fusion.json")), out);
+  }
+  EXPECT_EQ(out["dark"]["frames"], 4);
+  EXPECT_EQ(out["lit"]["frames"], 1);
+  EXPECT_DOUBLE_EQ(out["dark"]["recall"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(out["dark"]["recall_any"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(out["dark"]["mean_weight"]["camera"].get<double>(), 0.15);
+  EXPECT_DOUBLE_EQ(out["dark"]["mean_weight"]["laser"].get<double>(), 1.0);
+  EXPECT_EQ(out["super_templates"], 2);
+  EXPECT_EQ(out["super_templates_lit"], 1);
+}
+
+TEST(FusionRecorder, UnscoredFramesTeachButAreNotCounted) {
+  ScratchDir d;
+  RunFolder folder(d / "run");
+  FusionRecorder rec(folder, ratslam::FusionParams{}, 1.0);
+  rec.Add(Result(0, 0, true, 1.0), 0, true, false, std::array<double, 2>{0, 0});
+  rec.Add(Result(1, 0, false, 0.5), 0, false, true, std::array<double, 2>{0, 0});
+  const json out = rec.Finish();
+  EXPECT_EQ(out["lit"]["frames"], 0);
+  EXPECT_EQ(out["dark"]["frames"], 1);
+  EXPECT_DOUBLE_EQ(out["dark"]["recall"].get<double>(), 1.0);
+  EXPECT_TRUE(out["lit"]["mean_weight"]["camera"].is_null());
+}
+
+}  // namespace
+}  // namespace ratsim
