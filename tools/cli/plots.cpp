@@ -1317,7 +1317,8 @@ cv::Mat FusionWeightsFigure(const RunData& run, const fs::path& csv) {
   for (double d : dark) n_dark += d > 0;
   constexpr int kLeft = 110;
   auto panel = [&](cv::Rect area, const std::string& title, const std::string& y_label,
-                   const std::vector<std::vector<double>>& ys, bool legend, bool with_chi) {
+                   const std::vector<std::vector<double>>& ys, const std::vector<std::string>& labels,
+                   bool legend, bool with_chi) {
     Chart c(img, area, {title, area.y > 0 ? "frame" : "", y_label, false, true, kLeft});
     c.SetRange(x0, x1, -0.03, 1.05);
     // Dark frames as a light band behind everything (drawn before the axes' grid).
@@ -1340,7 +1341,7 @@ cv::Mat FusionWeightsFigure(const RunData& run, const fs::path& csv) {
     std::vector<Chart::LegendEntry> entries;
     for (size_t i = 0; i < ys.size(); ++i) {
       c.Line(fx, ys[i], PaletteColor(i), 2);
-      entries.push_back({sensors[i], PaletteColor(i)});
+      entries.push_back({labels[i], PaletteColor(i)});
     }
     if (with_chi) {
       c.Steps(fx, chi, color::kBlack, 1);
@@ -1351,20 +1352,20 @@ cv::Mat FusionWeightsFigure(const RunData& run, const fs::path& csv) {
       c.Legend(entries);
     }
   };
-  std::string title = fmt::format("sensor weights w per frame ({} frames, {} in the dark)", fx.size(), n_dark);
+  // Legend names of the weight panel carry each sensor's mean weight in the dark (summary.json).
+  std::vector<std::string> names = sensors;
   if (run.summary.is_object() && run.summary.contains("fusion")) {
     const json& mw = run.summary["fusion"]["dark"]["mean_weight"];
-    std::string parts;
-    for (const auto& sname : sensors) {
-      if (mw.is_object() && mw.contains(sname) && mw[sname].is_number()) {
-        parts += fmt::format("{}{} {:.2f}", parts.empty() ? "" : ", ", sname, mw[sname].get<double>());
+    for (size_t i = 0; i < sensors.size(); ++i) {
+      if (mw.is_object() && mw.contains(sensors[i]) && mw[sensors[i]].is_number()) {
+        names[i] += fmt::format(" (dark mean {:.2f})", mw[sensors[i]].get<double>());
       }
     }
-    if (!parts.empty()) title += "; mean in the dark: " + parts;
   }
-  panel({0, 0, w, h1}, title, "weight w", weight, true, false);
-  panel({0, h1, w, h2}, "recognition rate r per frame (chi = 1 when most sensors have r > 0.5)", "r", rate, false,
-        true);
+  const std::string title = fmt::format("sensor weights w per frame ({} frames, {} in the dark)", fx.size(), n_dark);
+  panel({0, 0, w, h1}, title, "weight w", weight, names, true, false);
+  panel({0, h1, w, h2}, "recognition rate r per frame (chi = 1 when most sensors have r > 0.5)", "r", rate, sensors,
+        false, true);
   return img;
 }
 
