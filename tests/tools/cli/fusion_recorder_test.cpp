@@ -45,14 +45,14 @@ struct LabFrame {
   }
 };
 
-TEST(FusionReadings, ReadingGridFollowsTheImageAspect) {
+TEST(RunFusionReadings, ReadingGridFollowsTheImageAspect) {
   EXPECT_EQ(ReadingGrid(108, 640, 480, "x"), (std::pair<int, int>{12, 9}));
   EXPECT_EQ(ReadingGrid(108, 480, 640, "x"), (std::pair<int, int>{9, 12}));
   EXPECT_EQ(ReadingGrid(7, 640, 480, "x"), (std::pair<int, int>{7, 1}));  // a prime: one row
   EXPECT_THROW(ReadingGrid(0, 640, 480, "x"), InputError);
 }
 
-TEST(FusionReadings, Seed002SensorsFromTheLabRobot) {
+TEST(RunFusionReadings, Seed002SensorsFromTheLabRobot) {
   LabFrame lab;
   const ratslam::FusionParams p;  // Seed002Sensors(): kinect depth, laser, sonar, camera image
   const ratslam::SensorReadings r = FusionReadings(lab.frame, lab.info, p, 0);
@@ -68,7 +68,7 @@ TEST(FusionReadings, Seed002SensorsFromTheLabRobot) {
   for (float v : r.at("sonar")) EXPECT_FLOAT_EQ(v, 1.5f);
 }
 
-TEST(FusionReadings, SilentAndDroppedSensorsReadAsNothing) {
+TEST(RunFusionReadings, SilentAndDroppedSensorsReadAsNothing) {
   LabFrame lab;
   lab.frame.ranges[1].silent = true;
   lab.frame.ranges[1].ranges_m.clear();
@@ -83,7 +83,7 @@ TEST(FusionReadings, SilentAndDroppedSensorsReadAsNothing) {
   EXPECT_FLOAT_EQ(r.at("laser")[0], 3.0f);
 }
 
-TEST(FusionReadings, ExplicitCameraChannelsAndErrors) {
+TEST(RunFusionReadings, ExplicitCameraChannelsAndErrors) {
   LabFrame lab;
   ratslam::FusionParams p;
   p.sensors = ratslam::ParseSensors("kinect_image:12:0.1:255,kinect_depth:12:0.1:4.5");
