@@ -85,7 +85,7 @@ class CampusBuilder {
 
   void Collide(const Vec3& c, const Vec3& h, double yaw) {
     collision_ += "    <geom type=\"box\" group=\"" + std::to_string(kCollisionGeomGroup) +
-                  "\" rgba=\"0 0 0 0\" pos=\"" + Fmt3(c) + "\" size=\"" + Fmt3(h) +
+                  "\" rgba=\"0 0 0 0.004\" pos=\"" + Fmt3(c) + "\" size=\"" + Fmt3(h) +
                   "\" euler=\"0 0 " + Fmt(yaw) + "\"/>\n";
   }
   // A wall box; `skip` faces (corridor sides) are left out and painted by Sections instead.

@@ -47,9 +47,11 @@ class LabBuilder {
   std::array<FaceTex, 6> Front(const FaceTex& front, const FaceTex& sides) const {
     return {front, sides, sides, sides, sides, sides};
   }
+  // Alpha just above 0: mj_ray ignores geoms with alpha 0, and these boxes exist for the rays
+  // (group 4 is never drawn).
   void Collide(const Vec3& c, const Vec3& h, double yaw) {
     collision_ += "    <geom type=\"box\" group=\"" + std::to_string(kCollisionGeomGroup) +
-                  "\" rgba=\"0 0 0 0\" pos=\"" + Fmt3(c) + "\" size=\"" + Fmt3(h) +
+                  "\" rgba=\"0 0 0 0.004\" pos=\"" + Fmt3(c) + "\" size=\"" + Fmt3(h) +
                   "\" euler=\"0 0 " + Fmt(yaw) + "\"/>\n";
     ++collision_count_;
   }
