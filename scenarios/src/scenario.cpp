@@ -832,28 +832,28 @@ sim::SimulationConfig SimulationOf(const Scenario& s, const std::filesystem::pat
   return c;
 }
 
+double MetricValue(const json& metrics, const std::string& path) {
+  const json* at = &metrics;
+  size_t pos = 0;
+  while (true) {
+    const size_t dot = path.find('.', pos);
+    const std::string key = path.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+    if (!at->is_object() || !at->contains(key)) return std::numeric_limits<double>::quiet_NaN();
+    at = &(*at)[key];
+    if (dot == std::string::npos) break;
+    pos = dot + 1;
+  }
+  if (at->is_number()) return at->get<double>();
+  if (at->is_boolean()) return at->get<bool>() ? 1 : 0;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 std::vector<BoundCheck> CheckBounds(const std::vector<Bound>& bounds, const json& metrics) {
   std::vector<BoundCheck> out;
   for (const auto& b : bounds) {
     BoundCheck c;
     c.bound = b;
-    c.value = std::numeric_limits<double>::quiet_NaN();
-    const json* at = &metrics;
-    size_t pos = 0;
-    bool found = true;
-    while (found) {
-      const size_t dot = b.metric.find('.', pos);
-      const std::string key = b.metric.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
-      if (!at->is_object() || !at->contains(key)) {
-        found = false;
-        break;
-      }
-      at = &(*at)[key];
-      if (dot == std::string::npos) break;
-      pos = dot + 1;
-    }
-    if (found && at->is_number()) c.value = at->get<double>();
-    if (found && at->is_boolean()) c.value = at->get<bool>() ? 1 : 0;
+    c.value = MetricValue(metrics, b.metric);
     c.pass = !std::isnan(c.value) && c.value >= b.min && c.value <= b.max;
     out.push_back(c);
   }

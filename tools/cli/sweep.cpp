@@ -15,6 +15,7 @@
 #include "cli/run.h"
 #include "cli/run_folder.h"
 #include "ratsim/scenarios/evaluation.h"
+#include "ratsim/scenarios/scenario.h"
 
 namespace ratsim {
 namespace {
@@ -37,16 +38,6 @@ double ParseNumber(const std::string& text, const std::string& spec) {
     throw InputError("--param " + spec + ": '" + text + "' is not a number");
   }
   return v;
-}
-
-// NaN-safe number from a JSON path of metrics.json.
-double Metric(const json& m, std::initializer_list<const char*> path) {
-  const json* at = &m;
-  for (const char* k : path) {
-    if (!at->is_object() || !at->contains(k)) return std::nan("");
-    at = &(*at)[k];
-  }
-  return at->is_number() ? at->get<double>() : std::nan("");
 }
 
 std::string Csv(double v) { return std::isnan(v) ? "" : Num(v); }
@@ -259,16 +250,16 @@ json MergeSweep(const fs::path& out, double min_precision) {
     for (const auto& ov : t.at("overrides")) label += (label.empty() ? "" : " ") + ov.get<std::string>();
     scenarios::TrialPoint p;
     p.label = label;
-    p.precision = Metric(m, {"precision_recall", "precision"});
-    p.recall = Metric(m, {"precision_recall", "recall"});
-    p.mean_error_m = Metric(m, {"error_recall", "mean_error_m"});
-    p.template_radius_m = Metric(m, {"error_recall", "mean_template_radius_m"});
+    p.precision = scenarios::MetricValue(m, "precision_recall.precision");
+    p.recall = scenarios::MetricValue(m, "precision_recall.recall");
+    p.mean_error_m = scenarios::MetricValue(m, "error_recall.mean_error_m");
+    p.template_radius_m = scenarios::MetricValue(m, "error_recall.mean_template_radius_m");
     const std::string group = t.at("group").get<std::string>();
     groups[group].push_back(p);
     csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", label, group, t.at("x").get<std::string>(),
                        Csv(p.precision), Csv(p.recall), Csv(p.mean_error_m), Csv(p.template_radius_m),
-                       Csv(Metric(m, {"loop_closure", "recall"})), Csv(Metric(m, {"map", "rms_error_m"})),
-                       Csv(Metric(m, {"map", "experiences"})), Csv(Metric(m, {"error_recall", "templates"})), name);
+                       Csv(scenarios::MetricValue(m, "loop_closure.recall")), Csv(scenarios::MetricValue(m, "map.rms_error_m")),
+                       Csv(scenarios::MetricValue(m, "map.experiences")), Csv(scenarios::MetricValue(m, "error_recall.templates")), name);
   }
   WriteTextFile(out / "trials.csv", csv);
   json summary;

@@ -91,6 +91,10 @@ struct BoundCheck {
   double value = 0;  // NaN when the metric is missing or null
   bool pass = false;
 };
+// The number at a dotted path of metrics.json ("map.rms_error_m"); true/false as 1/0; NaN when
+// the path is missing or its value is null or not a number.
+double MetricValue(const nlohmann::json& metrics, const std::string& dotted_path);
+
 // Checks each bound against `metrics` (metrics.json of a run). A missing metric fails.
 std::vector<BoundCheck> CheckBounds(const std::vector<Bound>& bounds, const nlohmann::json& metrics);
 
