@@ -80,8 +80,10 @@ int main(int argc, char** argv) {
       ->default_val(10);
   replay->add_option("--max-frames", ro.max_frames, "stop after N frames")->default_val(-1);
   replay->add_option("--load-state", load_state, "continue from a saved map_state.bin");
-  replay->add_option("--tolerance", ro.tolerance_m,
-                     "recall error above which a recall is false, metres")->default_val(5);
+  double replay_tolerance_m = 5;
+  auto* replay_tolerance = replay->add_option(
+      "--tolerance", replay_tolerance_m,
+      "recall error above which a recall is false, metres (default 5; a ratsim export: its evaluation.json)");
   replay->add_flag("--quiet", ro.quiet, "no progress bar");
 
   // sample
@@ -225,6 +227,7 @@ int main(int argc, char** argv) {
       if (!odometry.empty()) ro.odometry = odometry;
       if (!groundtruth.empty()) ro.groundtruth = groundtruth;
       if (!load_state.empty()) ro.load_state = load_state;
+      if (replay_tolerance->count() > 0) ro.tolerance_m = replay_tolerance_m;
       ratsim::RunFolder folder(out);
       if (demo) {
         ratsim::SampleOptions demo_options;

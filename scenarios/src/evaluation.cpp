@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace ratsim::scenarios {
@@ -435,18 +436,58 @@ EvaluationResult Evaluate(const std::vector<FrameRecord>& frames, const std::opt
   return r;
 }
 
+nlohmann::json ToJson(const EvaluationConfig& c) {
+  return {{"pr_distance_m", c.pr_distance_m},
+          {"pr_heading_deg", c.pr_heading_rad * 180 / kPi},
+          {"er_distance_m", c.er_distance_m},
+          {"er_heading_deg", c.er_heading_rad * 180 / kPi},
+          {"revisit_gap_s", c.revisit_gap_s},
+          {"revisit_gap_path_m", c.revisit_gap_path_m},
+          {"loop_gap_s", c.loop_gap_s},
+          {"link_tolerance_m", c.link_tolerance_m},
+          {"loop_link_min_frames", c.loop_link_min_frames}};
+}
+
+EvaluationConfig EvaluationConfigFromJson(const nlohmann::json& j, const std::string& where,
+                                          EvaluationConfig c) {
+  if (!j.is_object()) throw std::invalid_argument(where + ": not a JSON object");
+  for (const auto& [key, value] : j.items()) {
+    const auto bad = [&](const std::string& what) {
+      return std::invalid_argument(where + ": " + key + ": " + what);
+    };
+    if (!value.is_number()) throw bad("not a number");
+    const double v = value.get<double>();
+    if (!std::isfinite(v)) throw bad("not finite");
+    const auto positive = [&] {
+      if (!(v > 0)) throw bad("must be > 0");
+      return v;
+    };
+    const auto non_negative = [&] {
+      if (!(v >= 0)) throw bad("must be >= 0");
+      return v;
+    };
+    if (key == "pr_distance_m") c.pr_distance_m = positive();
+    else if (key == "pr_heading_deg") c.pr_heading_rad = positive() * kPi / 180;
+    else if (key == "er_distance_m") c.er_distance_m = positive();
+    else if (key == "er_heading_deg") c.er_heading_rad = positive() * kPi / 180;
+    else if (key == "revisit_gap_s") c.revisit_gap_s = non_negative();
+    else if (key == "revisit_gap_path_m") c.revisit_gap_path_m = non_negative();
+    else if (key == "loop_gap_s") c.loop_gap_s = non_negative();
+    else if (key == "link_tolerance_m") c.link_tolerance_m = v;
+    else if (key == "loop_link_min_frames") {
+      if (v < 0 || v != std::floor(v)) throw bad("must be a whole number >= 0");
+      c.loop_link_min_frames = static_cast<int64_t>(v);
+    } else {
+      throw bad("unknown key");
+    }
+  }
+  return c;
+}
+
 nlohmann::json ToJson(const EvaluationResult& r, bool per_frame) {
   const auto& c = r.config;
   nlohmann::json j;
-  j["config"] = {{"pr_distance_m", c.pr_distance_m},
-                 {"pr_heading_deg", c.pr_heading_rad * 180 / kPi},
-                 {"er_distance_m", c.er_distance_m},
-                 {"er_heading_deg", c.er_heading_rad * 180 / kPi},
-                 {"revisit_gap_s", c.revisit_gap_s},
-                 {"revisit_gap_path_m", c.revisit_gap_path_m},
-                 {"loop_gap_s", c.loop_gap_s},
-                 {"link_tolerance_m", c.link_tolerance_m},
-                 {"loop_link_min_frames", c.loop_link_min_frames}};
+  j["config"] = ToJson(c);
   j["frames"] = r.frames;
   j["precision_recall"] = ToJson(r.precision_recall.counts);
   const auto& er = r.error_recall;

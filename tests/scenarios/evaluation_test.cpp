@@ -407,5 +407,36 @@ TEST(Evaluation, TwentyThousandFramesAreFast) {
   EXPECT_LT(s, 5.0);  // generous: sanitizer and debug builds; see docs/evaluation.md for figures
 }
 
+TEST(EvaluationConfigJson, RoundTripsAndRejectsWhatItDoesNotKnow) {
+  EvaluationConfig c = IndoorConfig();
+  c.revisit_gap_path_m = 7;
+  c.loop_link_min_frames = 12;
+  const EvaluationConfig back = EvaluationConfigFromJson(ToJson(c), "e.json");
+  EXPECT_EQ(back.pr_distance_m, c.pr_distance_m);
+  EXPECT_NEAR(back.pr_heading_rad, c.pr_heading_rad, 1e-15);
+  EXPECT_EQ(back.er_distance_m, c.er_distance_m);
+  EXPECT_EQ(back.revisit_gap_s, c.revisit_gap_s);
+  EXPECT_EQ(back.revisit_gap_path_m, 7);
+  EXPECT_EQ(back.loop_gap_s, c.loop_gap_s);
+  EXPECT_EQ(back.loop_link_min_frames, 12);
+  // Missing keys keep the defaults given.
+  EXPECT_EQ(EvaluationConfigFromJson(nlohmann::json::object(), "e.json", c).pr_distance_m, c.pr_distance_m);
+
+  const auto error = [](const nlohmann::json& j) {
+    try {
+      EvaluationConfigFromJson(j, "e.json");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error({{"pr_distance_mm", 1}}), "e.json: pr_distance_mm: unknown key");
+  EXPECT_EQ(error({{"pr_distance_m", "1"}}), "e.json: pr_distance_m: not a number");
+  EXPECT_EQ(error({{"pr_distance_m", 0}}), "e.json: pr_distance_m: must be > 0");
+  EXPECT_EQ(error({{"revisit_gap_s", -1}}), "e.json: revisit_gap_s: must be >= 0");
+  EXPECT_EQ(error({{"loop_link_min_frames", 2.5}}), "e.json: loop_link_min_frames: must be a whole number >= 0");
+  EXPECT_EQ(error(nlohmann::json::array()), "e.json: not a JSON object");
+}
+
 }  // namespace
 }  // namespace ratsim::scenarios

@@ -25,6 +25,18 @@ fs::path AssetDir() {
   return dir;
 }
 
+// The generated textures go when the test program ends (one folder per process: ctest runs
+// these tests in parallel).
+class RemoveAssetDir : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(AssetDir(), ec);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveAssetDir =
+    ::testing::AddGlobalTestEnvironment(new RemoveAssetDir);
+
 sim::CameraView RouteView(const worlds::WorldRoute& r, double s) {
   const sim::Route route(r.waypoints, r.options);
   const sim::RouteSample p = route.At(s);

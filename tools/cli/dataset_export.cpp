@@ -964,7 +964,7 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
 
   // 2. Root file names: the shared files, range sensors and (folder format) camera folders must
   // not collide.
-  std::set<std::string> used = {"timeline", "odometry", "imu", "vehicle", "camera.yaml", "readme.md"};
+  std::set<std::string> used = {"timeline", "odometry", "imu", "vehicle", "camera.yaml", "readme.md", "evaluation"};
   const auto claim = [&](const std::string& name, const std::string& what) {
     std::string lower = name;
     std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -1087,6 +1087,15 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
   }
   for (size_t i = 0; i < info.ranges.size(); ++i) readme += MountLine(info.ranges[i].name, ctx.body_from_range[i]);
   readme += "\n" + writer->Readme() + common.Readme();
+  if (o.evaluation) {
+    // ratsim's own evaluation rule for this stream, so `ratsim replay` of the export scores it as
+    // the live run did (with timeline.csv's laps as the passes).
+    WriteTextFile(folder / "evaluation.json", scenarios::ToJson(*o.evaluation).dump(2) + "\n");
+    readme +=
+        "- `evaluation.json`: the scenario's evaluation tolerances (scenarios/evaluation.h): `ratsim\n"
+        "  replay` of this folder scores its recalls with them and with timeline.csv's laps as the\n"
+        "  passes, as `ratsim run` scored the live stream.\n\n";
+  }
   WriteTextFile(folder / "README.md", readme);
 
   folder.Commit();

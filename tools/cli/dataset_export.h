@@ -15,9 +15,11 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "ratsim/scenarios/evaluation.h"
 #include "ratsim/sim/faults.h"
 #include "ratsim/sim/frame_source.h"
 
@@ -43,6 +45,8 @@ struct ExportOptions {
   // zlib level 0..9; PNG is lossless at every level. 1: a noisy 640x480 frame encodes ~35 % faster
   // than at 3 for 3 % more bytes.
   int png_compression = 1;
+  // The scenario's evaluation rule, written as evaluation.json for replay (none: not written).
+  std::optional<scenarios::EvaluationConfig> evaluation;
   std::function<void(std::int64_t frames)> on_frame;  // progress, after each frame
 };
 

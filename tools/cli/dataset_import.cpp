@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "cli/dataset_geometry.h"
 #include "cli/errors.h"
@@ -40,6 +41,33 @@ std::vector<std::string> SplitComma(const std::string& line) {
   return out;
 }
 
+// RFC 4180 fields: double-quoted fields may hold commas and "" for a quote (how timeline.csv
+// writes its event lists).
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        out.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        out.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back();
+    } else if (c != '\r') {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
 // The image a list names: it must exist and hold something.
 void CheckImage(const fs::path& list, int line_no, const fs::path& image, const std::string& as_written) {
   std::error_code ec;
@@ -55,6 +83,63 @@ fs::path EurocRoot(const fs::path& folder) {
   std::error_code ec;
   if (fs::is_regular_file(folder / "mav0" / "cam0" / "data.csv", ec)) return folder / "mav0";
   return folder;
+}
+
+// A ratsim export also holds timeline.csv (one row per frame, the primary camera's image file in
+// column 8, empty when dropped) and evaluation.json: the laps of the listed images and the rule
+// the live run was scored by.
+void ReadRatsimExtras(const fs::path& root, DatasetListing* out) {
+  std::error_code ec;
+  const fs::path timeline = root / "timeline.csv";
+  if (fs::is_regular_file(timeline, ec)) {
+    std::ifstream in(timeline);
+    if (!in) throw InputError(timeline.string() + ": cannot open");
+    std::string line;
+    int line_no = 0;
+    size_t columns = 0;
+    constexpr size_t kLap = 2, kPrimaryImage = 7;
+    while (std::getline(in, line)) {
+      ++line_no;
+      const auto fields = SplitCsv(line);
+      if (line_no == 1) {
+        if (fields.size() <= kPrimaryImage || fields[0] != "frame" || fields[kLap] != "lap" ||
+            fields[kPrimaryImage].size() < 6 ||
+            fields[kPrimaryImage].compare(fields[kPrimaryImage].size() - 6, 6, "_image") != 0) {
+          throw InputError(timeline.string() + ": line 1: not a ratsim timeline header (frame,timestamp_s,lap,...)");
+        }
+        columns = fields.size();
+        continue;
+      }
+      if (Trim(line).empty()) continue;
+      if (fields.size() != columns) {
+        throw InputError(fmt::format("{}: line {}: expected {} fields, found {}", timeline.string(), line_no,
+                                     columns, fields.size()));
+      }
+      if (fields[kPrimaryImage].empty()) continue;  // dropped: no image listed
+      double lap;
+      if (!ParseNumber(fields[kLap], &lap) || lap < 0 || lap != std::floor(lap) || lap > 1e9) {
+        throw InputError(fmt::format("{}: line {}: lap '{}' is not a whole number >= 0", timeline.string(), line_no,
+                                     fields[kLap]));
+      }
+      out->passes.push_back(static_cast<int>(lap));
+    }
+    if (out->passes.size() != out->images.size()) {
+      throw InputError(fmt::format("{}: {} rows with an image but the dataset lists {} images", timeline.string(),
+                                   out->passes.size(), out->images.size()));
+    }
+  }
+  const fs::path evaluation = root / "evaluation.json";
+  if (fs::is_regular_file(evaluation, ec)) {
+    std::ifstream in(evaluation);
+    if (!in) throw InputError(evaluation.string() + ": cannot open");
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (j.is_discarded()) throw InputError(evaluation.string() + ": not valid JSON");
+    try {
+      out->evaluation = scenarios::EvaluationConfigFromJson(j, evaluation.string());
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+  }
 }
 
 }  // namespace
@@ -116,6 +201,7 @@ DatasetListing ReadTumRgbdFolder(const fs::path& folder) {
       p.qw = q.w, p.qx = q.x, p.qy = q.y, p.qz = q.z;
     }
   }
+  ReadRatsimExtras(folder, &out);
   return out;
 }
 
@@ -150,6 +236,8 @@ DatasetListing ReadEurocFolder(const fs::path& folder) {
     out.timestamps_s.push_back(static_cast<double>(ns) / 1e9);
   }
   if (out.images.empty()) throw InputError(list.string() + ": no images listed");
+  // A ratsim export keeps its own files beside mav0/.
+  ReadRatsimExtras(root.filename() == "mav0" ? root.parent_path() : root, &out);
 
   // state_groundtruth_estimate0: timestamp, p (3), q (w x y z), v (3), bw (3), ba (3).
   std::error_code ec;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli/sequence.h"
+#include "ratsim/scenarios/evaluation.h"
 
 namespace ratsim {
 
@@ -21,6 +22,10 @@ struct DatasetListing {
   // the optical axes of groundtruth.txt to x forward, y left, z up. EuRoC: the body as written.
   std::vector<PoseStamped> groundtruth;
   fs::path groundtruth_file;
+  // A ratsim export's own files (empty / none for other datasets): per listed image its lap
+  // from timeline.csv, and evaluation.json's rule.
+  std::vector<int> passes;
+  std::optional<scenarios::EvaluationConfig> evaluation;
 };
 
 // "tum_rgbd" (rgb.txt), "euroc" (mav0/cam0/data.csv, or cam0/data.csv inside mav0/) or "".

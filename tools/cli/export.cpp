@@ -61,7 +61,9 @@ json RunExport(const ExportCommandOptions& o) {
     // The IMU noise the recording was made with, for the formats that state it.
     RunOptions ro;
     ro.replay = o.source;
-    e.imu_noise = ResolveScenario(ro).simulation.imu_noise;
+    const scenarios::Scenario s = ResolveScenario(ro);
+    e.imu_noise = s.simulation.imu_noise;
+    e.evaluation = s.evaluation;
     what = "recording " + o.source.string();
   } else {
     RunOptions ro;
@@ -80,6 +82,7 @@ json RunExport(const ExportCommandOptions& o) {
       throw InputError(err.what());
     }
     e.imu_noise = s.simulation.imu_noise;
+    e.evaluation = s.evaluation;
     what = "scenario " + s.name;
   }
   Progress progress("export " + o.format, expected, o.quiet);

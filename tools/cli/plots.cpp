@@ -514,14 +514,11 @@ bool RecomputeClasses(RunData& run) {
   const json& m = run.metrics;
   if (!m.is_object() || !m.contains("config") || !m.contains("error_recall")) return false;
   scenarios::EvaluationConfig c;
-  const json& cj = m["config"];
-  c.pr_distance_m = JsonNumber(cj, {"pr_distance_m"}, c.pr_distance_m);
-  c.pr_heading_rad = JsonNumber(cj, {"pr_heading_deg"}, c.pr_heading_rad * 180 / kPi) * kPi / 180;
-  c.er_distance_m = JsonNumber(cj, {"er_distance_m"}, c.er_distance_m);
-  c.er_heading_rad = JsonNumber(cj, {"er_heading_deg"}, c.er_heading_rad * 180 / kPi) * kPi / 180;
-  c.revisit_gap_s = JsonNumber(cj, {"revisit_gap_s"}, c.revisit_gap_s);
-  c.revisit_gap_path_m = JsonNumber(cj, {"revisit_gap_path_m"}, c.revisit_gap_path_m);
-  c.loop_gap_s = JsonNumber(cj, {"loop_gap_s"}, c.loop_gap_s);
+  try {
+    c = scenarios::EvaluationConfigFromJson(m["config"], "metrics.json: config");
+  } catch (const std::invalid_argument&) {
+    return false;  // a metrics.json of another version: fall back to the frames' own classes
+  }
   std::vector<scenarios::FrameRecord> records;
   for (const auto& f : run.frames) {
     scenarios::FrameRecord r;

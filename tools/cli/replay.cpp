@@ -64,7 +64,7 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   }
   std::vector<PoseStamped> truth;
   if (o.groundtruth) truth = ReadTumTrajectory(*o.groundtruth);
-  if (!(o.tolerance_m > 0)) throw InputError("--tolerance: must be > 0 metres");
+  if (o.tolerance_m && !(*o.tolerance_m > 0)) throw InputError("--tolerance: must be > 0 metres");
 
   ratslam::PipelineParams params = ResolveParams(o);
   std::optional<ratslam::Pipeline> pipeline;
@@ -86,14 +86,24 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   WriteTextFile(folder / "params.json", ratslam::ToJson(params).dump(2) + "\n");
 
   // 2. Frame loop, streaming per-frame rows.
-  // Seed 000's rule by default (5 m, heading ignored); --tolerance sets the distance.
   scenarios::EvaluationConfig evaluation = scenarios::AerialConfig();
-  evaluation.er_distance_m = evaluation.pr_distance_m = o.tolerance_m;
-  // A recording does not say where its laps begin: a place counts as revisited when the truth
-  // path has gone at least four tolerances away since, and a loop closure needs 10 s between.
-  evaluation.revisit_gap_s = 0;
-  evaluation.revisit_gap_path_m = 4 * o.tolerance_m;
-  evaluation.loop_gap_s = 10;
+  std::string evaluation_source;
+  if (seq.evaluation() && !o.tolerance_m) {
+    // A ratsim export: scored by the rule its scenario was scored by live.
+    evaluation = *seq.evaluation();
+    evaluation_source = (seq.input() / "evaluation.json").string();
+  } else {
+    // Seed 000's rule by default (5 m, heading ignored); --tolerance sets the distance.
+    const double tolerance_m = o.tolerance_m.value_or(5.0);
+    evaluation.er_distance_m = evaluation.pr_distance_m = tolerance_m;
+    // Without laps a place counts as revisited when the truth path has gone at least four
+    // tolerances away since, and a loop closure needs 10 s between.
+    evaluation.revisit_gap_s = 0;
+    evaluation.revisit_gap_path_m = 4 * tolerance_m;
+    evaluation.loop_gap_s = 10;
+  }
+  // A ratsim export's laps (timeline.csv) are the passes, as in the live run.
+  const std::vector<int>& passes = seq.passes();
   RunRecorder recorder(folder, evaluation);
   // A frame further than this from every ground-truth sample has no ground truth (GPS-like
   // truth at 1 Hz still interpolates).
@@ -132,7 +142,7 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
       // A dataset folder's own ground truth, associated with each image by nearest timestamp.
       if (const auto& p = seq.frame_truth()[n]) gt = PlanarTruth{p->x, p->y, p->Yaw()};
     }
-    recorder.Add(r, name, gt);
+    recorder.Add(r, name, gt, {}, passes.empty() ? -1 : passes[static_cast<size_t>(n)]);
     ++n;
     progress.Update(n);
   }
@@ -147,6 +157,8 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
     s["input_format"] = seq.format();
     if (!o.groundtruth && !seq.frame_truth().empty()) s["groundtruth"] = seq.truth_file().string();
   }
+  if (!evaluation_source.empty()) s["evaluation_rule"] = evaluation_source;
+  if (!passes.empty()) s["passes"] = "timeline.csv laps";
   s["command"] = o.command_line;
   s["preset"] = params.preset;
   return recorder.Finish(*pipeline, s, o.save_state, elapsed);

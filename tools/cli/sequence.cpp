@@ -67,6 +67,8 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
       seq.frame_truth_ = AssociateNearest(listing.groundtruth, seq.timestamps_, kDatasetTruthMaxGapS);
       seq.truth_file_ = listing.groundtruth_file;
     }
+    seq.passes_ = std::move(listing.passes);
+    seq.evaluation_ = listing.evaluation;
     seq.size_ = static_cast<int64_t>(seq.files_.size());
   } else if (fs::is_directory(input, ec)) {
     for (const auto& entry : fs::directory_iterator(input)) {

@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "ratsim/scenarios/evaluation.h"
 #include "ratslam/visual_odometry.h"
 
 namespace ratsim {
@@ -55,12 +56,17 @@ class ImageSequence {
   // kDatasetTruthMaxGapS of the image), in ratsim axes; empty when the input has none.
   const std::vector<std::optional<PoseStamped>>& frame_truth() const { return frame_truth_; }
   const fs::path& truth_file() const { return truth_file_; }
+  // A ratsim export's laps per frame (empty otherwise) and its evaluation rule (evaluation.json).
+  const std::vector<int>& passes() const { return passes_; }
+  const std::optional<scenarios::EvaluationConfig>& evaluation() const { return evaluation_; }
 
  private:
   fs::path input_;
   std::string format_ = "images";
   std::vector<std::optional<PoseStamped>> frame_truth_;
   fs::path truth_file_;
+  std::vector<int> passes_;
+  std::optional<scenarios::EvaluationConfig> evaluation_;
   std::vector<fs::path> files_;
   std::vector<double> timestamps_;
   std::shared_ptr<cv::VideoCapture> video_;

@@ -262,5 +262,43 @@ TEST(DatasetImport, MalformedEurocFolders) {
   ExpectInputError(open, {"state_groundtruth_estimate0/data.csv", "no poses"});
 }
 
+TEST(DatasetImport, RatsimExportsGiveTheirLapsAndEvaluationRule) {
+  ScratchDir d;
+  TestSource source;
+  ExportOptions o;
+  o.format = DatasetFormat::kEuroc;
+  o.out = d / "e";
+  scenarios::EvaluationConfig rule = scenarios::IndoorConfig();
+  rule.revisit_gap_s = 3;
+  o.evaluation = rule;
+  ExportDataset(source, o);
+  for (const fs::path& input : {d / "e", d / "e" / "mav0"}) {
+    auto seq = ImageSequence::Open(input, 10);
+    // One lap per three frames; frame 3 was dropped, so the images are frames 0, 1, 2, 4, 5.
+    EXPECT_EQ(seq.passes(), (std::vector<int>{0, 0, 0, 1, 1}));
+    ASSERT_TRUE(seq.evaluation());
+    EXPECT_EQ(seq.evaluation()->pr_distance_m, rule.pr_distance_m);
+    EXPECT_EQ(seq.evaluation()->revisit_gap_s, 3);
+  }
+
+  const fs::path timeline = d / "e" / "timeline.csv";
+  const std::string good = ReadFile(timeline);
+  const auto open = [&] { ImageSequence::Open(d / "e", 10); };
+  WriteFile(timeline, good.substr(0, good.rfind('\n', good.size() - 2) + 1));  // last row gone
+  ExpectInputError(open, {"timeline.csv", "4 rows with an image", "lists 5 images"});
+  std::string bad_lap = good;
+  const size_t row2 = bad_lap.find('\n', bad_lap.find('\n') + 1) + 1;  // frame 1
+  bad_lap.replace(bad_lap.find(",0,", row2), 3, ",x,");
+  WriteFile(timeline, bad_lap);
+  ExpectInputError(open, {"timeline.csv", "line 3", "lap 'x'"});
+  WriteFile(timeline, "a,b,c\n");
+  ExpectInputError(open, {"timeline.csv", "line 1", "not a ratsim timeline header"});
+  WriteFile(timeline, good);
+  WriteFile(d / "e" / "evaluation.json", "{\"pr_distance_m\": -1}");
+  ExpectInputError(open, {"evaluation.json", "pr_distance_m", "must be > 0"});
+  WriteFile(d / "e" / "evaluation.json", "{");
+  ExpectInputError(open, {"evaluation.json", "not valid JSON"});
+}
+
 }  // namespace
 }  // namespace ratsim

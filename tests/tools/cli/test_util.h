@@ -25,7 +25,9 @@ class ScratchDir {
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
-  ~ScratchDir() { fs::remove_all(path_); }
+  ~ScratchDir() {
+    if (std::getenv("RATSIM_KEEP_SCRATCH") == nullptr) fs::remove_all(path_);
+  }
   const fs::path& path() const { return path_; }
   fs::path operator/(const std::string& s) const { return path_ / s; }
 

@@ -156,6 +156,13 @@ MapAccuracyResult EvaluateMap(const std::vector<FrameRecord>& frames, const MapR
 EvaluationResult Evaluate(const std::vector<FrameRecord>& frames, const std::optional<MapRecord>& map,
                           const EvaluationConfig& config);
 
+// The config as metrics.json's "config" holds it (headings in degrees) and back. The reader is
+// strict: every key known, every value a finite number in range; missing keys keep `defaults`.
+// Throws std::invalid_argument "WHERE: KEY: problem".
+nlohmann::json ToJson(const EvaluationConfig& config);
+EvaluationConfig EvaluationConfigFromJson(const nlohmann::json& j, const std::string& where,
+                                          EvaluationConfig defaults = {});
+
 // Per-frame classes are included only when asked (they are as long as the run). NaN -> null.
 nlohmann::json ToJson(const EvaluationResult& result, bool per_frame = false);
 
