@@ -148,6 +148,7 @@ std::string DetectDatasetFolder(const fs::path& folder) {
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) return "";
   if (fs::exists(folder / "rgb.txt", ec)) return "tum_rgbd";
+  if (fs::is_regular_file(folder / "times.txt", ec) && fs::is_directory(folder / "image_0", ec)) return "kitti";
   if (fs::is_directory(folder / "mav0", ec) || fs::is_regular_file(folder / "cam0" / "data.csv", ec)) {
     return "euroc";
   }
@@ -279,6 +280,105 @@ DatasetListing ReadEurocFolder(const fs::path& folder) {
   }
   if (out.groundtruth.empty()) throw InputError(gt.string() + ": no poses");
   out.groundtruth_file = gt;
+  return out;
+}
+
+DatasetListing ReadKittiFolder(const fs::path& folder) {
+  DatasetListing out;
+  out.format = "kitti";
+  // image_0/NNNNNN.png in name order, one per line of times.txt.
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder / "image_0", ec)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".png") out.images.push_back(entry.path());
+  }
+  std::sort(out.images.begin(), out.images.end());
+  if (out.images.empty()) throw InputError((folder / "image_0").string() + ": no PNG images");
+  const fs::path times = folder / "times.txt";
+  std::ifstream in(times);
+  if (!in) throw InputError(times.string() + ": cannot open");
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string t = Trim(line);
+    if (t.empty()) continue;
+    double v;
+    if (!ParseNumber(t, &v)) {
+      throw InputError(fmt::format("{}: line {}: '{}' is not a finite number of seconds", times.string(), line_no, t));
+    }
+    if (!out.timestamps_s.empty() && v <= out.timestamps_s.back()) {
+      throw InputError(fmt::format("{}: line {}: timestamp does not increase", times.string(), line_no));
+    }
+    out.timestamps_s.push_back(v);
+  }
+  if (out.timestamps_s.size() != out.images.size()) {
+    throw InputError(fmt::format("{}: {} timestamps but image_0/ holds {} images", times.string(),
+                                 out.timestamps_s.size(), out.images.size()));
+  }
+  for (size_t i = 0; i < out.images.size(); ++i) {
+    if (fs::file_size(out.images[i], ec) == 0) throw InputError(out.images[i].string() + ": empty file");
+  }
+
+  // Poses: poses.txt beside the images (a ratsim export) or KITTI's own layout,
+  // dataset/poses/NN.txt for dataset/sequences/NN/. Camera 0 in the frame of its first image,
+  // optical axes; turned into ratsim's camera axes in that first camera's ratsim axes, so the
+  // plane of the evaluation is the first camera's (level for a level camera).
+  fs::path gt = folder / "poses.txt";
+  if (!fs::exists(gt, ec)) {
+    const fs::path seq = fs::weakly_canonical(folder, ec);
+    gt = seq.parent_path().parent_path() / "poses" / (seq.filename().string() + ".txt");
+  }
+  if (!fs::exists(gt, ec)) {
+    ReadRatsimExtras(folder, &out);
+    return out;
+  }
+  std::ifstream g(gt);
+  if (!g) throw InputError(gt.string() + ": cannot open");
+  const dataset::Mat3 C = dataset::CameraFromOptical();
+  const dataset::Mat3 Ct = dataset::Transpose(C);
+  line_no = 0;
+  while (std::getline(g, line)) {
+    ++line_no;
+    const std::string t = Trim(line);
+    if (t.empty()) continue;
+    std::istringstream fields(t);
+    std::vector<std::string> tokens;
+    for (std::string tok; fields >> tok;) tokens.push_back(tok);
+    if (tokens.size() != 12) {
+      throw InputError(fmt::format("{}: line {}: expected 12 numbers (3x4 row-major), found {}", gt.string(), line_no,
+                                   tokens.size()));
+    }
+    double v[12];
+    for (int i = 0; i < 12; ++i) {
+      if (!ParseNumber(tokens[i], &v[i])) {
+        throw InputError(fmt::format("{}: line {}: field {} '{}' is not a finite number", gt.string(), line_no, i + 1,
+                                     tokens[i]));
+      }
+    }
+    const dataset::Mat3 R = {{{v[0], v[1], v[2]}, {v[4], v[5], v[6]}, {v[8], v[9], v[10]}}};
+    const dataset::Mat3 RRt = dataset::Mul(R, dataset::Transpose(R));
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        if (std::fabs(RRt[r][c] - (r == c ? 1.0 : 0.0)) > 1e-3) {
+          throw InputError(fmt::format("{}: line {}: the 3x3 part is not a rotation", gt.string(), line_no));
+        }
+      }
+    }
+    const dataset::Vec3 p = dataset::Apply(C, {v[3], v[7], v[11]});
+    const dataset::Quat q = dataset::ToQuat(dataset::Mul(dataset::Mul(C, R), Ct));
+    const size_t k = out.groundtruth.size();
+    if (k >= out.timestamps_s.size()) {
+      throw InputError(fmt::format("{}: line {}: more poses than the {} images", gt.string(), line_no,
+                                   out.timestamps_s.size()));
+    }
+    out.groundtruth.push_back({out.timestamps_s[k], p[0], p[1], p[2], q.x, q.y, q.z, q.w});
+  }
+  if (out.groundtruth.size() != out.images.size()) {
+    throw InputError(fmt::format("{}: {} poses but image_0/ holds {} images", gt.string(), out.groundtruth.size(),
+                                 out.images.size()));
+  }
+  out.groundtruth_file = gt;
+  ReadRatsimExtras(folder, &out);
   return out;
 }
 

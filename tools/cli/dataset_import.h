@@ -15,7 +15,7 @@
 namespace ratsim {
 
 struct DatasetListing {
-  std::string format;                  // "tum_rgbd" or "euroc"
+  std::string format;                  // "tum_rgbd", "euroc" or "kitti"
   std::vector<fs::path> images;        // in time order, each an existing non-empty file
   std::vector<double> timestamps_s;    // strictly increasing
   // Ground truth in ratsim axes (empty when the folder has none). TUM: the camera, converted from
@@ -28,11 +28,16 @@ struct DatasetListing {
   std::optional<scenarios::EvaluationConfig> evaluation;
 };
 
-// "tum_rgbd" (rgb.txt), "euroc" (mav0/cam0/data.csv, or cam0/data.csv inside mav0/) or "".
+// "tum_rgbd" (rgb.txt), "euroc" (mav0/cam0/data.csv, or cam0/data.csv inside mav0/), "kitti"
+// (times.txt and image_0/) or "".
 std::string DetectDatasetFolder(const fs::path& folder);
 
 DatasetListing ReadTumRgbdFolder(const fs::path& folder);
 DatasetListing ReadEurocFolder(const fs::path& folder);  // the folder holding mav0/, or mav0/
+// KITTI odometry: image_0/*.png with times.txt, poses from poses.txt (a ratsim export) or
+// KITTI's ../../poses/<sequence>.txt; the poses turned into ratsim camera axes within the first
+// camera's frame.
+DatasetListing ReadKittiFolder(const fs::path& folder);
 
 // Per timestamp, the trajectory sample nearest in time when within max_gap_s (the rule of TUM's
 // associate tool), else nothing. The trajectory must be sorted by time.

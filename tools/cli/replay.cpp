@@ -153,7 +153,7 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   // 3. Map, picture, state, summary.
   json s;
   s["input"] = o.input_label.empty() ? o.input.string() : o.input_label;
-  if (seq.format() == "tum_rgbd" || seq.format() == "euroc") {
+  if (seq.format() == "tum_rgbd" || seq.format() == "euroc" || seq.format() == "kitti") {
     s["input_format"] = seq.format();
     if (!o.groundtruth && !seq.frame_truth().empty()) s["groundtruth"] = seq.truth_file().string();
   }

@@ -59,7 +59,9 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
   if (!fs::exists(input, ec)) throw InputError(input.string() + ": no such file or folder");
   const std::string dataset = DetectDatasetFolder(input);
   if (!dataset.empty()) {
-    DatasetListing listing = dataset == "tum_rgbd" ? ReadTumRgbdFolder(input) : ReadEurocFolder(input);
+    DatasetListing listing = dataset == "tum_rgbd" ? ReadTumRgbdFolder(input)
+                             : dataset == "kitti"  ? ReadKittiFolder(input)
+                                                   : ReadEurocFolder(input);
     seq.format_ = listing.format;
     seq.files_ = std::move(listing.images);
     seq.timestamps_ = std::move(listing.timestamps_s);

@@ -50,7 +50,7 @@ class ImageSequence {
   cv::Size frame_size() const { return frame_size_; }
   // Timestamps of a folder sequence (empty for a video).
   const std::vector<double>& timestamps() const { return timestamps_; }
-  // "images", "video", "tum_rgbd" or "euroc".
+  // "images", "video", "tum_rgbd", "euroc" or "kitti".
   const std::string& format() const { return format_; }
   // Ground truth a dataset folder carries, one entry per frame (nothing where no sample is within
   // kDatasetTruthMaxGapS of the image), in ratsim axes; empty when the input has none.

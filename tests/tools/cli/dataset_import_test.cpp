@@ -103,6 +103,65 @@ TEST(DatasetImport, EurocRoundTrip) {
   ExpectRoundTrip(d / "euroc" / "mav0", "euroc", TestSource::kRgbdDropped, false, 1e-9);
 }
 
+TEST(DatasetImport, KittiRoundTrip) {
+  ScratchDir d;
+  Export(DatasetFormat::kKitti, d / "k", {"rgbd"});
+  EXPECT_EQ(DetectDatasetFolder(d / "k"), "kitti");
+  auto seq = ImageSequence::Open(d / "k", 10);
+  EXPECT_EQ(seq.format(), "kitti");
+  ASSERT_EQ(seq.size(), 5);
+  ASSERT_EQ(seq.frame_truth().size(), 5u);
+  EXPECT_EQ(seq.passes(), (std::vector<int>{0, 0, 0, 1, 1}));  // timeline.csv of the export
+  TestSource source;
+  // Truth: each camera pose in the first image's camera frame, ratsim axes (x forward).
+  const dataset::Rigid first_from_world = dataset::Inverse(dataset::FromTruth(TestSource::RgbdPose(0)));
+  cv::Mat im;
+  double t;
+  std::string name;
+  int n = 0;
+  for (int i = 0; i < 6; ++i) {
+    if (i == TestSource::kRgbdDropped) continue;
+    ASSERT_TRUE(seq.Next(&im, &t, &name));
+    EXPECT_EQ(cv::norm(im, source.Frame(i).cameras[0].bgr, cv::NORM_INF), 0) << name;
+    EXPECT_NEAR(t, TestSource::kDt * i, 1e-6);  // seconds since the first frame
+    const auto& truth = seq.frame_truth()[n++];
+    ASSERT_TRUE(truth) << "frame " << i;
+    const dataset::Rigid want = dataset::Compose(first_from_world, dataset::FromTruth(TestSource::RgbdPose(i)));
+    EXPECT_NEAR(truth->x, want.t[0], 1e-8);
+    EXPECT_NEAR(truth->y, want.t[1], 1e-8);
+    EXPECT_NEAR(truth->z, want.t[2], 1e-8);
+    const dataset::Quat q = dataset::ToQuat(want.R);
+    EXPECT_NEAR(std::fabs(q.w * truth->qw + q.x * truth->qx + q.y * truth->qy + q.z * truth->qz), 1, 1e-8);
+  }
+  EXPECT_FALSE(seq.Next(&im, &t, &name));
+}
+
+TEST(DatasetImport, MalformedKittiFolders) {
+  ScratchDir d;
+  Export(DatasetFormat::kKitti, d / "k", {"rgbd"});
+  const fs::path times = d / "k" / "times.txt", poses = d / "k" / "poses.txt";
+  const std::string good_times = ReadFile(times), good_poses = ReadFile(poses);
+  const auto open = [&] { ImageSequence::Open(d / "k", 10); };
+  WriteFile(times, good_times + "0.1\n");
+  ExpectInputError(open, {"times.txt", "line 6", "does not increase"});
+  WriteFile(times, good_times + "1e3\n");
+  ExpectInputError(open, {"times.txt", "6 timestamps", "5 images"});
+  WriteFile(times, good_times + "soon\n");
+  ExpectInputError(open, {"times.txt", "line 6", "'soon'"});
+  WriteFile(times, good_times);
+  WriteFile(poses, good_poses + "1 0 0 0 0 1 0 0 0 0 1\n");
+  ExpectInputError(open, {"poses.txt", "line 6", "12 numbers", "found 11"});
+  WriteFile(poses, good_poses + "2 0 0 0 0 1 0 0 0 0 1 0\n");
+  ExpectInputError(open, {"poses.txt", "line 6", "not a rotation"});
+  WriteFile(poses, good_poses + "1 0 0 0 0 1 0 0 0 0 1 nan\n");
+  ExpectInputError(open, {"poses.txt", "line 6", "field 12", "nan"});
+  WriteFile(poses, good_poses.substr(0, good_poses.rfind('\n', good_poses.size() - 2) + 1));
+  ExpectInputError(open, {"poses.txt", "4 poses", "5 images"});
+  // Without poses.txt (and no ../../poses/k.txt) the sequence has no truth.
+  fs::remove(poses);
+  EXPECT_TRUE(ImageSequence::Open(d / "k", 10).frame_truth().empty());
+}
+
 TEST(DatasetImport, FolderExportReplaysByItsTimestampNames) {
   ScratchDir d;
   Export(DatasetFormat::kFolder, d / "f");
