@@ -148,12 +148,16 @@ void FusionRecorder::Add(const ratslam::FrameResult& r, long lap, bool lights_on
   ++n_;
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (u.super_learnt) {
-    learnt_[u.super_id] = {truth_xy ? (*truth_xy)[0] : nan, truth_xy ? (*truth_xy)[1] : nan, lights_on ? 1.0 : 0.0};
-  }
+  const std::array<double, 3> here = {truth_xy ? (*truth_xy)[0] : nan, truth_xy ? (*truth_xy)[1] : nan,
+                                      lights_on ? 1.0 : 0.0};
+  if (u.super_learnt) learnt_[u.super_id] = here;
+  if (r.experience_created) experiences_[r.experience_id] = here;
   if (!scored) return;
   Tally& t = lights_on ? lit_ : dark_;
   ++t.frames;
+  if (auto e = experiences_.find(r.experience_id); e != experiences_.end() && e->second[2] == 1.0) {
+    ++t.on_lit_experience;
+  }
   for (size_t i = 0; i < names_.size(); ++i) t.weight_sum[i] += u.sensors[i].weight;
   if (u.super_learnt) return;
   auto it = learnt_.find(u.super_id);
@@ -164,7 +168,7 @@ void FusionRecorder::Add(const ratslam::FrameResult& r, long lap, bool lights_on
   }
 }
 
-json FusionRecorder::Finish() {
+json FusionRecorder::Finish(const std::vector<ratslam::Link>& links) {
   csv_.close();
   if (!csv_) throw std::runtime_error("cannot write fusion.csv");
   auto part = [&](const Tally& t, bool dark) {
@@ -174,6 +178,7 @@ json FusionRecorder::Finish() {
     if (dark) {
       j["recall"] = t.frames > 0 ? json(double(t.recalled_lit_near) / double(t.frames)) : json(nullptr);
       j["recall_any"] = t.frames > 0 ? json(double(t.recalled_lit) / double(t.frames)) : json(nullptr);
+      j["on_lit_experience"] = t.frames > 0 ? json(double(t.on_lit_experience) / double(t.frames)) : json(nullptr);
     }
     return j;
   };
@@ -184,6 +189,16 @@ json FusionRecorder::Finish() {
   out["dark"] = part(dark_, true);
   int lit_templates = 0;
   for (const auto& [id, where] : learnt_) lit_templates += where[2] == 1.0;
+  int64_t cross = 0, cross_correct = 0;
+  for (const auto& l : links) {
+    const auto a = experiences_.find(l.from), b = experiences_.find(l.to);
+    if (a == experiences_.end() || b == experiences_.end() || a->second[2] == b->second[2]) continue;
+    ++cross;
+    cross_correct += std::hypot(a->second[0] - b->second[0], a->second[1] - b->second[1]) <= tolerance_m_;
+  }
+  out["cross_lighting"] = {{"links", cross},
+                           {"links_correct", cross_correct},
+                           {"correct_share", cross > 0 ? json(double(cross_correct) / double(cross)) : json(nullptr)}};
   out["super_templates"] = learnt_.size();
   out["super_templates_lit"] = lit_templates;
   WriteTextFile(folder_ / "fusion.json", out.dump(2) + "\n");

@@ -52,12 +52,16 @@ class FusionRecorder {
   void Add(const ratslam::FrameResult& r, long lap, bool lights_on, bool scored,
            const std::optional<std::array<double, 2>>& truth_xy);
   std::int64_t frames() const { return n_; }
-  // Closes fusion.csv, writes fusion.json and returns its contents.
-  nlohmann::json Finish();
+  // Closes fusion.csv, writes fusion.json and returns its contents. With the experience map's
+  // links it also says whether the dark frames ran on the lit frames' map ("one map, not two"):
+  //  - "dark.on_lit_experience": share of scored dark frames whose experience was created lit;
+  //  - "cross_lighting": map links joining an experience created lit and one created dark, and
+  //    how many join places truly within tolerance_m of each other (where both were created).
+  nlohmann::json Finish(const std::vector<ratslam::Link>& links = {});
 
  private:
   struct Tally {
-    std::int64_t frames = 0, recalled_lit = 0, recalled_lit_near = 0;
+    std::int64_t frames = 0, recalled_lit = 0, recalled_lit_near = 0, on_lit_experience = 0;
     std::vector<double> weight_sum;
   };
 
@@ -67,6 +71,8 @@ class FusionRecorder {
   std::ofstream csv_;
   // Per super template: where and whether in the light it was learnt.
   std::map<int, std::array<double, 3>> learnt_;  // x, y, lit (1/0); x, y NaN without truth
+  // Per experience: where and whether in the light it was created.
+  std::map<int, std::array<double, 3>> experiences_;
   Tally lit_, dark_;
   std::int64_t n_ = 0;
 };

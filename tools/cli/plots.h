@@ -180,7 +180,8 @@ RunData ReadRunFolder(const std::filesystem::path& folder);
 
 // Writes the run's figures into out_dir and returns their paths (in page order):
 // trajectory.png, templates.png, recall_error.png, template_graph.png (the latter two only with
-// ground truth), fusion_weights.png (runs with fusion: sensor weights per frame from fusion.csv).
+// ground truth), fusion_weights.png and fusion_super_templates.png (runs with fusion: sensor
+// weights and the super template graph per frame from fusion.csv).
 std::vector<std::filesystem::path> WriteRunPlots(const RunData& run,
                                                  const std::filesystem::path& out_dir);
 

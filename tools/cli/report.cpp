@@ -213,6 +213,12 @@ std::string FigureCaption(const std::string& name, const plots::RunData& run) {
            "per frame from fusion.csv; frames with the lights off are shaded. A sensor that stops "
            "agreeing with the others on where the robot is loses weight in the super template match.";
   }
+  if (name == "fusion_super_templates.png") {
+    return "Super templates per frame (seed 002 Fig. 10/11): green, a recall of a template learnt with "
+           "the lights on near where the robot is; red, of a lit template learnt elsewhere; blue, of "
+           "one learnt in the dark. With weighting the dark laps recall the lit laps' templates; "
+           "without it they learn templates of their own.";
+  }
   return "";
 }
 

@@ -115,6 +115,10 @@ scenarios::Scenario ResolveScenario(const RunOptions& o) {
   return s;
 }
 
+namespace {
+std::string Share(const json& v) { return v.is_number() ? fmt::format("{:.3f}", v.get<double>()) : "-"; }
+}  // namespace
+
 json RunLive(const RunOptions& o, const RunFolder& folder) {
   const scenarios::Scenario s = ResolveScenario(o);
   std::vector<Phase> phases;
@@ -242,7 +246,7 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
   summary["simulated_s"] = simulated_s;
   summary["interrupted"] = interrupted;
   json fusion_summary;
-  if (fusion_recorder) summary["fusion"] = fusion_summary = fusion_recorder->Finish();
+  if (fusion_recorder) summary["fusion"] = fusion_summary = fusion_recorder->Finish(pipeline.experience_map().links());
   json out = recorder.Finish(pipeline, summary, /*save_state=*/true, elapsed);
   if (fusion_recorder) {
     std::string w;
@@ -252,12 +256,13 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
     const json& d = fusion_summary["dark"];
     out["text"] = out["text"].get<std::string>() +
                   fmt::format("fusion: {} dark frames, recall of lit super templates {} (within {:g} m; any {}); "
+                              "on lit-frame experiences {}; lit-dark map links {} ({} within {:g} m); "
                               "mean weight in the dark:{} (fusion.csv, fusion.json)\n",
-                              d["frames"].get<int64_t>(),
-                              d["recall"].is_number() ? fmt::format("{:.3f}", d["recall"].get<double>()) : "-",
-                              s.evaluation.er_distance_m,
-                              d["recall_any"].is_number() ? fmt::format("{:.3f}", d["recall_any"].get<double>()) : "-",
-                              w);
+                              d["frames"].get<int64_t>(), Share(d["recall"]), s.evaluation.er_distance_m,
+                              Share(d["recall_any"]), Share(d["on_lit_experience"]),
+                              fusion_summary["cross_lighting"]["links"].get<int64_t>(),
+                              fusion_summary["cross_lighting"]["links_correct"].get<int64_t>(),
+                              s.evaluation.er_distance_m, w);
   }
 
   // The scenario's pass bounds against the metrics just written.

@@ -140,6 +140,33 @@ TEST(FusionRecorder, DarkRecallCountsLitTemplatesNearWhereTheyWereLearnt) {
   EXPECT_EQ(out["super_templates_lit"], 1);
 }
 
+TEST(FusionRecorder, SaysWhetherTheDarkRanOnTheLitMap) {
+  ScratchDir d;
+  RunFolder folder(d / "run");
+  FusionRecorder rec(folder, ratslam::FusionParams{}, 1.0);
+  auto frame = [&](int64_t i, int experience, bool created, bool lit, double x) {
+    ratslam::FrameResult r = Result(i, 0, i == 0, 1.0);
+    r.experience_id = experience;
+    r.experience_created = created;
+    rec.Add(r, lit ? 0 : 1, lit, true, std::array<double, 2>{x, 0});
+  };
+  frame(0, 0, true, true, 0);     // lit: experiences 0 and 1
+  frame(1, 1, true, true, 2);
+  frame(2, 0, false, false, 0.2);  // dark, back on lit experience 0
+  frame(3, 2, true, false, 2.5);   // dark, a new experience 2 beside lit 1
+  frame(4, 3, true, false, 9);     // dark, a new experience 3 far from everything
+  std::vector<ratslam::Link> links(4);
+  links[0].from = 0, links[0].to = 1;  // lit-lit: not crossing
+  links[1].from = 1, links[1].to = 2;  // crossing, 0.5 m apart: correct
+  links[2].from = 3, links[2].to = 0;  // crossing, 9 m apart: wrong
+  links[3].from = 2, links[3].to = 3;  // dark-dark
+  const json out = rec.Finish(links);
+  EXPECT_DOUBLE_EQ(out["dark"]["on_lit_experience"].get<double>(), 1.0 / 3.0);
+  EXPECT_EQ(out["cross_lighting"]["links"], 2);
+  EXPECT_EQ(out["cross_lighting"]["links_correct"], 1);
+  EXPECT_DOUBLE_EQ(out["cross_lighting"]["correct_share"].get<double>(), 0.5);
+}
+
 TEST(FusionRecorder, UnscoredFramesTeachButAreNotCounted) {
   ScratchDir d;
   RunFolder folder(d / "run");
