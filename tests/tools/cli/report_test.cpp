@@ -316,6 +316,44 @@ TEST(RunPlots, FiguresHaveTheirSizesAndCurveColours) {
     EXPECT_GT(CountColor(classes, c), 10);
 }
 
+// fusion.csv beside the run folder's frames: lap 0 learns super templates 0..19 with the lights
+// on; lap 1 recalls them, except that dark frame 25 learns template 20 and dark frame 26 recalls
+// it, and frame 30 recalls template 0, learnt 20 m away.
+TEST(RunPlots, FusionFiguresClassifyWhatEachSuperTemplateRecallMeans) {
+  ScratchDir d;
+  WriteRunFolder(d.path());
+  std::string csv =
+      "frame,timestamp_s,lap,lights_on,chi,camera_template,camera_distance,camera_familiar,camera_r,"
+      "camera_weight,super_id,super_learnt,super_best_id,super_distance\n";
+  for (int i = 0; i < 2 * kLapFrames; ++i) {
+    const bool dark = i >= 24 && i <= 27;
+    const bool learnt = i < kLapFrames || i == 25;
+    const int id = i == 25 || i == 26 ? 20 : i == 30 ? 0 : i % kLapFrames;
+    csv += fmt::format("{},{},{},{:d},1,{},0.01,1,0.9,{},{},{:d},{},0.01\n", i, 0.1 * i, i / kLapFrames, !dark, id,
+                       dark ? 0.1 : 1.0, id, learnt, id);
+  }
+  WriteFile(d / "fusion.csv", csv);
+  const auto run = plots::ReadRunFolder(d.path());
+  const auto files = plots::WriteRunPlots(run, d / "plots");
+  ASSERT_EQ(files.size(), 6u);
+  EXPECT_EQ(files[4].filename(), "fusion_weights.png");
+  EXPECT_EQ(files[5].filename(), "fusion_super_templates.png");
+  const cv::Mat img = cv::imread(files[5].string());
+  ASSERT_EQ(img.size(), cv::Size(1200, 560));
+  // Recalls of lit templates near (green) and far (red, frame 30 only), the dark-learnt template
+  // (purple) and its recall (blue), learnt lit templates in black; the dark frames shaded.
+  const double left = 110, width = 1200 - 110 - 18;
+  auto column = [&](double frame) { return static_cast<int>(left + width * frame / 39.0); };
+  const cv::Rect plot(111, 40, 1070, 470);
+  EXPECT_GT(CountColorIn(img, plot, plots::color::kTp), 20);
+  EXPECT_GT(CountColorIn(img, plot, plots::color::kBlack), 20);
+  EXPECT_GT(CountColorIn(img, cv::Rect(column(30) - 6, 40, 13, 470), plots::color::kFp), 0);
+  EXPECT_EQ(CountColorIn(img, cv::Rect(column(0), 200, column(29) - column(0), 310), plots::color::kFp), 0);  // below the legend
+  EXPECT_GT(CountColorIn(img, cv::Rect(column(25) - 6, 40, 13, 470), plots::color::kPurple), 0);
+  EXPECT_GT(CountColorIn(img, cv::Rect(column(26) - 6, 40, 13, 470), plots::color::kBlue), 0);
+  EXPECT_GT(CountColorIn(img, cv::Rect(column(25.5) - 3, 300, 7, 20), cv::Scalar(225, 225, 225)), 0);
+}
+
 TEST(RunReport, HtmlIsSelfContainedWithTheMetricsAndStable) {
   ScratchDir d;
   WriteRunFolder(d.path(), /*images=*/true);
