@@ -201,9 +201,81 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
     }
   }
 
-  // Blocks: lots along each side, houses, fences, trees.
+  // Lots along one side of a street from a to b, houses on its left: fences, trees, sheds.
   const int styles = 6;
   std::vector<P2> tree_spots;
+  auto place_side = [&](std::mt19937_64& g, P2 a, P2 b, int block_style, Tile& tile) {
+    MeshBuilder& roofs = tile.roofs;
+    MeshBuilder& veg = tile.veg;
+    MeshBuilder& fences = tile.fences;
+    MeshBuilder* walls = tile.walls;
+    const P2 t = Unit(b - a), n = Left(t);  // n points to the lots
+    const double L = Len(b - a);
+    double s = 30 + UniformIn(g, 0, 4);
+    while (s < L - 27) {
+      const double lot = UniformIn(g, 17, 25);
+      if (s + lot > L - 22) break;
+      const double w = UniformIn(g, 8, 12.5), d = UniformIn(g, 8, 11);
+      const double setback = kWalkOuter + UniformIn(g, 5, 9);
+      const double mid = s + lot / 2 + UniformIn(g, -1.5, 1.5);
+      const P2 front = a + mid * t + setback * n;
+      const P2 c = front + (d / 2) * n;
+      const double yaw = std::atan2(t.y, t.x);
+      const int style = Uniform01(g) < 0.5 ? block_style : static_cast<int>(Uniform01(g) * styles);
+      const bool two = Uniform01(g) < 0.45;
+      const double hw = two ? 5.8 : 3.0;
+      walls[style].Box(c.x, c.y, -0.1, w, d, hw + 0.1, yaw, {}, {0.02, 0.02, 0.05, 0.05},
+                       1 / 3.0, 1 / 2.9);
+      const int roof = kRoofDark + static_cast<int>(Uniform01(g) * 4);
+      const bool ridge_along = Uniform01(g) < 0.7;
+      roofs.GableRoof(c.x, c.y, hw, ridge_along ? w : d, ridge_along ? d : w,
+                      UniformIn(g, 1.8, 3.2), 0.5, ridge_along ? yaw : yaw + M_PI / 2,
+                      PaletteCell(roof, kPaletteCells), PaletteCell(kWhite, kPaletteCells));
+      // Garage or porch box beside some houses.
+      if (Uniform01(g) < 0.4) {
+        const double side_sign = Uniform01(g) < 0.5 ? -1 : 1;
+        const P2 g = c + (side_sign * (w / 2 + 2)) * t + 1.0 * n;
+        walls[style].Box(g.x, g.y, -0.1, 4, 6, 2.9, yaw, {}, {0.02, 0.02, 0.05, 0.05}, 1 / 3.0, 1 / 2.9);
+        roofs.Box(g.x, g.y, 2.8, 4.3, 6.3, 0.2, yaw, PaletteCell(kRoofGrey, kPaletteCells),
+                  PaletteCell(kRoofGrey, kPaletteCells));
+      }
+      // Front boundary: nothing, picket, hedge or panel fence, with a gap for the path.
+      const double f = Uniform01(g);
+      const P2 f0 = a + (s + 0.5) * t + (kWalkOuter + 0.6) * n;
+      const P2 f1 = a + (mid - 1.2) * t + (kWalkOuter + 0.6) * n;
+      const P2 f2 = a + (mid + 1.2) * t + (kWalkOuter + 0.6) * n;
+      const P2 f3 = a + (s + lot - 0.5) * t + (kWalkOuter + 0.6) * n;
+      if (f < 0.3) {
+        fences.Wall(f0.x, f0.y, f1.x, f1.y, 0, 0.9, 0.08, 0, PaletteCell(kWhite, kPaletteCells));
+        fences.Wall(f2.x, f2.y, f3.x, f3.y, 0, 0.9, 0.08, 0, PaletteCell(kWhite, kPaletteCells));
+      } else if (f < 0.55) {
+        const int hl = static_cast<int>(Uniform01(g) * 3);
+        veg.Wall(f0.x, f0.y, f1.x, f1.y, 0, 1.3, 0.8, 0, PaletteCell(kLeaf0 + hl, kPaletteCells));
+        veg.Wall(f2.x, f2.y, f3.x, f3.y, 0, 1.3, 0.8, 0, PaletteCell(kLeaf0 + hl, kPaletteCells));
+      } else if (f < 0.7) {
+        fences.Wall(f0.x, f0.y, f1.x, f1.y, 0, 1.7, 0.06, 0, PaletteCell(kWood, kPaletteCells));
+        fences.Wall(f2.x, f2.y, f3.x, f3.y, 0, 1.7, 0.06, 0, PaletteCell(kWood, kPaletteCells));
+      }
+      // Side fence between lots (towards the back).
+      const P2 b0 = a + (s + lot) * t + (setback + 2) * n, b1 = b0 + 22.0 * n;
+      if (Uniform01(g) < 0.7) {
+        fences.Wall(b0.x, b0.y, b1.x, b1.y, 0, 1.6, 0.06, 0, PaletteCell(kWood, kPaletteCells));
+      }
+      // Trees: one in the front yard (often), a few behind.
+      if (Uniform01(g) < 0.65) {
+        tree_spots.push_back(a + (s + UniformIn(g, 2, lot - 2)) * t +
+                             (kWalkOuter + UniformIn(g, 2.5, setback - kWalkOuter - 1)) * n);
+      }
+      const int back = static_cast<int>(Uniform01(g) * 3);
+      for (int k = 0; k < back; ++k) {
+        tree_spots.push_back(a + (s + UniformIn(g, 2, lot - 2)) * t +
+                             (setback + d + UniformIn(g, 4, 18)) * n);
+      }
+      s += lot;
+    }
+  };
+
+  // Blocks: lots along each side, houses, fences, trees.
   for (int bi = 0; bi + 1 < kNx; ++bi) {
     for (int bj = 0; bj + 1 < kNy; ++bj) {
       const P2 q[4] = {Node(bi, bj), Node(bi + 1, bj), Node(bi + 1, bj + 1), Node(bi, bj + 1)};
@@ -211,79 +283,31 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
       for (const P2& p : q) centre = centre + 0.25 * p;
       const int block_style = static_cast<int>(Uniform01(rng) * styles);
       Tile& tile = tile_at(centre);
-      MeshBuilder& roofs = tile.roofs;
-      MeshBuilder& veg = tile.veg;
-      MeshBuilder& fences = tile.fences;
-      MeshBuilder* walls = tile.walls;
       for (int side = 0; side < 4; ++side) {
         const P2 a = q[side], b = q[(side + 1) % 4];
         const P2 t = Unit(b - a), n = Left(t);  // counter-clockwise: left is inside
-        const double L = Len(b - a);
-        double s = 30 + UniformIn(rng, 0, 4);
-        while (s < L - 27) {
-          const double lot = UniformIn(rng, 17, 25);
-          if (s + lot > L - 22) break;
-          const double w = UniformIn(rng, 8, 12.5), d = UniformIn(rng, 8, 11);
-          const double setback = kWalkOuter + UniformIn(rng, 5, 9);
-          const double mid = s + lot / 2 + UniformIn(rng, -1.5, 1.5);
-          const P2 front = a + mid * t + setback * n;
-          const P2 c = front + (d / 2) * n;
-          const double yaw = std::atan2(t.y, t.x);
-          const int style = Uniform01(rng) < 0.5 ? block_style : static_cast<int>(Uniform01(rng) * styles);
-          const bool two = Uniform01(rng) < 0.45;
-          const double hw = two ? 5.8 : 3.0;
-          walls[style].Box(c.x, c.y, -0.1, w, d, hw + 0.1, yaw, {}, {0.02, 0.02, 0.05, 0.05},
-                           1 / 3.0, 1 / 2.9);
-          const int roof = kRoofDark + static_cast<int>(Uniform01(rng) * 4);
-          const bool ridge_along = Uniform01(rng) < 0.7;
-          roofs.GableRoof(c.x, c.y, hw, ridge_along ? w : d, ridge_along ? d : w,
-                          UniformIn(rng, 1.8, 3.2), 0.5, ridge_along ? yaw : yaw + M_PI / 2,
-                          PaletteCell(roof, kPaletteCells), PaletteCell(kWhite, kPaletteCells));
-          // Garage or porch box beside some houses.
-          if (Uniform01(rng) < 0.4) {
-            const double side_sign = Uniform01(rng) < 0.5 ? -1 : 1;
-            const P2 g = c + (side_sign * (w / 2 + 2)) * t + 1.0 * n;
-            walls[style].Box(g.x, g.y, -0.1, 4, 6, 2.9, yaw, {}, {0.02, 0.02, 0.05, 0.05}, 1 / 3.0, 1 / 2.9);
-            roofs.Box(g.x, g.y, 2.8, 4.3, 6.3, 0.2, yaw, PaletteCell(kRoofGrey, kPaletteCells),
-                      PaletteCell(kRoofGrey, kPaletteCells));
-          }
-          // Front boundary: nothing, picket, hedge or panel fence, with a gap for the path.
-          const double f = Uniform01(rng);
-          const P2 f0 = a + (s + 0.5) * t + (kWalkOuter + 0.6) * n;
-          const P2 f1 = a + (mid - 1.2) * t + (kWalkOuter + 0.6) * n;
-          const P2 f2 = a + (mid + 1.2) * t + (kWalkOuter + 0.6) * n;
-          const P2 f3 = a + (s + lot - 0.5) * t + (kWalkOuter + 0.6) * n;
-          if (f < 0.3) {
-            fences.Wall(f0.x, f0.y, f1.x, f1.y, 0, 0.9, 0.08, 0, PaletteCell(kWhite, kPaletteCells));
-            fences.Wall(f2.x, f2.y, f3.x, f3.y, 0, 0.9, 0.08, 0, PaletteCell(kWhite, kPaletteCells));
-          } else if (f < 0.55) {
-            const int hl = static_cast<int>(Uniform01(rng) * 3);
-            veg.Wall(f0.x, f0.y, f1.x, f1.y, 0, 1.3, 0.8, 0, PaletteCell(kLeaf0 + hl, kPaletteCells));
-            veg.Wall(f2.x, f2.y, f3.x, f3.y, 0, 1.3, 0.8, 0, PaletteCell(kLeaf0 + hl, kPaletteCells));
-          } else if (f < 0.7) {
-            fences.Wall(f0.x, f0.y, f1.x, f1.y, 0, 1.7, 0.06, 0, PaletteCell(kWood, kPaletteCells));
-            fences.Wall(f2.x, f2.y, f3.x, f3.y, 0, 1.7, 0.06, 0, PaletteCell(kWood, kPaletteCells));
-          }
-          // Side fence between lots (towards the back).
-          const P2 b0 = a + (s + lot) * t + (setback + 2) * n, b1 = b0 + 22.0 * n;
-          if (Uniform01(rng) < 0.7) {
-            fences.Wall(b0.x, b0.y, b1.x, b1.y, 0, 1.6, 0.06, 0, PaletteCell(kWood, kPaletteCells));
-          }
-          // Trees: one in the front yard (often), a few behind.
-          if (Uniform01(rng) < 0.65) {
-            tree_spots.push_back(a + (s + UniformIn(rng, 2, lot - 2)) * t +
-                                 (kWalkOuter + UniformIn(rng, 2.5, setback - kWalkOuter - 1)) * n);
-          }
-          const int back = static_cast<int>(Uniform01(rng) * 3);
-          for (int k = 0; k < back; ++k) {
-            tree_spots.push_back(a + (s + UniformIn(rng, 2, lot - 2)) * t +
-                                 (setback + d + UniformIn(rng, 4, 18)) * n);
-          }
-          s += lot;
-        }
+        place_side(rng, a, b, block_style, tile);
         // Street trees on the block's corners.
         if (Uniform01(rng) < 0.7) tree_spots.push_back(a + 16.0 * t + 12.0 * n);
       }
+    }
+  }
+  // The outer side of the perimeter streets gets lots too, from a stream of its own (the blocks'
+  // houses stay where they were): without them a car driving towards the town's edge sees open
+  // ground, and those views look alike all round the town (they were most of the tour's false
+  // recalls). Clockwise round the grid, so the left of each street is outside.
+  {
+    std::mt19937_64 orng(Mix(seed, 3));
+    std::vector<std::pair<int, int>> ring;
+    for (int i = 0; i < kNx - 1; ++i) ring.push_back({i, kNy - 1});       // north edge, west to east
+    for (int j = kNy - 1; j > 0; --j) ring.push_back({kNx - 1, j});       // east edge, southwards
+    for (int i = kNx - 1; i > 0; --i) ring.push_back({i, 0});             // south edge, westwards
+    for (int j = 0; j < kNy - 1; ++j) ring.push_back({0, j});             // west edge, northwards
+    for (size_t k = 0; k < ring.size(); ++k) {
+      const P2 a = Node(ring[k].first, ring[k].second);
+      const P2 b = Node(ring[(k + 1) % ring.size()].first, ring[(k + 1) % ring.size()].second);
+      const int style = static_cast<int>(Uniform01(orng) * styles);
+      place_side(orng, a, b, style, tile_at(0.5 * (a + b)));
     }
   }
   for (size_t k = 0; k < tree_spots.size(); ++k) {
