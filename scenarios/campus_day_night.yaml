@@ -11,5 +11,13 @@ events:
 slam:
   odometry: wheel
   params:
-    # S as measured in the lab (docs/fusion.md, "Lights out in the lab"); not yet measured here.
+    # S as measured in the lab (docs/fusion.md, "Lights out in the lab"); the campus's own S and
+    # sthresh are not tuned yet (its corridors alias for the range sensors, docs/fusion.md).
     fusion: {enabled: true, super_threshold: 0.03}
+# Measured (docs/fusion.md, "Day and night on the campus"): night recall 0.356 to day super
+# templates within 1 m (unweighted: see the doc), mean night weights camera 0.08, kinect 0.86,
+# laser 0.92, sonar 0.88.
+bounds:
+  fusion.dark.mean_weight.camera: {max: 0.2}
+  fusion.dark.mean_weight.laser: {min: 0.8}
+  fusion.dark.recall: {min: 0.25}

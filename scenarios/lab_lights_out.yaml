@@ -15,3 +15,9 @@ slam:
     # S: the paper's 0.07 lets a super template cover ~3 m of the lab (37 in three laps); 0.03
     # measured best for dark-lap recall (docs/fusion.md, "Lights out in the lab").
     fusion: {enabled: true, super_threshold: 0.03}
+# Measured (docs/fusion.md): dark recall 0.576 to lit-lap super templates within 1 m, mean dark
+# weights kinect 0.85, laser 0.95, sonar 0.88, camera 0.09; precision 0.931.
+bounds:
+  fusion.dark.mean_weight.camera: {max: 0.2}
+  fusion.dark.mean_weight.laser: {min: 0.8}
+  fusion.dark.recall: {min: 0.45}
