@@ -6,9 +6,10 @@ world: {name: suburb, seed: 0, variant: day1}
 route: {name: tour}
 run: {laps: 2}
 slam:
-  # Seed 001 swept T_D 0.03-0.07; in the simulated suburb 0.045 merges places 10-25 m apart
-  # (precision 0.90 on the CI loop), 0.03 keeps them apart (1.00, recall 0.99).
+  # Seed 001 swept T_D 0.01-0.15 (best at 0.045); the simulated suburb's 32x32 templates differ
+  # less, so its sweep (docs/reproduction.md) peaks lower: at 0.02 precision 0.974 / recall 0.998
+  # with expectation, at 0.03 precision falls to 0.945.
   params:
-    templates: {default_threshold: 0.03}
+    templates: {default_threshold: 0.02}
 bounds:
   precision_recall.precision: {min: 0.95}
