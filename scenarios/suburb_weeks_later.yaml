@@ -9,9 +9,9 @@ events:
   - {kind: sun, target: sun, vector: [-0.6, 0.5, -0.62], value: 0.9}
 after: suburb_day1.yaml
 slam:
-  # Seed 001 swept T_D 0.03-0.07; in the simulated suburb 0.045 merges places 10-25 m apart
-  # (precision 0.90 on the CI loop), 0.03 keeps them apart (1.00, recall 0.99).
+  # Day 1's T_D (suburb_day1.yaml). Measured (docs/reproduction.md): precision 0.983 / recall
+  # 0.883 with expectation, 0.978 / 0.677 without.
   params:
-    templates: {default_threshold: 0.03}
+    templates: {default_threshold: 0.02}
 bounds:
   precision_recall.precision: {min: 0.9}
