@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/exact_number.h"
 #include "cli/errors.h"
 #include "ratslam/fusion.h"
 
@@ -13,10 +14,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string Num(double v) {
-  if (std::isnan(v)) return "nan";
-  return fmt::format("{}", v);
-}
+std::string Num(double v) { return ExactNum(v); }
 
 bool EndsWith(const std::string& s, const std::string& tail) {
   return s.size() > tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;

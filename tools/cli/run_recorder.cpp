@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/exact_number.h"
 #include "cli/map_plot.h"
 #include "ratslam/sad.h"
 
@@ -12,11 +13,7 @@ namespace {
 
 using nlohmann::json;
 
-// Shortest round-trip representation, the same bytes on every run.
-std::string Num(double v) {
-  if (std::isnan(v)) return "nan";
-  return fmt::format("{}", v);
-}
+std::string Num(double v) { return ExactNum(v); }
 
 const char* kFramesHeader =
     "frame,timestamp_s,image,corrupted,frame_difference,vo_valid,vo_translation_m,"
