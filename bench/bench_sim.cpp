@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <tuple>
 
 #include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/range_sensors.h"
@@ -24,13 +25,15 @@ const fs::path& AssetDir() {
   return dir;
 }
 
-// One simulation per world and shadow setting, built once (world generation writes textures).
-Simulation& SimulationFor(const std::string& world, bool shadows) {
-  static std::map<std::pair<std::string, bool>, std::unique_ptr<Simulation>> cache;
-  auto& slot = cache[{world, shadows}];
+// One simulation per world, shadow and culling setting, built once (world generation writes
+// textures).
+Simulation& SimulationFor(const std::string& world, bool shadows, bool culling = true) {
+  static std::map<std::tuple<std::string, bool, bool>, std::unique_ptr<Simulation>> cache;
+  auto& slot = cache[{world, shadows, culling}];
   if (!slot) {
     ratsim::scenarios::WorldSetup s = ratsim::scenarios::DefaultWorldSetup(world, 1, AssetDir() / world);
     s.simulation.render.shadows = shadows;
+    s.simulation.render.frustum_culling = culling;
     slot = std::make_unique<Simulation>(s.simulation);
     slot->AdvanceTo(s.settle_s);
   }
@@ -46,19 +49,25 @@ bool Known(const std::string& world, benchmark::State& state) {
   return false;
 }
 
+std::string Label(const std::string& world, benchmark::State& state) {
+  return world + (state.range(1) ? " shadows on" : " shadows off") +
+         (state.range(2) ? "" : " culling off");
+}
+
 // The world's full sensor set, frame after frame (physics between frames included).
 void BM_SimulationFrame(benchmark::State& state) {
   const std::string world = kWorlds[state.range(0)];
   if (!Known(world, state)) return;
-  Simulation& sim = SimulationFor(world, state.range(1) != 0);
+  Simulation& sim = SimulationFor(world, state.range(1) != 0, state.range(2) != 0);
   for (auto _ : state) benchmark::DoNotOptimize(sim.Next());
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                       benchmark::Counter::kIsRate);
-  state.SetLabel(world + (state.range(1) ? " shadows on" : " shadows off"));
+  state.SetLabel(Label(world, state));
 }
+// culling:0 is the same run without frustum culling (RenderOptions::frustum_culling).
 BENCHMARK(BM_SimulationFrame)
-    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}})
-    ->ArgNames({"world", "shadows"})
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}, {1, 0}})
+    ->ArgNames({"world", "shadows", "culling"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -71,14 +80,15 @@ void BM_RenderPinhole240x200(benchmark::State& state) {
   const int cam = sim.world().CameraId(sim.config().cameras.front().name);
   ratsim::sim::RenderOptions o;
   o.shadows = state.range(1) != 0;
+  o.frustum_culling = state.range(2) != 0;
   for (auto _ : state) benchmark::DoNotOptimize(r.Render(sim.world(), cam, 240, 200, o));
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                       benchmark::Counter::kIsRate);
-  state.SetLabel(world + (state.range(1) ? " shadows on" : " shadows off"));
+  state.SetLabel(Label(world, state));
 }
 BENCHMARK(BM_RenderPinhole240x200)
-    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}})
-    ->ArgNames({"world", "shadows"})
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}, {1, 0}})
+    ->ArgNames({"world", "shadows", "culling"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -5,6 +5,7 @@ add_library(ratsim_sim
   src/vehicles.cpp
   src/controllers.cpp
   src/depth_picture.cpp
+  src/frustum_cull.cpp
   src/gl_scene.cpp
   src/lights.cpp
   src/osmesa_renderer.cpp

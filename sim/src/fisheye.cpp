@@ -108,6 +108,7 @@ Frame FisheyeRig::Render(Renderer& renderer, const World& world, const CameraVie
   cv::Mat atlas_bgr(n, n * static_cast<int>(faces_.size()), CV_8UC3, cv::Scalar(0, 0, 0));
   cv::Mat atlas_range(n, n * static_cast<int>(faces_.size()), CV_32F,
                       cv::Scalar(std::numeric_limits<float>::infinity()));
+  RenderStats stats;
   for (size_t i = 0; i < faces_.size(); ++i) {
     if (!faces_[i].used) continue;
     CameraView fv;
@@ -116,11 +117,14 @@ Frame FisheyeRig::Render(Renderer& renderer, const World& world, const CameraVie
     fv.up = to_world(faces_[i].up);
     fv.fovy_deg = 90;
     Frame face = renderer.Render(world, fv, n, n, options);
+    stats.geoms_in_scene += face.stats.geoms_in_scene;
+    stats.geoms_culled += face.stats.geoms_culled;
     const cv::Rect roi(static_cast<int>(i) * n, 0, n, n);
     if (!face.bgr.empty()) face.bgr.copyTo(atlas_bgr(roi));
     if (!face.depth_m.empty()) face.depth_m.copyTo(atlas_range(roi));
   }
   Frame out;
+  out.stats = stats;
   if (options.rgb) {
     cv::remap(atlas_bgr, out.bgr, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
     out.bgr.setTo(cv::Scalar(0, 0, 0), ~mask_);

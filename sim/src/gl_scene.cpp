@@ -115,6 +115,7 @@ void GlScene::Prepare(const mjModel* m, int off_width, int off_height) {
   // Room for every model geom plus decor (tendons, skins); sites are never drawn.
   mjv_defaultScene(&scn_);
   mjv_makeScene(m, &scn_, std::max(1000, 2 * m->ngeom + 500));
+  bounds_.Build(m);
   key_ = KeyOf(m);
   off_width_ = off_width;
   off_height_ = off_height;
@@ -127,6 +128,7 @@ void GlScene::Release() {
   mjv_freeScene(&scn_);
   mjr_defaultContext(&con_);
   mjv_defaultScene(&scn_);
+  bounds_.Clear();
   prepared_ = false;
   key_ = {};
   off_width_ = off_height_ = 0;
@@ -136,7 +138,10 @@ void GlScene::UploadHeightField(const mjModel* m, int hfield_id) {
   if (hfield_id < 0 || hfield_id >= m->nhfield) {
     throw SimError("render: no height field with id " + std::to_string(hfield_id));
   }
-  if (prepared_ && KeyOf(m) == key_) mjr_uploadHField(m, &con_, hfield_id);
+  if (prepared_ && KeyOf(m) == key_) {
+    mjr_uploadHField(m, &con_, hfield_id);
+    bounds_.UpdateHeightField(m, hfield_id);
+  }
   // Otherwise the next Prepare() uploads the current data anyway.
 }
 
@@ -167,6 +172,17 @@ Frame GlScene::Draw(const World& world, const ViewRequest& view, int width, int 
   scn_.flags[mjRND_SHADOW] = options.shadows ? 1 : 0;
   scn_.flags[mjRND_SKYBOX] = options.skybox ? 1 : 0;
   scn_.flags[mjRND_REFLECTION] = options.reflections ? 1 : 0;
+  RenderStats stats;
+  stats.geoms_in_scene = scn_.ngeom;
+  if (options.frustum_culling) {
+    CullContext cull;
+    cull.aspect = static_cast<double>(width) / height;
+    cull.shadows = scn_.flags[mjRND_SHADOW] && con_.shadowFBO;
+    cull.shadow_clip_m = con_.shadowClip;
+    cull.shadow_scale = con_.shadowScale;
+    cull.shadow_size_px = con_.shadowSize;
+    stats.geoms_culled = CullOutsideFrustum(m, bounds_, cull, &scn_);
+  }
 
   const mjrRect viewport{0, 0, width, height};
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
@@ -179,6 +195,7 @@ Frame GlScene::Draw(const World& world, const ViewRequest& view, int width, int 
 
   // GL rows run bottom-up and colour is RGB; OpenCV wants top-down BGR.
   Frame out;
+  out.stats = stats;
   if (options.rgb) {
     out.bgr.create(height, width, CV_8UC3);
     for (int r = 0; r < height; ++r) {

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "frustum_cull.h"
 #include "ratsim/sim/renderer.h"
 
 namespace ratsim::sim::detail {
@@ -56,6 +57,7 @@ class GlScene {
   int off_width_ = 0, off_height_ = 0;
   mjrContext con_;
   mjvScene scn_;
+  GeomBounds bounds_;  // of the prepared model, for frustum culling
   std::vector<unsigned char> rgb_;
   std::vector<float> depth_;
 };

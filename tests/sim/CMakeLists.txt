@@ -1,5 +1,6 @@
 ratsim_unit_test(world_test SOURCES world_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(render_test SOURCES render_test.cpp LIBS ratsim_sim opencv_imgcodecs)
+ratsim_unit_test(render_culling_test SOURCES render_culling_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(range_sensors_test SOURCES range_sensors_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(route_test SOURCES route_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(vehicles_test SOURCES vehicles_test.cpp LIBS ratsim_sim)

@@ -24,6 +24,10 @@ struct RenderOptions {
   // Geom groups drawn (MuJoCo's default: 0-2). Vehicles put their own geoms in
   // kVehicleGeomGroup (3, see vehicles.h), so on-board cameras do not see the robot.
   std::array<bool, mjNGROUP> geomgroup = {true, true, true, false, false, false};
+  // Leave out of each render the geoms entirely outside its view frustum (and casting no shadow
+  // or reflection into it). The image is the same bytes either way; llvmpipe's cost per render
+  // grows with the geometry submitted, so views of a part of a tiled world get cheaper.
+  bool frustum_culling = true;
 };
 
 // A pinhole camera anywhere in the world, MuJoCo's convention: looks along `forward`, image up is
@@ -35,10 +39,17 @@ struct CameraView {
   double fovy_deg = 45;
 };
 
+// What one render submitted (for a composed frame such as a fisheye: summed over its renders).
+struct RenderStats {
+  int geoms_in_scene = 0;  // geoms mjv_updateScene produced
+  int geoms_culled = 0;    // of those, left out by frustum culling
+};
+
 struct Frame {
   cv::Mat bgr;      // CV_8UC3, BGR, row 0 is the top of the image; empty if not requested
   // CV_32FC1; +inf (as in REP 118) where no surface is nearer than HorizonRange_m (sky).
   cv::Mat depth_m;
+  RenderStats stats;
 };
 
 struct RendererConfig {
