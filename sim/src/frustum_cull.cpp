@@ -118,7 +118,11 @@ Bound BoundOf(const mjModel* m, const GeomBounds& bounds, const mjvGeom& g) {
     return b;  // decor meshes: no bound taken
   }
   V3 half;
-  if (PrimitiveHalf(g.type, g.size, &half)) set_box({0, 0, 0}, half);
+  if (PrimitiveHalf(g.type, g.size, &half)) {
+    set_box({0, 0, 0}, half);
+  } else if (g.type == mjGEOM_PLANE && g.size[0] > 0 && g.size[1] > 0) {
+    set_box({0, 0, 0}, {g.size[0], g.size[1], 0});  // a finite plane's grid spans +-size
+  }
   return b;
 }
 
@@ -292,7 +296,10 @@ int CullOutsideFrustum(const mjModel* m, const GeomBounds& bounds, const CullCon
   for (int i = 0; i < n; ++i) {
     const mjvGeom& g = scn->geoms[i];
     bool drop = false;
-    if (i != reflector && g.type != mjGEOM_PLANE && !(g.rgba[3] < 0.995f) && g.label[0] == 0) {
+    // Planes seen from behind are transparent to mjr_render; infinite ones follow the camera.
+    const bool plane_kept = g.type == mjGEOM_PLANE && (g.size[0] <= 0 || g.size[1] <= 0 ||
+                                                       IsBehind(headpos, g.pos, g.mat));
+    if (i != reflector && !plane_kept && !(g.rgba[3] < 0.995f) && g.label[0] == 0) {
       const Bound b = BoundOf(m, bounds, g);
       if (b.any()) {
         // Float positions and matrices in GL: keep anything within a hair of the frustum.

@@ -48,9 +48,10 @@ struct CullContext {
 // frustum of scn->camera (averaged, as mjr_render does without stereo), is not seen in the
 // scene's planar reflection, and with shadows on casts no shadow into the frustum. Bounds: the
 // model's geom_rbound sphere and a box in the geom frame (meshes, height fields, primitives),
-// whichever is tighter. Kept whatever they are: planes, transparent geoms (mjr_render sorts them),
-// the reflecting geom, labelled geoms, and anything without a bound (decor other than primitives,
-// skins, lines). Lights and the skybox are not geoms and stay. Returns the number removed.
+// whichever is tighter (a finite plane: its grid's rectangle). Kept whatever they are: infinite
+// planes and planes seen from behind, transparent geoms (mjr_render sorts them), the reflecting
+// geom, labelled geoms, and anything without a bound (decor other than primitives, skins, lines).
+// Lights and the skybox are not geoms and stay. Returns the number removed.
 int CullOutsideFrustum(const mjModel* m, const GeomBounds& bounds, const CullContext& ctx,
                        mjvScene* scn);
 

@@ -15,7 +15,8 @@ namespace ratsim::sim {
 namespace {
 
 // A 7 x 7 grid of every primitive type, meshes and a height field around the origin, a tall pole,
-// a textured floor (optionally a mirror), a sun and a spot light that both cast shadows.
+// a textured floor of finite planes (optionally mirrors) over an infinite-looking ground plane,
+// two upright panels (planes), a sun and a spot light that both cast shadows.
 std::string GridWorld(double floor_reflectance) {
   std::ostringstream x;
   x << R"(<mujoco model="culling_grid">
@@ -36,10 +37,21 @@ std::string GridWorld(double floor_reflectance) {
            diffuse="0.7 0.7 0.7"/>
     <light name="spot" pos="4 3 6" dir="0 0 -1" cutoff="50" castshadow="true"
            diffuse="0.3 0.3 0.3"/>
-    <geom name="floor" type="plane" size="40 40 0.1" material="floor"/>
+    <geom name="ground" type="plane" size="60 60 1" pos="0 0 -0.05" rgba="0.3 0.4 0.3 1"/>
+    <geom name="panel_a" type="plane" size="2 1 0.2" pos="12 -12 1" zaxis="-1 0.2 0"
+          material="floor"/>
+    <geom name="panel_b" type="plane" size="1.5 1.5 0.2" pos="-13 9 1.2" zaxis="0.6 -0.8 0.3"
+          rgba="0.8 0.3 0.6 1"/>
     <geom name="pole" type="cylinder" pos="-3 0.4 4" size="0.1 4" rgba="0.9 0.9 0.2 1"/>
     <geom name="hill" type="hfield" hfield="hill" pos="0 22 0" rgba="0.4 0.7 0.3 1"/>
 )";
+  // The floor in 4 x 4 finite planes (with a mirror, only the first reflects: mjr_render's rule).
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      x << "    <geom type=\"plane\" size=\"5 5 0.5\" pos=\"" << -15 + 10 * i << " " << -15 + 10 * j
+        << " 0\" material=\"floor\"/>\n";
+    }
+  }
   const char* types[] = {"box", "sphere", "capsule", "cylinder", "ellipsoid", "mesh"};
   int k = 0;
   for (int i = -3; i <= 3; ++i) {
@@ -204,6 +216,10 @@ constexpr char kCountWorld[] = R"(
     <geom name="side_ellipsoid" type="ellipsoid" pos="2 -20 1" size="0.5 0.3 0.2"/>
     <!-- behind the camera, but the sun throws its shadow far into the view -->
     <geom name="pole" type="cylinder" pos="-3 0 4" size="0.1 4"/>
+    <!-- planes: one behind the camera facing it (culled), one in view facing away (the camera
+         sees its back: mjr_render draws it as transparent, so it stays) -->
+    <geom name="rear_panel" type="plane" pos="-5 0 1" zaxis="1 0 0" size="1 1 0.2"/>
+    <geom name="back_panel" type="plane" pos="5 -1 1" zaxis="1 0 0" size="1 1 0.2"/>
     <!-- seen through a translucent glass: never culled (mjr_render sorts transparent geoms) -->
     <geom name="glass" type="box" pos="-8 0 1" size="0.5 0.5 0.5" rgba="1 1 1 0.5"/>
     <camera name="ahead" pos="0 0 1" xyaxes="0 -1 0 0 0 1" fovy="60"/>
@@ -216,16 +232,17 @@ TEST(RenderCulling, LeavesOutWhatIsOutsideTheView) {
   const int cam = world.CameraId("ahead");
   RenderOptions o;
   const Frame f = renderer.Render(world, cam, 64, 64, o);
-  EXPECT_EQ(f.stats.geoms_in_scene, 12);
-  // Out: the four behind (sphere, capsule, mesh, height field), the two to the side, the pole.
-  EXPECT_EQ(f.stats.geoms_culled, 7);
+  EXPECT_EQ(f.stats.geoms_in_scene, 14);
+  // Out: the five behind (sphere, capsule, mesh, height field, rear panel), the two to the side,
+  // the pole.
+  EXPECT_EQ(f.stats.geoms_culled, 8);
 
-  // With shadows: the four behind still go (below the frustum's bottom plane, the sun sinking
+  // With shadows: the five behind still go (below the frustum's bottom plane, the sun sinking
   // away from it); the pole stays (its shadow runs into the view), and so do the two to the side
   // (no single frustum plane separates their shadows, sweeping along the sun, from the view).
   o.shadows = true;
   const Frame s = renderer.Render(world, cam, 64, 64, o);
-  EXPECT_EQ(s.stats.geoms_culled, 4);
+  EXPECT_EQ(s.stats.geoms_culled, 5);
   o.frustum_culling = false;
   const Frame s_off = renderer.Render(world, cam, 64, 64, o);
   EXPECT_EQ(s_off.stats.geoms_culled, 0);
@@ -237,8 +254,9 @@ TEST(RenderCulling, LeavesOutWhatIsOutsideTheView) {
   back.forward = {-1, 0, 0};
   o = RenderOptions{};
   const Frame b = renderer.Render(world, back, 64, 64, o);
-  // In view now: the four that were behind, the pole and the glass; out: ahead1, ahead2, edge and
-  // the two to the side.
+  // In view now: the five that were behind, the pole and the glass; out: ahead1, ahead2, edge and
+  // the two to the side (the back panel is behind the camera now, but the camera is behind it
+  // too: kept).
   EXPECT_EQ(b.stats.geoms_culled, 5);
 }
 
