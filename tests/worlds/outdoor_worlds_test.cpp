@@ -49,11 +49,13 @@ double Ray(const sim::World& w, const double p[3], const double dir[3], int* geo
 
 class OutdoorWorld : public ::testing::TestWithParam<std::string> {};
 
+// A few dozen pieces of scenery (tiles the renderer can cull), not thousands of small geoms: mj_ray
+// and the per-geom cost of drawing grow with the count.
 TEST_P(OutdoorWorld, LoadsForTwoSeedsWithFewGeoms) {
   const std::string name = GetParam();
   for (std::uint64_t seed : {0ull, 77ull}) {
     sim::World w = LoadWorld(name, seed, AssetDir());
-    EXPECT_LT(w.model()->ngeom, 80) << name << " seed " << seed;
+    EXPECT_LT(w.model()->ngeom, 150) << name << " seed " << seed;
     EXPECT_GT(w.model()->nmeshface, 1000);
   }
 }

@@ -2,8 +2,12 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <map>
 #include <stdexcept>
 
 namespace ratsim::worlds::outdoor {
@@ -86,6 +90,57 @@ UvRect PaletteCell(int index, int cells) {
   const double c = 1.0 / cells;
   const double u = (index % cells) * c, v = (index / cells) * c;
   return {u + 0.2 * c, v + 0.2 * c, u + 0.8 * c, v + 0.8 * c};
+}
+
+std::vector<PlaneSpan> PlaneSpans(double half_m, double spacing_m, double period_m, int tiles,
+                                  bool same_grid) {
+  constexpr int kMaxStrips = 198;  // mjMAXPLANEGRID - 2: more and MuJoCo widens the strips
+  if (!same_grid) spacing_m = period_m / 2;  // a lattice on which centres can be in phase
+  const double units = half_m / spacing_m;
+  const long h = std::lround(units);
+  if (tiles < 1 || !(spacing_m > 0) || !(period_m > 0) || std::abs(units - h) > 1e-9 ||
+      (same_grid && (h % 2 || h >= kMaxStrips))) {
+    throw std::invalid_argument("PlaneSpans: half size " + Num(half_m) + " is not " +
+                                (same_grid ? "an even multiple of the grid spacing " + Num(spacing_m) +
+                                                 " below " + std::to_string(kMaxStrips) + " strips"
+                                           : "a multiple of half the texture period"));
+  }
+  // Boundaries k (in lattice steps from -half; with the same grid, on multiples of 4 so that every
+  // span's half size is an even number of spacings). Cheapest chain from 0 to 2 h, cost: squared
+  // deviation from the equal split; a span is allowed when its centre is in texture phase.
+  const long n = 2 * h, step = same_grid ? 4 : 1;
+  const double target = static_cast<double>(n) / tiles;
+  auto centre_of = [&](long a, long b) { return -half_m + 0.5 * (a + b) * spacing_m; };
+  auto in_phase = [&](double c) {
+    const double q = c / period_m;
+    return std::abs(q - std::round(q)) < 1e-9;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> cost(static_cast<size_t>(n / step + 1), inf);
+  std::vector<long> from(cost.size(), -1);
+  cost[0] = 0;
+  for (long a = 0; a < n; a += step) {
+    if (cost[static_cast<size_t>(a / step)] == inf) continue;
+    for (long b = a + step; b <= n; b += step) {
+      if (!in_phase(centre_of(a, b))) continue;
+      const double c = cost[static_cast<size_t>(a / step)] + (b - a - target) * (b - a - target);
+      if (c < cost[static_cast<size_t>(b / step)]) {
+        cost[static_cast<size_t>(b / step)] = c;
+        from[static_cast<size_t>(b / step)] = a;
+      }
+    }
+  }
+  if (cost.back() == inf) {
+    throw std::invalid_argument("PlaneSpans: no split of half size " + Num(half_m) +
+                                " keeps the texture period " + Num(period_m));
+  }
+  std::vector<PlaneSpan> spans;
+  for (long b = n; b > 0; b = from[static_cast<size_t>(b / step)]) {
+    const long a = from[static_cast<size_t>(b / step)];
+    spans.push_back({centre_of(a, b), 0.5 * (b - a) * spacing_m});
+  }
+  std::reverse(spans.begin(), spans.end());
+  return spans;
 }
 
 int MeshBuilder::Vertex(V3 p, double u, double v) {
@@ -233,6 +288,70 @@ void MeshBuilder::Wall(double x0, double y0, double x1, double y1, double z0, do
   Quad(P(-hx, hy, z0), P(-hx, -hy, z0), P(-hx, -hy, z1), P(-hx, hy, z1), end);
   const double top[8] = {uv.u0, uv.v1, U, uv.v1, U, uv.v1, uv.u0, uv.v1};
   Quad(P(-hx, -hy, z1), P(hx, -hy, z1), P(hx, hy, z1), P(-hx, hy, z1), top);
+}
+
+std::vector<MeshBuilder> MeshBuilder::SplitXY(double x0, double y0, double x1, double y1, int nx,
+                                             int ny) const {
+  if (nx < 1 || ny < 1 || !(x1 > x0) || !(y1 > y0)) {
+    throw std::invalid_argument("MeshBuilder::SplitXY: need nx, ny >= 1 and a non-empty rectangle");
+  }
+  // Shapes: union-find over vertices joined by faces or by equal positions.
+  const size_t nv = vertices_.size() / 3;
+  std::vector<size_t> parent(nv);
+  for (size_t i = 0; i < nv; ++i) parent[i] = i;
+  auto find = [&](size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  auto join = [&](size_t a, size_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  for (size_t f = 0; f + 2 < faces_.size(); f += 3) {
+    join(static_cast<size_t>(faces_[f]), static_cast<size_t>(faces_[f + 1]));
+    join(static_cast<size_t>(faces_[f]), static_cast<size_t>(faces_[f + 2]));
+  }
+  std::map<std::array<double, 3>, size_t> first_at;
+  for (size_t i = 0; i < nv; ++i) {
+    const auto [it, fresh] =
+        first_at.try_emplace({vertices_[3 * i], vertices_[3 * i + 1], vertices_[3 * i + 2]}, i);
+    if (!fresh) join(it->second, i);
+  }
+  // Each shape's tile from the centre of its xy bounding box.
+  std::vector<std::array<double, 4>> box(nv, {1e300, 1e300, -1e300, -1e300});
+  for (size_t i = 0; i < nv; ++i) {
+    auto& b = box[find(i)];
+    b[0] = std::min(b[0], vertices_[3 * i]);
+    b[1] = std::min(b[1], vertices_[3 * i + 1]);
+    b[2] = std::max(b[2], vertices_[3 * i]);
+    b[3] = std::max(b[3], vertices_[3 * i + 1]);
+  }
+  auto tile_of = [&](size_t root) {
+    const auto& b = box[root];
+    const double cx = 0.5 * (b[0] + b[2]), cy = 0.5 * (b[1] + b[3]);
+    const int ix = std::clamp(static_cast<int>(std::floor((cx - x0) / (x1 - x0) * nx)), 0, nx - 1);
+    const int iy = std::clamp(static_cast<int>(std::floor((cy - y0) / (y1 - y0) * ny)), 0, ny - 1);
+    return static_cast<size_t>(iy * nx + ix);
+  };
+  std::vector<MeshBuilder> tiles(static_cast<size_t>(nx * ny));
+  std::vector<std::vector<int>> remap(tiles.size());
+  for (size_t f = 0; f + 2 < faces_.size(); f += 3) {
+    const size_t t = tile_of(find(static_cast<size_t>(faces_[f])));
+    MeshBuilder& out = tiles[t];
+    std::vector<int>& index = remap[t];
+    if (index.empty()) index.assign(nv, -1);
+    for (int k = 0; k < 3; ++k) {
+      const size_t v = static_cast<size_t>(faces_[f + k]);
+      if (index[v] < 0) {
+        index[v] = static_cast<int>(out.vertices_.size() / 3);
+        out.vertices_.insert(out.vertices_.end(), vertices_.begin() + 3 * v, vertices_.begin() + 3 * v + 3);
+        out.texcoords_.insert(out.texcoords_.end(), texcoords_.begin() + 2 * v, texcoords_.begin() + 2 * v + 2);
+      }
+      out.faces_.push_back(index[v]);
+    }
+  }
+  return tiles;
 }
 
 std::string MeshBuilder::Asset(const std::string& name) const {

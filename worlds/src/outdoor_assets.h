@@ -43,6 +43,22 @@ std::string WriteTexture(const cv::Mat& image, const std::filesystem::path& asse
 cv::Mat PaletteTexture(const std::vector<cv::Vec3d>& colours, int cells, int cell_px,
                        double mottle, std::uint64_t seed);
 
+// --- planes ----------------------------------------------------------------------------------
+struct PlaneSpan {
+  double centre_m = 0, half_m = 0;
+};
+// Splits a plane's side [-half_m, half_m] into spans that MuJoCo draws as the whole plane:
+// - a texuniform texture repeating every `period_m` starts from each plane's centre, so every
+//   span's centre is a multiple of the period (the texture lies exactly where it lay);
+// - with `same_grid`, also the whole plane's grid: a plane of half size a and grid spacing s (its
+//   third size) is drawn as strips 2 s wide from -a when a / s is an even integer below
+//   mjMAXPLANEGRID - 2, so every span's half size is an even multiple of s and starts on a grid
+//   line of the whole (the vertices, hence the per-vertex lighting, are the whole plane's).
+// Spans are as near `tiles` equal ones as that allows. Throws std::invalid_argument if the whole
+// plane is not drawn that way itself (same_grid) or no split exists.
+std::vector<PlaneSpan> PlaneSpans(double half_m, double spacing_m, double period_m, int tiles,
+                                  bool same_grid = true);
+
 // --- meshes ----------------------------------------------------------------------------------
 struct V3 {
   double x = 0, y = 0, z = 0;
@@ -83,8 +99,19 @@ class MeshBuilder {
   void Wall(double x0, double y0, double x1, double y1, double z0, double h, double t,
             double u_per_m, UvRect uv);
 
+  // The triangles split into nx x ny tiles over [x0, x1] x [y0, y1] (tile index iy * nx + ix),
+  // each shape whole (faces joined by a shared vertex or an equal vertex position) in the tile
+  // holding the centre of its bounding box, clamped into the rectangle. Vertices, texture
+  // coordinates and faces are copied unchanged and in order, so the tiles together draw exactly
+  // this mesh's triangles, while a renderer can leave out the tiles outside its view.
+  std::vector<MeshBuilder> SplitXY(double x0, double y0, double x1, double y1, int nx,
+                                   int ny) const;
+
   bool empty() const { return faces_.empty(); }
   int triangles() const { return static_cast<int>(faces_.size() / 3); }
+  const std::vector<double>& vertices() const { return vertices_; }    // x y z per vertex
+  const std::vector<double>& texcoords() const { return texcoords_; }  // u v per vertex
+  const std::vector<int>& faces() const { return faces_; }             // 3 vertex indices each
   // <mesh name=... vertex=... texcoord=... face=.../>
   std::string Asset(const std::string& name) const;
 

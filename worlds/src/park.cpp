@@ -3,6 +3,9 @@
 // groves of low-poly trees of varied crown brightness and scrub merged into one mesh; lamps,
 // benches, a monument and a pavilion in another; buildings with window facades around the
 // edges (one mesh per facade style); a radio mast with site "base_station".
+// For the renderer's frustum culling everything drawn comes in pieces with the same triangles:
+// each mesh in 4 x 4 tiles, the streets in 5 x 5 planes, the terrain in 4 strips (drawn only;
+// physics and rays keep the whole height field).
 // The flight loop (~100 m around the middle, 3 m above the path) does not depend on the seed:
 // terrain near it follows a fixed profile and nothing tall stands within reach of it.
 #include <opencv2/imgproc.hpp>
@@ -27,6 +30,18 @@ constexpr int kGrid = 129;
 constexpr double kMaxHeight = 6;           // heightfield elevation scale
 constexpr double kFlightAltitude = 3;      // above the loop path
 constexpr int kTexW = 2048, kTexH = 1366;  // ground texture over the heightfield
+// The terrain is drawn as strips along x, each a height field of its columns of the grid with its
+// columns of the ground texture plus kStripBorderPx of each neighbour (so filtering at the seams
+// sees what it saw in the whole texture, and mip levels up to log2(kStripBorderPx) hold the same
+// texels); the whole terrain stays for physics and rays, undrawn.
+constexpr int kTerrainStrips = 4;
+constexpr int kStripPx = kTexW / kTerrainStrips, kStripBorderPx = 256;
+static_assert(kTexW % kTerrainStrips == 0 && (kGrid - 1) % kTerrainStrips == 0 &&
+                  kStripPx % kStripBorderPx == 0,
+              "terrain strips must split the grid and the ground texture on mip-aligned columns");
+constexpr int kTiles = 4;                  // scenery meshes: kTiles x kTiles tiles each
+constexpr double kPavementRepeat = 0.25;   // texrepeat of the streets' pavement
+constexpr double kBuiltX = 75, kBuiltY = 60;  // half extents of the ring of buildings
 
 std::uint64_t MixSeed(std::uint64_t s, std::uint64_t k) { return sim::MixSeed(s, k); }
 
@@ -278,6 +293,18 @@ cv::Mat GroundTexture(std::uint64_t seed, const Layout& L) {
   return img;
 }
 
+// Strip k's texture: columns [k kStripPx - kStripBorderPx, (k + 1) kStripPx + kStripBorderPx) of
+// the ground texture, wrapping round as GL_REPEAT does.
+cv::Mat GroundStrip(const cv::Mat& ground, int k) {
+  const int w = kStripPx + 2 * kStripBorderPx;
+  cv::Mat out(ground.rows, w, ground.type());
+  for (int c = 0; c < w; ++c) {
+    const int src = ((k * kStripPx - kStripBorderPx + c) % kTexW + kTexW) % kTexW;
+    ground.col(src).copyTo(out.col(c));
+  }
+  return out;
+}
+
 cv::Mat PavementTexture(std::uint64_t seed) {
   const int n = 256;  // 4 x 4 m
   cv::Mat img(n, n, CV_8UC3);
@@ -296,7 +323,11 @@ cv::Mat PavementTexture(std::uint64_t seed) {
 std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   const Layout L = MakeLayout(seed);
   const std::string tag = "park_" + std::to_string(seed) + "_";
-  const std::string ground_png = WriteTexture(GroundTexture(seed, L), dir, tag + "ground.png");
+  const cv::Mat ground = GroundTexture(seed, L);
+  std::vector<std::string> strip_png;
+  for (int k = 0; k < kTerrainStrips; ++k) {
+    strip_png.push_back(WriteTexture(GroundStrip(ground, k), dir, tag + "ground_" + std::to_string(k) + ".png"));
+  }
   const std::string pave_png = WriteTexture(PavementTexture(MixSeed(seed, 31)), dir, tag + "pavement.png");
   const std::string palette_png = WriteTexture(OutdoorPalette(MixSeed(seed, 32)), dir, tag + "palette.png");
 
@@ -405,11 +436,18 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   x += "  <asset>\n"
        "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.52 0.68 0.88\" "
        "rgb2=\"0.93 0.95 0.98\" width=\"256\" height=\"256\"/>\n";
-  x += "    <texture name=\"ground\" type=\"2d\" file=\"" + ground_png + "\"/>\n";
+  for (int k = 0; k < kTerrainStrips; ++k) {
+    const std::string n = "ground_" + std::to_string(k);
+    x += "    <texture name=\"" + n + "\" type=\"2d\" file=\"" + strip_png[static_cast<size_t>(k)] + "\"/>\n";
+    // The strip's own columns are the middle kStripPx of the crop.
+    x += "    <material name=\"" + n + "\" texture=\"" + n + "\" texrepeat=\"" +
+         Nums({static_cast<double>(kStripPx) / (kStripPx + 2 * kStripBorderPx), 1}) +
+         "\" specular=\"0.05\"/>\n";
+  }
   x += "    <texture name=\"pavement\" type=\"2d\" file=\"" + pave_png + "\"/>\n";
   x += "    <texture name=\"palette\" type=\"2d\" file=\"" + palette_png + "\"/>\n";
-  x += "    <material name=\"ground\" texture=\"ground\" specular=\"0.05\"/>\n";
-  x += "    <material name=\"pavement\" texture=\"pavement\" texrepeat=\"0.25 0.25\" texuniform=\"true\" specular=\"0.05\"/>\n";
+  x += "    <material name=\"pavement\" texture=\"pavement\" texrepeat=\"" +
+       Nums({kPavementRepeat, kPavementRepeat}) + "\" texuniform=\"true\" specular=\"0.05\"/>\n";
   x += "    <material name=\"palette\" texture=\"palette\" specular=\"0.05\" shininess=\"0.1\"/>\n";
   for (int i = 0; i < 5; ++i) {
     const std::string n = "facade" + std::to_string(i);
@@ -419,23 +457,63 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   }
   x += "    <hfield name=\"terrain\" nrow=\"" + std::to_string(kGrid) + "\" ncol=\"" +
        std::to_string(kGrid) + "\" size=\"" + Nums({kHalfX, kHalfY, kMaxHeight, 1}) + "\"/>\n";
-  x += veg.Asset("vegetation");
-  x += props.Asset("props");
+  for (int k = 0; k < kTerrainStrips; ++k) {
+    x += "    <hfield name=\"terrain_" + std::to_string(k) + "\" nrow=\"" + std::to_string(kGrid) +
+         "\" ncol=\"" + std::to_string((kGrid - 1) / kTerrainStrips + 1) + "\" size=\"" +
+         Nums({kHalfX / kTerrainStrips, kHalfY, kMaxHeight, 1}) + "\"/>\n";
+  }
+  // Scenery meshes in tiles (triangles unchanged), so a renderer can leave out the tiles outside
+  // a view: vegetation and props over the park, buildings over the ring of streets around it.
+  struct Tiled {
+    std::string name, material;
+    std::vector<MeshBuilder> tiles;
+  };
+  std::vector<Tiled> scenery_meshes;
+  scenery_meshes.push_back({"vegetation", "palette",
+                            veg.SplitXY(-kHalfX, -kHalfY, kHalfX, kHalfY, kTiles, kTiles)});
+  scenery_meshes.push_back({"props", "palette",
+                            props.SplitXY(-kHalfX, -kHalfY, kHalfX, kHalfY, kTiles, kTiles)});
   for (int i = 0; i < 5; ++i) {
-    if (!buildings[i].empty()) x += buildings[i].Asset("buildings" + std::to_string(i));
+    scenery_meshes.push_back({"buildings" + std::to_string(i), "facade" + std::to_string(i),
+                              buildings[i].SplitXY(-kBuiltX, -kBuiltY, kBuiltX, kBuiltY, kTiles, kTiles)});
+  }
+  for (const Tiled& t : scenery_meshes) {
+    for (size_t k = 0; k < t.tiles.size(); ++k) {
+      if (!t.tiles[k].empty()) x += t.tiles[k].Asset(t.name + "_" + std::to_string(k));
+    }
   }
   x += "  </asset>\n  <worldbody>\n";
   x += SunLight(60, 225);
-  x += "    <geom name=\"streets\" type=\"plane\" size=\"150 150 1\" pos=\"0 0 -0.02\" material=\"pavement\"/>\n";
-  x += "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" material=\"ground\"/>\n";
+  // Physics and rays: the whole terrain, in the undrawn collision group 4. Drawn: the strips (mj_ray
+  // tests every height field whatever its group; they are the same surface).
+  x += "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" group=\"4\"/>\n";
+  for (int k = 0; k < kTerrainStrips; ++k) {
+    const std::string n = "terrain_" + std::to_string(k);
+    x += "    <geom name=\"" + n + "\" type=\"hfield\" hfield=\"" + n + "\" pos=\"" +
+         Nums({-kHalfX + (2 * k + 1) * kHalfX / kTerrainStrips, 0, 0}) + "\" material=\"ground_" +
+         std::to_string(k) + "\" contype=\"0\" conaffinity=\"0\"/>\n";
+  }
+  // The streets: a 300 m square of pavement, one plane for physics (group 4) and 5 x 5 drawn ones
+  // with the whole square's grid and texture phase (MuJoCo repeats a texuniform plane texture every
+  // 2 / texrepeat metres), so views of a part of it draw only that part.
+  x += "    <geom name=\"streets\" type=\"plane\" size=\"150 150 1\" pos=\"0 0 -0.02\" group=\"4\"/>\n";
+  const std::vector<PlaneSpan> streets = PlaneSpans(150, 1, 2 / kPavementRepeat, 5);
+  for (size_t j = 0; j < streets.size(); ++j) {
+    for (size_t i = 0; i < streets.size(); ++i) {
+      x += "    <geom name=\"streets_" + std::to_string(j * streets.size() + i) +
+           "\" type=\"plane\" size=\"" + Nums({streets[i].half_m, streets[j].half_m, 1}) +
+           "\" pos=\"" + Nums({streets[i].centre_m, streets[j].centre_m, -0.02}) +
+           "\" material=\"pavement\" contype=\"0\" conaffinity=\"0\"/>\n";
+    }
+  }
   const std::string scenery = "contype=\"0\" conaffinity=\"0\" group=\"1\"";
-  x += "    <geom name=\"vegetation\" type=\"mesh\" mesh=\"vegetation\" material=\"palette\" " + scenery + "/>\n";
-  x += "    <geom name=\"props\" type=\"mesh\" mesh=\"props\" material=\"palette\" " + scenery + "/>\n";
-  for (int i = 0; i < 5; ++i) {
-    if (buildings[i].empty()) continue;
-    const std::string n = std::to_string(i);
-    x += "    <geom name=\"buildings" + n + "\" type=\"mesh\" mesh=\"buildings" + n +
-         "\" material=\"facade" + n + "\" " + scenery + "/>\n";
+  for (const Tiled& t : scenery_meshes) {
+    for (size_t k = 0; k < t.tiles.size(); ++k) {
+      if (t.tiles[k].empty()) continue;
+      const std::string n = t.name + "_" + std::to_string(k);
+      x += "    <geom name=\"" + n + "\" type=\"mesh\" mesh=\"" + n + "\" material=\"" +
+           t.material + "\" " + scenery + "/>\n";
+    }
   }
   x += "    <site name=\"base_station\" pos=\"" + Nums({L.mast.x, L.mast.y, mz + mast_h}) +
        "\" size=\"0.3\" rgba=\"1 0 0 1\" group=\"4\"/>\n";
@@ -456,6 +534,20 @@ void ParkFinish(sim::World& world, std::uint64_t seed) {
     for (int c = 0; c < nc; ++c) {
       const double x = -sx + 2 * sx * c / (nc - 1), y = -sy + 2 * sy * r / (nr - 1);
       data[r * nc + c] = static_cast<float>(TerrainHeight(seed, x, y) / sz);
+    }
+  }
+  // The drawn strips: their columns of the same samples (neighbours share the seam column).
+  for (int k = 0; k < kTerrainStrips; ++k) {
+    const std::string name = "terrain_" + std::to_string(k);
+    const int sid = mj_name2id(m, mjOBJ_HFIELD, name.c_str());
+    if (sid < 0) throw sim::SimError("park: no heightfield '" + name + "'");
+    const int snc = m->hfield_ncol[sid];
+    if (m->hfield_nrow[sid] != nr || (snc - 1) * kTerrainStrips != nc - 1) {
+      throw sim::SimError("park: heightfield '" + name + "' does not split 'terrain'");
+    }
+    float* strip = m->hfield_data + m->hfield_adr[sid];
+    for (int r = 0; r < nr; ++r) {
+      for (int c = 0; c < snc; ++c) strip[r * snc + c] = data[r * nc + k * (snc - 1) + c];
     }
   }
   mj_forward(m, world.data());

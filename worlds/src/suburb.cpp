@@ -24,6 +24,7 @@ using sim::UniformIn;
 
 constexpr int kNx = 7, kNy = 5;            // intersections per row / column
 constexpr double kBlockX = 130, kBlockY = 100;
+constexpr double kGrassRepeat = 0.25;  // texrepeat of the ground's grass
 constexpr double kRoadHalf = 5.5;          // carriageway half width (two lanes + parking)
 constexpr double kWalkOuter = 7.5;         // sidewalk from kRoadHalf to here
 constexpr double kLane = 1.8;              // driving lane centre, right of the centreline
@@ -372,7 +373,8 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
   x += "    <material name=\"road\" texture=\"road\" specular=\"0.05\"/>\n";
   x += "    <material name=\"asphalt\" texture=\"asphalt\" specular=\"0.05\"/>\n";
   x += "    <material name=\"paving\" texture=\"paving\" specular=\"0.05\"/>\n";
-  x += "    <material name=\"grass\" texture=\"grass\" texrepeat=\"0.25 0.25\" texuniform=\"true\" specular=\"0.02\"/>\n";
+  x += "    <material name=\"grass\" texture=\"grass\" texrepeat=\"" +
+       Nums({kGrassRepeat, kGrassRepeat}) + "\" texuniform=\"true\" specular=\"0.02\"/>\n";
   x += "    <material name=\"palette\" texture=\"palette\" specular=\"0.05\" shininess=\"0.1\"/>\n";
   for (int i = 0; i < styles; ++i) {
     const std::string n = "facade" + std::to_string(i);
@@ -393,7 +395,21 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
   }
   x += "  </asset>\n  <worldbody>\n";
   x += SunLight(55, 200);
-  x += "    <geom name=\"ground\" type=\"plane\" size=\"700 500 1\" material=\"grass\"/>\n";
+  // The ground: 1400 x 1000 m of grass, one plane for physics (group 4, the wheels roll on it) and
+  // 7 x 5 drawn planes of about 200 m with the whole plane's texture phase, so a view of a part of
+  // the town draws only that part of the ground. (MuJoCo cannot draw the pieces with the whole
+  // plane's grid, its strips being 7.1 x 5.1 m; the pieces' 6 m strips would change only the
+  // per-vertex specular light, 0.02 on grass: the images are the same bytes.)
+  x += "    <geom name=\"ground\" type=\"plane\" size=\"700 500 1\" group=\"4\"/>\n";
+  const std::vector<PlaneSpan> gx = PlaneSpans(700, 0, 2 / kGrassRepeat, 7, false);
+  const std::vector<PlaneSpan> gy = PlaneSpans(500, 0, 2 / kGrassRepeat, 5, false);
+  for (size_t j = 0; j < gy.size(); ++j) {
+    for (size_t i = 0; i < gx.size(); ++i) {
+      x += "    <geom name=\"ground_" + std::to_string(j * gx.size() + i) + "\" type=\"plane\" size=\"" +
+           Nums({gx[i].half_m, gy[j].half_m, 3}) + "\" pos=\"" + Nums({gx[i].centre_m, gy[j].centre_m, 0}) +
+           "\" material=\"grass\" contype=\"0\" conaffinity=\"0\"/>\n";
+    }
+  }
   const std::string scenery = "contype=\"0\" conaffinity=\"0\" group=\"1\"";
   auto geom = [&](const std::string& n, const std::string& mat) {
     x += "    <geom name=\"" + n + "\" type=\"mesh\" mesh=\"" + n + "\" material=\"" + mat +
