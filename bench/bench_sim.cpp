@@ -26,9 +26,11 @@ const fs::path& AssetDir() {
 }
 
 // One simulation per world, shadow and culling setting, built once (world generation writes
-// textures).
+// textures). Never destroyed: their GL contexts would be torn down after Mesa's own exit-time
+// teardown, which crashed the process at exit.
 Simulation& SimulationFor(const std::string& world, bool shadows, bool culling = true) {
-  static std::map<std::tuple<std::string, bool, bool>, std::unique_ptr<Simulation>> cache;
+  static auto& cache =
+      *new std::map<std::tuple<std::string, bool, bool>, std::unique_ptr<Simulation>>();
   auto& slot = cache[{world, shadows, culling}];
   if (!slot) {
     ratsim::scenarios::WorldSetup s = ratsim::scenarios::DefaultWorldSetup(world, 1, AssetDir() / world);

@@ -83,6 +83,47 @@ TEST_P(OutdoorWorld, SameSeedSameTextAndImageDifferentSeedDiffers) {
   EXPECT_FALSE(SameBytes(ia, ic));
 }
 
+// Frustum culling leaves out the tiles a view does not see and not a byte more: views along the
+// route in six directions (a fisheye's faces and more), shadows off and on, and the overview.
+TEST_P(OutdoorWorld, CullingLeavesImagesUnchanged) {
+  const std::string name = GetParam();
+  sim::World w = LoadWorld(name, 1, AssetDir());
+  auto renderer = sim::MakeRenderer();
+  UploadHeightFields(w, *renderer);
+  const WorldRoute r = WorldRouteOf(name);
+  const sim::Route route(r.waypoints, r.options);
+  int culled = 0;
+  for (double d : {5.0, 0.4 * route.length_m()}) {
+    const sim::RouteSample s = route.At(d);
+    for (const auto& [yaw, pitch] : {std::pair{0.0, -0.1}, {M_PI / 2, 0.0}, {M_PI, 0.2},
+                                     {-M_PI / 2, 0.0}, {0.0, -1.5}, {0.3, 1.5}}) {
+      sim::CameraView v;
+      v.pos_m = {s.x_m, s.y_m, name == "park" ? s.z_m : r.camera_height_m};
+      const double h = s.heading_rad + yaw;
+      v.forward = {std::cos(pitch) * std::cos(h), std::cos(pitch) * std::sin(h), std::sin(pitch)};
+      v.up = {-std::sin(pitch) * std::cos(h), -std::sin(pitch) * std::sin(h), std::cos(pitch)};
+      v.fovy_deg = 90;
+      for (bool shadows : {false, true}) {
+        sim::RenderOptions on, off;
+        on.shadows = off.shadows = shadows;
+        off.frustum_culling = false;
+        const sim::Frame a = renderer->Render(w, v, 96, 72, off);
+        const sim::Frame b = renderer->Render(w, v, 96, 72, on);
+        EXPECT_TRUE(SameBytes(a.bgr, b.bgr)) << name << " d=" << d << " yaw " << yaw;
+        EXPECT_TRUE(SameBytes(a.depth_m, b.depth_m)) << name << " d=" << d << " yaw " << yaw;
+        culled += b.stats.geoms_culled;
+      }
+    }
+  }
+  sim::RenderOptions no_culling;
+  no_culling.frustum_culling = false;
+  const sim::Frame a = renderer->Render(w, "overview", 96, 72, no_culling);
+  const sim::Frame b = renderer->Render(w, "overview", 96, 72);
+  EXPECT_TRUE(SameBytes(a.bgr, b.bgr));
+  EXPECT_TRUE(SameBytes(a.depth_m, b.depth_m));
+  EXPECT_GT(culled, 100) << name;
+}
+
 INSTANTIATE_TEST_SUITE_P(Worlds, OutdoorWorld, ::testing::Values("park", "suburb"));
 
 TEST(Park, BaseStationSiteStandsOnTheMast) {
