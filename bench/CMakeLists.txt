@@ -34,4 +34,4 @@ target_link_libraries(ratsim_sim_bench PRIVATE ratsim_cli benchmark::benchmark b
 ratsim_target_options(ratsim_sim_bench)
 set_target_properties(ratsim_sim_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_test(NAME ratsim_sim_bench COMMAND ratsim_sim_bench --benchmark_min_time=0.01)
-set_tests_properties(ratsim_sim_bench PROPERTIES LABELS benchmark)
+set_tests_properties(ratsim_sim_bench PROPERTIES LABELS benchmark ENVIRONMENT RATSIM_BENCH_FRAMES=1)

@@ -5,10 +5,12 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <tuple>
+#include <vector>
 
 #include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/range_sensors.h"
@@ -25,19 +27,25 @@ const fs::path& AssetDir() {
   return dir;
 }
 
-// One simulation per world, shadow and culling setting, built once (world generation writes
-// textures). Never destroyed: their GL contexts would be torn down after Mesa's own exit-time
-// teardown, which crashed the process at exit.
-Simulation& SimulationFor(const std::string& world, bool shadows, bool culling = true) {
+// What a cached simulation is for: stepped frame after frame, or left where it settled (views).
+enum class Use { kFrames, kViews };
+
+// One simulation per world, shadow and culling setting and use, built once (world generation
+// writes textures). Never destroyed: their GL contexts would be torn down after Mesa's own
+// exit-time teardown, which crashed the process at exit.
+Simulation& SimulationFor(const std::string& world, bool shadows, bool culling = true,
+                          Use use = Use::kFrames) {
   static auto& cache =
-      *new std::map<std::tuple<std::string, bool, bool>, std::unique_ptr<Simulation>>();
-  auto& slot = cache[{world, shadows, culling}];
+      *new std::map<std::tuple<std::string, bool, bool, Use>, std::unique_ptr<Simulation>>();
+  auto& slot = cache[{world, shadows, culling, use}];
   if (!slot) {
     ratsim::scenarios::WorldSetup s = ratsim::scenarios::DefaultWorldSetup(world, 1, AssetDir() / world);
     s.simulation.render.shadows = shadows;
     s.simulation.render.frustum_culling = culling;
     slot = std::make_unique<Simulation>(s.simulation);
     slot->AdvanceTo(s.settle_s);
+    // One frame now, untimed: the renderer builds its GL context (textures, meshes) on first use.
+    if (use == Use::kFrames) slot->Next();
   }
   return *slot;
 }
@@ -56,6 +64,15 @@ std::string Label(const std::string& world, benchmark::State& state) {
          (state.range(2) ? "" : " culling off");
 }
 
+// Frames per repetition of BM_SimulationFrame, the same for every variant, so that culling on and
+// off time the same frames (a frame's cost depends on where the vehicle is and on whether the
+// radio link dropped it; with a time budget the faster variant would run further along the
+// route): RATSIM_BENCH_FRAMES, default 48 (4 s of flight at 12 fps).
+int FramesPerRun() {
+  const char* e = std::getenv("RATSIM_BENCH_FRAMES");
+  return e ? std::max(1, std::atoi(e)) : 48;
+}
+
 // The world's full sensor set, frame after frame (physics between frames included).
 void BM_SimulationFrame(benchmark::State& state) {
   const std::string world = kWorlds[state.range(0)];
@@ -70,20 +87,44 @@ void BM_SimulationFrame(benchmark::State& state) {
 BENCHMARK(BM_SimulationFrame)
     ->ArgsProduct({{0, 1, 2, 3}, {0, 1}, {1, 0}})
     ->ArgNames({"world", "shadows", "culling"})
+    ->Iterations(FramesPerRun())
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// One pinhole view at the seed-000 resolution from the world's vehicle camera: rendering only.
+// The vehicle camera's view at 16 times 2.5 s apart along the route (how much of a tiled world a
+// view sees, hence its cost with culling, depends on where it looks), the same for every variant.
+const std::vector<ratsim::sim::CameraView>& RouteViews(const std::string& world) {
+  static auto& cache = *new std::map<std::string, std::vector<ratsim::sim::CameraView>>();
+  auto& views = cache[world];
+  if (views.empty()) {
+    Simulation& sim = SimulationFor(world, false, true, Use::kViews);
+    const int cam = sim.world().CameraId(sim.config().cameras.front().name);
+    const double t0 = sim.time_s();
+    for (int k = 0; k < 16; ++k) {
+      sim.AdvanceTo(t0 + 2.5 * k);
+      mj_forward(sim.world().model(), sim.world().data());  // camera pose of the stepped state
+      views.push_back(ratsim::sim::FixedCameraView(sim.world(), cam));
+    }
+    sim.renderer()->Render(sim.world(), views.front(), 240, 200);  // GL context, untimed
+  }
+  return views;
+}
+
+// One pinhole at the seed-000 resolution from the world's vehicle camera, cycling through the
+// route views: rendering only.
 void BM_RenderPinhole240x200(benchmark::State& state) {
   const std::string world = kWorlds[state.range(0)];
   if (!Known(world, state)) return;
-  Simulation& sim = SimulationFor(world, false);
+  Simulation& sim = SimulationFor(world, false, true, Use::kViews);
+  const std::vector<ratsim::sim::CameraView>& views = RouteViews(world);
   ratsim::sim::Renderer& r = *sim.renderer();
-  const int cam = sim.world().CameraId(sim.config().cameras.front().name);
   ratsim::sim::RenderOptions o;
   o.shadows = state.range(1) != 0;
   o.frustum_culling = state.range(2) != 0;
-  for (auto _ : state) benchmark::DoNotOptimize(r.Render(sim.world(), cam, 240, 200, o));
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(r.Render(sim.world(), views[k++ % views.size()], 240, 200, o));
+  }
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                       benchmark::Counter::kIsRate);
   state.SetLabel(Label(world, state));
