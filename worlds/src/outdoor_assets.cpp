@@ -2,10 +2,14 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -63,9 +67,22 @@ std::string WriteTexture(const cv::Mat& image, const std::filesystem::path& asse
   std::filesystem::create_directories(asset_dir);
   const std::filesystem::path path = std::filesystem::absolute(asset_dir / file_name);
   // Deterministic bytes: fixed compression settings.
-  if (!cv::imwrite(path.string(), image, {cv::IMWRITE_PNG_COMPRESSION, 3})) {
-    throw std::runtime_error("cannot write texture " + path.string());
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", image, png, {cv::IMWRITE_PNG_COMPRESSION, 3})) {
+    throw std::runtime_error("cannot encode texture " + path.string());
   }
+  // Written under a name of this process and renamed over the file: another process building the
+  // same world into the same folder may be loading it (it then sees the old or the new bytes,
+  // which are the same, never a partly written file).
+  static std::atomic<unsigned> counter{0};
+  const std::filesystem::path tmp = path.string() + "." + std::to_string(::getpid()) + "." +
+                                    std::to_string(counter++) + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    if (!out) throw std::runtime_error("cannot write texture " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
   return path.string();
 }
 
