@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev zlib1g-dev
   libopencv-dev
   libmujoco-dev libosmesa6-dev libqhull-dev
+  libegl-dev  # EGL headers; the EGL render backend loads libEGL (libegl1, libegl-mesa0) at run time
   nlohmann-json3-dev libcli11-dev libfmt-dev libyaml-cpp-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   parallel  # GNU parallel: runs the job lists of `ratsim sweep --emit gnu-parallel`

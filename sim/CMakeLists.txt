@@ -1,4 +1,4 @@
-# sim: MuJoCo worlds, off-screen rendering (OSMesa), ray-cast sensors, vehicles, faults.
+# sim: MuJoCo worlds, off-screen rendering (OSMesa or EGL), ray-cast sensors, vehicles, faults.
 add_library(ratsim_sim
   src/world.cpp
   src/route.cpp
@@ -9,6 +9,7 @@ add_library(ratsim_sim
   src/gl_scene.cpp
   src/lights.cpp
   src/osmesa_renderer.cpp
+  src/egl_renderer.cpp
   src/range_sensors.cpp
   src/renderer.cpp
   src/fisheye.cpp
@@ -19,6 +20,11 @@ add_library(ratsim_sim
 add_library(ratsim::sim ALIAS ratsim_sim)
 target_include_directories(ratsim_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(ratsim_sim PUBLIC mujoco::mujoco PRIVATE PkgConfig::OSMESA)
+# EGL: headers only (libegl-dev). libEGL is never linked, only loaded at run time by the EGL
+# backend: in a process that has it, MuJoCo cannot load GL for OSMesa contexts.
+find_path(RATSIM_EGL_INCLUDE_DIR EGL/egl.h REQUIRED)
+target_include_directories(ratsim_sim PRIVATE ${RATSIM_EGL_INCLUDE_DIR})
+target_link_libraries(ratsim_sim PRIVATE ${CMAKE_DL_LIBS})
 # Renderer frames are cv::Mat; the depth picture uses imgproc's colour maps.
 target_link_libraries(ratsim_sim PUBLIC opencv_core opencv_imgproc)
 # Frame logs: zlib for CRCs and compressed depth, PNG (imgcodecs) for colour images.

@@ -4,6 +4,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <functional>
 #include <vector>
 
 #include "frustum_cull.h"
@@ -15,6 +16,11 @@ namespace ratsim::sim::detail {
 void CheckImageSize(int width, int height);
 // Throws SimError naming the world unless 0 <= camera_id < ncam.
 void CheckCameraId(const World& world, int camera_id);
+
+// The process-wide backend latch (renderer.cpp). The first claim takes the process for `backend`,
+// running `first_claim` under the latch's lock (if it throws, the process stays unclaimed); later
+// claims of the same backend return at once; a claim of the other backend throws SimError.
+void ClaimRenderBackend(RenderBackend backend, const std::function<void()>& first_claim = {});
 
 struct ViewRequest {
   int camera_id = -1;  // >= 0: a model camera; otherwise `free_view`

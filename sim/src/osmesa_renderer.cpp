@@ -1,6 +1,7 @@
 #include "ratsim/sim/osmesa_renderer.h"
 
 #include <GL/osmesa.h>
+#include <dlfcn.h>
 
 #include <vector>
 
@@ -45,6 +46,14 @@ struct OsmesaRenderer::Impl {
 OsmesaRenderer::OsmesaRenderer(const RendererConfig& config)
     : impl_(std::make_unique<Impl>(config)) {
   InstallMujocoHandlers();
+  detail::ClaimRenderBackend(RenderBackend::kOsmesa, [] {
+    // MuJoCo's GL loader prefers eglGetProcAddress wherever it is found in the process; libEGL
+    // loaded by some other library would make mjr_makeContext fail with a bare "gladLoadGL error".
+    if (dlsym(RTLD_DEFAULT, "eglGetProcAddress")) {
+      throw SimError("render: libEGL is loaded in this process; OSMesa cannot be used beside it "
+                     "(use the EGL backend: RATSIM_RENDER_BACKEND=egl)");
+    }
+  });
   // Compatibility profile: MuJoCo 2.2.2's renderer is fixed-function GL.
   impl_->context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
   if (!impl_->context) throw SimError("render: OSMesaCreateContextExt failed");

@@ -1,17 +1,70 @@
 #include "ratsim/sim/renderer.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <mutex>
+#include <optional>
 
+#include "gl_scene.h"
+#include "ratsim/sim/egl_renderer.h"
 #include "ratsim/sim/osmesa_renderer.h"
 
 namespace ratsim::sim {
+
+namespace detail {
+
+void ClaimRenderBackend(RenderBackend backend, const std::function<void()>& first_claim) {
+  static std::mutex mutex;
+  static std::optional<RenderBackend> holder;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (holder == backend) return;
+  if (holder) {
+    if (*holder == RenderBackend::kEgl) {
+      throw SimError("render: the EGL backend is loaded in this process; OSMesa cannot be used "
+                     "beside it (MuJoCo's GL loader would take EGL's entry points)");
+    }
+    throw SimError("render: an OSMesa renderer was made in this process; the EGL backend cannot "
+                   "be used beside it (MuJoCo's GL loader shares one function table)");
+  }
+  if (first_claim) first_claim();
+  holder = backend;
+}
+
+}  // namespace detail
+
+RenderBackend RenderBackendFromName(const std::string& name) {
+  if (name == "osmesa") return RenderBackend::kOsmesa;
+  if (name == "egl") return RenderBackend::kEgl;
+  throw SimError("render backend: unknown name \"" + name + "\" (osmesa or egl)");
+}
+
+std::string RenderBackendName(RenderBackend backend) {
+  switch (backend) {
+    case RenderBackend::kOsmesa: return "osmesa";
+    case RenderBackend::kEgl: return "egl";
+  }
+  throw SimError("render backend: unknown value " + std::to_string(static_cast<int>(backend)));
+}
+
+RenderBackend DefaultRenderBackend() {
+  const char* env = std::getenv("RATSIM_RENDER_BACKEND");
+  if (!env || !*env) return RenderBackend::kOsmesa;
+  try {
+    return RenderBackendFromName(env);
+  } catch (const SimError&) {
+    throw SimError(std::string("RATSIM_RENDER_BACKEND: unknown render backend \"") + env +
+                   "\" (osmesa or egl)");
+  }
+}
 
 std::unique_ptr<Renderer> MakeRenderer(RenderBackend backend, const RendererConfig& config) {
   switch (backend) {
     case RenderBackend::kOsmesa:
       return std::make_unique<OsmesaRenderer>(config);
+    case RenderBackend::kEgl:
+      return std::make_unique<EglRenderer>(config);
   }
-  throw SimError("render: unknown backend");
+  throw SimError("render: unknown backend " + std::to_string(static_cast<int>(backend)));
 }
 
 CameraView FixedCameraView(const World& world, int camera_id) {

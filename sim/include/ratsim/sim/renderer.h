@@ -1,7 +1,7 @@
 // Off-screen rendering of a World into OpenCV images: colour (8UC3, BGR, top row first) and metric
 // depth (32FC1, metres along the camera's forward axis). One GL context per renderer; the backend
-// (OSMesa today) is hidden behind the Renderer interface so an EGL-surfaceless backend can sit
-// beside it (Mesa >= 25.1 drops OSMesa).
+// (OSMesa or Mesa's EGL surfaceless platform, which survives Mesa >= 25.1 dropping OSMesa) is
+// hidden behind the Renderer interface.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -89,9 +89,20 @@ class Renderer {
   Renderer() = default;
 };
 
-enum class RenderBackend { kOsmesa };
-// Throws SimError if the backend cannot create a context.
-std::unique_ptr<Renderer> MakeRenderer(RenderBackend backend = RenderBackend::kOsmesa,
+// The backend is chosen once per process: MuJoCo's GL loader takes eglGetProcAddress from the
+// whole process when it finds it, so once libEGL is loaded OSMesa contexts cannot load GL, and the
+// loader's function table is shared by every context. The first renderer created claims the
+// process for its backend; creating one of the other backend afterwards throws SimError.
+enum class RenderBackend { kOsmesa, kEgl };
+// "osmesa" or "egl"; throws SimError naming any other value.
+RenderBackend RenderBackendFromName(const std::string& name);
+std::string RenderBackendName(RenderBackend backend);
+// From environment variable RATSIM_RENDER_BACKEND ("osmesa" or "egl"; unset or empty: osmesa).
+// Throws SimError naming the variable and its value if it is set to anything else.
+RenderBackend DefaultRenderBackend();
+// Throws SimError if the backend cannot create a context or the process holds the other backend.
+// The default argument is read from the environment at each call.
+std::unique_ptr<Renderer> MakeRenderer(RenderBackend backend = DefaultRenderBackend(),
                                        const RendererConfig& config = {});
 
 // The pose and field of view of model camera `camera_id` in the world's current state.
