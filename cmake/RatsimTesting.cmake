@@ -1,9 +1,14 @@
-# ratsim_unit_test(NAME SOURCES a.cpp ... LIBS lib ...): a Google Test executable whose tests
-# carry the ctest label `unit`.
+# ratsim_unit_test(NAME SOURCES a.cpp ... LIBS lib ... [OWN_MAIN]): a Google Test executable whose
+# tests carry the ctest label `unit`. OWN_MAIN: the sources define main() (e.g. to re-run the
+# binary as a helper child process) instead of linking gtest_main.
 function(ratsim_unit_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "OWN_MAIN" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  if(ARG_OWN_MAIN)
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest)
+  else()
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  endif()
   ratsim_target_options(${name})
   set(env "")
   if(RATSIM_SANITIZE)

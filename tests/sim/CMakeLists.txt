@@ -1,5 +1,8 @@
 ratsim_unit_test(world_test SOURCES world_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(render_test SOURCES render_test.cpp LIBS ratsim_sim opencv_imgcodecs)
+# EGL backend in a binary of its own: a process that loads libEGL cannot make OSMesa renderers
+# (it re-runs itself as a child for the OSMesa reference images).
+ratsim_unit_test(egl_renderer_test SOURCES egl_renderer_test.cpp LIBS ratsim_sim OWN_MAIN)
 ratsim_unit_test(render_culling_test SOURCES render_culling_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(range_sensors_test SOURCES range_sensors_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(route_test SOURCES route_test.cpp LIBS ratsim_sim)

@@ -1,0 +1,369 @@
+// The EGL backend. Its own executable (ctest runs each test in a process of its own anyway): once
+// libEGL is loaded a process cannot make OSMesa renderers, so the OSMesa reference images come
+// from this binary re-run as a child (`--osmesa-child FILE`), which renders them before any EGL.
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ratsim/sim/egl_renderer.h"
+#include "ratsim/sim/osmesa_renderer.h"
+#include "ratsim/sim/range_sensors.h"
+#include "ratsim/sim/renderer.h"
+
+extern char** environ;
+
+namespace ratsim::sim {
+namespace {
+
+// The lit room of render_test.cpp: textured floor, a wall, three coloured objects, a
+// shadow-casting sun, a skybox, a forward and a top-down camera.
+constexpr char kScene[] = R"(
+<mujoco model="render_scene">
+  <visual><quality shadowsize="1024" numslices="64" numstacks="64"/>
+          <map znear="0.01" zfar="50"/></visual>
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.6 0.8 1" rgb2="0.1 0.2 0.4"
+             width="64" height="64"/>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.8 0.8 0.8" rgb2="0.3 0.3 0.3"
+             width="64" height="64"/>
+    <material name="floor" texture="grid" texrepeat="4 4"/>
+  </asset>
+  <worldbody>
+    <light name="sun" pos="0 0 5" dir="0.3 0.2 -1" directional="true" castshadow="true"
+           diffuse="0.8 0.8 0.8"/>
+    <light name="lamp" pos="1 1 2" dir="0 0 -1" diffuse="0.3 0.3 0.3" castshadow="false"/>
+    <geom name="floor" type="plane" size="6 6 0.1" material="floor"/>
+    <geom name="wall" type="box" pos="4 0 1" size="0.1 4 1" rgba="0.7 0.6 0.5 1"/>
+    <geom name="red_box" type="box" pos="2 0.6 0.4" size="0.3 0.3 0.4" rgba="0.9 0.1 0.1 1"/>
+    <geom name="blue_ball" type="sphere" pos="2.5 -0.9 0.5" size="0.5" rgba="0.1 0.2 0.9 1"/>
+    <geom name="pole" type="cylinder" pos="1.2 -0.1 0.6" size="0.05 0.6" rgba="0.2 0.8 0.2 1"/>
+    <camera name="front" pos="-0.5 0 0.8" xyaxes="0 -1 0 0.2 0 1" fovy="60"/>
+    <camera name="top" pos="1.5 0 5" xyaxes="1 0 0 0 1 0" fovy="70"/>
+  </worldbody>
+</mujoco>)";
+
+constexpr GeomGroups kDrawnGroups = {true, true, true, false, false, false};
+
+CameraView FreeView() {
+  CameraView view;
+  view.pos_m = {0.2, 1.5, 1.2};
+  view.forward = {1, -0.6, -0.35};
+  view.up = {0, 0, 1};
+  view.fovy_deg = 75;
+  return view;
+}
+
+// The frames both backends render for the comparison: front without and with shadows, top, and
+// a free camera.
+std::vector<Frame> ReferenceFrames(Renderer& renderer, const World& world) {
+  RenderOptions shadows;
+  shadows.shadows = true;
+  return {renderer.Render(world, "front", 240, 200), renderer.Render(world, "front", 240, 200, shadows),
+          renderer.Render(world, "top", 160, 120), renderer.Render(world, FreeView(), 200, 160)};
+}
+
+std::string Bytes(const std::vector<Frame>& frames) {
+  std::string out;
+  for (const Frame& f : frames) {
+    for (const cv::Mat* m : {&f.bgr, &f.depth_m}) {
+      const cv::Mat c = m->clone();  // continuous
+      out.append(reinterpret_cast<const char*>(c.data), c.total() * c.elemSize());
+    }
+  }
+  return out;
+}
+
+// Child mode: OSMesa reference frames into `file`, then the message of the refused EGL renderer
+// (or "not refused") into `file`.egl.
+int OsmesaChild(const std::string& file) {
+  try {
+    const World world = World::FromString(kScene, "scene.xml");
+    OsmesaRenderer renderer;
+    const std::vector<Frame> frames = ReferenceFrames(renderer, world);
+    std::ofstream(file, std::ios::binary) << Bytes(frames);
+    std::string refusal = "not refused";
+    try {
+      EglRenderer egl;
+    } catch (const SimError& e) {
+      refusal = e.what();
+    }
+    std::ofstream(file + ".egl") << refusal;
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "osmesa child: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+std::string ReadFile(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Runs this binary as the OSMesa child; false (with a reason) if it did not finish.
+bool RunOsmesaChild(const std::string& file, std::string* why) {
+  char exe[] = "/proc/self/exe";
+  char flag[] = "--osmesa-child";
+  std::vector<char> path(file.begin(), file.end());
+  path.push_back('\0');
+  char* argv[] = {exe, flag, path.data(), nullptr};
+  pid_t pid = 0;
+  if (posix_spawn(&pid, exe, nullptr, nullptr, argv, environ) != 0) {
+    *why = "posix_spawn failed";
+    return false;
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    *why = "child exited with status " + std::to_string(status);
+    return false;
+  }
+  return true;
+}
+
+// An EGL renderer, or null with the reason when this machine has no usable EGL (no libEGL, no
+// surfaceless platform): the tests skip then. Any other EGL failure is a test failure.
+std::unique_ptr<EglRenderer> MakeEgl(std::string* skip_reason) {
+  try {
+    return std::make_unique<EglRenderer>();
+  } catch (const SimError& e) {
+    const std::string what = e.what();
+    if (what.find("cannot load") != std::string::npos ||
+        what.find("surfaceless") != std::string::npos) {
+      *skip_reason = what;
+      return nullptr;
+    }
+    throw;
+  }
+}
+
+#define MAKE_EGL_OR_SKIP(var)                     \
+  std::string var##_skip;                         \
+  auto var = MakeEgl(&var##_skip);                \
+  if (!var) GTEST_SKIP() << var##_skip
+
+bool SameBytes(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  for (int r = 0; r < a.rows; ++r) {
+    if (std::memcmp(a.ptr(r), b.ptr(r), a.cols * a.elemSize()) != 0) return false;
+  }
+  return true;
+}
+
+std::array<double, 3> Unit(const std::array<double, 3>& v) {
+  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  return {v[0] / n, v[1] / n, v[2] / n};
+}
+
+// Rendered depth against mj_ray on a grid of pixel rays, silhouette pixels (corners see another
+// geom than the centre) left out; as in render_test.cpp.
+void ExpectDepthMatchesRays(const World& world, const CameraView& view, const Frame& frame) {
+  const int w = frame.depth_m.cols, h = frame.depth_m.rows;
+  int checked = 0;
+  double worst_m = 0;
+  for (int r = 2; r < h; r += h / 12) {
+    for (int c = 2; c < w; c += w / 14) {
+      int centre = -1;
+      const auto dir = PixelDirection(view, w, h, c + 0.5, r + 0.5);
+      const double range = CastRay(world, view.pos_m, Unit(dir), kDrawnGroups, -1, &centre);
+      bool edge = false;
+      for (double dc : {0.0, 1.0}) {
+        for (double dr : {0.0, 1.0}) {
+          int g = -1;
+          CastRay(world, view.pos_m, Unit(PixelDirection(view, w, h, c + dc, r + dr)),
+                  kDrawnGroups, -1, &g);
+          edge = edge || g != centre;
+        }
+      }
+      if (edge) continue;
+      const float z = frame.depth_m.at<float>(r, c);
+      if (range < 0 || range > HorizonRange_m(world)) {
+        EXPECT_TRUE(std::isinf(z)) << "pixel " << c << "," << r << " depth " << z;
+        continue;
+      }
+      const double norm = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+      const double expected = range / norm;  // range along the ray -> depth along forward
+      EXPECT_NEAR(z, expected, 2e-3 + 1e-3 * expected) << "pixel " << c << "," << r;
+      worst_m = std::max(worst_m, std::abs(z - expected));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+  std::cout << "depth vs mj_ray: " << checked << " pixels, worst " << worst_m * 1e3 << " mm\n";
+}
+
+TEST(EglRenderer, RendersColourAndDepthThatMatchRays) {
+  MAKE_EGL_OR_SKIP(renderer);
+  EXPECT_EQ(renderer->backend(), "egl");
+  const World world = World::FromString(kScene, "scene.xml");
+  const int cam = world.CameraId("front");
+  const Frame f = renderer->Render(world, cam, 240, 200);
+  ASSERT_EQ(f.bgr.type(), CV_8UC3);
+  ASSERT_EQ(f.bgr.size(), cv::Size(240, 200));
+  ASSERT_EQ(f.depth_m.type(), CV_32FC1);
+  // Sky on top, the floor close by at the bottom, a lit image.
+  EXPECT_TRUE(std::isinf(f.depth_m.at<float>(0, 120)));
+  EXPECT_LT(f.depth_m.at<float>(199, 120), 3.0f);
+  EXPECT_GT(cv::mean(f.bgr)[0], 20);
+  ExpectDepthMatchesRays(world, FixedCameraView(world, cam), f);
+  const Frame free = renderer->Render(world, FreeView(), 200, 160);
+  ExpectDepthMatchesRays(world, FreeView(), free);
+}
+
+TEST(EglRenderer, SameBytesAsOsmesaForTheSameScene) {
+  MAKE_EGL_OR_SKIP(renderer);
+  const World world = World::FromString(kScene, "scene.xml");
+  const std::vector<Frame> egl = ReferenceFrames(*renderer, world);
+  const std::string file = ::testing::TempDir() + "egl_test_osmesa_" + std::to_string(getpid());
+  std::string why;
+  ASSERT_TRUE(RunOsmesaChild(file, &why)) << why;
+  const std::string osmesa = ReadFile(file);
+  std::remove(file.c_str());
+  std::remove((file + ".egl").c_str());
+  const std::string mine = Bytes(egl);
+  ASSERT_EQ(osmesa.size(), mine.size());
+  // Per frame: colour levels and depth that differ (reported so a change of Mesa shows its size).
+  size_t offset = 0;
+  for (size_t i = 0; i < egl.size(); ++i) {
+    const size_t nb = egl[i].bgr.total() * 3, nd = egl[i].depth_m.total() * 4;
+    const cv::Mat ob(egl[i].bgr.size(), CV_8UC3, const_cast<char*>(osmesa.data() + offset));
+    const cv::Mat od(egl[i].depth_m.size(), CV_32FC1, const_cast<char*>(osmesa.data() + offset + nb));
+    offset += nb + nd;
+    cv::Mat diff;
+    cv::absdiff(ob, egl[i].bgr, diff);
+    double max_level = 0;
+    cv::minMaxLoc(diff.reshape(1), nullptr, &max_level);
+    EXPECT_TRUE(SameBytes(ob, egl[i].bgr))
+        << "frame " << i << ": " << cv::countNonZero(diff.reshape(1)) << " channel values differ, "
+        << "at most by " << max_level;
+    EXPECT_TRUE(SameBytes(od, egl[i].depth_m)) << "frame " << i << " depth differs";
+  }
+}
+
+TEST(EglRenderer, SecondRendererAndOtherThreadGiveTheSameBytes) {
+  MAKE_EGL_OR_SKIP(a);
+  const World world = World::FromString(kScene, "scene.xml");
+  RenderOptions shadows;
+  shadows.shadows = true;
+  const Frame first = a->Render(world, "front", 240, 200, shadows);
+  EglRenderer b;
+  EXPECT_TRUE(SameBytes(first.bgr, b.Render(world, "front", 240, 200, shadows).bgr));
+  // Interleaved in one thread, then a renderer of another thread (its own current context).
+  const Frame back = a->Render(world, "front", 240, 200, shadows);
+  EXPECT_TRUE(SameBytes(first.bgr, back.bgr));
+  EXPECT_TRUE(SameBytes(first.depth_m, back.depth_m));
+  Frame threaded;
+  std::thread t([&] {
+    EglRenderer c;
+    threaded = c.Render(world, "front", 240, 200, shadows);
+  });
+  t.join();
+  EXPECT_TRUE(SameBytes(first.bgr, threaded.bgr));
+  EXPECT_TRUE(SameBytes(first.depth_m, threaded.depth_m));
+}
+
+TEST(EglRenderer, HeightFieldUploadAndModelChange) {
+  MAKE_EGL_OR_SKIP(renderer);
+  World world = World::FromString(R"(
+<mujoco><asset><hfield name="terrain" nrow="9" ncol="9" size="2 2 1 0.1"/></asset>
+<worldbody><light pos="0 0 5"/>
+  <geom name="ground" type="hfield" hfield="terrain"/>
+  <camera name="down" pos="0 0 3" xyaxes="1 0 0 0 1 0" fovy="30"/>
+</worldbody></mujoco>)",
+                                  "terrain.xml");
+  EXPECT_NEAR(renderer->Render(world, "down", 32, 32).depth_m.at<float>(16, 16), 3.0f, 2e-3f);
+  mjModel* m = world.model();
+  for (int i = 0; i < m->hfield_nrow[0] * m->hfield_ncol[0]; ++i) m->hfield_data[i] = 0.5f;
+  renderer->UploadHeightField(world, 0);
+  EXPECT_NEAR(renderer->Render(world, "down", 32, 32).depth_m.at<float>(16, 16), 2.5f, 2e-3f);
+  // Another model in the same renderer, then ForgetModel and back.
+  const World room = World::FromString(kScene, "scene.xml");
+  EXPECT_NEAR(renderer->Render(room, "top", 240, 200).depth_m.at<float>(100, 120), 5.0f, 0.01f);
+  renderer->ForgetModel();
+  EXPECT_NEAR(renderer->Render(world, "down", 32, 32).depth_m.at<float>(16, 16), 2.5f, 2e-3f);
+}
+
+TEST(RenderBackendLatch, OsmesaAfterEglIsAClearError) {
+  MAKE_EGL_OR_SKIP(renderer);
+  EXPECT_EQ(MakeRenderer(RenderBackend::kEgl)->backend(), "egl");
+  try {
+    OsmesaRenderer osmesa;
+    FAIL() << "no SimError";
+  } catch (const SimError& e) {
+    EXPECT_NE(std::string(e.what()).find("the EGL backend is loaded in this process; OSMesa cannot "
+                                         "be used beside it"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(MakeRenderer(RenderBackend::kOsmesa), SimError);
+  // The EGL renderer still works.
+  const World world = World::FromString(kScene, "scene.xml");
+  EXPECT_EQ(renderer->Render(world, "front", 64, 48).bgr.size(), cv::Size(64, 48));
+}
+
+TEST(RenderBackendLatch, EglAfterOsmesaIsAClearError) {
+  // In a fresh process (the child) that made an OSMesa renderer first.
+  const std::string file = ::testing::TempDir() + "egl_test_latch_" + std::to_string(getpid());
+  std::string why;
+  ASSERT_TRUE(RunOsmesaChild(file, &why)) << why;
+  const std::string refusal = ReadFile(file + ".egl");
+  std::remove(file.c_str());
+  std::remove((file + ".egl").c_str());
+  EXPECT_NE(refusal.find("an OSMesa renderer was made in this process; the EGL backend cannot be "
+                         "used beside it"),
+            std::string::npos)
+      << refusal;
+}
+
+TEST(RenderBackend, NamesAndEnvironmentDefault) {
+  EXPECT_EQ(RenderBackendFromName("osmesa"), RenderBackend::kOsmesa);
+  EXPECT_EQ(RenderBackendFromName("egl"), RenderBackend::kEgl);
+  EXPECT_EQ(RenderBackendName(RenderBackend::kEgl), "egl");
+  try {
+    RenderBackendFromName("OSMesa");
+    FAIL() << "no SimError";
+  } catch (const SimError& e) {
+    EXPECT_STREQ(e.what(), "render backend: unknown name \"OSMesa\" (osmesa or egl)");
+  }
+  EXPECT_THROW(RenderBackendFromName(""), SimError);
+
+  const char* saved = std::getenv("RATSIM_RENDER_BACKEND");
+  const std::string saved_value = saved ? saved : "";
+  unsetenv("RATSIM_RENDER_BACKEND");
+  EXPECT_EQ(DefaultRenderBackend(), RenderBackend::kOsmesa);
+  setenv("RATSIM_RENDER_BACKEND", "egl", 1);
+  EXPECT_EQ(DefaultRenderBackend(), RenderBackend::kEgl);
+  setenv("RATSIM_RENDER_BACKEND", "vulkan", 1);
+  try {
+    DefaultRenderBackend();
+    ADD_FAILURE() << "no SimError";
+  } catch (const SimError& e) {
+    EXPECT_STREQ(e.what(), "RATSIM_RENDER_BACKEND: unknown render backend \"vulkan\" (osmesa or egl)");
+  }
+  if (saved) {
+    setenv("RATSIM_RENDER_BACKEND", saved_value.c_str(), 1);
+  } else {
+    unsetenv("RATSIM_RENDER_BACKEND");
+  }
+}
+
+}  // namespace
+}  // namespace ratsim::sim
+
+int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "--osmesa-child") {
+    return ratsim::sim::OsmesaChild(argv[2]);
+  }
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
