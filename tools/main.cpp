@@ -192,6 +192,9 @@ int main(int argc, char** argv) {
   render->add_option("--top-view-px", rdo.top_view_px, "size of the top view")
       ->default_val(1000)->check(CLI::Range(64, 8000));
   render->add_flag("--shadows", rdo.shadows, "render shadows");
+  render->add_option("--render-backend", rdo.render_backend,
+                     "osmesa or egl (default: $RATSIM_RENDER_BACKEND, else osmesa)")
+      ->check(CLI::IsMember({"osmesa", "egl"}));
 
   // report
   std::string report_folder;

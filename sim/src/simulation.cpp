@@ -120,7 +120,7 @@ Simulation::Simulation(const SimulationConfig& config) : config_(config) {
   }
 
   if (!config_.cameras.empty()) {
-    renderer_ = MakeRenderer();
+    renderer_ = MakeRenderer(config_.render_backend ? *config_.render_backend : DefaultRenderBackend());
     for (int i = 0; i < world_->model()->nhfield; ++i) renderer_->UploadHeightField(*world_, i);
   }
   for (const CameraSpec& c : config_.cameras) {

@@ -69,6 +69,13 @@ nlohmann::json RunRender(const RenderOptions& o, const RunFolder& folder) {
     throw InputError(e.what());
   }
   setup.simulation.render.shadows = o.shadows;
+  try {
+    setup.simulation.render_backend = o.render_backend.empty()
+                                          ? sim::DefaultRenderBackend()
+                                          : sim::RenderBackendFromName(o.render_backend);
+  } catch (const sim::SimError& e) {
+    throw InputError(e.what());
+  }
   // A sample of what the cameras see: no link losses or degradations.
   setup.simulation.radio.reset();
   for (auto& cam : setup.simulation.cameras) cam.radio_link = false;
@@ -170,7 +177,8 @@ nlohmann::json RunRender(const RenderOptions& o, const RunFolder& folder) {
   nlohmann::json out = {
       {"world", o.world}, {"seed", o.seed}, {"variant", o.variant}, {"time_s", f.time_s},
       {"route_length_m", route.length_m()}, {"geoms", m->ngeom}, {"meshes", m->nmesh},
-      {"textures", m->ntex}, {"lights", m->nlight}, {"cameras", cams},
+      {"textures", m->ntex}, {"lights", m->nlight}, {"render_backend", renderer.backend()},
+      {"cameras", cams},
       {"vehicle", {f.vehicle.x_m, f.vehicle.y_m, f.vehicle.z_m, f.vehicle.yaw_rad}}};
   WriteTextFile(folder / "render.json", out.dump(2) + "\n");
   out["sample_wall_s"] = sample_s;

@@ -18,6 +18,7 @@ struct RenderOptions {
   double at_s = -1;       // time of the sample; < 0: when the vehicle is under way
   int top_view_px = 1000;
   bool shadows = false;
+  std::string render_backend;  // "osmesa" or "egl"; empty: RATSIM_RENDER_BACKEND, else osmesa
 };
 
 // Writes into folder: world.xml (loadable MJCF), assets/, CAMERA.png, CAMERA_depth.png,

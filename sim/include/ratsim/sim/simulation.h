@@ -93,6 +93,8 @@ struct SimulationConfig {
   FrameFaultRates degradations;          // mix of degradations a bad link causes
   std::vector<Event> events;
   RenderOptions render;
+  // The cameras' renderer backend; empty: DefaultRenderBackend() (RATSIM_RENDER_BACKEND).
+  std::optional<RenderBackend> render_backend;
 };
 
 class Simulation {
