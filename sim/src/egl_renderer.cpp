@@ -55,8 +55,11 @@ F Resolve(void* lib, const char* name) {
   return reinterpret_cast<F>(p);
 }
 
+void InitEgl(void* lib);
+
 // RTLD_GLOBAL: MuJoCo's loader must find eglGetProcAddress in the process to load GL for these
-// contexts (otherwise it would take OSMesa's, which ratsim_sim links).
+// contexts (otherwise it would take OSMesa's, which ratsim_sim links). On failure libEGL is
+// closed again, so that the process can still use OSMesa.
 void LoadEgl() {
   void* lib = dlopen(kEglLibrary, RTLD_NOW | RTLD_GLOBAL);
   if (!lib) {
@@ -64,6 +67,16 @@ void LoadEgl() {
     throw SimError(std::string("render: cannot load ") + kEglLibrary + " for the EGL backend (" +
                    (why ? why : "unknown reason") + "; Debian packages libegl1 libegl-mesa0)");
   }
+  try {
+    InitEgl(lib);
+  } catch (...) {
+    g_egl = EglApi{};
+    dlclose(lib);
+    throw;
+  }
+}
+
+void InitEgl(void* lib) {
   EglApi& e = g_egl;
   e.GetError = Resolve<PFNEGLGETERRORPROC>(lib, "eglGetError");
   e.GetProcAddress = Resolve<PFNEGLGETPROCADDRESSPROC>(lib, "eglGetProcAddress");
