@@ -1,7 +1,8 @@
 // Simulation throughput: physics + rendering + ray sensors per world, with each world's vehicle
 // and sensor set at the seeds' resolutions (tools/cli/world_setups.cpp), and rendering and rays
 // alone. Frames per second are reported as the `frames_per_s` counter; real-time factors are
-// frames_per_s / the sensor rate (12 Hz aerial, 15 Hz car, 10 Hz robot).
+// frames_per_s / the sensor rate (12 Hz aerial, 15 Hz car, 10 Hz robot). The renderer backend is
+// the process default (RATSIM_RENDER_BACKEND=egl for EGL); labels name it.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -81,7 +82,7 @@ void BM_SimulationFrame(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(sim.Next());
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                       benchmark::Counter::kIsRate);
-  state.SetLabel(Label(world, state));
+  state.SetLabel(Label(world, state) + (sim.renderer() ? " " + sim.renderer()->backend() : ""));
 }
 // culling:0 is the same run without frustum culling (RenderOptions::frustum_culling).
 BENCHMARK(BM_SimulationFrame)
@@ -127,7 +128,7 @@ void BM_RenderPinhole240x200(benchmark::State& state) {
   }
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                       benchmark::Counter::kIsRate);
-  state.SetLabel(Label(world, state));
+  state.SetLabel(Label(world, state) + " " + r.backend());
 }
 BENCHMARK(BM_RenderPinhole240x200)
     ->ArgsProduct({{0, 1, 2, 3}, {0, 1}, {1, 0}})
