@@ -3,7 +3,6 @@
 // Types and constants only: every entry point is resolved at run time, so nothing links libEGL
 // (its mere presence in a process breaks OSMesa's contexts, see renderer.h).
 #define EGL_EGL_PROTOTYPES 0
-#define EGL_EGLEXT_PROTOTYPES 0
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <dlfcn.h>
