@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ratsim/scenarios/world_setup.h"
+#include "ratsim/sim/fisheye.h"
 #include "ratsim/sim/range_sensors.h"
 #include "ratsim/sim/renderer.h"
 #include "ratsim/sim/simulation.h"
@@ -133,6 +134,33 @@ void BM_RenderPinhole240x200(benchmark::State& state) {
 BENCHMARK(BM_RenderPinhole240x200)
     ->ArgsProduct({{0, 1, 2, 3}, {0, 1}, {1, 0}})
     ->ArgNames({"world", "shadows", "culling"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// One of the quadrotor's 170-degree fisheye cameras at 240x200 in the park, cycling through the
+// route views: its cube faces whole (crop:0) or cropped to what the image samples (crop:1), with
+// culling on or off. Rendering and remapping only.
+void BM_RenderFisheye240x200(benchmark::State& state) {
+  Simulation& sim = SimulationFor("park", false, true, Use::kViews);
+  const std::vector<ratsim::sim::CameraView>& views = RouteViews("park");
+  ratsim::sim::FisheyeModel model{240, 200, 170, 0};
+  model.crop_faces = state.range(0) != 0;
+  const ratsim::sim::FisheyeRig rig(model);
+  ratsim::sim::RenderOptions o;
+  o.frustum_culling = state.range(1) != 0;
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(rig.Render(*sim.renderer(), sim.world(), views[k++ % views.size()], o));
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+  state.counters["face_px"] = rig.face_pixels_rendered();
+  state.SetLabel(std::string("park") + (model.crop_faces ? " cropped faces" : " whole faces") +
+                 (o.frustum_culling ? "" : " culling off"));
+}
+BENCHMARK(BM_RenderFisheye240x200)
+    ->ArgsProduct({{0, 1}, {1, 0}})
+    ->ArgNames({"crop", "culling"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

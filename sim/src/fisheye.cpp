@@ -1,5 +1,6 @@
 #include "ratsim/sim/fisheye.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -48,6 +49,8 @@ FisheyeRig::FisheyeRig(const FisheyeModel& model) : model_(model) {
   map_y_.create(h, w, CV_32F);
   ray_scale_.create(h, w, CV_32F);
   mask_ = cv::Mat::zeros(h, w, CV_8U);
+  // Sampled face pixels: bilinear sampling at (c, r) reads floor(c)..floor(c) + 1.
+  std::array<cv::Rect, 5> sampled;
   for (int row = 0; row < h; ++row) {
     for (int col = 0; col < w; ++col) {
       Vec3 d;
@@ -68,6 +71,11 @@ FisheyeRig::FisheyeRig(const FisheyeModel& model) : model_(model) {
         const double r = std::clamp((1 - yf) * 0.5 * n - 0.5, 0.0, n - 1.0);
         mx = static_cast<float>(best * n + c);
         my = static_cast<float>(r);
+        // From the coordinates as remap gets them (float), so the crop holds what it reads.
+        const int c0 = static_cast<int>(std::floor(static_cast<double>(mx) - best * n));
+        const int r0 = static_cast<int>(std::floor(static_cast<double>(my)));
+        const cv::Rect touched(c0, r0, std::min(2, n - c0), std::min(2, n - r0));
+        sampled[best] = sampled[best].empty() ? touched : (sampled[best] | touched);
         scale = static_cast<float>(std::sqrt(xf * xf + yf * yf + 1));
         mask_.at<uint8_t>(row, col) = 255;
       }
@@ -75,6 +83,9 @@ FisheyeRig::FisheyeRig(const FisheyeModel& model) : model_(model) {
       map_y_.at<float>(row, col) = my;
       ray_scale_.at<float>(row, col) = scale;
     }
+  }
+  for (size_t i = 0; i < faces_.size(); ++i) {
+    faces_[i].crop = model_.crop_faces ? sampled[i] : cv::Rect(0, 0, n, n);
   }
 }
 
@@ -86,6 +97,12 @@ bool FisheyeRig::PixelRay(double col, double row, std::array<double, 3>* dir) co
   const double phi = std::atan2(dy, dx);
   *dir = {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
   return true;
+}
+
+int FisheyeRig::face_pixels_rendered() const {
+  int k = 0;
+  for (const Face& f : faces_) k += f.used ? f.crop.area() : 0;
+  return k;
 }
 
 int FisheyeRig::faces_rendered() const {
@@ -116,10 +133,15 @@ Frame FisheyeRig::Render(Renderer& renderer, const World& world, const CameraVie
     fv.forward = to_world(faces_[i].forward);
     fv.up = to_world(faces_[i].up);
     fv.fovy_deg = 90;
-    Frame face = renderer.Render(world, fv, n, n, options);
+    // The crop of the 90-degree face's pixel grid: one pixel is 2 / n on the unit plane.
+    const cv::Rect& crop = faces_[i].crop;
+    const double px = 2.0 / n;
+    fv.window = ImageWindow{-1 + px * crop.x, -1 + px * (crop.x + crop.width),
+                            1 - px * (crop.y + crop.height), 1 - px * crop.y};
+    Frame face = renderer.Render(world, fv, crop.width, crop.height, options);
     stats.geoms_in_scene += face.stats.geoms_in_scene;
     stats.geoms_culled += face.stats.geoms_culled;
-    const cv::Rect roi(static_cast<int>(i) * n, 0, n, n);
+    const cv::Rect roi(static_cast<int>(i) * n + crop.x, crop.y, crop.width, crop.height);
     if (!face.bgr.empty()) face.bgr.copyTo(atlas_bgr(roi));
     if (!face.depth_m.empty()) face.depth_m.copyTo(atlas_range(roi));
   }

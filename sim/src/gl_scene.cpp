@@ -22,24 +22,42 @@ std::array<double, 3> Cross(const std::array<double, 3>& a, const std::array<dou
 
 // Replaces the camera mjv_updateScene computed with a free pinhole camera; the frustum is built the
 // way mjv_updateCamera builds it for model cameras so depth conversion is the same.
-void SetFreeCamera(const CameraView& view, double near_m, double far_m, mjvScene* scn) {
-  if (!(view.fovy_deg > 0 && view.fovy_deg < 180)) {
+void SetFreeCamera(const CameraView& view, double near_m, double far_m, int width, int height,
+                   mjvScene* scn) {
+  if (!view.window && !(view.fovy_deg > 0 && view.fovy_deg < 180)) {
     throw SimError("camera view: fovy_deg must be in (0, 180), got " +
                    std::to_string(view.fovy_deg));
   }
   const auto fwd = Normalised(view.forward);
   const auto right = Normalised(Cross(fwd, view.up));  // throws if up is parallel to forward
   const auto up = Cross(right, fwd);
-  const double half_h = near_m * std::tan(view.fovy_deg * mjPI / 360.0);
+  // mjr_render derives the horizontal extent from the viewport's aspect about frustum_center.
+  double center = 0, bottom = 0, top = 0;
+  if (view.window) {
+    const ImageWindow& w = *view.window;
+    const double span_x = w.right - w.left, span_y = w.top - w.bottom;
+    if (!(span_x > 0) || !(span_y > 0) || !std::isfinite(span_x) || !std::isfinite(span_y) ||
+        std::abs(span_x * height - span_y * width) > 1e-9 * span_x * height) {
+      throw SimError("camera view: window " + std::to_string(span_x) + " x " +
+                     std::to_string(span_y) + " does not have the image's aspect " +
+                     std::to_string(width) + "x" + std::to_string(height));
+    }
+    center = near_m * 0.5 * (w.left + w.right);
+    bottom = near_m * w.bottom;
+    top = near_m * w.top;
+  } else {
+    top = near_m * std::tan(view.fovy_deg * mjPI / 360.0);
+    bottom = -top;
+  }
   for (mjvGLCamera& c : scn->camera) {
     for (int i = 0; i < 3; ++i) {
       c.pos[i] = static_cast<float>(view.pos_m[static_cast<size_t>(i)]);
       c.forward[i] = static_cast<float>(fwd[static_cast<size_t>(i)]);
       c.up[i] = static_cast<float>(up[static_cast<size_t>(i)]);
     }
-    c.frustum_center = 0;
-    c.frustum_bottom = static_cast<float>(-half_h);
-    c.frustum_top = static_cast<float>(half_h);
+    c.frustum_center = static_cast<float>(center);
+    c.frustum_bottom = static_cast<float>(bottom);
+    c.frustum_top = static_cast<float>(top);
     c.frustum_near = static_cast<float>(near_m);
     c.frustum_far = static_cast<float>(far_m);
   }
@@ -167,7 +185,9 @@ Frame GlScene::Draw(const World& world, const ViewRequest& view, int width, int 
   mjvPerturb pert;
   mjv_defaultPerturb(&pert);
   mjv_updateScene(m, d, &opt, &pert, &cam, mjCAT_ALL, &scn_);
-  if (view.camera_id < 0) SetFreeCamera(view.free_view, NearClip_m(world), FarClip_m(world), &scn_);
+  if (view.camera_id < 0) {
+    SetFreeCamera(view.free_view, NearClip_m(world), FarClip_m(world), width, height, &scn_);
+  }
   scn_.stereo = mjSTEREO_NONE;
   scn_.flags[mjRND_SHADOW] = options.shadows ? 1 : 0;
   scn_.flags[mjRND_SKYBOX] = options.skybox ? 1 : 0;
@@ -211,22 +231,32 @@ Frame GlScene::Draw(const World& world, const ViewRequest& view, int width, int 
   if (options.depth) {
     const double near_m = NearClip_m(world), far_m = FarClip_m(world);
     const double horizon_m = HorizonRange_m(world);
-    const double fovy_deg = view.camera_id >= 0 ? m->cam_fovy[view.camera_id] : view.free_view.fovy_deg;
-    // Image-plane step per pixel at unit depth: range = depth * sqrt(1 + x^2 + y^2).
-    const double px = 2.0 * std::tan(fovy_deg * mjPI / 360.0) / height;
+    // Image-plane step per pixel at unit depth and the image centre's offset from the axis:
+    // range = depth * sqrt(1 + x^2 + y^2).
+    double px = 0, cx = 0, cy = 0;
+    const std::optional<ImageWindow>& window = view.free_view.window;
+    if (view.camera_id < 0 && window) {
+      px = (window->top - window->bottom) / height;
+      cx = 0.5 * (window->left + window->right);
+      cy = 0.5 * (window->bottom + window->top);
+    } else {
+      const double fovy_deg =
+          view.camera_id >= 0 ? m->cam_fovy[view.camera_id] : view.free_view.fovy_deg;
+      px = 2.0 * std::tan(fovy_deg * mjPI / 360.0) / height;
+    }
     const float inf = std::numeric_limits<float>::infinity();
     out.depth_m.create(height, width, CV_32FC1);
     for (int r = 0; r < height; ++r) {
       const float* src = depth_.data() + static_cast<size_t>(height - 1 - r) * width;
       float* dst = out.depth_m.ptr<float>(r);
-      const double y = (0.5 * height - (r + 0.5)) * px;
+      const double y = (0.5 * height - (r + 0.5)) * px + cy;
       for (int c = 0; c < width; ++c) {
         if (src[c] >= 1.0f) {
           dst[c] = inf;
           continue;
         }
         const double z = MetricDepth(src[c], near_m, far_m);
-        const double x = (c + 0.5 - 0.5 * width) * px;
+        const double x = (c + 0.5 - 0.5 * width) * px + cx;
         dst[c] = z * std::sqrt(1 + x * x + y * y) > horizon_m ? inf : static_cast<float>(z);
       }
     }

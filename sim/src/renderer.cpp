@@ -96,10 +96,16 @@ std::array<double, 3> PixelDirection(const CameraView& view, int width, int heig
   const auto r = unit(r0);
   const std::array<double, 3> u = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2],
                                    r[0] * f[1] - r[1] * f[0]};
-  // Image-plane coordinates at unit distance; one pixel is 2 tan(fovy/2) / height.
-  const double px = 2.0 * std::tan(view.fovy_deg * mjPI / 360.0) / height;
-  const double x = (col - 0.5 * width) * px;
-  const double y = (0.5 * height - row) * px;
+  // Image-plane coordinates at unit distance; one pixel is 2 tan(fovy/2) / height, or the
+  // window's height / height about the window's centre.
+  double px = 2.0 * std::tan(view.fovy_deg * mjPI / 360.0) / height, cx = 0, cy = 0;
+  if (view.window) {
+    px = (view.window->top - view.window->bottom) / height;
+    cx = 0.5 * (view.window->left + view.window->right);
+    cy = 0.5 * (view.window->bottom + view.window->top);
+  }
+  const double x = (col - 0.5 * width) * px + cx;
+  const double y = (0.5 * height - row) * px + cy;
   return {f[0] + x * r[0] + y * u[0], f[1] + x * r[1] + y * u[1], f[2] + x * r[2] + y * u[2]};
 }
 

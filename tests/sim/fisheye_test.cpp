@@ -106,6 +106,39 @@ TEST(Fisheye, CentreMatchesAPinholeAndOffAxisObjectsLandAtFTheta) {
   EXPECT_GT(checked, 80);
 }
 
+// Cropping each face to the rectangle the remap samples leaves the image as it was and renders
+// about half the pixels of a 170-degree 240x200 rig.
+TEST(Fisheye, CroppedFacesGiveTheWholeFacesImage) {
+  World world = World::FromString(kRoom);
+  auto renderer = MakeRenderer();
+  FisheyeModel whole{240, 200, 170, 0};
+  whole.crop_faces = false;
+  FisheyeModel cropped = whole;
+  cropped.crop_faces = true;
+  const FisheyeRig a(whole), b(cropped);
+  EXPECT_EQ(a.faces_rendered(), b.faces_rendered());
+  EXPECT_EQ(a.face_pixels_rendered(), 5 * 162 * 162);
+  EXPECT_LT(b.face_pixels_rendered(), 0.6 * a.face_pixels_rendered());
+  EXPECT_GT(b.face_pixels_rendered(), 0.4 * a.face_pixels_rendered());
+  CameraView view = Forward();
+  view.forward = {1, 0.3, -0.2};  // walls, floor and ball in every face
+  const Frame fa = a.Render(*renderer, world, view);
+  const Frame fb = b.Render(*renderer, world, view);
+  cv::Mat diff;
+  cv::absdiff(fa.bgr, fb.bgr, diff);
+  const int inside = cv::countNonZero(a.mask());
+  EXPECT_LE(cv::countNonZero(diff.reshape(1) > 2), inside / 200);
+  EXPECT_LT(cv::mean(diff)[0], 0.05);
+  int depth_same = 0;
+  for (int r = 0; r < fa.depth_m.rows; ++r) {
+    for (int c = 0; c < fa.depth_m.cols; ++c) {
+      const float x = fa.depth_m.at<float>(r, c), y = fb.depth_m.at<float>(r, c);
+      depth_same += (std::isinf(x) && std::isinf(y)) || std::abs(x - y) <= 1e-3f * x;
+    }
+  }
+  EXPECT_GE(depth_same, static_cast<int>(fa.depth_m.total()) * 995 / 1000);
+}
+
 TEST(Fisheye, SameStateSameBytes) {
   World world = World::FromString(kRoom);
   auto r1 = MakeRenderer();

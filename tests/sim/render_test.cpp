@@ -156,6 +156,44 @@ TEST(RenderDepth, FreeCameraDepthMatchesRaysAlongPixels) {
   ExpectDepthMatchesRays(world, view, f);
 }
 
+// An off-axis window over part of a full view's pixel grid renders that part of the full image:
+// same pixel centres, so (up to float rounding at triangle edges) the same bytes; depth too.
+TEST(RenderDepth, OffAxisWindowRendersItsPartOfTheFullImage) {
+  World world = World::FromString(kScene, "scene.xml");
+  OsmesaRenderer renderer;
+  CameraView full;
+  full.pos_m = {0.2, 1.5, 1.2};
+  full.forward = {1, -0.6, -0.35};
+  full.up = {0, 0, 1};
+  full.fovy_deg = 90;
+  const int n = 200;
+  const Frame whole = renderer.Render(world, full, n, n);
+  const cv::Rect part(37, 120, 150, 61);  // off-centre on both axes
+  CameraView window = full;
+  const double px = 2.0 / n;
+  window.window = ImageWindow{-1 + px * part.x, -1 + px * (part.x + part.width),
+                              1 - px * (part.y + part.height), 1 - px * part.y};
+  const Frame f = renderer.Render(world, window, part.width, part.height);
+  ASSERT_EQ(f.bgr.size(), part.size());
+  cv::Mat diff;
+  cv::absdiff(f.bgr, whole.bgr(part), diff);
+  const int differing = cv::countNonZero(diff.reshape(1) > 2);
+  EXPECT_LE(differing, part.area() / 200) << "of " << part.area() << " pixels";
+  EXPECT_GT(cv::countNonZero(diff.reshape(1) == 0), 3 * part.area() * 99 / 100);
+  // Depth: the same surfaces at the same pixel centres, and along rays as PixelDirection says.
+  int depth_close = 0;
+  for (int r = 0; r < part.height; ++r) {
+    for (int c = 0; c < part.width; ++c) {
+      const float a = f.depth_m.at<float>(r, c), b = whole.depth_m.at<float>(r + part.y, c + part.x);
+      depth_close += (std::isinf(a) && std::isinf(b)) || std::abs(a - b) < 1e-3f * b;
+    }
+  }
+  EXPECT_GE(depth_close, part.area() * 99 / 100);
+  ExpectDepthMatchesRays(world, window, f);
+  // A window whose aspect is not the image's is refused.
+  EXPECT_THROW(renderer.Render(world, window, part.width + 5, part.height), SimError);
+}
+
 TEST(RenderDepth, FreeCameraAtAModelCameraPoseRendersTheSameView) {
   World world = World::FromString(kScene, "scene.xml");
   OsmesaRenderer renderer;

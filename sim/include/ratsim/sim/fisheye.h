@@ -1,7 +1,8 @@
 // Wide-angle (fisheye) cameras: a pinhole cannot see 170 degrees (seed 000's quadrotor cameras),
 // so the rig renders up to five 90-degree pinhole faces of a cube around the camera and remaps
-// them to an equidistant fisheye image, r = f * theta, with OpenCV. Faces no output pixel looks
-// through are not rendered.
+// them to an equidistant fisheye image, r = f * theta, with OpenCV. Of each face only the
+// rectangle the output's pixels sample is rendered (an off-axis view of the same pixel grid), and
+// faces no output pixel looks through are not rendered at all.
 #pragma once
 
 #include <array>
@@ -18,6 +19,9 @@ struct FisheyeModel {
   int height_px = 200;
   double fov_deg = 170;  // across the image width; the height sees proportionally less
   int face_px = 0;       // side of each cube face; 0: 2 f, so the centre keeps full resolution
+  // Render only the sampled rectangle of each face (same pixels; the side faces of a 170-degree
+  // rig need about half of theirs). false renders whole faces, for comparison.
+  bool crop_faces = true;
 
   // Focal length of the equidistant model, pixels per radian.
   double focal_px() const;
@@ -40,12 +44,15 @@ class FisheyeRig {
   // Pixels inside the field of view (CV_8U, 255 inside).
   const cv::Mat& mask() const { return mask_; }
   int faces_rendered() const;
+  // Pixels rendered per image, summed over the faces (their cropped rectangles).
+  int face_pixels_rendered() const;
   const FisheyeModel& model() const { return model_; }
 
  private:
   struct Face {
     std::array<double, 3> forward, up, right;  // in the camera frame
     bool used = false;
+    cv::Rect crop;  // in face pixels (0..face_px), the part rendered
   };
   FisheyeModel model_;
   int face_px_;

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "ratsim/sim/world.h"
@@ -30,6 +31,13 @@ struct RenderOptions {
   bool frustum_culling = true;
 };
 
+// The part of the image plane at unit distance along forward (x right, y up) that an off-axis
+// image spans, e.g. the used part of a wide-angle rig's cube face. Pixels stay square, so
+// (right - left) / (top - bottom) must equal the image's width / height.
+struct ImageWindow {
+  double left = -1, right = 1, bottom = -1, top = 1;
+};
+
 // A pinhole camera anywhere in the world, MuJoCo's convention: looks along `forward`, image up is
 // `up`, right is forward x up. fovy is the vertical field of view; pixels are square.
 struct CameraView {
@@ -37,6 +45,7 @@ struct CameraView {
   std::array<double, 3> forward = {1, 0, 0};  // need not be unit; normalised on use
   std::array<double, 3> up = {0, 0, 1};       // made orthogonal to forward on use
   double fovy_deg = 45;
+  std::optional<ImageWindow> window;  // set: an off-axis image over this window; fovy ignored
 };
 
 // What one render submitted (for a composed frame such as a fisheye: summed over its renders).
@@ -70,7 +79,8 @@ class Renderer {
   virtual Frame Render(const World& world, int camera_id, int width, int height,
                        const RenderOptions& options = {}) = 0;
   // A free camera (e.g. the faces of a wide-angle rig). Same near/far planes as model cameras
-  // (znear/zfar * extent), so depth means the same thing.
+  // (znear/zfar * extent), so depth means the same thing. Throws SimError for a window whose
+  // aspect differs from width / height.
   virtual Frame Render(const World& world, const CameraView& view, int width, int height,
                        const RenderOptions& options = {}) = 0;
   Frame Render(const World& world, const std::string& camera_name, int width, int height,
