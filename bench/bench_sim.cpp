@@ -36,14 +36,15 @@ enum class Use { kFrames, kViews };
 // writes textures). Never destroyed: their GL contexts would be torn down after Mesa's own
 // exit-time teardown, which crashed the process at exit.
 Simulation& SimulationFor(const std::string& world, bool shadows, bool culling = true,
-                          Use use = Use::kFrames) {
-  static auto& cache =
-      *new std::map<std::tuple<std::string, bool, bool, Use>, std::unique_ptr<Simulation>>();
-  auto& slot = cache[{world, shadows, culling, use}];
+                          Use use = Use::kFrames, int render_threads = 2) {
+  static auto& cache = *new std::map<std::tuple<std::string, bool, bool, Use, int>,
+                                     std::unique_ptr<Simulation>>();
+  auto& slot = cache[{world, shadows, culling, use, render_threads}];
   if (!slot) {
     ratsim::scenarios::WorldSetup s = ratsim::scenarios::DefaultWorldSetup(world, 1, AssetDir() / world);
     s.simulation.render.shadows = shadows;
     s.simulation.render.frustum_culling = culling;
+    s.simulation.render_threads = render_threads;
     slot = std::make_unique<Simulation>(s.simulation);
     slot->AdvanceTo(s.settle_s);
     // One frame now, untimed: the renderer builds its GL context (textures, meshes) on first use.
@@ -61,9 +62,9 @@ bool Known(const std::string& world, benchmark::State& state) {
   return false;
 }
 
-std::string Label(const std::string& world, benchmark::State& state) {
+std::string Label(const std::string& world, benchmark::State& state, int render_threads = 2) {
   return world + (state.range(1) ? " shadows on" : " shadows off") +
-         (state.range(2) ? "" : " culling off");
+         (state.range(2) ? "" : " culling off") + (render_threads == 1 ? " 1 render thread" : "");
 }
 
 // Frames per repetition of BM_SimulationFrame, the same for every variant, so that culling on and
@@ -79,16 +80,22 @@ int FramesPerRun() {
 void BM_SimulationFrame(benchmark::State& state) {
   const std::string world = kWorlds[state.range(0)];
   if (!Known(world, state)) return;
-  Simulation& sim = SimulationFor(world, state.range(1) != 0, state.range(2) != 0);
+  Simulation& sim = SimulationFor(world, state.range(1) != 0, state.range(2) != 0, Use::kFrames,
+                                  static_cast<int>(state.range(3)));
   for (auto _ : state) benchmark::DoNotOptimize(sim.Next());
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                       benchmark::Counter::kIsRate);
-  state.SetLabel(Label(world, state) + (sim.renderer() ? " " + sim.renderer()->backend() : ""));
+  state.SetLabel(Label(world, state, static_cast<int>(state.range(3))) +
+                 (sim.renderer() ? " " + sim.renderer()->backend() : ""));
 }
-// culling:0 is the same run without frustum culling (RenderOptions::frustum_culling).
+// culling:0 is the same run without frustum culling (RenderOptions::frustum_culling); threads:1
+// renders every camera on the calling thread (SimulationConfig::render_threads; only the park's
+// two cameras can use a second).
 BENCHMARK(BM_SimulationFrame)
-    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}, {1, 0}})
-    ->ArgNames({"world", "shadows", "culling"})
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}, {1, 0}, {2}})
+    ->Args({0, 0, 1, 1})
+    ->Args({0, 1, 1, 1})
+    ->ArgNames({"world", "shadows", "culling", "threads"})
     ->Iterations(FramesPerRun())
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -14,6 +14,7 @@ add_library(ratsim_sim
   src/renderer.cpp
   src/fisheye.cpp
   src/faults.cpp
+  src/render_worker.cpp
   src/simulation.cpp
   src/frame_log.cpp
 )

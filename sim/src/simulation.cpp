@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include "ratsim/sim/seeded_random.h"
+#include "render_worker.h"
 
 namespace ratsim::sim {
 namespace {
@@ -120,8 +122,24 @@ Simulation::Simulation(const SimulationConfig& config) : config_(config) {
   }
 
   if (!config_.cameras.empty()) {
-    renderer_ = MakeRenderer(config_.render_backend ? *config_.render_backend : DefaultRenderBackend());
+    if (config_.render_threads < 1) {
+      throw SimError("render_threads must be at least 1, got " +
+                     std::to_string(config_.render_threads));
+    }
+    const RenderBackend backend =
+        config_.render_backend ? *config_.render_backend : DefaultRenderBackend();
+    renderer_ = MakeRenderer(backend);
     for (int i = 0; i < world_->model()->nhfield; ++i) renderer_->UploadHeightField(*world_, i);
+    const int workers =
+        std::min(config_.render_threads, static_cast<int>(config_.cameras.size())) - 1;
+    for (int k = 0; k < workers; ++k) {
+      workers_.push_back(
+          std::make_unique<detail::RenderWorker>([backend] { return MakeRenderer(backend); }));
+      workers_.back()->Start([this](Renderer& r) {
+        for (int i = 0; i < world_->model()->nhfield; ++i) r.UploadHeightField(*world_, i);
+      });
+      workers_.back()->Wait();
+    }
   }
   for (const CameraSpec& c : config_.cameras) {
     const int id = world_->CameraId(c.name);
@@ -337,22 +355,56 @@ SensorFrame Simulation::Next() {
     link_fault = link_->Next(blocked, config_.degradations);
   }
 
-  // 5. Cameras.
-  for (size_t i = 0; i < config_.cameras.size(); ++i) {
+  // 5. Cameras: each one's fate, then the renders (the cameras of one frame in parallel on the
+  // render workers), then noise and faults in camera order, so the random draws keep their order.
+  const size_t ncam = config_.cameras.size();
+  std::vector<FrameFault> faults(ncam, FrameFault::kNone);
+  std::vector<Frame> images(ncam);
+  for (size_t i = 0; i < ncam; ++i) {
+    const CameraSpec& spec = config_.cameras[i];
+    FrameFault fault = spec.radio_link ? link_fault : FrameFault::kNone;
+    if (forced) fault = *forced;
+    if (is_silent(spec.name)) fault = FrameFault::kDropped;
+    faults[i] = fault;
+  }
+  const size_t lanes = workers_.size() + 1;
+  auto render_lane = [&](size_t lane, Renderer& r) {
+    for (size_t i = lane; i < ncam; i += lanes) {
+      if (faults[i] == FrameFault::kDropped) continue;
+      RenderOptions o = options;
+      o.depth = config_.cameras[i].depth;
+      const CameraSpec& spec = config_.cameras[i];
+      images[i] = rigs_[i] ? rigs_[i]->Render(r, *world_, FixedCameraView(*world_, camera_ids_[i]), o)
+                           : r.Render(*world_, camera_ids_[i], spec.width_px, spec.height_px, o);
+    }
+  };
+  for (size_t k = 0; k < workers_.size(); ++k) {
+    workers_[k]->Start([&render_lane, k](Renderer& r) { render_lane(k + 1, r); });
+  }
+  std::exception_ptr render_error;
+  try {
+    if (renderer_) render_lane(0, *renderer_);
+  } catch (...) {
+    render_error = std::current_exception();
+  }
+  for (auto& w : workers_) {  // every worker, even after a failure: they use this frame's data
+    try {
+      w->Wait();
+    } catch (...) {
+      if (!render_error) render_error = std::current_exception();
+    }
+  }
+  if (render_error) std::rethrow_exception(render_error);
+  for (size_t i = 0; i < ncam; ++i) {
     const CameraSpec& spec = config_.cameras[i];
     CameraSample c;
     c.name = spec.name;
     const int site = mj_name2id(world_->model(), mjOBJ_SITE, spec.name.c_str());
     if (site >= 0) c.pose = Truth(site, true);
-    FrameFault fault = spec.radio_link ? link_fault : FrameFault::kNone;
-    if (forced) fault = *forced;
-    if (is_silent(spec.name)) fault = FrameFault::kDropped;
+    const FrameFault fault = faults[i];
     c.fault = fault;
     if (fault != FrameFault::kDropped) {
-      RenderOptions o = options;
-      o.depth = spec.depth;
-      Frame img = rigs_[i] ? rigs_[i]->Render(*renderer_, *world_, FixedCameraView(*world_, camera_ids_[i]), o)
-                           : renderer_->Render(*world_, camera_ids_[i], spec.width_px, spec.height_px, o);
+      Frame& img = images[i];
       ApplyCameraNoise(spec.noise, &img.bgr, noise_rng_);
       if (spec.depth) {
         ApplyDepthNoise(spec.depth_noise, &img.depth_m, noise_rng_);

@@ -357,3 +357,53 @@ TEST(StreamInfo, FisheyeIntrinsicsInvertTheRigsPixelRays) {
 
 }  // namespace
 }  // namespace ratsim::sim
+
+namespace ratsim::sim {
+namespace {
+
+// Cameras rendered on threads of their own give the frames a single thread gives: the renders do
+// not draw random numbers, and noise and faults are applied in camera order afterwards.
+TEST(Simulation, RenderThreadsLeaveTheFramesAsTheyAre) {
+  auto config = [](int threads) {
+    SimulationConfig c;
+    c.world_mjcf = kBalls;
+    c.vehicle = VehicleKind::kQuadrotor;
+    c.route = {{0, 0}, {10, 0}};
+    c.route_options.closed = false;
+    c.seed = 11;
+    c.frame_rate_hz = 12;
+    c.frame_interval_jitter = 0.2;
+    CameraSpec front;
+    front.name = "camera_front";
+    front.width_px = 96;
+    front.height_px = 80;
+    front.fisheye = true;
+    front.depth = true;
+    CameraSpec back = front;
+    back.name = "camera_back";
+    back.fisheye = false;
+    c.cameras = {front, back, front};  // three cameras over two threads: lanes wrap around
+    c.events.push_back(MakeEvent("frame_fault", 0, 1e9, 0.3, "noise_bands"));
+    c.render_threads = threads;
+    return c;
+  };
+  Simulation one(config(1)), two(config(2)), many(config(8));
+  for (int i = 0; i < 15; ++i) {
+    const SensorFrame a = one.Next(), b = two.Next(), c = many.Next();
+    ASSERT_EQ(a.cameras.size(), 3u);
+    for (size_t k = 0; k < a.cameras.size(); ++k) {
+      for (const SensorFrame* other : {&b, &c}) {
+        const CameraSample& x = a.cameras[k];
+        const CameraSample& y = other->cameras[k];
+        ASSERT_EQ(x.fault, y.fault);
+        ASSERT_EQ(x.bgr.size(), y.bgr.size());
+        ASSERT_EQ(cv::norm(x.bgr, y.bgr, cv::NORM_INF), 0) << "frame " << i << " camera " << k;
+        ASSERT_EQ(std::memcmp(x.depth_m.data, y.depth_m.data, x.depth_m.total() * sizeof(float)), 0);
+      }
+    }
+  }
+  EXPECT_THROW(Simulation(config(0)), SimError);
+}
+
+}  // namespace
+}  // namespace ratsim::sim

@@ -1,6 +1,6 @@
 // `ratsim sweep`: a grid of slam parameters run over one recording of a scenario.
 //
-//   ratsim sweep scenarios/aerial_park_5loops.yaml --out runs/sweep \
+//   ratsim sweep scenarios/aerial_park_5loops.yaml --out runs/sweep
 //       --param templates.default_threshold=0.02:0.10:0.01 --param templates.expectation=true,false
 //
 // The scenario is recorded once into OUT/recording (or --recording DIR is reused); every trial

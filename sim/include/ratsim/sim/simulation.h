@@ -95,7 +95,14 @@ struct SimulationConfig {
   RenderOptions render;
   // The cameras' renderer backend; empty: DefaultRenderBackend() (RATSIM_RENDER_BACKEND).
   std::optional<RenderBackend> render_backend;
+  // Threads the cameras of a frame render on, each with a GL context of its own (at most one
+  // per camera; 1: all on the calling thread). The frames are the same bytes for any count.
+  int render_threads = 2;
 };
+
+namespace detail {
+class RenderWorker;
+}
 
 class Simulation {
  public:
@@ -115,7 +122,8 @@ class Simulation {
   World& world() { return *world_; }
   const RoutePlan& plan() const;
   const SimulationConfig& config() const { return config_; }
-  // The renderer the cameras use (null without cameras), e.g. for extra views of the world.
+  // The renderer of the calling thread (null without cameras; with render_threads > 1 some
+  // cameras render on renderers of their own), e.g. for extra views of the world.
   Renderer* renderer() { return renderer_.get(); }
   // What is fixed over the stream: camera intrinsics (as the renderer and fisheye rig draw),
   // range sensor beams, rates, seed, vehicle. StreamInfo::provenance is left to the caller.
@@ -131,6 +139,9 @@ class Simulation {
   std::unique_ptr<World> world_;
   std::unique_ptr<Driver> driver_;
   std::unique_ptr<Renderer> renderer_;
+  // Renderers on threads of their own: camera i renders on renderer_ if i % (workers + 1) == 0,
+  // else on workers_[i % (workers + 1) - 1].
+  std::vector<std::unique_ptr<detail::RenderWorker>> workers_;
   std::vector<std::unique_ptr<FisheyeRig>> rigs_;  // per camera (null for pinholes)
   std::vector<int> camera_ids_;
   std::vector<cv::Mat> last_delivered_;
