@@ -235,9 +235,10 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
       // Garage or porch box beside some houses.
       if (Uniform01(g) < 0.4) {
         const double side_sign = Uniform01(g) < 0.5 ? -1 : 1;
-        const P2 g = c + (side_sign * (w / 2 + 2)) * t + 1.0 * n;
-        walls[style].Box(g.x, g.y, -0.1, 4, 6, 2.9, yaw, {}, {0.02, 0.02, 0.05, 0.05}, 1 / 3.0, 1 / 2.9);
-        roofs.Box(g.x, g.y, 2.8, 4.3, 6.3, 0.2, yaw, PaletteCell(kRoofGrey, kPaletteCells),
+        const P2 annex = c + (side_sign * (w / 2 + 2)) * t + 1.0 * n;
+        walls[style].Box(annex.x, annex.y, -0.1, 4, 6, 2.9, yaw, {}, {0.02, 0.02, 0.05, 0.05}, 1 / 3.0,
+                         1 / 2.9);
+        roofs.Box(annex.x, annex.y, 2.8, 4.3, 6.3, 0.2, yaw, PaletteCell(kRoofGrey, kPaletteCells),
                   PaletteCell(kRoofGrey, kPaletteCells));
       }
       // Front boundary: nothing, picket, hedge or panel fence, with a gap for the path.
