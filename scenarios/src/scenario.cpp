@@ -577,6 +577,7 @@ void ScenarioFields(V& v, Scenario& s) {
     g.Field("shadows", c.render.shadows);
     g.Field("skybox", c.render.skybox);
     g.Field("reflections", c.render.reflections);
+    g.Field("threads", c.render_threads, {1, 64});  // cameras rendered at once; same bytes
   });
   v.List("events", c.events, [](auto&) { return sim::Event{}; },
          [&](V& item, sim::Event& e) { EventFields(item, e); });

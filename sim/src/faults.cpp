@@ -8,7 +8,14 @@
 namespace ratsim::sim {
 namespace {
 
-uint8_t Saturate(double v) { return static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L)); }
+// std::clamp(std::lround(v), 0, 255) without the library call (a tenth of a lab frame's time):
+// the same value for every v, NaN included (0), since v - trunc(v) is exact below 2^52.
+uint8_t Saturate(double v) {
+  if (!(v > 0)) return 0;
+  if (v >= 254.5) return 255;
+  const int t = static_cast<int>(v);
+  return static_cast<uint8_t>(t + (v - t >= 0.5 ? 1 : 0));
+}
 
 bool Chance(std::mt19937_64& rng, double p) { return Uniform01(rng) < p; }
 

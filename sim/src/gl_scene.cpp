@@ -5,6 +5,8 @@
 #include <limits>
 #include <string>
 
+#include <opencv2/imgproc.hpp>
+
 namespace ratsim::sim::detail {
 namespace {
 
@@ -217,16 +219,10 @@ Frame GlScene::Draw(const World& world, const ViewRequest& view, int width, int 
   Frame out;
   out.stats = stats;
   if (options.rgb) {
-    out.bgr.create(height, width, CV_8UC3);
-    for (int r = 0; r < height; ++r) {
-      const unsigned char* src = rgb_.data() + 3 * static_cast<size_t>(height - 1 - r) * width;
-      unsigned char* dst = out.bgr.ptr<unsigned char>(r);
-      for (int c = 0; c < width; ++c, src += 3, dst += 3) {
-        dst[0] = src[2];
-        dst[1] = src[1];
-        dst[2] = src[0];
-      }
-    }
+    const cv::Mat gl_rgb(height, width, CV_8UC3, rgb_.data());
+    cv::Mat upright;
+    cv::flip(gl_rgb, upright, 0);
+    cv::cvtColor(upright, out.bgr, cv::COLOR_RGB2BGR);
   }
   if (options.depth) {
     const double near_m = NearClip_m(world), far_m = FarClip_m(world);

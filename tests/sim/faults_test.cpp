@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <random>
 
 namespace ratsim::sim {
 namespace {
@@ -207,6 +209,32 @@ TEST(SensorNoise, CameraExposureAndReadNoise) {
   cv::meanStdDev(img.reshape(1), mean, sd);
   EXPECT_NEAR(mean[0], 50, 0.2);
   EXPECT_NEAR(sd[0], 3.0, 0.2);
+}
+
+}  // namespace
+}  // namespace ratsim::sim
+
+namespace ratsim::sim {
+namespace {
+
+// Without read noise the camera model is gain and rounding to the nearest level, halves away
+// from zero, clamped to 0..255: every level times 1.5 (odd levels land on .5) and times 0.3.
+TEST(CameraNoise, GainRoundsHalvesUpAndSaturates) {
+  cv::Mat levels(1, 256, CV_8UC3);
+  for (int v = 0; v < 256; ++v) levels.at<cv::Vec3b>(0, v) = cv::Vec3b(v, v, v);
+  for (double gain : {1.5, 0.3}) {
+    cv::Mat img = levels.clone();
+    std::mt19937_64 rng(3);
+    CameraNoiseConfig c;
+    c.exposure_gain = gain;
+    c.read_noise_sigma = 0;
+    ApplyCameraNoise(c, &img, rng);
+    for (int v = 0; v < 256; ++v) {
+      const double x = gain * v;
+      const long expected = std::min(255L, std::lround(x));  // lround: halves away from zero
+      ASSERT_EQ(img.at<cv::Vec3b>(0, v)[0], expected) << "level " << v << " gain " << gain;
+    }
+  }
 }
 
 }  // namespace
