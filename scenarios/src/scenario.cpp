@@ -364,6 +364,7 @@ void SonarFields(V& v, sim::SonarConfig& c, sim::SonarNoiseConfig& noise) {
 template <class V>
 void RadioFields(V& v, sim::RadioLinkConfig& c) {
   v.Vector3("base_station_m", c.base_station_m);
+  v.Field("station_clearance_m", c.station_clearance_m, kNonNegative);
   v.Field("drop_good", c.drop_good, kUnit);
   v.Field("drop_bad", c.drop_bad, kUnit);
   v.Field("enter_bad_clear", c.enter_bad_clear, kUnit);

@@ -147,7 +147,7 @@ bool RadioLink::LineOfSightBlocked(const World& world, const std::array<double, 
   if (dist < 1e-9) return false;
   const std::array<double, 3> u = {d[0] / dist, d[1] / dist, d[2] / dist};
   const double hit = CastRay(world, vehicle_m, u, config_.blocking_groups);
-  return hit >= 0 && hit < dist;
+  return hit >= 0 && hit < dist - config_.station_clearance_m;
 }
 
 FrameFault RadioLink::Next(bool blocked, const FrameFaultRates& rates) {

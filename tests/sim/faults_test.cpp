@@ -81,6 +81,26 @@ TEST(RadioLink, LineOfSightIsBlockedByScenery) {
   EXPECT_FALSE(link.LineOfSightBlocked(w, {0, 20, 3}));   // beside it
 }
 
+// An antenna on top of a mast: rays from below graze the mast's top on their way to it, which is
+// not a blocked line of sight (before the clearance, a vehicle below the mast top was always cut
+// off from the park's base station, and the link lost a third of the frames wherever it flew).
+TEST(RadioLink, TheStationsOwnMastDoesNotBlock) {
+  World w = World::FromString(R"(
+<mujoco><worldbody>
+  <geom type="plane" size="60 60 0.1"/>
+  <geom name="mast" type="cylinder" pos="40 0 9" size="0.3 9"/>
+  <geom name="grove" type="box" pos="20 20 6" size="3 3 6"/>
+</worldbody></mujoco>)");
+  RadioLinkConfig c;
+  c.base_station_m = {40, 0, 18};  // the mast's top centre
+  RadioLink link(c, 1);
+  EXPECT_FALSE(link.LineOfSightBlocked(w, {0, 0, 3}));
+  EXPECT_FALSE(link.LineOfSightBlocked(w, {37, 4, 3}));  // steeply below, beside the mast
+  EXPECT_TRUE(link.LineOfSightBlocked(w, {0, 40, 3}));   // the grove is in the way
+  c.station_clearance_m = 0;
+  EXPECT_TRUE(RadioLink(c, 1).LineOfSightBlocked(w, {0, 0, 3}));
+}
+
 cv::Mat Gradient() {
   cv::Mat m(60, 80, CV_8UC3);
   for (int y = 0; y < m.rows; ++y)

@@ -47,6 +47,9 @@ struct RadioLinkConfig {
   // values reach seed 000's "dataset 2" (~30 % unusable frames).
   double interference = 1.0;
   GeomGroups blocking_groups = DefaultHitGroups();
+  // Hits this close to the base station are its own mast and antennas (a ray to an antenna on a
+  // mast top grazes the mast), not scenery between it and the vehicle.
+  double station_clearance_m = 1.5;
 };
 
 // RadioLinkConfig::interference at which a flight with its line of sight blocked a third of the
@@ -56,7 +59,8 @@ constexpr double kDatasetTwoInterference = 2.2;
 class RadioLink {
  public:
   explicit RadioLink(const RadioLinkConfig& config, std::uint64_t seed);
-  // Whether the straight line from `vehicle_m` to the base station hits static scenery.
+  // Whether the straight line from `vehicle_m` to the base station hits static scenery (short of
+  // station_clearance_m before the station).
   bool LineOfSightBlocked(const World& world, const std::array<double, 3>& vehicle_m) const;
   // Advances the link by one frame: dropped, degraded (with which fault) or clean.
   FrameFault Next(bool blocked, const FrameFaultRates& degradations);
