@@ -6,19 +6,15 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "vec3.h"
+
 namespace ratsim::sim {
 namespace {
 
-using Vec3 = std::array<double, 3>;
-
-double Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 Cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Vec3 Unit(const Vec3& a) {
-  const double n = std::sqrt(Dot(a, a));
-  return {a[0] / n, a[1] / n, a[2] / n};
-}
+using Vec3 = detail::V3;
+using detail::Cross;
+using detail::Dot;
+using detail::Unit;
 
 }  // namespace
 

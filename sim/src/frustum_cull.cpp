@@ -4,24 +4,15 @@
 #include <cmath>
 #include <limits>
 
+#include "vec3.h"
+
 namespace ratsim::sim::detail {
 namespace {
 
-using V3 = std::array<double, 3>;
-
-double Dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V3 Cross(const V3& a, const V3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-V3 Unit(const V3& a) {
-  const double n = std::sqrt(Dot(a, a));
-  return n > 0 ? V3{a[0] / n, a[1] / n, a[2] / n} : V3{0, 0, 0};
-}
 V3 Add(const V3& a, const V3& b, double k = 1) {
   return {a[0] + k * b[0], a[1] + k * b[1], a[2] + k * b[2]};
 }
 V3 Of(const float* f) { return {f[0], f[1], f[2]}; }
-double Norm(const V3& a) { return std::sqrt(Dot(a, a)); }
 
 // Inside: n . p + d >= 0.
 struct Plane {

@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "vec3.h"
+
 namespace ratsim::sim::detail {
 namespace {
 
@@ -18,9 +20,6 @@ std::array<double, 3> Normalised(const std::array<double, 3>& v) {
   return {v[0] / n, v[1] / n, v[2] / n};
 }
 
-std::array<double, 3> Cross(const std::array<double, 3>& a, const std::array<double, 3>& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
 
 // Replaces the camera mjv_updateScene computed with a free pinhole camera; the frustum is built the
 // way mjv_updateCamera builds it for model cameras so depth conversion is the same.
