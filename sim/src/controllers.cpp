@@ -330,8 +330,8 @@ void CarDriver::Compute(World& world, double dt) {
   double ey, eyaw;
   PlanarErrors(ref, x, y, yaw, ey, eyaw);
   const bool at_end = !plan_.route().closed() && hint_m_ >= plan_.route().length_m() - 0.05;
-  const double v = RampSpeed(at_end ? 0.0 : p_.speed_m_per_s * ref.speed_factor,
-                             p_.max_accel_m_per_s2, dt);
+  const double cruise = at_end ? 0.0 : p_.speed_m_per_s * ref.speed_factor;
+  const double v = RampSpeed(CornerSpeed(hint_m_, cruise), p_.max_accel_m_per_s2, dt);
   const PathTarget ahead = plan_.At(hint_m_ + std::max(v, 1.0) * p_.preview_s);
   const double k = ahead.sample.curvature_per_m - p_.lateral_gain_per_m2 * ey -
                    p_.heading_gain_per_m * std::sin(eyaw);
@@ -348,6 +348,22 @@ void CarDriver::Compute(World& world, double dt) {
   status_.cross_track_m = ey;
   status_.heading_error_rad = eyaw;
   status_.speed_m_per_s = std::hypot(d->qvel[x_dof_], d->qvel[y_dof_]);
+}
+
+double CarDriver::CornerSpeed(double distance_m, double cruise) const {
+  if (!(p_.max_lateral_accel_m_per_s2 > 0) || !(cruise > 0)) return cruise;
+  const double brake = p_.max_accel_m_per_s2;
+  // Far enough to brake from cruise speed to a standstill, plus the steering preview.
+  const double horizon_m = cruise * cruise / (2 * brake) + cruise * p_.preview_s + 1;
+  const double end_m = plan_.route().closed() ? 1e300 : plan_.route().length_m();
+  double v = cruise;
+  for (double ds = 0; ds <= horizon_m && distance_m + ds <= end_m; ds += 0.5) {
+    const double k = std::abs(plan_.At(distance_m + ds).sample.curvature_per_m);
+    if (!(k > 0)) continue;
+    const double corner = std::sqrt(p_.max_lateral_accel_m_per_s2 / k);
+    v = std::min(v, std::sqrt(corner * corner + 2 * brake * ds));
+  }
+  return v;
 }
 
 // --- Wheel odometry -------------------------------------------------------------------------

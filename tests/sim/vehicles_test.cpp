@@ -250,6 +250,7 @@ TEST(WheelOdometry, ExactKinematics) {
 struct CarRun {
   Errors err;
   double lap_s = 0, max_speed = 0;
+  double max_lateral_accel = 0;  // |speed x yaw rate|
 };
 
 CarRun DriveCarOneLap(const RoutePlan& plan, CarDriverParams params = {}) {
@@ -265,8 +266,11 @@ CarRun DriveCarOneLap(const RoutePlan& plan, CarDriverParams params = {}) {
     w.Step();
     RefreshKinematics(w);
     const FrameState s = BodyState(w, body);
-    run.max_speed = std::max(run.max_speed, std::hypot(s.linear_velocity_world_m_per_s[0],
-                                                       s.linear_velocity_world_m_per_s[1]));
+    const double speed =
+        std::hypot(s.linear_velocity_world_m_per_s[0], s.linear_velocity_world_m_per_s[1]);
+    run.max_speed = std::max(run.max_speed, speed);
+    run.max_lateral_accel =
+        std::max(run.max_lateral_accel, std::abs(speed * s.angular_velocity_local_rad_per_s[2]));
     PathTarget t;
     run.err.Add(PathError(plan, s.pose.x_m, s.pose.y_m, hint, t));
     if (hint >= len) break;
@@ -275,9 +279,12 @@ CarRun DriveCarOneLap(const RoutePlan& plan, CarDriverParams params = {}) {
   return run;
 }
 
+// Tracking at speed: corners at cruise speed (no cornering limit), the hardest case.
 TEST(Car, TracksBlockAtTenMetresPerSecond) {
   const RoutePlan plan(Rectangle(120, 80, 15), {}, 1);
-  const CarRun run = DriveCarOneLap(plan);
+  CarDriverParams p;
+  p.max_lateral_accel_m_per_s2 = 0;
+  const CarRun run = DriveCarOneLap(plan, p);
   std::cout << "car: lap " << run.lap_s << " s, cross-track rms " << run.err.rms() << " max "
             << run.err.max << " m, top speed " << run.max_speed << " m/s\n";
   EXPECT_NEAR(run.lap_s, plan.route().length_m() / 10 + 2.5, 3.0);  // 10 m/s after a 5 s ramp
@@ -294,12 +301,35 @@ TEST(Car, TracksVariedLapAtFifteenMetresPerSecond) {
   const RoutePlan plan(Rectangle(120, 80, 15), v, 21);
   CarDriverParams p;
   p.speed_m_per_s = 15;
+  p.max_lateral_accel_m_per_s2 = 0;
   const CarRun run = DriveCarOneLap(plan, p);
   std::cout << "car, varied, 15 m/s: cross-track rms " << run.err.rms() << " max " << run.err.max
             << " m, top speed " << run.max_speed << " m/s\n";
   EXPECT_GT(run.max_speed, 15);
   EXPECT_LT(run.err.rms(), 0.5);
   EXPECT_LT(run.err.max, 1.5);
+}
+
+// A driver slows down for corners: around 6 m corners (the suburb's) the car keeps its lateral
+// acceleration near the limit instead of taking them at cruise speed (1.7 g at 10 m/s), and still
+// reaches cruise speed on the straights.
+TEST(Car, SlowsForCornersToItsLateralAccelerationLimit) {
+  const RoutePlan plan(Rectangle(120, 80, 6), {}, 1);
+  CarDriverParams p;
+  p.max_lateral_accel_m_per_s2 = 2.5;
+  const CarRun limited = DriveCarOneLap(plan, p);
+  p.max_lateral_accel_m_per_s2 = 0;
+  const CarRun unlimited = DriveCarOneLap(plan, p);
+  std::cout << "car, 6 m corners: lateral accel max " << limited.max_lateral_accel << " m/s^2 ("
+            << unlimited.max_lateral_accel << " without the limit), lap " << limited.lap_s
+            << " s (" << unlimited.lap_s << " s)\n";
+  EXPECT_GT(unlimited.max_lateral_accel, 12);
+  EXPECT_LT(limited.max_lateral_accel, 2.5 * 1.25);  // steering transients on corner entry
+  EXPECT_NEAR(limited.max_speed, 10, 0.1);
+  // Four corners, each entered at sqrt(2.5 * 6) = 3.9 m/s after braking at 2 m/s^2.
+  EXPECT_GT(limited.lap_s, unlimited.lap_s + 8);
+  EXPECT_LT(limited.err.rms(), 0.5);
+  EXPECT_LT(limited.err.max, 1.5);
 }
 
 // --- Vehicles: models, state, determinism ------------------------------------------------------

@@ -130,7 +130,10 @@ class DiffDriveDriver : public Driver {
 
 struct CarDriverParams {
   double speed_m_per_s = 10.0;
-  double max_accel_m_per_s2 = 2.0;
+  double max_accel_m_per_s2 = 2.0;  // also the braking rate
+  // Drivers slow down for corners: the speed keeps v^2 |curvature| within this, braking in time
+  // for the corners ahead (<= 0: corners at cruise speed, 1.7 g at 10 m/s around a 6 m corner).
+  double max_lateral_accel_m_per_s2 = 2.5;
   double lateral_gain_per_m2 = 1.0 / 16;  // settling length about 5 m
   double heading_gain_per_m = 0.45;
   double preview_s = 0.3;                 // curvature feed-forward look-ahead (steering lag)
@@ -149,6 +152,10 @@ class CarDriver : public Driver {
   void Compute(World& world, double dt_s) override;
 
  private:
+  // The fastest speed (<= cruise) from which every corner within braking distance of distance_m
+  // is still reached slowly enough for max_lateral_accel.
+  double CornerSpeed(double distance_m, double cruise_m_per_s) const;
+
   CarSpec spec_;
   CarDriverParams p_;
   int x_qpos_, y_qpos_, yaw_qpos_, x_dof_, y_dof_, vx_act_, vy_act_, yaw_act_;
