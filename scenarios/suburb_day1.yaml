@@ -7,8 +7,8 @@ route: {name: tour}
 run: {laps: 2}
 slam:
   # Seed 001 swept T_D 0.01-0.15 (best at 0.045); the simulated suburb's 32x32 templates differ
-  # less, so its sweep (docs/reproduction.md) peaks lower: at 0.02 precision 0.974 / recall 0.998
-  # with expectation, at 0.03 precision falls to 0.945.
+  # less, so its sweep (docs/reproduction.md) peaks lower: at 0.02 precision 0.968 / recall 0.999
+  # with expectation, at 0.03 precision falls to 0.928.
   params:
     templates: {default_threshold: 0.02}
 bounds:
