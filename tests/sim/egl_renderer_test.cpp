@@ -27,9 +27,9 @@ extern char** environ;
 namespace ratsim::sim {
 namespace {
 
-using test::kScene;  // the lit room of render_test.cpp
-
-constexpr GeomGroups kDrawnGroups = {true, true, true, false, false, false};
+using test::ExpectDepthMatchesRays;
+using test::kScene;  // the lit room shared with the other backend's tests
+using test::SameBytes;
 
 CameraView FreeView() {
   CameraView view;
@@ -127,56 +127,6 @@ std::unique_ptr<EglRenderer> MakeEgl(std::string* skip_reason) {
   std::string var##_skip;                         \
   auto var = MakeEgl(&var##_skip);                \
   if (!var) GTEST_SKIP() << var##_skip
-
-bool SameBytes(const cv::Mat& a, const cv::Mat& b) {
-  if (a.size() != b.size() || a.type() != b.type()) return false;
-  for (int r = 0; r < a.rows; ++r) {
-    if (std::memcmp(a.ptr(r), b.ptr(r), a.cols * a.elemSize()) != 0) return false;
-  }
-  return true;
-}
-
-std::array<double, 3> Unit(const std::array<double, 3>& v) {
-  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  return {v[0] / n, v[1] / n, v[2] / n};
-}
-
-// Rendered depth against mj_ray on a grid of pixel rays, silhouette pixels (corners see another
-// geom than the centre) left out; as in render_test.cpp.
-void ExpectDepthMatchesRays(const World& world, const CameraView& view, const Frame& frame) {
-  const int w = frame.depth_m.cols, h = frame.depth_m.rows;
-  int checked = 0;
-  double worst_m = 0;
-  for (int r = 2; r < h; r += h / 12) {
-    for (int c = 2; c < w; c += w / 14) {
-      int centre = -1;
-      const auto dir = PixelDirection(view, w, h, c + 0.5, r + 0.5);
-      const double range = CastRay(world, view.pos_m, Unit(dir), kDrawnGroups, -1, &centre);
-      bool edge = false;
-      for (double dc : {0.0, 1.0}) {
-        for (double dr : {0.0, 1.0}) {
-          int g = -1;
-          CastRay(world, view.pos_m, Unit(PixelDirection(view, w, h, c + dc, r + dr)),
-                  kDrawnGroups, -1, &g);
-          edge = edge || g != centre;
-        }
-      }
-      if (edge) continue;
-      const float z = frame.depth_m.at<float>(r, c);
-      if (range < 0 || range > HorizonRange_m(world)) {
-        EXPECT_TRUE(std::isinf(z)) << "pixel " << c << "," << r << " depth " << z;
-        continue;
-      }
-      const double norm = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-      const double expected = range / norm;  // range along the ray -> depth along forward
-      EXPECT_NEAR(z, expected, 2e-3 + 1e-3 * expected) << "pixel " << c << "," << r;
-      worst_m = std::max(worst_m, std::abs(z - expected));
-      ++checked;
-    }
-  }
-  EXPECT_GT(checked, 100);
-  std::cout << "depth vs mj_ray: " << checked << " pixels, worst " << worst_m * 1e3 << " mm\n";
-}
 
 TEST(EglRenderer, RendersColourAndDepthThatMatchRays) {
   MAKE_EGL_OR_SKIP(renderer);

@@ -1,5 +1,18 @@
-// Test scenes shared by the renderer tests of both backends.
+// Test scenes and checks shared by the renderer tests of both backends.
 #pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <iostream>
+
+#include <opencv2/core.hpp>
+
+#include "ratsim/sim/range_sensors.h"
+#include "ratsim/sim/renderer.h"
 
 namespace ratsim::sim::test {
 
@@ -31,5 +44,66 @@ inline constexpr char kScene[] = R"(
     <camera name="top" pos="1.5 0 5" xyaxes="1 0 0 0 1 0" fovy="70"/>
   </worldbody>
 </mujoco>)";
+
+
+inline constexpr GeomGroups kDrawnGroups = {true, true, true, false, false, false};
+
+inline std::array<double, 3> Unit(const std::array<double, 3>& v) {
+  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  return {v[0] / n, v[1] / n, v[2] / n};
+}
+
+inline double Norm(const std::array<double, 3>& v) {
+  return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+inline bool SameBytes(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  for (int r = 0; r < a.rows; ++r) {
+    if (std::memcmp(a.ptr(r), b.ptr(r), a.cols * a.elemSize()) != 0) return false;
+  }
+  return true;
+}
+
+// Compares rendered depth with mj_ray along pixel rays on a grid. Pixels whose corners see a
+// different geom than their centre are silhouette edges (anti-aliasing and sub-pixel coverage
+// decide them) and are skipped.
+inline void ExpectDepthMatchesRays(const World& world, const CameraView& view, const Frame& frame) {
+  const int w = frame.depth_m.cols, h = frame.depth_m.rows;
+  int checked = 0, sky = 0, skipped = 0;
+  double worst_m = 0;
+  for (int r = 2; r < h; r += h / 12) {
+    for (int c = 2; c < w; c += w / 14) {
+      int centre_geom = -1;
+      const auto dir = PixelDirection(view, w, h, c + 0.5, r + 0.5);
+      const double range = CastRay(world, view.pos_m, Unit(dir), kDrawnGroups, -1, &centre_geom);
+      bool edge = false;
+      for (double dc : {0.0, 1.0}) {
+        for (double dr : {0.0, 1.0}) {
+          int g = -1;
+          CastRay(world, view.pos_m, Unit(PixelDirection(view, w, h, c + dc, r + dr)),
+                  kDrawnGroups, -1, &g);
+          edge = edge || g != centre_geom;
+        }
+      }
+      if (edge) {
+        ++skipped;
+        continue;
+      }
+      const float z = frame.depth_m.at<float>(r, c);
+      if (range < 0 || range > HorizonRange_m(world)) {
+        EXPECT_TRUE(std::isinf(z)) << "pixel " << c << "," << r << " depth " << z;
+        ++sky;
+        continue;
+      }
+      const double expected = range / Norm(dir);  // range along the ray -> depth along forward
+      EXPECT_NEAR(z, expected, 2e-3 + 1e-3 * expected) << "pixel " << c << "," << r;
+      worst_m = std::max(worst_m, std::abs(z - expected));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100) << "sky " << sky << " skipped " << skipped;
+  std::cout << "depth vs mj_ray: " << checked << " pixels, worst " << worst_m * 1e3 << " mm\n";
+}
 
 }  // namespace ratsim::sim::test

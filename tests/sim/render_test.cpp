@@ -16,18 +16,12 @@
 namespace ratsim::sim {
 namespace {
 
-using test::kScene;
-
-constexpr GeomGroups kDrawnGroups = {true, true, true, false, false, false};
-
-std::array<double, 3> Unit(const std::array<double, 3>& v) {
-  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  return {v[0] / n, v[1] / n, v[2] / n};
-}
-
-double Norm(const std::array<double, 3>& v) {
-  return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-}
+using test::ExpectDepthMatchesRays;
+using test::kDrawnGroups;
+using test::kScene;  // the lit room shared with the other backend's tests
+using test::Norm;
+using test::SameBytes;
+using test::Unit;
 
 // Writes a frame for a person to look at when RATSIM_TEST_IMAGE_DIR is set.
 void MaybeSave(const std::string& name, const Frame& f) {
@@ -39,55 +33,9 @@ void MaybeSave(const std::string& name, const Frame& f) {
   }
 }
 
-bool SameBytes(const cv::Mat& a, const cv::Mat& b) {
-  if (a.size() != b.size() || a.type() != b.type()) return false;
-  for (int r = 0; r < a.rows; ++r) {
-    if (std::memcmp(a.ptr(r), b.ptr(r), a.cols * a.elemSize()) != 0) return false;
-  }
-  return true;
-}
-
 double MeanIntensity(const cv::Mat& bgr) {
   const cv::Scalar m = cv::mean(bgr);
   return (m[0] + m[1] + m[2]) / 3;
-}
-
-// Compares rendered depth with mj_ray along pixel rays on a grid. Pixels whose corners see a
-// different geom than their centre are silhouette edges (anti-aliasing and sub-pixel coverage
-// decide them) and are skipped.
-void ExpectDepthMatchesRays(const World& world, const CameraView& view, const Frame& frame) {
-  const int w = frame.depth_m.cols, h = frame.depth_m.rows;
-  int checked = 0, sky = 0, skipped = 0;
-  for (int r = 2; r < h; r += h / 12) {
-    for (int c = 2; c < w; c += w / 14) {
-      int centre_geom = -1;
-      const auto dir = PixelDirection(view, w, h, c + 0.5, r + 0.5);
-      const double range = CastRay(world, view.pos_m, Unit(dir), kDrawnGroups, -1, &centre_geom);
-      bool edge = false;
-      for (double dc : {0.0, 1.0}) {
-        for (double dr : {0.0, 1.0}) {
-          int g = -1;
-          CastRay(world, view.pos_m, Unit(PixelDirection(view, w, h, c + dc, r + dr)),
-                  kDrawnGroups, -1, &g);
-          edge = edge || g != centre_geom;
-        }
-      }
-      if (edge) {
-        ++skipped;
-        continue;
-      }
-      const float z = frame.depth_m.at<float>(r, c);
-      if (range < 0 || range > HorizonRange_m(world)) {
-        EXPECT_TRUE(std::isinf(z)) << "pixel " << c << "," << r << " depth " << z;
-        ++sky;
-        continue;
-      }
-      const double expected = range / Norm(dir);  // range along the ray -> depth along forward
-      EXPECT_NEAR(z, expected, 2e-3 + 1e-3 * expected) << "pixel " << c << "," << r;
-      ++checked;
-    }
-  }
-  EXPECT_GT(checked, 100) << "sky " << sky << " skipped " << skipped;
 }
 
 // Pixel (col, row) where a world point projects (inverse of PixelDirection).
