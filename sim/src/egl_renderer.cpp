@@ -131,7 +131,6 @@ struct EglRenderer::Impl {
   Frame Render(const World& world, const detail::ViewRequest& view, int width, int height,
                const RenderOptions& options) {
     detail::CheckImageSize(width, height);
-    if (view.camera_id >= 0) detail::CheckCameraId(world, view.camera_id);
     int off_w = 0, off_h = 0;
     scene.RequiredSize(world.model(), width, height, &off_w, &off_h);
     MakeCurrent();
@@ -173,17 +172,13 @@ EglRenderer::~EglRenderer() {
 
 Frame EglRenderer::Render(const World& world, int camera_id, int width, int height,
                           const RenderOptions& options) {
-  detail::ViewRequest view;
-  view.camera_id = camera_id;
-  if (camera_id < 0) detail::CheckCameraId(world, camera_id);
-  return impl_->Render(world, view, width, height, options);
+  return impl_->Render(world, detail::ViewRequest::ModelCamera(world, camera_id), width, height,
+                       options);
 }
 
 Frame EglRenderer::Render(const World& world, const CameraView& camera, int width, int height,
                           const RenderOptions& options) {
-  detail::ViewRequest view;
-  view.free_view = camera;
-  return impl_->Render(world, view, width, height, options);
+  return impl_->Render(world, detail::ViewRequest::Free(camera), width, height, options);
 }
 
 void EglRenderer::UploadHeightField(const World& world, int hfield_id) {

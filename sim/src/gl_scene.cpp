@@ -88,6 +88,19 @@ void CheckCameraId(const World& world, int camera_id) {
   }
 }
 
+ViewRequest ViewRequest::ModelCamera(const World& world, int camera_id) {
+  CheckCameraId(world, camera_id);
+  ViewRequest r;
+  r.camera_id = camera_id;
+  return r;
+}
+
+ViewRequest ViewRequest::Free(const CameraView& view) {
+  ViewRequest r;
+  r.free_view = view;
+  return r;
+}
+
 bool GlScene::ModelKey::operator==(const ModelKey& o) const {
   return ptr == o.ptr && nbuffer == o.nbuffer && ngeom == o.ngeom && nmesh == o.nmesh &&
          ntex == o.ntex && nmat == o.nmat && nhfield == o.nhfield && nskin == o.nskin;

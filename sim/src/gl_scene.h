@@ -25,6 +25,10 @@ void ClaimRenderBackend(RenderBackend backend, const std::function<void()>& firs
 struct ViewRequest {
   int camera_id = -1;  // >= 0: a model camera; otherwise `free_view`
   CameraView free_view;
+
+  // Model camera camera_id of world; throws SimError naming the world for a bad id.
+  static ViewRequest ModelCamera(const World& world, int camera_id);
+  static ViewRequest Free(const CameraView& view);
 };
 
 class GlScene {
