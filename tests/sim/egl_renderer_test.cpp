@@ -200,13 +200,7 @@ TEST(EglRenderer, SecondRendererAndOtherThreadGiveTheSameBytes) {
 
 TEST(EglRenderer, HeightFieldUploadAndModelChange) {
   MAKE_EGL_OR_SKIP(renderer);
-  World world = World::FromString(R"(
-<mujoco><asset><hfield name="terrain" nrow="9" ncol="9" size="2 2 1 0.1"/></asset>
-<worldbody><light pos="0 0 5"/>
-  <geom name="ground" type="hfield" hfield="terrain"/>
-  <camera name="down" pos="0 0 3" xyaxes="1 0 0 0 1 0" fovy="30"/>
-</worldbody></mujoco>)",
-                                  "terrain.xml");
+  World world = World::FromString(test::kTerrainScene, "terrain.xml");
   EXPECT_NEAR(renderer->Render(world, "down", 32, 32).depth_m.at<float>(16, 16), 3.0f, 2e-3f);
   mjModel* m = world.model();
   for (int i = 0; i < m->hfield_nrow[0] * m->hfield_ncol[0]; ++i) m->hfield_data[i] = 0.5f;

@@ -46,6 +46,14 @@ inline constexpr char kScene[] = R"(
 </mujoco>)";
 
 
+// A 9 x 9 height field (flat until a test edits it) under a downward camera 3 m up.
+inline constexpr char kTerrainScene[] = R"(
+<mujoco><asset><hfield name="terrain" nrow="9" ncol="9" size="2 2 1 0.1"/></asset>
+<worldbody><light pos="0 0 5"/>
+  <geom name="ground" type="hfield" hfield="terrain"/>
+  <camera name="down" pos="0 0 3" xyaxes="1 0 0 0 1 0" fovy="30"/>
+</worldbody></mujoco>)";
+
 inline constexpr GeomGroups kDrawnGroups = {true, true, true, false, false, false};
 
 inline std::array<double, 3> Unit(const std::array<double, 3>& v) {

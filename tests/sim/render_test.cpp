@@ -265,13 +265,7 @@ TEST(Render, RgbOrDepthAlone) {
 }
 
 TEST(Render, HeightFieldEditsReachTheRendererAfterUpload) {
-  World world = World::FromString(R"(
-<mujoco><asset><hfield name="terrain" nrow="9" ncol="9" size="2 2 1 0.1"/></asset>
-<worldbody><light pos="0 0 5"/>
-  <geom name="ground" type="hfield" hfield="terrain"/>
-  <camera name="down" pos="0 0 3" xyaxes="1 0 0 0 1 0" fovy="30"/>
-</worldbody></mujoco>)",
-                                  "terrain.xml");
+  World world = World::FromString(test::kTerrainScene, "terrain.xml");
   OsmesaRenderer renderer;
   EXPECT_NEAR(renderer.Render(world, "down", 32, 32).depth_m.at<float>(16, 16), 3.0f, 2e-3f);
   // Raise the whole field to half its height (0.5 m): rays see it at once, the renderer after
