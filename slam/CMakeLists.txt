@@ -1,4 +1,5 @@
-# ratslam: the SLAM core. Depends on Eigen and OpenCV core/imgproc only: no simulator, no parser.
+# ratslam: the SLAM core. Depends on Eigen, OpenCV core/imgproc and zlib (map-state CRCs) only:
+# no simulator, no parser.
 add_library(ratslam
   src/experience_map.cpp
   src/fusion.cpp
@@ -7,12 +8,14 @@ add_library(ratslam
   src/pipeline.cpp
   src/pose_cells.cpp
   src/sad.cpp
+  src/serialization.cpp
   src/view_templates.cpp
   src/visual_odometry.cpp
 )
 add_library(ratsim::ratslam ALIAS ratslam)
 target_include_directories(ratslam PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(ratslam PUBLIC opencv_core opencv_imgproc)
+find_package(ZLIB REQUIRED)
+target_link_libraries(ratslam PUBLIC opencv_core opencv_imgproc PRIVATE ZLIB::ZLIB)
 ratsim_target_options(ratslam)
 
 # ratslam_io: parameters as JSON (load, save, print) through the structs' single field list.

@@ -17,6 +17,7 @@ add_library(ratsim_cli
   cli/run.cpp
   cli/run_folder.cpp
   cli/run_recorder.cpp
+  cli/image_header.cpp
   cli/sequence.cpp
   cli/sweep.cpp
 )

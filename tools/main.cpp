@@ -24,8 +24,23 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// SIGINT (Ctrl-C) and SIGTERM (timeout, Slurm, systemd) end a long command after its current
+// frame: what was done is written, and the exit code is 128 + the signal. A second one stops at once.
 std::atomic<bool> g_stop{false};
-void OnInterrupt(int) { g_stop = true; }
+volatile std::sig_atomic_t g_signal = 0;
+void OnStopSignal(int sig) {
+  if (g_signal != 0) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_signal = sig;
+  g_stop = true;
+}
+void StopOnSignals() {
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
+}
 
 std::string JoinArgs(int argc, char** argv) {
   std::string s = "ratsim";
@@ -33,13 +48,16 @@ std::string JoinArgs(int argc, char** argv) {
   return s;
 }
 
-// The figures and report.html of a finished run; a failure there does not lose the run.
-void Report(const ratsim::RunFolder& folder) {
-  try {
-    ratsim::WriteRunReport(folder.dir());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ratsim: warning: no report.html: %s\n", e.what());
+// The figures and report.html of a finished run. A failure fails the command, so no run folder
+// without its figures is ever moved into place.
+void Report(const ratsim::RunFolder& folder) { ratsim::WriteRunReport(folder.dir()); }
+
+std::vector<fs::path> Paths(std::initializer_list<std::string> texts) {
+  std::vector<fs::path> out;
+  for (const std::string& t : texts) {
+    if (!t.empty()) out.emplace_back(t);
   }
+  return out;
 }
 
 }  // namespace
@@ -85,6 +103,8 @@ int main(int argc, char** argv) {
       "--tolerance", replay_tolerance_m,
       "recall error above which a recall is false, metres (default 5; a ratsim export: its evaluation.json)");
   replay->add_flag("--quiet", ro.quiet, "no progress bar");
+  bool replay_force = false;
+  replay->add_flag("--force", replay_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
 
   // sample
   ratsim::SampleOptions so;
@@ -94,6 +114,8 @@ int main(int argc, char** argv) {
   sample->add_option("--out", sample_out, "folder to write")->required();
   sample->add_option("--seed", so.seed, "random seed")->default_val(1);
   sample->add_option("--laps", so.laps, "laps of the route")->default_val(2)->check(CLI::Range(1, 100));
+  bool sample_force = false;
+  sample->add_flag("--force", sample_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
 
   // run
   ratsim::RunOptions rno;
@@ -119,6 +141,8 @@ int main(int argc, char** argv) {
   run->add_option("--max-frames", rno.max_frames, "stop after N simulated frames")->default_val(-1);
   run->add_flag("--check", run_check, "exit 1 when a bound of the scenario fails");
   run->add_flag("--quiet", rno.quiet, "no progress bar");
+  bool run_force = false;
+  run->add_flag("--force", run_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
 
   // record
   ratsim::RecordOptions rco;
@@ -134,6 +158,8 @@ int main(int argc, char** argv) {
   auto* record_seed_opt = record->add_option("--seed", record_seed, "random_seed of the scenario");
   auto* record_duration_opt = record->add_option("--duration", record_duration, "simulated seconds once under way");
   record->add_flag("--quiet", rco.quiet, "no progress bar");
+  bool record_force = false;
+  record->add_flag("--force", record_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
 
   // sweep
   ratsim::SweepOptions swo;
@@ -154,6 +180,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--min-precision", swo.min_precision, "precision floor for 'best recall'")
       ->default_val(0.99)->check(CLI::Range(0.0, 1.0));
   sweep->add_flag("--quiet", swo.quiet, "no progress bar");
+  sweep->add_flag("--force", swo.force, "replace a ratsim folder of another kind (never one that holds this command's input)");
 
   // export
   ratsim::ExportCommandOptions exo;
@@ -166,6 +193,7 @@ int main(int argc, char** argv) {
   exp->add_option("--out", export_out, "dataset folder to write (replaced if it holds an earlier export)")->required();
   exp->add_option("--camera", exo.cameras, "camera(s) to export, the first the primary (default: the format's choice)");
   exp->add_flag("--quiet", exo.quiet, "no progress bar");
+  exp->add_flag("--force", exo.force, "replace a ratsim folder of another kind (never one that holds this command's input)");
 
   // batch
   ratsim::BatchOptions bao;
@@ -177,6 +205,7 @@ int main(int argc, char** argv) {
   batch->add_option("--jobs", bao.jobs, "local exports at once (default: one per core)")->default_val(0);
   batch->add_option("--emit", bao.emit, "write job lists instead of running: gnu-parallel or slurm");
   batch->add_flag("--quiet", bao.quiet, "no progress bar");
+  batch->add_flag("--force", bao.force, "replace a ratsim folder of another kind (never one that holds this command's input)");
 
   // render
   ratsim::RenderOptions rdo;
@@ -192,6 +221,8 @@ int main(int argc, char** argv) {
   render->add_option("--top-view-px", rdo.top_view_px, "size of the top view")
       ->default_val(1000)->check(CLI::Range(64, 8000));
   render->add_flag("--shadows", rdo.shadows, "render shadows");
+  bool render_force = false;
+  render->add_flag("--force", render_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
   render->add_option("--render-backend", rdo.render_backend,
                      "osmesa or egl (default: $RATSIM_RENDER_BACKEND, else osmesa)")
       ->check(CLI::IsMember({"osmesa", "egl"}));
@@ -216,8 +247,14 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // One line, naming the subcommand and where to look, instead of CLI11's two.
+    std::string where = "ratsim";
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      if (argc > 1 && sub->get_name() == argv[1]) where += std::string(" ") + argv[1];
+    }
+    std::fprintf(stderr, "%s: error: %s (see %s --help)\n", where.c_str(), e.what(), where.c_str());
+    return 2;
   }
 
   try {
@@ -231,7 +268,11 @@ int main(int argc, char** argv) {
       if (!groundtruth.empty()) ro.groundtruth = groundtruth;
       if (!load_state.empty()) ro.load_state = load_state;
       if (replay_tolerance->count() > 0) ro.tolerance_m = replay_tolerance_m;
-      ratsim::RunFolder folder(out);
+      ro.stop = &g_stop;
+      StopOnSignals();
+      ratsim::OutputRules rules{Paths({input, odometry, groundtruth, load_state}), replay_force};
+      for (const auto& p : params_files) rules.inputs.emplace_back(p);
+      ratsim::RunFolder folder(out, ratsim::FolderKind::kRun, rules);
       if (demo) {
         ratsim::SampleOptions demo_options;
         demo_options.seed = seed;
@@ -255,12 +296,13 @@ int main(int argc, char** argv) {
       if (*seed_opt) rno.seed = run_seed;
       if (*duration_opt) rno.duration_s = run_duration;
       rno.stop = &g_stop;
-      std::signal(SIGINT, OnInterrupt);  // Ctrl-C: finish the frame, write what was done
-      ratsim::RunFolder folder(run_out);
+      StopOnSignals();
+      ratsim::RunFolder folder(run_out, ratsim::FolderKind::kRun, {Paths({run_scenario, run_replay}), run_force});
       const auto summary = ratsim::RunLive(rno, folder);
       Report(folder);
       folder.Commit();
       std::cout << summary["text"].get<std::string>() << "run folder: " << run_out << "\n";
+      if (g_signal != 0) return 128 + g_signal;
       if (run_check && !summary["bounds_pass"].get<bool>()) return 1;
     } else if (*record) {
       rco.command_line = JoinArgs(argc, argv);
@@ -268,8 +310,8 @@ int main(int argc, char** argv) {
       if (*record_seed_opt) rco.seed = record_seed;
       if (*record_duration_opt) rco.duration_s = record_duration;
       rco.stop = &g_stop;
-      std::signal(SIGINT, OnInterrupt);
-      ratsim::RunFolder folder(record_out);
+      StopOnSignals();
+      ratsim::RunFolder folder(record_out, ratsim::FolderKind::kRecording, {Paths({record_scenario}), record_force});
       const auto r = ratsim::RecordScenario(rco, folder);
       folder.Commit();
       std::cout << r["text"].get<std::string>() << "recording: " << record_out << "\n";
@@ -285,7 +327,7 @@ int main(int argc, char** argv) {
       swo.recording = sweep_recording;
       for (const auto& p : sweep_params) swo.params.push_back(ratsim::ParseSweepParam(p));
       swo.stop = &g_stop;
-      std::signal(SIGINT, OnInterrupt);
+      StopOnSignals();
       const auto r = ratsim::RunSweep(swo, sweep_out);
       std::cout << r["text"].get<std::string>() << "sweep folder: " << sweep_out << "\n";
     } else if (*exp) {
@@ -293,24 +335,26 @@ int main(int argc, char** argv) {
       exo.source = export_source;
       exo.out = export_out;
       exo.stop = &g_stop;
-      std::signal(SIGINT, OnInterrupt);
+      StopOnSignals();
       const auto r = ratsim::RunExport(exo);
       std::cout << r["text"].get<std::string>() << "dataset: " << export_out << "\n";
     } else if (*batch) {
       bao.manifest = batch_manifest;
       bao.stop = &g_stop;
-      std::signal(SIGINT, OnInterrupt);
+      StopOnSignals();
       const auto r = ratsim::RunBatch(bao, batch_out);
       std::cout << r["text"].get<std::string>();
     } else if (*render) {
-      ratsim::RunFolder folder(render_out);
+      ratsim::RunFolder folder(render_out, ratsim::FolderKind::kRender, {{}, render_force});
       const auto r = ratsim::RunRender(rdo, folder);
       folder.Commit();
       std::cout << fmt::format("{}: {} geoms, sample at t = {:.1f} s took {:.1f} s; written to {}\n",
                                rdo.world, r["geoms"].get<int>(), r["time_s"].get<double>(),
                                r["sample_wall_s"].get<double>(), render_out);
     } else if (*sample) {
-      const auto s = ratsim::WriteSample(so, sample_out);
+      ratsim::RunFolder folder(sample_out, ratsim::FolderKind::kSample, {{}, sample_force});
+      const auto s = ratsim::WriteSample(so, folder.dir());
+      folder.Commit();
       std::cout << fmt::format("{} frames, {:.0f} m ({} laps of {:.0f} m) written to {}\n", s.frames,
                                s.route_length_m, so.laps, s.lap_length_m, sample_out);
     } else if (*report) {
@@ -329,9 +373,9 @@ int main(int argc, char** argv) {
                  e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "ratsim %s: failed: %s\n", app.get_subcommands().front()->get_name().c_str(),
-                 e.what());
-    return 1;
+    std::fprintf(stderr, "ratsim %s: %s: %s\n", app.get_subcommands().front()->get_name().c_str(),
+                 g_signal != 0 ? "interrupted" : "failed", e.what());
+    return g_signal != 0 ? 128 + g_signal : 1;
   }
-  return 0;
+  return g_signal != 0 ? 128 + g_signal : 0;
 }

@@ -1,9 +1,12 @@
 #include "ratsim/scenarios/scenario.h"
 
+#include <algorithm>
+#include <functional>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -659,12 +662,46 @@ Scenario WorldDefaults(const std::string& world, const std::string& route) {
   return s;
 }
 
-void ReadBounds(const YAML::Node& n, const std::string& file, std::vector<Bound>* bounds) {
+// Levenshtein distance, for "did you mean".
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+void ReadBounds(const YAML::Node& n, const std::string& file, const Scenario& s, std::vector<Bound>* bounds) {
   if (!n.IsMap()) throw ScenarioError(Where(file, n.Mark()) + ": bounds: must be a mapping metric: {min, max}");
   bounds->clear();
+  const std::vector<std::string> known = MetricPaths(s);
   for (const auto& kv : n) {
     Bound b;
     b.metric = kv.first.as<std::string>();
+    // A misspelt path must fail now, not as a NaN after the whole run.
+    if (std::find(known.begin(), known.end(), b.metric) == known.end()) {
+      // The suggestion: a path ending in the same name ("recall" -> "precision_recall.recall"),
+      // else the nearest by spelling.
+      const std::string leaf = b.metric.substr(b.metric.rfind('.') + 1);
+      auto cost = [&](const std::string& path) {
+        const bool same_leaf = path.size() > leaf.size() && path.compare(path.size() - leaf.size(), leaf.size(), leaf) == 0 &&
+                               path[path.size() - leaf.size() - 1] == '.';
+        return same_leaf ? 0 : 1 + EditDistance(b.metric, path);
+      };
+      const auto nearest = std::min_element(known.begin(), known.end(),
+                                            [&](const auto& x, const auto& y) { return cost(x) < cost(y); });
+      const bool fusion_off = b.metric.rfind("fusion.", 0) == 0 && !s.slam.params.fusion.enabled;
+      throw ScenarioError(Where(file, kv.first.Mark()) + ": bounds." + b.metric + ": names no metric" +
+                          (fusion_off ? " (fusion.* needs slam.params.fusion.enabled)" : "") + "; did you mean '" +
+                          *nearest + "'? (docs/evaluation.md lists them)");
+    }
     Reader r(kv.second, "bounds." + b.metric, file);
     if (!kv.second.IsMap()) r.Fail(kv.second, "bounds." + b.metric, "must be {min: x} and/or {max: y}");
     r.Field("min", b.min);
@@ -695,6 +732,23 @@ Scenario DefaultScenario() {
   return s;
 }
 
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& file) {
+  if (node.IsMap()) {
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) throw ScenarioError(Where(file, kv.first.Mark()) + ": a key must be a plain name");
+      const auto [it, fresh] = seen.emplace(kv.first.Scalar(), kv.first.Mark());
+      if (!fresh) {
+        throw ScenarioError(Where(file, kv.first.Mark()) + ": " + kv.first.Scalar() + ": key repeated (first at line " +
+                            std::to_string(it->second.line + 1) + ")");
+      }
+      RejectDuplicateKeys(kv.second, file);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) RejectDuplicateKeys(item, file);
+  }
+}
+
 Scenario ParseScenario(const std::string& text, const std::string& source,
                        const std::filesystem::path& base_dir) {
   YAML::Node doc;
@@ -703,6 +757,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source,
   } catch (const YAML::Exception& e) {
     throw ScenarioError(Where(source, e.mark) + ": malformed YAML: " + e.msg);
   }
+  RejectDuplicateKeys(doc, source);
   if (!doc.IsMap()) throw ScenarioError(source + ": a scenario file is a mapping of fields");
 
   // The world (and its route) decide the defaults everything else overrides: read them first.
@@ -743,7 +798,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source,
     if (const auto p = g.Raw("params")) ApplySlamParams(*p, "slam.params", source, &s.slam.params);
     g.Finish();
   }
-  if (const auto b = r.Raw("bounds")) ReadBounds(*b, source, &s.bounds);
+  if (const auto b = r.Raw("bounds")) ReadBounds(*b, source, s, &s.bounds);
   r.Finish();
   if (!s.after.empty() && s.after.is_relative() && !base_dir.empty()) s.after = base_dir / s.after;
   Validate(s, source);
@@ -816,6 +871,7 @@ Scenario OverlayScenario(const Scenario& base, const std::string& overlay_yaml, 
   } catch (const YAML::Exception& e) {
     throw ScenarioError(Where(source, e.mark) + ": malformed YAML: " + e.msg);
   }
+  RejectDuplicateKeys(over, source);
   if (!over.IsNull()) {
     if (!over.IsMap()) throw ScenarioError(source + ": an overlay is a mapping of scenario fields");
     Merge(doc, over, "");
@@ -848,6 +904,37 @@ double MetricValue(const json& metrics, const std::string& path) {
   if (at->is_number()) return at->get<double>();
   if (at->is_boolean()) return at->get<bool>() ? 1 : 0;
   return std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<std::string> MetricPaths(const Scenario& s) {
+  EvaluationResult shape;
+  shape.config = s.evaluation;
+  shape.map.emplace();
+  json m = ToJson(shape);
+  m.erase("config");  // the rule, not a result
+  if (s.slam.params.fusion.enabled) {
+    // fusion.json, as the run's fusion recorder writes it (tools/cli/fusion_recorder.cpp).
+    json w = json::object();
+    for (const auto& sensor : s.slam.params.fusion.sensors) w[sensor.name] = 0;
+    m["fusion"] = {{"tolerance_m", 0},
+                   {"frames", 0},
+                   {"lit", {{"frames", 0}, {"mean_weight", w}}},
+                   {"dark", {{"frames", 0}, {"mean_weight", w}, {"recall", 0}, {"recall_any", 0},
+                             {"on_lit_experience", 0}}},
+                   {"cross_lighting", {{"links", 0}, {"links_correct", 0}, {"correct_share", 0}}},
+                   {"super_templates", 0},
+                   {"super_templates_lit", 0}};
+  }
+  std::vector<std::string> out;
+  const std::function<void(const json&, const std::string&)> walk = [&](const json& j, const std::string& path) {
+    if (j.is_object()) {
+      for (const auto& [k, v] : j.items()) walk(v, path.empty() ? k : path + "." + k);
+    } else if (j.is_number() || j.is_boolean() || j.is_null()) {
+      out.push_back(path);
+    }
+  };
+  walk(m, "");
+  return out;
 }
 
 std::vector<BoundCheck> CheckBounds(const std::vector<Bound>& bounds, const json& metrics) {

@@ -160,11 +160,13 @@ void Validate(const PipelineParams& params) {
     if (!ok) c.Fail(field, problem);
   };
   const auto& o = p.odometry;
-  require(o.image_width_px >= 16 && o.image_height_px >= 16, "odometry.image_width_px/height_px",
-          "must be >= 16");
-  require(o.patch_size_px >= 4, "odometry.patch_size_px", "must be >= 4");
-  require(o.offset_range_px >= 0, "odometry.offset_range_px", "must be >= 0");
-  require(o.patch_size_px + 2 * o.offset_range_px <= std::min(o.image_width_px, o.image_height_px),
+  // Upper limits keep every allocation bounded (docs/reliability.md lists them).
+  require(o.image_width_px >= 16 && o.image_height_px >= 16 && o.image_width_px <= 4096 && o.image_height_px <= 4096,
+          "odometry.image_width_px/height_px", "must be in [16, 4096]");
+  require(o.patch_size_px >= 4 && o.patch_size_px <= 4096, "odometry.patch_size_px", "must be in [4, 4096]");
+  require(o.offset_range_px >= 0 && o.offset_range_px <= 4096, "odometry.offset_range_px", "must be in [0, 4096]");
+  // Sums in 64 bits: every check runs, the out-of-range values too, and must not overflow.
+  require(int64_t{o.patch_size_px} + 2 * int64_t{o.offset_range_px} <= std::min(o.image_width_px, o.image_height_px),
           "odometry.patch_size_px", "plus 2 * offset_range_px must fit in the odometry image");
   for (double f : {o.patch_a_center_x, o.patch_a_center_y, o.patch_b_center_x, o.patch_b_center_y}) {
     require(f >= 0 && f <= 1, "odometry.patch_*_center_*", "must lie in [0, 1]");
@@ -172,16 +174,17 @@ void Validate(const PipelineParams& params) {
   const auto& t = p.templates;
   require(t.template_size_px >= 4 && t.template_size_px <= 256, "templates.template_size_px",
           "must be in [4, 256]");
-  require(t.subframe_px >= 1 && t.offset_range_px >= 0, "templates.subframe_px",
-          "and offset_range_px must be positive");
-  require(t.subframe_px + 2 * t.offset_range_px <= t.template_size_px, "templates.subframe_px",
-          "+ 2 * offset_range_px = " + Str(t.subframe_px + 2 * t.offset_range_px) +
+  require(t.subframe_px >= 1 && t.offset_range_px >= 0 && t.subframe_px <= 256 && t.offset_range_px <= 256,
+          "templates.subframe_px", "and offset_range_px must be in [1, 256] and [0, 256]");
+  require(int64_t{t.subframe_px} + 2 * int64_t{t.offset_range_px} <= t.template_size_px, "templates.subframe_px",
+          "+ 2 * offset_range_px = " + Str(int64_t{t.subframe_px} + 2 * int64_t{t.offset_range_px}) +
               " exceeds template_size_px " + Str(t.template_size_px));
-  require(t.blur_radius_px >= 0, "templates.blur_radius_px", "must be >= 0");
+  require(t.blur_radius_px >= 0 && t.blur_radius_px <= 64, "templates.blur_radius_px", "must be in [0, 64]");
   require(t.default_threshold > 0 && t.default_threshold <= 1, "templates.default_threshold",
           "must be in (0, 1]");
   require(t.max_threshold_factor >= 1, "templates.max_threshold_factor", "must be >= 1");
-  require(t.expectation_range >= 0, "templates.expectation_range", "must be >= 0");
+  require(t.expectation_range >= 0 && t.expectation_range <= 100000, "templates.expectation_range",
+          "must be in [0, 100000]");
   require(t.expectation_increment >= 0, "templates.expectation_increment", "must be >= 0");
   require(t.threshold_decay >= 0 && t.threshold_decay <= 1, "templates.threshold_decay",
           "must be in [0, 1]");
@@ -190,7 +193,9 @@ void Validate(const PipelineParams& params) {
   require(t.min_structure >= 0 && t.min_structure <= 1, "templates.min_structure",
           "must be in [0, 1]");
   const auto& pc = p.pose_cells;
-  require(pc.dim_xy >= 3 && pc.dim_th >= 3, "pose_cells.dim_xy/dim_th", "must be >= 3");
+  // 128 x 128 x 180 cells: four activity buffers of 94 MB in all (seeds: 21 x 21 x 36).
+  require(pc.dim_xy >= 3 && pc.dim_xy <= 128, "pose_cells.dim_xy", "must be in [3, 128], got " + Str(pc.dim_xy));
+  require(pc.dim_th >= 3 && pc.dim_th <= 180, "pose_cells.dim_th", "must be in [3, 180], got " + Str(pc.dim_th));
   require(pc.excite_dim % 2 == 1 && pc.excite_dim <= pc.dim_xy && pc.excite_dim <= pc.dim_th,
           "pose_cells.excite_dim", "must be odd and no larger than the network");
   require(pc.inhibit_dim % 2 == 1 && pc.inhibit_dim <= pc.dim_xy && pc.inhibit_dim <= pc.dim_th,
@@ -200,13 +205,13 @@ void Validate(const PipelineParams& params) {
   require(pc.cell_size_m > 0, "pose_cells.cell_size_m", "must be > 0");
   require(pc.global_inhibition >= 0, "pose_cells.global_inhibition", "must be >= 0");
   require(pc.inject_energy >= 0, "pose_cells.inject_energy", "must be >= 0");
-  require(pc.decode_radius_cells >= 0 && 2 * pc.decode_radius_cells + 1 <= pc.dim_xy,
+  require(pc.decode_radius_cells >= 0 && 2 * int64_t{pc.decode_radius_cells} + 1 <= pc.dim_xy,
           "pose_cells.decode_radius_cells", "window must fit in the network");
   const auto& em = p.experience_map;
   require(em.delta_pc_threshold > 0, "experience_map.delta_pc_threshold", "must be > 0");
   require(em.correction >= 0 && em.correction <= 0.5, "experience_map.correction",
           "must be in [0, 0.5]");
-  require(em.loops >= 0, "experience_map.loops", "must be >= 0");
+  require(em.loops >= 0 && em.loops <= 10000, "experience_map.loops", "must be in [0, 10000]");
   if (c.error.empty()) {
     try {
       Validate(p.fusion);
@@ -227,12 +232,14 @@ void Validate(const FusionParams& params) {
   for (auto [name, k] : {std::pair{"k1", p.k1}, {"k2", p.k2}, {"k3", p.k3}}) {
     require(k >= 0 && k <= 1, name, "must be in [0, 1], got " + Str(k));
   }
-  require(p.learn_interval_frames >= 1, "learn_interval_frames", "must be >= 1");
+  require(p.learn_interval_frames >= 1 && p.learn_interval_frames <= 1000000000, "learn_interval_frames",
+          "must be in [1, 1e9]");
   require(p.novelty_fraction > 0 && p.novelty_fraction <= 1, "novelty_fraction",
           "must be in (0, 1], got " + Str(p.novelty_fraction));
   require(p.super_threshold > 0 && p.super_threshold <= 1, "super_threshold",
           "must be in (0, 1], got " + Str(p.super_threshold));
-  require(p.recency_frames >= 0, "recency_frames", "must be >= 0");
+  require(p.recency_frames >= 0 && p.recency_frames <= 1000000000, "recency_frames", "must be in [0, 1e9]");
+  require(p.sensors.size() <= 64, "sensors", "at most 64 sensors");
   require(p.dthresh_m > 0, "dthresh_m", "must be > 0");
   require(p.srecall > 0 && p.srecall <= 1, "srecall", "must be in (0, 1], got " + Str(p.srecall));
   require(p.min_coherence >= 0 && p.min_coherence <= 1, "min_coherence", "must be in [0, 1]");

@@ -148,52 +148,90 @@ void Pipeline::UpdateExperience(int template_id, const PoseCellPose& best, Frame
 }
 
 namespace {
-// 2: parameters and state of the multi-sensor fusion added.
-constexpr char kMagic[] = "RATSLAM-STATE-2\n";
+// 2: parameters and state of the multi-sensor fusion added. 3: sections with CRCs.
+constexpr char kMagicPrefix[] = "RATSLAM-STATE-";
+constexpr char kMagic[] = "RATSLAM-STATE-3\n";
+constexpr char kWhat[] = "map state";
+
+// Builds a section with fill(BinaryWriter&) and writes it.
+template <class Fill>
+void Section(std::ostream& out, const char (&tag)[5], Fill fill) {
+  SectionBuilder b;
+  fill(b.writer());
+  WriteSection(out, tag, b.payload());
 }
 
+// Reads the next section and parses it with parse(BinaryReader&), which must use all of it.
+template <class Parse>
+void Section(std::istream& in, const char (&tag)[5], Parse parse) {
+  SectionParser p(ReadSection(in, tag, kWhat), tag);
+  parse(p.reader());
+  p.Done();
+}
+}  // namespace
+
 void Pipeline::Save(std::ostream& out) const {
-  BinaryWriter w(out);
-  w.Tag(kMagic);
-  PipelineParams p = params_;
-  WriteParams(w, p);
-  w.Write(frame_);
-  w.Write<int32_t>(current_view_);
-  templates_.Save(w);
-  fusion_.Save(w);
-  w.Write<uint64_t>(view_cells_.size());
-  for (const ViewCell& c : view_cells_) {
-    w.Write(c.pose.x); w.Write(c.pose.y); w.Write(c.pose.th); w.Write(c.decay);
-    std::vector<int32_t> ids(c.experiences.begin(), c.experiences.end());
-    w.WriteVector(ids);
-  }
-  vo_.Save(w);
-  pose_cells_.Save(w);
-  map_.Save(w);
-  w.Tag("END\n");
-  if (!w.ok()) throw std::runtime_error("could not write map state");
+  out.write(kMagic, sizeof(kMagic) - 1);
+  Section(out, "PARA", [&](BinaryWriter& w) {
+    PipelineParams p = params_;
+    WriteParams(w, p);
+  });
+  Section(out, "HEAD", [&](BinaryWriter& w) {
+    w.Write(frame_);
+    w.Write<int32_t>(current_view_);
+  });
+  Section(out, "TMPL", [&](BinaryWriter& w) { templates_.Save(w); });
+  Section(out, "FUSN", [&](BinaryWriter& w) { fusion_.Save(w); });
+  Section(out, "VIEW", [&](BinaryWriter& w) {
+    w.Write<uint64_t>(view_cells_.size());
+    for (const ViewCell& c : view_cells_) {
+      w.Write(c.pose.x); w.Write(c.pose.y); w.Write(c.pose.th); w.Write(c.decay);
+      std::vector<int32_t> ids(c.experiences.begin(), c.experiences.end());
+      w.WriteVector(ids);
+    }
+  });
+  Section(out, "VODO", [&](BinaryWriter& w) { vo_.Save(w); });
+  Section(out, "PCEL", [&](BinaryWriter& w) { pose_cells_.Save(w); });
+  Section(out, "EMAP", [&](BinaryWriter& w) { map_.Save(w); });
+  WriteSection(out, "END.", "");
+  if (!out) throw std::runtime_error("could not write map state");
 }
 
 Pipeline Pipeline::Load(std::istream& in) {
-  BinaryReader r(in);
-  r.ExpectTag(kMagic);
-  PipelineParams params;
-  ReadParams(r, params);
-  Pipeline p(params);
-  r.Read(p.frame_);
-  p.current_view_ = r.Read<int32_t>();
-  p.templates_.Load(r);
-  p.fusion_.Load(r);
-  p.view_cells_.assign(r.Count(32), ViewCell{});
-  for (ViewCell& c : p.view_cells_) {
-    r.Read(c.pose.x); r.Read(c.pose.y); r.Read(c.pose.th); r.Read(c.decay);
-    const std::vector<int32_t> ids = r.ReadVector<int32_t>();
-    c.experiences.assign(ids.begin(), ids.end());
+  std::string magic(sizeof(kMagic) - 1, '\0');
+  in.read(magic.data(), static_cast<std::streamsize>(magic.size()));
+  if (!in || magic.rfind(kMagicPrefix, 0) != 0) throw std::runtime_error("not a RatSLAM map state file");
+  if (magic != kMagic) {
+    throw std::runtime_error("map state format " + magic.substr(sizeof(kMagicPrefix) - 1, 1) +
+                             " (from another ratsim version); this one reads format 3");
   }
-  p.vo_.Load(r);
-  p.pose_cells_.Load(r);
-  p.map_.Load(r);
-  r.ExpectTag("END\n");
+  PipelineParams params;
+  Section(in, "PARA", [&](BinaryReader& r) { ReadParams(r, params); });
+  try {
+    Validate(params);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("map state parameters: ") + e.what());
+  }
+  Pipeline p(params);
+  Section(in, "HEAD", [&](BinaryReader& r) {
+    r.Read(p.frame_);
+    p.current_view_ = r.Read<int32_t>();
+  });
+  Section(in, "TMPL", [&](BinaryReader& r) { p.templates_.Load(r); });
+  Section(in, "FUSN", [&](BinaryReader& r) { p.fusion_.Load(r); });
+  Section(in, "VIEW", [&](BinaryReader& r) {
+    p.view_cells_.assign(r.Count(32), ViewCell{});
+    for (ViewCell& c : p.view_cells_) {
+      r.Read(c.pose.x); r.Read(c.pose.y); r.Read(c.pose.th); r.Read(c.decay);
+      const std::vector<int32_t> ids = r.ReadVector<int32_t>();
+      c.experiences.assign(ids.begin(), ids.end());
+    }
+  });
+  Section(in, "VODO", [&](BinaryReader& r) { p.vo_.Load(r); });
+  Section(in, "PCEL", [&](BinaryReader& r) { p.pose_cells_.Load(r); });
+  Section(in, "EMAP", [&](BinaryReader& r) { p.map_.Load(r); });
+  if (!ReadSection(in, "END.", kWhat).empty()) throw std::runtime_error("map state corrupt: end section not empty");
+  if (in.peek() != std::char_traits<char>::eof()) throw std::runtime_error("map state corrupt: bytes after the end");
   if (static_cast<int>(p.view_cells_.size()) != p.ViewCount() || p.current_view_ >= p.ViewCount()) {
     throw std::runtime_error("map state corrupt: view cells disagree with templates");
   }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -131,10 +132,42 @@ TEST(Scenario, BadInputNamesFileLineAndField) {
   ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nsensors:\n  cameras: [{name: a}, {name: a}]\n",
               {"camera 'a' twice"});
   ExpectError("world: {name: lab}\nrun: [1, 2\n", {"s.yaml:", "malformed YAML"});
-  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nbounds:\n  precision: {min: 1, max: 0}\n",
-              {"bounds.precision", "min is above max"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nbounds:\n  precision_recall.precision: {min: 1, max: 0}\n",
+              {"bounds.precision_recall.precision", "min is above max"});
+  // A bound path that names no metric fails at load, with a suggestion, not as NaN after the run.
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nbounds:\n  precision_recall.recal: {min: 0.5}\n",
+              {"s.yaml:4:3", "bounds.precision_recall.recal", "names no metric", "'precision_recall.recall'"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nbounds:\n  rms_error_m: {max: 2}\n",
+              {"s.yaml:4:3", "'map.rms_error_m'"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nbounds:\n  fusion.dark.recall: {min: 0.5}\n",
+              {"fusion.* needs slam.params.fusion.enabled"});
+  // Keys repeated in a mapping, at any depth, are errors naming both lines.
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nrun: {duration_s: 20}\n",
+              {"s.yaml:3:1", "run: key repeated (first at line 2)"});
+  ExpectError("world: {name: lab}\nrun:\n  duration_s: 10\n  duration_s: 20\n",
+              {"s.yaml:4:3", "duration_s: key repeated"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nevents:\n  - {kind: lights_off, start: 1, start: 2}\n",
+              {"s.yaml:4", "start: key repeated"});
   ExpectError("world: {name: lab}\nrandom_seed: 1.5\nrun: {duration_s: 10}\n", {"random_seed", "whole number"});
   ExpectError("- a\n- b\n", {"mapping"});
+}
+
+// Every path MetricPaths offers is one that metrics.json really has (checked against the result
+// of an evaluation), so a bound that loads can be checked after the run.
+TEST(Scenario, MetricPathsAreTheEvaluationsNumbers) {
+  Scenario s = WorldScenario("lab");
+  const std::vector<std::string> paths = MetricPaths(s);
+  for (const char* p : {"precision_recall.precision", "precision_recall.recall", "error_recall.mean_error_m",
+                        "loop_closure.recall", "map.rms_error_m", "frames"}) {
+    EXPECT_NE(std::find(paths.begin(), paths.end(), p), paths.end()) << p;
+  }
+  for (const std::string& p : paths) EXPECT_NE(p.rfind("config.", 0), 0u) << p;
+  s.slam.params.fusion.enabled = true;
+  s.slam.params.fusion.sensors = {{"camera", 1}, {"laser", 1}};
+  const std::vector<std::string> fused = MetricPaths(s);
+  for (const char* p : {"fusion.dark.recall", "fusion.dark.mean_weight.laser", "fusion.cross_lighting.links"}) {
+    EXPECT_NE(std::find(fused.begin(), fused.end(), p), fused.end()) << p;
+  }
 }
 
 TEST(Scenario, LoadResolvesAfterNextToTheFileAndNamesMissingFiles) {

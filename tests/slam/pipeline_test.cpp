@@ -167,6 +167,45 @@ TEST(Pipeline, LoadRejectsDamagedState) {
   EXPECT_THROW(Pipeline::Load(garbage), std::runtime_error);
 }
 
+// Every section carries a CRC: a single flipped byte anywhere is an error naming the problem,
+// never a silently different map (format 2 loaded 7 of 7 such flips).
+TEST(Pipeline, LoadRejectsEverySingleByteFlip) {
+  Pipeline p(AerialPreset());
+  for (const FrameInput& in : MixedSequence()) p.Process(in);
+  const std::string saved = SaveBytes(p);
+  // Every byte of the first 4 KiB (magic, headers, parameters) and of the last 1 KiB, and one in
+  // 61 of the rest (pose-cell activity is most of the file).
+  int tried = 0;
+  for (size_t i = 0; i < saved.size(); i += (i < 4096 || i + 1024 >= saved.size()) ? 1 : 61) {
+    std::string damaged = saved;
+    damaged[i] = static_cast<char>(damaged[i] ^ 0x10);
+    std::istringstream in(damaged);
+    try {
+      Pipeline::Load(in);
+      ADD_FAILURE() << "byte " << i << " of " << saved.size() << " flipped, and the state loaded";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("map state"), std::string::npos) << e.what();
+    }
+    ++tried;
+  }
+  EXPECT_GT(tried, 5000);
+  // Appended bytes and a missing end are errors too.
+  std::istringstream appended(saved + "x");
+  EXPECT_THROW(Pipeline::Load(appended), std::runtime_error);
+  std::istringstream cut(saved.substr(0, saved.size() - 1));
+  EXPECT_THROW(Pipeline::Load(cut), std::runtime_error);
+}
+
+TEST(Pipeline, LoadNamesAnOlderFormat) {
+  std::istringstream older(std::string("RATSLAM-STATE-2\n") + std::string(64, '\0'));
+  try {
+    Pipeline::Load(older);
+    FAIL() << "format 2 loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("format 2"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Pipeline, CorruptedFramesAreFlaggedAndLearnNothing) {
   const cv::Mat world = WorldTexture(6, 560, 480);
   const std::vector<cv::Mat> lap = CirclePath(world, 40, 90);

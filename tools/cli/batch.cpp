@@ -44,6 +44,11 @@ json RunBatch(const BatchOptions& o, const fs::path& out) {
     throw InputError(fmt::format("{}:{}:{}: malformed YAML: {}", o.manifest.string(), e.mark.line + 1,
                                  e.mark.column + 1, e.msg));
   }
+  try {
+    scenarios::RejectDuplicateKeys(doc, o.manifest.string());
+  } catch (const scenarios::ScenarioError& e) {
+    throw InputError(e.what());
+  }
   if (!doc.IsMap()) throw InputError(o.manifest.string() + ": a manifest is a mapping (format, scenarios, seeds, variants)");
   for (const auto& kv : doc) {
     const std::string k = kv.first.as<std::string>();
@@ -77,13 +82,10 @@ json RunBatch(const BatchOptions& o, const fs::path& out) {
   }
   if (variants.empty()) variants.emplace_back("default", "{}");
 
-  std::error_code ec;
-  if (fs::exists(out) && !fs::is_empty(out, ec) && !fs::exists(out / ".ratsim-batch")) {
-    throw InputError(out.string() + ": exists and is not a batch folder; choose another --out");
-  }
+  CheckOutputFolder(out, FolderKind::kBatch, {{o.manifest}, o.force});
   fs::create_directories(out / "scenarios");
   fs::create_directories(out / "datasets");
-  std::ofstream(out / ".ratsim-batch");
+  MarkFolder(out, FolderKind::kBatch);
 
   // Every derived scenario is parsed and validated before anything runs.
   std::vector<Job> jobs;

@@ -26,6 +26,7 @@ struct BatchOptions {
   int jobs = 0;       // local exports at once; 0: one per core
   std::string emit;   // "", "gnu-parallel" or "slurm"
   bool quiet = false;
+  bool force = false;  // --out may replace a ratsim folder of another kind
   const std::atomic<bool>* stop = nullptr;
 };
 

@@ -987,7 +987,7 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
   }
 
   // 3. Stream the frames into a temporary folder.
-  RunFolder folder(o.out);
+  RunFolder folder(o.out, FolderKind::kDataset, o.output);
   ctx.root = folder.dir();
   std::unique_ptr<FormatWriter> writer;
   switch (o.format) {

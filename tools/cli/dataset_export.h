@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/run_folder.h"
 #include "ratsim/scenarios/evaluation.h"
 #include "ratsim/sim/faults.h"
 #include "ratsim/sim/frame_source.h"
@@ -34,6 +35,7 @@ const char* DatasetFormatName(DatasetFormat format);
 struct ExportOptions {
   DatasetFormat format = DatasetFormat::kFolder;
   std::filesystem::path out;  // replaced as a whole on success (an earlier export or empty)
+  OutputRules output;         // the inputs out must not hold; whether another kind may be replaced
   // Cameras to write, by name, in this order (the first is the primary: TUM's rgb/, EuRoC's
   // cam0, KITTI's image_0). Empty: every camera; for TUM the first depth camera, else the first.
   std::vector<std::string> cameras;

@@ -10,6 +10,7 @@
 
 #include "cli/dataset_geometry.h"
 #include "cli/errors.h"
+#include "ratslam/io/params_json.h"
 
 namespace ratsim {
 namespace {
@@ -130,12 +131,8 @@ void ReadRatsimExtras(const fs::path& root, DatasetListing* out) {
   }
   const fs::path evaluation = root / "evaluation.json";
   if (fs::is_regular_file(evaluation, ec)) {
-    std::ifstream in(evaluation);
-    if (!in) throw InputError(evaluation.string() + ": cannot open");
-    const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded()) throw InputError(evaluation.string() + ": not valid JSON");
     try {
-      out->evaluation = scenarios::EvaluationConfigFromJson(j, evaluation.string());
+      out->evaluation = scenarios::EvaluationConfigFromJson(ratslam::ReadJsonFile(evaluation.string()), evaluation.string());
     } catch (const std::invalid_argument& e) {
       throw InputError(e.what());
     }

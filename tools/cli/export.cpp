@@ -12,6 +12,7 @@
 #include "cli/errors.h"
 #include "cli/progress.h"
 #include "cli/run.h"
+#include "cli/run_folder.h"
 #include "ratsim/scenarios/scenario_source.h"
 #include "ratsim/sim/frame_log.h"
 
@@ -45,6 +46,8 @@ json RunExport(const ExportCommandOptions& o) {
   e.cameras = o.cameras;
   e.command_line = o.command_line;
   e.stop = o.stop;
+  e.output = {{o.source}, o.force};
+  CheckOutputFolder(o.out, FolderKind::kDataset, e.output);  // before anything is simulated
 
   std::unique_ptr<sim::FrameSource> source;
   std::unique_ptr<ScratchAssets> assets;

@@ -17,6 +17,7 @@ struct ExportCommandOptions {
   std::filesystem::path out;
   std::vector<std::string> cameras;  // "": the format's choice
   bool quiet = false;
+  bool force = false;  // --out may replace a ratsim folder of another kind
   std::string command_line;
   const std::atomic<bool>* stop = nullptr;
 };

@@ -31,12 +31,8 @@ ratslam::PipelineParams ResolveParams(const ReplayOptions& o) {
     throw InputError(std::string("--preset: ") + e.what());
   }
   for (const auto& file : o.params_files) {
-    std::ifstream in(file);
-    if (!in) throw InputError(file.string() + ": cannot open");
-    json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded()) throw InputError(file.string() + ": not valid JSON");
     try {
-      ratslam::ApplyJson(j, &params, file.string());
+      ratslam::ApplyJson(ratslam::ReadJsonFile(file.string()), &params, file.string());
     } catch (const std::invalid_argument& e) {
       throw InputError(e.what());
     }
@@ -116,7 +112,12 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   double t = 0;
   std::string name;
   int64_t n = 0;
+  bool interrupted = false;
   while ((o.max_frames < 0 || n < o.max_frames) && seq.Next(&image, &t, &name)) {
+    if (o.stop && o.stop->load()) {
+      interrupted = true;
+      break;
+    }
     ratslam::FrameInput in;
     in.image = image;
     in.timestamp_s = t;
@@ -161,7 +162,10 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   if (!passes.empty()) s["passes"] = "timeline.csv laps";
   s["command"] = o.command_line;
   s["preset"] = params.preset;
-  return recorder.Finish(*pipeline, s, o.save_state, elapsed);
+  s["interrupted"] = interrupted;
+  json out = recorder.Finish(*pipeline, s, o.save_state, elapsed);
+  if (interrupted) out["text"] = "interrupted: " + out["text"].get<std::string>();
+  return out;
 }
 
 }  // namespace ratsim

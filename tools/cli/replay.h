@@ -1,6 +1,7 @@
 // `ratsim replay`: the RatSLAM pipeline over a recorded image sequence, written to a run folder.
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -30,6 +31,7 @@ struct ReplayOptions {
   std::optional<double> tolerance_m;
   std::string command_line;   // recorded in the summary
   std::string input_label;    // how the summary names the input (default: the input path)
+  const std::atomic<bool>* stop = nullptr;  // set: end after the current frame, write what was done
 };
 
 // The effective parameters: preset, then files, then overrides. Throws InputError.

@@ -12,6 +12,7 @@
 
 #include "cli/dataset_import.h"
 #include "cli/errors.h"
+#include "cli/image_header.h"
 
 namespace ratsim {
 namespace {
@@ -72,6 +73,7 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
     seq.passes_ = std::move(listing.passes);
     seq.evaluation_ = listing.evaluation;
     seq.size_ = static_cast<int64_t>(seq.files_.size());
+    seq.CheckHeaders();
   } else if (fs::is_directory(input, ec)) {
     for (const auto& entry : fs::directory_iterator(input)) {
       if (entry.is_regular_file() && kImageExtensions.count(Lower(entry.path().extension().string()))) {
@@ -111,21 +113,23 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
         throw InputError(seq.files_[i].string() + ": timestamp in the file name does not increase");
       }
     }
-    // Zero-size files are caught before any work is done.
-    for (const auto& f : seq.files_) {
-      if (fs::file_size(f, ec) == 0) throw InputError(f.string() + ": empty file");
-    }
     seq.size_ = static_cast<int64_t>(seq.files_.size());
+    seq.CheckHeaders();
   } else {
     if (fs::file_size(input, ec) == 0) throw InputError(input.string() + ": empty file");
     // FFmpeg only: the GStreamer backend prints its own errors for files it cannot open and
     // differs between machines. OpenCV's logging is silenced so a bad file gives our one line.
     cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     seq.format_ = "video";
-    seq.video_ = std::make_shared<cv::VideoCapture>(input.string(), cv::CAP_FFMPEG);
+    {
+      const QuietStderr quiet;  // FFmpeg's own account of a file it cannot open
+      seq.video_ = std::make_shared<cv::VideoCapture>(input.string(), cv::CAP_FFMPEG);
+    }
     if (!seq.video_->isOpened()) {
       throw InputError(input.string() + ": not an image folder and not a readable video");
     }
+    CheckImageSize(input, cv::Size(static_cast<int>(seq.video_->get(cv::CAP_PROP_FRAME_WIDTH)),
+                                   static_cast<int>(seq.video_->get(cv::CAP_PROP_FRAME_HEIGHT))));
     const double count = seq.video_->get(cv::CAP_PROP_FRAME_COUNT);
     seq.size_ = count > 0 ? static_cast<int64_t>(count) : -1;
     const double fps = seq.video_->get(cv::CAP_PROP_FPS);
@@ -134,16 +138,34 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
   return seq;
 }
 
+void ImageSequence::CheckHeaders() const {
+  // Empty and oversized files are caught before any work is done.
+  std::error_code ec;
+  for (const auto& f : files_) {
+    if (fs::file_size(f, ec) == 0) throw InputError(f.string() + ": empty file");
+    if (const auto size = ReadImageHeaderSize(f)) CheckImageSize(f, *size);
+  }
+}
+
 bool ImageSequence::Next(cv::Mat* image, double* timestamp_s, std::string* name) {
   if (video_) {
-    if (!video_->read(*image) || image->empty()) return false;
+    bool got = false;
+    {
+      const QuietStderr quiet;
+      got = video_->read(*image);
+    }
+    if (!got || image->empty()) return false;
     *timestamp_s = next_ / rate_hz_;
     *name = fmt::format("{}#{}", input_.filename().string(), next_);
   } else {
     if (next_ >= size_) return false;
     const fs::path& file = files_[next_];
-    *image = cv::imread(file.string(), cv::IMREAD_COLOR);
+    {
+      const QuietStderr quiet;  // libpng's and libjpeg's own account of a damaged file
+      *image = cv::imread(file.string(), cv::IMREAD_COLOR);
+    }
     if (image->empty()) throw InputError(file.string() + ": cannot be read as an image");
+    CheckImageSize(file, image->size());  // a format whose header was not read
     *timestamp_s = timestamps_[next_];
     *name = file.filename().string();
   }

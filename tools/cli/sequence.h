@@ -61,6 +61,8 @@ class ImageSequence {
   const std::optional<scenarios::EvaluationConfig>& evaluation() const { return evaluation_; }
 
  private:
+  void CheckHeaders() const;  // empty or oversized image files, before any is decoded
+
   fs::path input_;
   std::string format_ = "images";
   std::vector<std::optional<PoseStamped>> frame_truth_;

@@ -130,15 +130,11 @@ json RunSweep(const SweepOptions& o, const fs::path& out) {
   }
   // The sweep folder: new, or an earlier sweep's (its trials are replaced; never other data).
   std::error_code ec;
-  if (fs::exists(out) && !fs::is_empty(out, ec) && !fs::exists(out / ".ratsim-sweep")) {
-    throw InputError(out.string() + ": exists and is not a sweep folder; choose another --out");
-  }
+  CheckOutputFolder(out, FolderKind::kSweep, {{o.scenario, o.recording}, o.force});
   fs::remove_all(out / "trials");
   for (const char* f : {"trials.csv", "sweep.json", "plan.json", "jobs.txt", "sweep.slurm"}) fs::remove(out / f, ec);
   fs::create_directories(out / "trials");
-  {
-    std::ofstream marker(out / ".ratsim-sweep");
-  }
+  MarkFolder(out, FolderKind::kSweep);
 
   // One recording for all trials.
   fs::path recording = out / "recording";
@@ -157,7 +153,7 @@ json RunSweep(const SweepOptions& o, const fs::path& out) {
     ro.quiet = o.quiet;
     ro.command_line = o.command_line;
     ro.stop = o.stop;
-    RunFolder folder(out / "recording");
+    RunFolder folder(out / "recording", FolderKind::kRecording, {{o.scenario}});
     RecordScenario(ro, folder);
     folder.Commit();
   }
@@ -200,7 +196,7 @@ json RunSweep(const SweepOptions& o, const fs::path& out) {
         r.quiet = true;
         r.stop = o.stop;
         r.command_line = TrialCommand(out, trials[i], o.fixed_overrides);
-        RunFolder folder(out / "trials" / trials[i].name);
+        RunFolder folder(out / "trials" / trials[i].name, FolderKind::kRun, {{recording}});
         RunLive(r, folder);
         folder.Commit();
       } catch (const std::exception& e) {

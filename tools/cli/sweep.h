@@ -47,6 +47,7 @@ struct SweepOptions {
   std::string emit;                  // "", "gnu-parallel" or "slurm": write job lists, run nothing
   double min_precision = 0.99;       // the floor for "best recall at precision"
   bool quiet = false;
+  bool force = false;                // --out may replace a ratsim folder of another kind
   std::string command_line;
   const std::atomic<bool>* stop = nullptr;
 };

@@ -1,10 +1,12 @@
 // Little-endian binary archive for map state. Doubles are stored as their bit patterns, so a
-// loaded map continues bit-identically.
+// loaded map continues bit-identically. Files are a sequence of sections, each with its tag,
+// length and CRC-32, so a flipped or missing byte is reported (naming the section), never loaded.
 #pragma once
 
 #include <cstdint>
 #include <cstring>
 #include <istream>
+#include <sstream>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -84,6 +86,44 @@ class BinaryReader {
 
  private:
   std::istream& in_;
+};
+
+// CRC-32 (IEEE 802.3, zlib's) of n bytes, continuing from crc.
+uint32_t Crc32(const void* data, size_t n, uint32_t crc = 0);
+
+// Writes one section: 4-byte tag, uint64 payload length, payload, uint32 CRC-32 of all three.
+void WriteSection(std::ostream& out, const char (&tag)[5], const std::string& payload);
+
+// Reads the section that must come next and returns its payload. Throws std::runtime_error
+// naming `what` and the section when it is missing, truncated, of another tag or fails its CRC.
+std::string ReadSection(std::istream& in, const char (&tag)[5], const std::string& what);
+
+// Fills a section's payload through a BinaryWriter.
+class SectionBuilder {
+ public:
+  BinaryWriter& writer() { return writer_; }
+  std::string payload() const { return buffer_.str(); }
+
+ private:
+  std::ostringstream buffer_;
+  BinaryWriter writer_{buffer_};
+};
+
+// Parses a section's payload through a BinaryReader; Done() rejects bytes left over.
+class SectionParser {
+ public:
+  SectionParser(std::string payload, const char (&tag)[5]) : buffer_(std::move(payload)), tag_(tag) {}
+  BinaryReader& reader() { return reader_; }
+  void Done() {
+    if (buffer_.peek() != std::char_traits<char>::eof()) {
+      throw std::runtime_error(std::string("map state corrupt: section ") + tag_ + " has bytes left over");
+    }
+  }
+
+ private:
+  std::istringstream buffer_;
+  const char* tag_;
+  BinaryReader reader_{buffer_};
 };
 
 }  // namespace ratslam

@@ -1,5 +1,6 @@
 #include "ratslam/io/params_json.h"
 
+#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <set>
@@ -210,6 +211,50 @@ void ApplyJson(const json& j, PipelineParams* params, const std::string& source)
     throw std::invalid_argument(source + ": " + e.what());
   }
   *params = p;
+}
+
+json ParseJsonStrict(const std::string& text, const std::string& source) {
+  // One set of keys per open object; `path` names where a repeated key sits.
+  std::vector<std::set<std::string>> keys;
+  std::vector<std::string> path;
+  std::string duplicate;
+  const json::parser_callback_t check = [&](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: keys.emplace_back(); path.emplace_back(); break;
+      case json::parse_event_t::object_end: keys.pop_back(); path.pop_back(); break;
+      case json::parse_event_t::key: {
+        const std::string k = parsed.get<std::string>();
+        if (!keys.back().insert(k).second && duplicate.empty()) {
+          std::string where;  // the enclosing objects' keys (the last entry is this object's own)
+          for (size_t i = 0; i + 1 < path.size(); ++i) where += path[i].empty() ? "" : path[i] + ".";
+          duplicate = where + k;
+        }
+        path.back() = k;
+        break;
+      }
+      default: break;
+    }
+    return true;
+  };
+  json j;
+  try {
+    j = json::parse(text, check);
+  } catch (const json::parse_error& e) {
+    // "[json.exception.parse_error.101] parse error at line 1, column 2: ..." -> from "line".
+    std::string what = e.what();
+    const auto at = what.find("at line");
+    throw std::invalid_argument(source + ": not valid JSON: " + (at == std::string::npos ? what : what.substr(at + 3)));
+  }
+  if (!duplicate.empty()) throw std::invalid_argument(source + ": key '" + duplicate + "' appears twice");
+  return j;
+}
+
+json ReadJsonFile(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument(file + ": cannot open");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseJsonStrict(text.str(), file);
 }
 
 void ApplyOverride(const std::string& assignment, PipelineParams* params) {

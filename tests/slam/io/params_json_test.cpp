@@ -187,6 +187,44 @@ TEST(ParamsJson, ApplyOverrideRejectsBadAssignments) {
   EXPECT_EQ(ToJson(p), before);
 }
 
+// nlohmann::json keeps the last of two equal keys: a repeated group would silently drop the first.
+TEST(ParamsJson, StrictParseRejectsRepeatedKeysAndNamesSyntaxErrors) {
+  EXPECT_NO_THROW(ParseJsonStrict(R"({"templates": {"default_threshold": 0.1}, "pose_cells": {"dim_xy": 21}})", "p.json"));
+  const std::pair<const char*, const char*> bad[] = {
+      {R"({"templates": {"default_threshold": 0.1}, "templates": {"expectation": false}})", "key 'templates' appears twice"},
+      {R"({"templates": {"default_threshold": 0.1, "default_threshold": 0.2}})", "key 'templates.default_threshold' appears twice"},
+      {R"({"a": [{"x": 1, "x": 2}]})", "key 'a.x' appears twice"},
+      {R"({"templates": {"default_threshold": 0.1})", "p.json: not valid JSON: line 1"},
+  };
+  for (const auto& [text, fragment] : bad) {
+    try {
+      ParseJsonStrict(text, "p.json");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    }
+  }
+  // Siblings in different objects may share names.
+  EXPECT_NO_THROW(ParseJsonStrict(R"({"a": {"x": 1}, "b": {"x": 2}})", "p.json"));
+  EXPECT_THROW(ReadJsonFile("/no/such/params.json"), std::invalid_argument);
+}
+
+// Size and count parameters have upper limits, so no value can make the core allocate without
+// bound (dim_xy = 2000 took 4.6 GB; 100000 died in bad_alloc).
+TEST(ParamsJson, SizeParametersAreBounded) {
+  PipelineParams p = AerialPreset();
+  for (const char* set : {"pose_cells.dim_xy=100000", "pose_cells.dim_xy=2000", "pose_cells.dim_th=100000",
+                          "odometry.image_width_px=1000000", "odometry.offset_range_px=2147483647",
+                          "templates.subframe_px=2147483647", "templates.offset_range_px=2147483647",
+                          "pose_cells.decode_radius_cells=2147483647", "experience_map.loops=2000000000",
+                          "templates.blur_radius_px=100000"}) {
+    EXPECT_THROW(ApplyOverride(set, &p), std::invalid_argument) << set;
+  }
+  EXPECT_NO_THROW(ApplyOverride("pose_cells.dim_xy=128", &p));
+  EXPECT_NO_THROW(ApplyOverride("pose_cells.dim_th=180", &p));
+}
+
 TEST(ParamsJson, ToTextListsQualifiedFields) {
   const std::string text = ToText(AerialPreset());
   EXPECT_NE(text.find("templates.subframe_px = 24"), std::string::npos) << text;

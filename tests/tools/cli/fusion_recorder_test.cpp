@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <functional>
+
 #include "cli/errors.h"
+#include "ratsim/scenarios/scenario.h"
 #include "test_util.h"
 
 namespace ratsim {
@@ -165,6 +169,34 @@ TEST(FusionRecorder, SaysWhetherTheDarkRanOnTheLitMap) {
   EXPECT_EQ(out["cross_lighting"]["links"], 2);
   EXPECT_EQ(out["cross_lighting"]["links_correct"], 1);
   EXPECT_DOUBLE_EQ(out["cross_lighting"]["correct_share"].get<double>(), 0.5);
+}
+
+// Scenario bounds may name fusion.* paths (scenarios::MetricPaths lists them when the scenario is
+// read): the list and what the recorder writes must be the same set of numbers.
+TEST(FusionRecorder, WritesExactlyTheMetricPathsBoundsMayName) {
+  ScratchDir d;
+  RunFolder folder(d / "run");
+  scenarios::Scenario s = scenarios::WorldScenario("lab");
+  s.slam.params.fusion.enabled = true;
+  s.slam.params.fusion.sensors = {{"kinect", 1}, {"laser", 1}};
+  FusionRecorder rec(folder, s.slam.params.fusion, 1.0);
+  const json out = rec.Finish();
+  std::vector<std::string> written;
+  const std::function<void(const json&, const std::string&)> walk = [&](const json& j, const std::string& path) {
+    if (j.is_object()) {
+      for (const auto& [k, v] : j.items()) walk(v, path + "." + k);
+    } else {
+      written.push_back(path);
+    }
+  };
+  walk(out, "fusion");
+  std::vector<std::string> listed;
+  for (const std::string& p : scenarios::MetricPaths(s)) {
+    if (p.rfind("fusion.", 0) == 0) listed.push_back(p);
+  }
+  std::sort(written.begin(), written.end());
+  std::sort(listed.begin(), listed.end());
+  EXPECT_EQ(written, listed);
 }
 
 TEST(FusionRecorder, UnscoredFramesTeachButAreNotCounted) {

@@ -1,6 +1,7 @@
 #include "cli/run_folder.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "cli/errors.h"
 #include "test_util.h"
@@ -64,6 +65,65 @@ TEST(RunFolder, RefusesFolderThatIsNotARun) {
   EXPECT_EQ(ReadFile(d / "data" / "precious.txt"), "keep me");
   WriteFile(d / "file", "x");
   EXPECT_THROW(RunFolder(d / "file"), InputError);
+}
+
+TEST(RunFolder, MarksItsKindAndRefusesAnother) {
+  ScratchDir d;
+  {
+    RunFolder f(d / "rec", FolderKind::kRecording);
+    f.Commit();
+  }
+  EXPECT_EQ(MarkedKind(d / "rec"), FolderKind::kRecording);
+  EXPECT_THROW(RunFolder(d / "rec", FolderKind::kRun), InputError);
+  EXPECT_THROW(RunFolder(d / "rec", FolderKind::kDataset), InputError);
+  EXPECT_NO_THROW(RunFolder(d / "rec", FolderKind::kRecording));
+  EXPECT_NO_THROW(RunFolder(d / "rec", FolderKind::kRun, {{}, /*force=*/true}));
+}
+
+TEST(RunFolder, RefusesToReplaceItsInput) {
+  ScratchDir d;
+  {
+    RunFolder f(d / "run");
+    f.Commit();
+  }
+  WriteFile(d / "run" / "input" / "a.png", "x");
+  for (const fs::path& input : {d / "run", d / "run" / "input" / "a.png", d / "run" / "input" / ".." / "input"}) {
+    EXPECT_THROW(RunFolder(d / "run", FolderKind::kRun, {{input}, true}), InputError) << input;
+  }
+  // A symlink into the folder is the folder too.
+  fs::create_directory_symlink(d / "run", d / "link");
+  EXPECT_THROW(RunFolder(d / "run", FolderKind::kRun, {{d / "link" / "input"}}), InputError);
+  EXPECT_THROW(CheckOutputFolder("", FolderKind::kRun, {}), InputError);
+  // Another folder beside it, or a parent of the target, is fine.
+  EXPECT_NO_THROW(RunFolder(d / "run", FolderKind::kRun, {{d / "other", d.path()}}));
+}
+
+// What a killed ratsim left beside its target: a temporary folder of a dead process goes, a live
+// process's stays, and a target moved aside by a commit that died half-way comes back.
+TEST(RunFolder, CleansStaleTemporariesOfDeadProcesses) {
+  ScratchDir d;
+  const std::string dead = "2147483646";  // above any pid_max: no such process
+  const std::string host = [] {
+    char name[256] = {};
+    gethostname(name, sizeof(name) - 1);
+    return std::string(name);
+  }();
+  fs::create_directories(d / (".run.partial-" + dead));
+  WriteFile(d / (".run.partial-" + dead) / ".ratsim-run", "x\nhost=" + host + "\npid=" + dead + "\n");
+  fs::create_directories(d / ".run.partial-1");  // pid 1 is alive
+  WriteFile(d / ".run.partial-1" / ".ratsim-run", "x\nhost=" + host + "\npid=1\n");
+  fs::create_directories(d / (".run.partial-" + dead + "x"));  // another host's
+  WriteFile(d / (".run.partial-" + dead + "x") / ".ratsim-run", "x\nhost=elsewhere\npid=" + dead + "\n");
+  fs::create_directories(d / (".run.old-" + dead));
+  WriteFile(d / (".run.old-" + dead) / "summary.json", "the earlier run");
+  fs::create_directories(d / ".other.partial-7");  // another target's: never touched
+
+  EXPECT_EQ(CleanStaleTemporaries(d / "run"), 2);
+  EXPECT_FALSE(fs::exists(d / (".run.partial-" + dead)));
+  EXPECT_TRUE(fs::exists(d / ".run.partial-1"));
+  EXPECT_TRUE(fs::exists(d / (".run.partial-" + dead + "x")));
+  EXPECT_EQ(ReadFile(d / "run" / "summary.json"), "the earlier run");
+  EXPECT_TRUE(fs::exists(d / ".other.partial-7"));
 }
 
 }  // namespace

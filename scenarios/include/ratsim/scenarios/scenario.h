@@ -23,6 +23,10 @@
 #include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/simulation.h"
 
+namespace YAML {
+class Node;
+}
+
 namespace ratsim::scenarios {
 
 // A pass bound on one metric of metrics.json, by its dotted path ("precision_recall.precision").
@@ -75,6 +79,10 @@ Scenario LoadScenario(const std::filesystem::path& file);
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name,
                        const std::filesystem::path& base_dir = {});
 
+// Throws ScenarioError "FILE:LINE:COL: KEY: key repeated" for a mapping anywhere in node that
+// holds a key twice (YAML forbids it; yaml-cpp would keep both and readers see only one).
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& file);
+
 // Every field with its value, as YAML that ParseScenario reads back to the same scenario.
 std::string EffectiveYaml(const Scenario& scenario);
 
@@ -94,6 +102,10 @@ struct BoundCheck {
 // The number at a dotted path of metrics.json ("map.rms_error_m"); true/false as 1/0; NaN when
 // the path is missing or its value is null or not a number.
 double MetricValue(const nlohmann::json& metrics, const std::string& dotted_path);
+
+// Every metric path a bound of this scenario may name: metrics.json's numbers (precision_recall.*,
+// error_recall.*, loop_closure.*, map.*) and, with fusion enabled, fusion.json's as fusion.*.
+std::vector<std::string> MetricPaths(const Scenario& scenario);
 
 // Checks each bound against `metrics` (metrics.json of a run). A missing metric fails.
 std::vector<BoundCheck> CheckBounds(const std::vector<Bound>& bounds, const nlohmann::json& metrics);

@@ -8,6 +8,13 @@
 
 namespace ratslam {
 
+// Parses JSON text strictly: a syntax error or a key that appears twice in one object (which
+// nlohmann::json would settle silently, dropping the first) throws std::invalid_argument
+// "SOURCE: problem" on one line.
+nlohmann::json ParseJsonStrict(const std::string& text, const std::string& source);
+// The same for a file; a missing or unreadable file is an error naming it.
+nlohmann::json ReadJsonFile(const std::string& file);
+
 // Every field, defaults included, grouped as in the structs.
 nlohmann::json ToJson(const PipelineParams& params);
 
