@@ -64,6 +64,10 @@ std::vector<fs::path> Paths(std::initializer_list<std::string> texts) {
 
 int main(int argc, char** argv) {
   CLI::App app{"ratsim: simulation-in-the-loop testbed for appearance-based RatSLAM"};
+  // Ranges of the numeric options (docs/reliability.md): no option can ask for unbounded work.
+  const CLI::Range kFrameCount(-1.0, 1e12);  // -1: all
+  const CLI::Range kDuration(0.0, 1e6);      // simulated seconds (11.6 days)
+  const CLI::Range kJobs(0, 256);            // 0: one per core
   app.require_subcommand(1);
   app.set_version_flag("--version", "ratsim 0.1.0");
 
@@ -95,13 +99,14 @@ int main(int argc, char** argv) {
   replay->add_option("--params", params_files, "JSON parameter file(s), applied after the preset");
   replay->add_option("--set", ro.overrides, "override one parameter: group.field=value (repeatable)");
   replay->add_option("--rate", ro.rate_hz, "frame rate for timestamps of folders without them, Hz")
-      ->default_val(10);
-  replay->add_option("--max-frames", ro.max_frames, "stop after N frames")->default_val(-1);
+      ->default_val(10)->check(CLI::Range(0.001, 10000.0));
+  replay->add_option("--max-frames", ro.max_frames, "stop after N frames")->default_val(-1)->check(kFrameCount);
   replay->add_option("--load-state", load_state, "continue from a saved map_state.bin");
   double replay_tolerance_m = 5;
   auto* replay_tolerance = replay->add_option(
       "--tolerance", replay_tolerance_m,
-      "recall error above which a recall is false, metres (default 5; a ratsim export: its evaluation.json)");
+      "recall error above which a recall is false, metres (default 5; a ratsim export: its evaluation.json)")
+      ->check(CLI::Range(1e-6, 1e6));
   replay->add_flag("--quiet", ro.quiet, "no progress bar");
   bool replay_force = false;
   replay->add_flag("--force", replay_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
@@ -133,12 +138,13 @@ int main(int argc, char** argv) {
       ->required();
   auto* seed_opt = run->add_option("--seed", run_seed, "random_seed: route variation, faults, noise");
   auto* duration_opt =
-      run->add_option("--duration", run_duration, "simulated seconds once under way (replaces run.laps)");
+      run->add_option("--duration", run_duration, "simulated seconds once under way (replaces run.laps)")
+          ->check(kDuration);
   run->add_option("--camera", rno.camera, "camera for templates and VO (default: the scenario's)");
   run->add_flag("--wheel-odometry", rno.wheel_odometry,
                 "use the simulator's (noisy) odometry instead of visual odometry");
   run->add_option("--set", rno.overrides, "override one slam parameter: group.field=value (repeatable)");
-  run->add_option("--max-frames", rno.max_frames, "stop after N simulated frames")->default_val(-1);
+  run->add_option("--max-frames", rno.max_frames, "stop after N simulated frames")->default_val(-1)->check(kFrameCount);
   run->add_flag("--check", run_check, "exit 1 when a bound of the scenario fails");
   run->add_flag("--quiet", rno.quiet, "no progress bar");
   bool run_force = false;
@@ -156,7 +162,8 @@ int main(int argc, char** argv) {
   record->add_option("--out", record_out, "recording folder to write (replaced if it holds an earlier one)")
       ->required();
   auto* record_seed_opt = record->add_option("--seed", record_seed, "random_seed of the scenario");
-  auto* record_duration_opt = record->add_option("--duration", record_duration, "simulated seconds once under way");
+  auto* record_duration_opt =
+      record->add_option("--duration", record_duration, "simulated seconds once under way")->check(kDuration);
   record->add_flag("--quiet", rco.quiet, "no progress bar");
   bool record_force = false;
   record->add_flag("--force", record_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
@@ -174,7 +181,7 @@ int main(int argc, char** argv) {
                     "first is the curve's x, the others make groups)");
   sweep->add_option("--set", swo.fixed_overrides, "fixed parameter for every trial: group.field=value");
   sweep->add_option("--recording", sweep_recording, "reuse a recording folder instead of recording");
-  sweep->add_option("--jobs", swo.jobs, "local trials at once (default: one per core)")->default_val(0);
+  sweep->add_option("--jobs", swo.jobs, "local trials at once (default: one per core)")->default_val(0)->check(kJobs);
   sweep->add_option("--emit", swo.emit, "write job lists instead of running: gnu-parallel or slurm");
   sweep->add_option("--merge", sweep_merge, "merge the trial folders of a sweep folder (after --emit)");
   sweep->add_option("--min-precision", swo.min_precision, "precision floor for 'best recall'")
@@ -202,7 +209,7 @@ int main(int argc, char** argv) {
       "batch", "Generate many datasets from a manifest of scenarios x seeds x variants (see docs/datasets.md)");
   batch->add_option("manifest", batch_manifest, "manifest file (YAML)")->required();
   batch->add_option("--out", batch_out, "batch folder to write")->required();
-  batch->add_option("--jobs", bao.jobs, "local exports at once (default: one per core)")->default_val(0);
+  batch->add_option("--jobs", bao.jobs, "local exports at once (default: one per core)")->default_val(0)->check(kJobs);
   batch->add_option("--emit", bao.emit, "write job lists instead of running: gnu-parallel or slurm");
   batch->add_flag("--quiet", bao.quiet, "no progress bar");
   batch->add_flag("--force", bao.force, "replace a ratsim folder of another kind (never one that holds this command's input)");
@@ -217,7 +224,7 @@ int main(int argc, char** argv) {
       ->required();
   render->add_option("--seed", rdo.seed, "world and route seed")->default_val(1);
   render->add_option("--variant", rdo.variant, "world variant (suburb: day1, weeks_later)");
-  render->add_option("--at", rdo.at_s, "simulated time of the sample, s (default: under way)");
+  render->add_option("--at", rdo.at_s, "simulated time of the sample, s (default: under way)")->check(kDuration);
   render->add_option("--top-view-px", rdo.top_view_px, "size of the top view")
       ->default_val(1000)->check(CLI::Range(64, 8000));
   render->add_flag("--shadows", rdo.shadows, "render shadows");

@@ -522,8 +522,8 @@ void ScenarioFields(V& v, Scenario& s) {
   c.vehicle = VehicleByName(vehicle);
   v.Group("run", [&](V& g) {
     g.Field("settle_s", s.settle_s, kNonNegative);
-    g.Field("duration_s", s.duration_s, kNonNegative);
-    g.Field("laps", s.laps, kNonNegative);
+    g.Field("duration_s", s.duration_s, {0, 1e6});  // 11.6 days of simulated time
+    g.Field("laps", s.laps, {0, 1e5});
   });
   v.Group("route", [&](V& g) {
     g.Field("name", s.route_name);
@@ -600,6 +600,14 @@ void Validate(const Scenario& s, const std::string& file) {
     const auto& cam = s.simulation.cameras[i];
     if (cam.name.empty()) fail(fmt::format("sensors.cameras[{}].name: missing", i));
     if (!names.insert(cam.name).second) fail("sensors.cameras: camera '" + cam.name + "' twice");
+    // Checked here, not when the world is built seconds later under the model's own file name.
+    const std::vector<std::string> mounted = sim::VehicleCameraNames(s.simulation.vehicle);
+    if (std::find(mounted.begin(), mounted.end(), cam.name) == mounted.end()) {
+      std::string known;
+      for (const auto& n : mounted) known += (known.empty() ? "" : ", ") + n;
+      fail(fmt::format("sensors.cameras[{}].name: '{}' is not a camera of the {} world's vehicle ({})", i, cam.name,
+                       s.world, known));
+    }
   }
   if (!s.slam.camera.empty() && !names.count(s.slam.camera)) {
     std::string known;

@@ -1,10 +1,27 @@
 #include "ratsim/sim/vehicles.h"
 
+#include "ratsim/sim/simulation.h"
+
 #include <cmath>
 #include <locale>
 #include <sstream>
 
 namespace ratsim::sim {
+// Camera names of the vehicle models; VehicleCameraNames lists them for scenario checks.
+constexpr char kQuadrotorFrontCamera[] = "camera_front";
+constexpr char kQuadrotorBackCamera[] = "camera_back";
+constexpr char kDiffDriveCamera[] = "kinect";
+constexpr char kCarCamera[] = "windshield_camera";
+
+std::vector<std::string> VehicleCameraNames(VehicleKind kind) {
+  switch (kind) {
+    case VehicleKind::kQuadrotor: return {kQuadrotorFrontCamera, kQuadrotorBackCamera};
+    case VehicleKind::kDiffDrive: return {kDiffDriveCamera};
+    case VehicleKind::kCar: return {kCarCamera};
+  }
+  return {};
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -185,8 +202,8 @@ VehicleMjcf QuadrotorMjcf(const QuadrotorSpec& s, const Pose& spawn_in) {
       << " 0.03\" size=\"0.01\" " << kGroup << "/>\n";
   }
   b << "      <site name=\"imu\" pos=\"0 0 0\" size=\"0.01\" " << kGroup << "/>\n"
-    << Mount("camera_front", 0.07, 0, 0, 0, s.camera_pitch_down_rad, 0, true, "      ")
-    << Mount("camera_back", -0.07, 0, 0, 0, s.camera_pitch_down_rad, kPi, true, "      ")
+    << Mount(kQuadrotorFrontCamera, 0.07, 0, 0, 0, s.camera_pitch_down_rad, 0, true, "      ")
+    << Mount(kQuadrotorBackCamera, -0.07, 0, 0, 0, s.camera_pitch_down_rad, kPi, true, "      ")
     << "    </body>\n";
   Xml a;
   for (int i = 0; i < 4; ++i) {
@@ -238,7 +255,7 @@ VehicleMjcf DiffDriveMjcf(const DiffDriveSpec& s, const Pose& spawn_in) {
     // ARIA's sonar positions (Pioneer3dxFrontSonars) are relative to the centre of rotation,
     // the axle middle: the ring's frame sits there, at transducer height.
     << Mount("sonar_ring", 0, 0, 0.09, 0, 0, 0, false, "      ")
-    << Mount("kinect", 0.05, 0, 0.65, 0, 0, 0, true, "      ")
+    << Mount(kDiffDriveCamera, 0.05, 0, 0.65, 0, 0, 0, true, "      ")
     << Mount("imu", 0, 0, 0, 0, 0, 0, false, "      ") << "    </body>\n";
   Xml a;
   for (const char* name : {"left", "right"}) {
@@ -282,7 +299,7 @@ VehicleMjcf CarMjcf(const CarSpec& s, const Pose& spawn) {
       << " 0.1\" quat=\"0.707106781187 0.707106781187 0 0\" contype=\"0\" conaffinity=\"0\" "
       << kGroup << " rgba=\"0.05 0.05 0.05 1\"/>\n";
   }
-  b << Mount("windshield_camera", 0.55 * s.wheelbase_m, 0, 1.25, 0, 0, 0, true, "      ")
+  b << Mount(kCarCamera, 0.55 * s.wheelbase_m, 0, 1.25, 0, 0, 0, true, "      ")
     << Mount("imu", 0, 0, 0, 0, 0, 0, false, "      ") << "    </body>\n";
   const double kv_lin = s.mass_kg / s.servo_time_constant_s;
   const double kv_yaw = s.yaw_inertia_kg_m2 / s.servo_time_constant_s;

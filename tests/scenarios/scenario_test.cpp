@@ -129,8 +129,11 @@ TEST(Scenario, BadInputNamesFileLineAndField) {
   ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nevents:\n  - {kind: silent, target: radar}\n",
               {"events[0].target", "radar"});
   ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nslam: {camera: periscope}\n", {"slam.camera", "periscope"});
-  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nsensors:\n  cameras: [{name: a}, {name: a}]\n",
-              {"camera 'a' twice"});
+  // A camera the vehicle does not mount fails at load (it failed 13 s later naming park.xml).
+  ExpectError("world: {name: park}\nrun: {duration_s: 10}\nsensors:\n  cameras: [{name: nope}]\n",
+              {"sensors.cameras[0].name", "'nope' is not a camera of the park world's vehicle (camera_front, camera_back)"});
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nsensors:\n  cameras: [{name: kinect}, {name: kinect}]\n",
+              {"camera 'kinect' twice"});
   ExpectError("world: {name: lab}\nrun: [1, 2\n", {"s.yaml:", "malformed YAML"});
   ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nbounds:\n  precision_recall.precision: {min: 1, max: 0}\n",
               {"bounds.precision_recall.precision", "min is above max"});

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -75,6 +76,15 @@ json RunExport(const ExportCommandOptions& o) {
     if (!s.after.empty()) {
       std::fprintf(stderr, "ratsim export: note: exporting %s only, not the scenario it runs after\n",
                    s.name.c_str());
+    }
+    // Camera names are checked now, not after the world is generated.
+    std::string known;
+    for (const auto& c : s.simulation.cameras) known += (known.empty() ? "" : ", ") + c.name;
+    for (const std::string& name : o.cameras) {
+      if (std::none_of(s.simulation.cameras.begin(), s.simulation.cameras.end(),
+                       [&](const sim::CameraSpec& c) { return c.name == name; })) {
+        throw InputError("--camera " + name + ": the scenario's cameras are " + known);
+      }
     }
     assets = std::make_unique<ScratchAssets>(o.out);
     try {

@@ -33,6 +33,9 @@ namespace ratsim::sim {
 
 enum class VehicleKind { kQuadrotor, kDiffDrive, kCar };
 
+// The cameras each vehicle model mounts (sim/src/vehicles.cpp): CameraSpec::name names one of them.
+std::vector<std::string> VehicleCameraNames(VehicleKind kind);
+
 struct CameraSpec {
   std::string name;    // a camera of the vehicle model ("camera_front", "kinect", ...)
   int width_px = 240;
