@@ -35,3 +35,10 @@ ratsim_target_options(ratsim_sim_bench)
 set_target_properties(ratsim_sim_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_test(NAME ratsim_sim_bench COMMAND ratsim_sim_bench --benchmark_min_time=0.01)
 set_tests_properties(ratsim_sim_bench PROPERTIES LABELS benchmark ENVIRONMENT RATSIM_BENCH_FRAMES=1)
+
+# Soak: 20 minutes of simulated lab driving (~12,000 frames) with profile.csv, so resident memory
+# and per-frame time can be read against the map's growth (docs/reliability.md, "Soak"). The
+# figure is the run folder's plots/profile.png.
+add_test(NAME soak.lab_20min
+         COMMAND ratsim run --world lab --duration 1200 --profile --quiet --out ${CMAKE_BINARY_DIR}/soak/lab_20min)
+set_tests_properties(soak.lab_20min PROPERTIES LABELS benchmark TIMEOUT 3600)

@@ -108,6 +108,7 @@ int main(int argc, char** argv) {
       "recall error above which a recall is false, metres (default 5; a ratsim export: its evaluation.json)")
       ->check(CLI::Range(1e-6, 1e6));
   replay->add_flag("--quiet", ro.quiet, "no progress bar");
+  replay->add_flag("--profile", ro.profile, "write profile.csv: wall time and resident memory per frame");
   bool replay_force = false;
   replay->add_flag("--force", replay_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
 
@@ -147,6 +148,7 @@ int main(int argc, char** argv) {
   run->add_option("--max-frames", rno.max_frames, "stop after N simulated frames")->default_val(-1)->check(kFrameCount);
   run->add_flag("--check", run_check, "exit 1 when a bound of the scenario fails");
   run->add_flag("--quiet", rno.quiet, "no progress bar");
+  run->add_flag("--profile", rno.profile, "write profile.csv: wall time and resident memory per frame");
   bool run_force = false;
   run->add_flag("--force", run_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
 

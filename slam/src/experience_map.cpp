@@ -126,6 +126,12 @@ void ExperienceMap::Relax(int loops) {
   }
 }
 
+size_t ExperienceMap::MemoryBytes() const {
+  size_t bytes = experiences_.capacity() * sizeof(Experience) + links_.capacity() * sizeof(Link);
+  for (const Experience& e : experiences_) bytes += e.links.capacity() * sizeof(int);
+  return bytes;
+}
+
 void ExperienceMap::Save(BinaryWriter& w) const {
   w.Tag("EM01");
   w.Write<uint64_t>(experiences_.size());

@@ -200,6 +200,11 @@ cv::Mat ViewTemplates::image(int id) const {
   return view.clone();
 }
 
+size_t ViewTemplates::MemoryBytes() const {
+  return centres_.capacity() + images_.capacity() + thresholds_.capacity() * sizeof(double) +
+         learnt_frame_.capacity() * sizeof(int64_t) + shift_order_.capacity() * sizeof(int);
+}
+
 void ViewTemplates::Save(BinaryWriter& w) const {
   w.Tag("VT01");
   w.WriteVector(centres_);

@@ -101,6 +101,7 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   // A ratsim export's laps (timeline.csv) are the passes, as in the live run.
   const std::vector<int>& passes = seq.passes();
   RunRecorder recorder(folder, evaluation);
+  if (o.profile) recorder.EnableProfile();
   // A frame further than this from every ground-truth sample has no ground truth (GPS-like
   // truth at 1 Hz still interpolates).
   constexpr double kMaxTruthGapS = 1.0;

@@ -142,6 +142,7 @@ json RunLive(const RunOptions& o, const RunFolder& folder) {
   ratslam::Pipeline pipeline(s.slam.params);
   WriteTextFile(folder / "params.json", ratslam::ToJson(s.slam.params).dump(2) + "\n");
   RunRecorder recorder(folder, s.evaluation, {"phase", "lap", "camera_fault", "lights_on", "events"});
+  if (o.profile) recorder.EnableProfile();
 
   const bool wheel = s.slam.odometry == "wheel";
   // Fusion (docs/fusion.md): every sensor's reading goes in, and its outputs to fusion.csv.

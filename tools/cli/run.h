@@ -32,6 +32,7 @@ struct RunOptions {
   std::string command_line;
   // Set from outside (Ctrl-C) to stop after the current frame; what was done is written.
   const std::atomic<bool>* stop = nullptr;
+  bool profile = false;  // profile.csv: wall time and resident memory per frame
 };
 
 // The scenario the options describe (file or built-in, with the command line's overrides).

@@ -1,6 +1,10 @@
 #include "cli/run_recorder.h"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include <fmt/format.h>
 
@@ -74,6 +78,21 @@ RunRecorder::RunRecorder(const RunFolder& folder, const scenarios::EvaluationCon
   trajectory_ << "# timestamp tx ty tz qx qy qz qw (experience-map estimate)\n";
 }
 
+namespace {
+// Resident set size of this process, MB (/proc/self/statm's second field, in pages).
+double ResidentMb() {
+  std::ifstream statm("/proc/self/statm");
+  double pages_total = 0, pages_resident = 0;
+  statm >> pages_total >> pages_resident;
+  return pages_resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1e6;
+}
+}  // namespace
+
+void RunRecorder::EnableProfile() {
+  profile_ = true;
+  last_frame_ = std::chrono::steady_clock::now();
+}
+
 void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
                       const std::optional<PlanarTruth>& gt, const std::vector<std::string>& extra,
                       int pass) {
@@ -116,6 +135,12 @@ void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
   frames_ << "\n";
   trajectory_ << TumLine(r.timestamp_s, r.map_x_m, r.map_y_m, r.map_th_rad);
   ++n_;
+  if (profile_) {
+    const auto now = std::chrono::steady_clock::now();
+    profile_rows_.push_back({std::chrono::duration<double, std::milli>(now - last_frame_).count(), ResidentMb(),
+                             r.templates, r.experiences, r.links});
+    last_frame_ = now;
+  }
 }
 
 // Per-frame classes of the seeds' rules, known only once the whole run is seen.
@@ -182,7 +207,28 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
   }
   const double fps = elapsed_s > 0 ? static_cast<double>(n_) / elapsed_s : 0.0;
   // Timing varies run to run; it is kept apart so every other byte is reproducible.
-  const json timing = {{"elapsed_s", elapsed_s}, {"frames_per_s", fps}};
+  json timing = {{"elapsed_s", elapsed_s}, {"frames_per_s", fps}};
+  if (profile_) {
+    std::string csv = "frame,wall_ms,rss_mb,templates,experiences,links\n";
+    double peak = 0;
+    for (size_t i = 0; i < profile_rows_.size(); ++i) {
+      const ProfileRow& p = profile_rows_[i];
+      csv += fmt::format("{},{:.3f},{:.2f},{},{},{}\n", records_[i].frame, p.wall_ms, p.rss_mb, p.templates,
+                         p.experiences, p.links);
+      peak = std::max(peak, p.rss_mb);
+    }
+    WriteTextFile(folder_ / "profile.csv", csv);
+    const size_t template_bytes = pipeline.templates().MemoryBytes(), map_bytes = map.MemoryBytes();
+    const int templates = pipeline.templates().size();
+    timing["profile"] = {
+        {"peak_rss_mb", peak},
+        {"template_bytes", template_bytes},
+        {"bytes_per_template", templates > 0 ? json(double(template_bytes) / templates) : json(nullptr)},
+        {"experience_map_bytes", map_bytes},
+        {"bytes_per_experience", map.size() > 0 ? json(double(map_bytes) / map.size()) : json(nullptr)},
+        {"recorder_bytes_per_frame",
+         sizeof(scenarios::FrameRecord) + sizeof(std::array<double, 2>) + sizeof(ProfileRow)}};
+  }
   WriteTextFile(folder_ / "summary.json", s.dump(2) + "\n");
   WriteTextFile(folder_ / "timing.json", timing.dump(2) + "\n");
   std::string text = fmt::format(

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -36,6 +37,10 @@ class RunRecorder {
            const std::optional<PlanarTruth>& truth, const std::vector<std::string>& extra = {},
            int pass = -1);
   std::int64_t frames() const { return n_; }
+  // Records, per frame, the wall time since the previous frame and the process's resident memory,
+  // written by Finish() as profile.csv with the map's heap bytes in timing.json (the soak
+  // benchmark; docs/reliability.md). Timing varies run to run, so it is opt-in.
+  void EnableProfile();
   // Frames added from now on count as history only, not scored (scenarios::FrameRecord::scored).
   void set_scored(bool scored) { scored_ = scored; }
   // metrics.json as written by Finish() (null without ground truth).
@@ -63,6 +68,13 @@ class RunRecorder {
   double error_sum_ = 0;
   bool scored_ = true;
   nlohmann::json metrics_;
+  struct ProfileRow {
+    double wall_ms, rss_mb;
+    int templates, experiences, links;
+  };
+  bool profile_ = false;
+  std::vector<ProfileRow> profile_rows_;
+  std::chrono::steady_clock::time_point last_frame_;
 };
 
 }  // namespace ratsim

@@ -48,6 +48,8 @@ class ExperienceMap {
   // Pose the vehicle is at now: current experience plus dead reckoning.
   void CurrentPose(double* x_m, double* y_m, double* th_rad) const;
   const ExperienceMapParams& params() const { return params_; }
+  // Heap bytes the experiences and links hold (vector capacities).
+  size_t MemoryBytes() const;
 
   void Save(BinaryWriter& w) const;
   void Load(BinaryReader& r);

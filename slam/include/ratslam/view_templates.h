@@ -76,6 +76,8 @@ class ViewTemplates {
   cv::Mat image(int id) const;  // the template's full normalised image
   int64_t learnt_frame(int id) const { return learnt_frame_.at(id); }
   const ViewTemplateParams& params() const { return params_; }
+  // Heap bytes the template store holds (vector capacities): what the map costs in memory.
+  size_t MemoryBytes() const;
 
   void Save(BinaryWriter& w) const;
   void Load(BinaryReader& r);
