@@ -214,5 +214,24 @@ TEST(CommandLine, SigtermWritesTheRunAndExits143) {
   EXPECT_FALSE(fs::exists(partial));
 }
 
+// --profile: one profile.csv row per frame with time and memory, the map's bytes in timing.json,
+// and the figure; without it none of these exist (timing is kept out of reproducible files).
+TEST(CommandLine, ProfileWritesTimeAndMemoryPerFrame) {
+  testing::ScratchDir d;
+  testing::WriteSlidingSequence(d / "img", 25, 10);
+  ASSERT_EQ(RunRatsim("replay " + (d / "img").string() + " --profile --quiet --out " + (d / "p").string(), d).code, 0);
+  const std::string csv = testing::ReadFile(d / "p" / "profile.csv");
+  EXPECT_EQ(csv.rfind("frame,wall_ms,rss_mb,templates,experiences,links\n", 0), 0u) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 26);
+  const std::string timing = testing::ReadFile(d / "p" / "timing.json");
+  for (const char* key : {"peak_rss_mb", "bytes_per_template", "bytes_per_experience"}) {
+    EXPECT_NE(timing.find(key), std::string::npos) << key << " in " << timing;
+  }
+  EXPECT_TRUE(fs::exists(d / "p" / "plots" / "profile.png"));
+  ASSERT_EQ(RunRatsim("replay " + (d / "img").string() + " --quiet --out " + (d / "q").string(), d).code, 0);
+  EXPECT_FALSE(fs::exists(d / "q" / "profile.csv"));
+  EXPECT_FALSE(fs::exists(d / "q" / "plots" / "profile.png"));
+}
+
 }  // namespace
 }  // namespace ratsim
