@@ -130,7 +130,10 @@ json RunSweep(const SweepOptions& o, const fs::path& out) {
   }
   // The sweep folder: new, or an earlier sweep's (its trials are replaced; never other data).
   std::error_code ec;
-  CheckOutputFolder(out, FolderKind::kSweep, {{o.scenario, o.recording}, o.force});
+  // A re-sweep of the folder's own recording keeps it (only trials and merged files are replaced).
+  std::error_code same_ec;
+  const bool own_recording = !o.recording.empty() && fs::equivalent(o.recording, out / "recording", same_ec);
+  CheckOutputFolder(out, FolderKind::kSweep, {{o.scenario, own_recording ? fs::path() : o.recording}, o.force});
   fs::remove_all(out / "trials");
   for (const char* f : {"trials.csv", "sweep.json", "plan.json", "jobs.txt", "sweep.slurm"}) fs::remove(out / f, ec);
   fs::create_directories(out / "trials");

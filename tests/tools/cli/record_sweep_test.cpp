@@ -105,6 +105,17 @@ TEST(Sweep, LocalTrialsAndEmittedJobsMergeToTheSameTable) {
   EXPECT_EQ(std::count(jobs.begin(), jobs.end(), '\n'), 2);
   EXPECT_NE(ReadFile(d / "emitted" / "sweep.slurm").find("#SBATCH --array=0-1"), std::string::npos);
   EXPECT_EQ(MergeSweep(d / "emitted", 0.99)["missing"].get<int>(), 2);
+  // A re-sweep of a folder's own recording keeps the recording; another sweep folder may not
+  // hold the recording it reads.
+  o.emit = "gnu-parallel";
+  RunSweep(o, d / "local");
+  EXPECT_TRUE(fs::exists(d / "local" / "recording" / "frames.rlog"));
+  o.recording = d / "emitted" / "inner";
+  fs::create_directories(o.recording);
+  std::ofstream(o.recording / "scenario.yaml") << "x";
+  EXPECT_THROW(RunSweep(o, d / "emitted"), InputError);
+  EXPECT_TRUE(fs::exists(d / "emitted" / "jobs.txt"));
+  o.recording = d / "local" / "recording";
   // A folder that is not a sweep's is never overwritten.
   fs::create_directories(d / "data");
   std::ofstream(d / "data" / "keep.txt") << "x";
