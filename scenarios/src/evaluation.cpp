@@ -451,7 +451,10 @@ nlohmann::json ToJson(const EvaluationConfig& c) {
 EvaluationConfig EvaluationConfigFromJson(const nlohmann::json& j, const std::string& where,
                                           EvaluationConfig c) {
   if (!j.is_object()) throw std::invalid_argument(where + ": not a JSON object");
-  for (const auto& [key, value] : j.items()) {
+  for (const auto& item : j.items()) {
+    // Named copies, not a structured binding: C++17 lambdas cannot capture one.
+    const std::string& key = item.key();
+    const nlohmann::json& value = item.value();
     const auto bad = [&](const std::string& what) {
       return std::invalid_argument(where + ": " + key + ": " + what);
     };

@@ -64,7 +64,8 @@ std::vector<uint8_t> Fusion::Quantise(const SensorReadings& readings) const {
     ++used;
   }
   if (readings.size() != used) {
-    for (const auto& [name, values] : readings) {
+    for (const auto& reading : readings) {
+      const std::string& name = reading.first;  // not a structured binding: C++17 lambdas cannot capture one
       const bool known = std::any_of(params_.sensors.begin(), params_.sensors.end(),
                                      [&](const SensorSpec& s) { return s.name == name; });
       if (!known) {
