@@ -16,9 +16,23 @@ option(RATSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(RATSIM_WERROR "Treat warnings as errors" OFF)
 option(RATSIM_BUILD_TESTS "Build the Google Test suite" ON)
 option(RATSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(RATSIM_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only; ctest -L fuzz)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(RatsimWarnings)
+
+if(RATSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RATSIM_FUZZ=ON needs clang (libFuzzer is part of clang), but the C++ "
+                        "compiler is ${CMAKE_CXX_COMPILER_ID}: configure a fresh build folder with "
+                        "-DCMAKE_CXX_COMPILER=clang++ (see .ci/fuzz.sh)")
+  endif()
+  # Every library a harness links gets coverage feedback and the sanitizers' checks, so a fault
+  # deep in a loader is caught where it happens.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
@@ -41,6 +55,9 @@ if(RATSIM_BUILD_TESTS)
   include(GoogleTest)
   include(RatsimTesting)
   add_subdirectory(tests)
+endif()
+if(RATSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(RATSIM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -1,0 +1,19 @@
+# Stress: interference snow on a fifth of the frames, tearing and frozen frames, and two seconds
+# of black frames every lap (dimmed to nothing).
+description: "Stress: snow, tearing, frozen and black frames in the lab"
+random_seed: 5
+world: {name: lab, seed: 0}
+run: {laps: 1.5}
+slam:
+  odometry: wheel
+  params:
+    templates: {default_threshold: 0.04}  # lab_short: precision 0.97 (0.84 at the aerial 0.06)
+events:
+  - {kind: frame_fault, target: snow, value: 0.2}
+  - {kind: frame_fault, target: tearing, value: 0.05}
+  - {kind: frame_fault, target: frozen, value: 0.05}
+  - {kind: lights_off, start: 20, end: 22}
+  - {kind: lights_off, start: 110, end: 112}
+bounds:
+  frames: {min: 1}
+  precision_recall.precision: {min: 0.8}
