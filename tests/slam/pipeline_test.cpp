@@ -167,6 +167,24 @@ TEST(Pipeline, LoadRejectsDamagedState) {
   EXPECT_THROW(Pipeline::Load(garbage), std::runtime_error);
 }
 
+// Found by fuzzing (tests/fuzz/map_state_fuzz.cpp): a length of 2 GiB in a small file made Load
+// allocate it before finding the file too short. Lengths past the end of the data are rejected.
+TEST(Pipeline, LoadRejectsALengthPastTheEndOfTheData) {
+  std::string saved = SaveBytes(Pipeline(AerialPreset()));
+  // The first parameter's name, "preset", is stored as a 64-bit length and its bytes.
+  const size_t name = saved.find("preset");
+  ASSERT_GE(name, 8u);
+  const uint64_t huge = uint64_t{1} << 31;
+  saved.replace(name - 8, 8, reinterpret_cast<const char*>(&huge), 8);
+  std::istringstream in(saved);
+  try {
+    Pipeline::Load(in);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("runs past the end"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Pipeline, CorruptedFramesAreFlaggedAndLearnNothing) {
   const cv::Mat world = WorldTexture(6, 560, 480);
   const std::vector<cv::Mat> lap = CirclePath(world, 40, 90);

@@ -41,7 +41,7 @@ class BinaryWriter {
 
 class BinaryReader {
  public:
-  explicit BinaryReader(std::istream& in) : in_(in) {}
+  explicit BinaryReader(std::istream& in) : in_(in), end_(StreamEnd(in)) {}
 
   template <class T>
   T Read() {
@@ -68,10 +68,17 @@ class BinaryReader {
     if (!in_) throw std::runtime_error("map state truncated");
     return v;
   }
-  // Reads a length and rejects absurd ones, so a corrupt file cannot ask for terabytes.
+  // Reads a length and rejects one that runs past the end of the stream (absurd ones where the
+  // stream cannot tell its size), so a corrupt file cannot ask for more memory than it holds.
   uint64_t Count(size_t element_bytes) {
     const uint64_t n = Read<uint64_t>();
-    if (n > (uint64_t{1} << 34) / element_bytes) throw std::runtime_error("map state corrupt: bad length");
+    uint64_t left = uint64_t{1} << 34;
+    const std::streamoff here = in_.tellg();
+    if (end_ >= 0 && here >= 0) left = here <= end_ ? static_cast<uint64_t>(end_ - here) : 0;
+    if (n > left / element_bytes) {
+      throw std::runtime_error("map state corrupt: a length of " + std::to_string(n) +
+                               " runs past the end of the data");
+    }
     return n;
   }
   void ExpectTag(const char* tag) {
@@ -83,7 +90,20 @@ class BinaryReader {
   }
 
  private:
+  // Offset of the end of `in` (-1 if it cannot seek); `in` is left where it was.
+  static std::streamoff StreamEnd(std::istream& in) {
+    const std::streampos here = in.tellg();
+    if (here < 0 || !in.seekg(0, std::ios::end)) {
+      in.clear();
+      return -1;
+    }
+    const std::streamoff end = in.tellg();
+    in.seekg(here);
+    return end;
+  }
+
   std::istream& in_;
+  std::streamoff end_;
 };
 
 }  // namespace ratslam
