@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -601,6 +602,13 @@ void FrameLogWriter::Close() {
 FrameLogReader::FrameLogReader(std::filesystem::path path) : path_(std::move(path)) {
   file_ = std::fopen(path_.c_str(), "rb");
   if (!file_) Fail(std::string("cannot open (") + std::strerror(errno) + ")");
+  std::error_code ec;
+  size_ = std::filesystem::file_size(path_, ec);
+  if (ec) {
+    std::fclose(file_);
+    file_ = nullptr;
+    Fail("cannot open (" + ec.message() + ")");
+  }
   std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
   char magic[8];
   std::uint8_t version[4];
@@ -661,6 +669,11 @@ bool FrameLogReader::ReadRecord(char* type, const std::string& what) {
   const std::string name = *type == kEnd ? "end record" : what;
   const std::uint32_t length = GetLe32(head + 1);
   if (length > kMaxRecordBytes) Fail(name + ": record of " + std::to_string(length) + " bytes");
+  // A length beyond the end of the file is a cut file: said before allocating it.
+  const long at = std::ftell(file_);
+  if (at < 0 || std::uint64_t{length} + 4 > size_ - std::min<std::uint64_t>(size_, at)) {
+    Fail(header ? "truncated in the header" : Truncated());
+  }
   payload_.resize(length);
   std::uint8_t crc[4];
   if (std::fread(payload_.data(), 1, length, file_) != length || std::fread(crc, 1, 4, file_) != 4) {

@@ -3,6 +3,7 @@
 #include "ratsim/sim/frame_log.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -501,6 +502,26 @@ TEST(FrameLog, MalformedRecordsWithGoodCrcsAreErrors) {
   EXPECT_NE(ReadAllError(dir / "count.rsf").find("count.rsf: the end record counts 7 frames, the file holds 5"),
             std::string::npos)
       << ReadAllError(dir / "count.rsf");
+}
+
+// Found by fuzzing (tests/fuzz/frame_log_fuzz.cpp): a record length near the 1 GiB limit in a
+// small file was allocated (and zeroed) before the read found the file too short. It is now a
+// truncated file, said before anything is allocated.
+TEST(FrameLog, ARecordLongerThanTheFileIsTruncationNotAnAllocation) {
+  Scratch dir;
+  WriteHandLog(dir / "good.rsf");
+  std::string b = Slurp(dir / "good.rsf");
+  const std::uint32_t length = (1u << 30) - 1;
+  for (int i = 0; i < 4; ++i) b[13 + i] = char(length >> (8 * i));  // the header's length
+  const std::uint32_t head_crc = std::uint32_t(crc32(0L, reinterpret_cast<const Bytef*>(b.data() + 12), 5));
+  for (int i = 0; i < 4; ++i) b[17 + i] = char(head_crc >> (8 * i));
+  Spill(dir / "long.rsf", b);
+  rusage before{}, after{};
+  getrusage(RUSAGE_SELF, &before);
+  EXPECT_NE(ReadAllError(dir / "long.rsf").find("long.rsf: truncated in the header"), std::string::npos)
+      << ReadAllError(dir / "long.rsf");
+  getrusage(RUSAGE_SELF, &after);
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 256 * 1024) << "kB more at peak";
 }
 
 TEST(FrameLog, ForeignFilesAndNewerVersionsAreRefused) {

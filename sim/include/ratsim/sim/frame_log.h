@@ -115,6 +115,7 @@ class FrameLogReader : public FrameSource {
 
   std::filesystem::path path_;
   std::FILE* file_ = nullptr;
+  std::uint64_t size_ = 0;  // of the file, bytes: bounds every record length before allocating
   std::uint32_t version_ = 0;
   StreamInfo info_;
   std::string metadata_;
