@@ -4,7 +4,7 @@
 # on any finding: crash, sanitizer report, uncaught non-std exception, slow input, or an
 # allocation above RATSIM_FUZZ_MALLOC_MB.
 set(RATSIM_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz test fuzzes")
-set(RATSIM_FUZZ_MALLOC_MB 1024 CACHE STRING "Largest single allocation a fuzzed input may make, MB")
+set(RATSIM_FUZZ_MALLOC_MB 512 CACHE STRING "Largest single allocation a fuzzed input may make, MB")
 
 # Seeds the project's writers make (map states, frame logs, parameter files, encoded images),
 # written at build time so they never go stale.
