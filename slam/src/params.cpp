@@ -160,10 +160,13 @@ void Validate(const PipelineParams& params) {
     if (!ok) c.Fail(field, problem);
   };
   const auto& o = p.odometry;
-  require(o.image_width_px >= 16 && o.image_height_px >= 16, "odometry.image_width_px/height_px",
-          "must be >= 16");
+  // Upper bounds keep what the pipeline allocates for them (images, the offsets searched) small.
+  require(o.image_width_px >= 16 && o.image_height_px >= 16 && o.image_width_px <= 4096 &&
+              o.image_height_px <= 4096,
+          "odometry.image_width_px/height_px", "must be in [16, 4096]");
   require(o.patch_size_px >= 4, "odometry.patch_size_px", "must be >= 4");
-  require(o.offset_range_px >= 0, "odometry.offset_range_px", "must be >= 0");
+  require(o.offset_range_px >= 0 && o.offset_range_px <= 256, "odometry.offset_range_px",
+          "must be in [0, 256]");
   require(o.patch_size_px + 2 * o.offset_range_px <= std::min(o.image_width_px, o.image_height_px),
           "odometry.patch_size_px", "plus 2 * offset_range_px must fit in the odometry image");
   for (double f : {o.patch_a_center_x, o.patch_a_center_y, o.patch_b_center_x, o.patch_b_center_y}) {
@@ -191,6 +194,10 @@ void Validate(const PipelineParams& params) {
           "must be in [0, 1]");
   const auto& pc = p.pose_cells;
   require(pc.dim_xy >= 3 && pc.dim_th >= 3, "pose_cells.dim_xy/dim_th", "must be >= 3");
+  // Four grids of doubles this size are allocated up front.
+  require(double(pc.dim_xy) * pc.dim_xy * pc.dim_th <= (1 << 22), "pose_cells.dim_xy/dim_th",
+          "must give at most 4194304 cells (dim_xy^2 * dim_th), got " + Str(pc.dim_xy) + "^2 * " +
+              Str(pc.dim_th));
   require(pc.excite_dim % 2 == 1 && pc.excite_dim <= pc.dim_xy && pc.excite_dim <= pc.dim_th,
           "pose_cells.excite_dim", "must be odd and no larger than the network");
   require(pc.inhibit_dim % 2 == 1 && pc.inhibit_dim <= pc.dim_xy && pc.inhibit_dim <= pc.dim_th,

@@ -128,6 +128,27 @@ TEST(Params, ValidateNamesTheOffendingField) {
   }
 }
 
+// Reproduced with tests/fuzz/params_json_fuzz.cpp: sizes without an upper bound passed
+// validation and made Pipeline allocate gigabytes ({"pose_cells": {"dim_xy": 5000}}: 7.2 GB of
+// cells; a 100000-pixel odometry image with a 40000-pixel search range: 6.4e9 offsets).
+TEST(Params, ValidateBoundsWhatThePipelineAllocates) {
+  PipelineParams p = AerialPreset();
+  p.pose_cells.dim_xy = 5000;
+  std::string error = ValidationError(p);
+  EXPECT_NE(error.find("pose_cells.dim_xy/dim_th"), std::string::npos) << error;
+  EXPECT_NE(error.find("5000^2 * 36"), std::string::npos) << error;
+  p.pose_cells.dim_xy = 341;  // 341^2 * 36 = 4186116 cells: the largest that fits
+  EXPECT_EQ(ValidationError(p), "");
+  p = AerialPreset();
+  p.odometry.image_width_px = p.odometry.image_height_px = 100000;
+  EXPECT_NE(ValidationError(p).find("odometry.image_width_px/height_px"), std::string::npos);
+  p.odometry.image_width_px = p.odometry.image_height_px = 4096;
+  p.odometry.offset_range_px = 257;
+  EXPECT_NE(ValidationError(p).find("odometry.offset_range_px"), std::string::npos);
+  p.odometry.offset_range_px = 256;
+  EXPECT_EQ(ValidationError(p), "");
+}
+
 TEST(Params, ValidateRejectsOdometryPatchThatDoesNotFit) {
   PipelineParams p = RoadPreset();
   p.odometry.image_height_px = 48;  // 32 + 2 * 10 = 52 > 48
