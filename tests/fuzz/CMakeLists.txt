@@ -39,10 +39,13 @@ function(ratsim_fuzzer name)
                    -DSECONDS=${RATSIM_FUZZ_SECONDS} -DMALLOC_MB=${RATSIM_FUZZ_MALLOC_MB}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.cmake)
   # Mesa's driver keeps allocations for the process lifetime (tests/lsan.supp).
-  set_tests_properties(fuzz_${name} PROPERTIES
-                       LABELS fuzz
-                       TIMEOUT 0
-                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
+  set(env "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
+  # The harnesses write every input to files: on a RAM disk that runs about ten times faster
+  # than on a disk.
+  if(IS_DIRECTORY /dev/shm)
+    list(APPEND env TMPDIR=/dev/shm)
+  endif()
+  set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz TIMEOUT 0 ENVIRONMENT "${env}")
 endfunction()
 
 # The frame log harness repairs CRCs with zlib.
