@@ -346,6 +346,18 @@ void Inflate(const std::uint8_t* p, size_t n, std::uint8_t* out, size_t expected
   }
 }
 
+// Whether `p` starts as a PNG of rows x cols: the signature, then the IHDR chunk with width and
+// height big-endian.
+bool PngSizeIs(const std::uint8_t* p, size_t n, std::int32_t rows, std::int32_t cols) {
+  static const std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  auto be32 = [&](size_t at) {
+    return std::uint32_t{p[at]} << 24 | std::uint32_t{p[at + 1]} << 16 |
+           std::uint32_t{p[at + 2]} << 8 | std::uint32_t{p[at + 3]};
+  };
+  return n >= 24 && std::memcmp(p, kSignature, 8) == 0 && std::memcmp(p + 12, "IHDR", 4) == 0 &&
+         be32(16) == static_cast<std::uint32_t>(cols) && be32(20) == static_cast<std::uint32_t>(rows);
+}
+
 cv::Mat GetImage(In& in) {
   const std::int32_t rows = in.I32(), cols = in.I32(), type = in.I32();
   const auto codec = static_cast<ImageCodec>(in.U8());
@@ -360,9 +372,10 @@ cv::Mat GetImage(In& in) {
     return rows == 0 && cols == 0 && type == 0 ? cv::Mat() : cv::Mat(rows, cols, type);
   }
   const double size = static_cast<double>(rows) * cols * CV_ELEM_SIZE(type);
-  // Checked before allocating: raw data has the image's size, zlib expands at most ~1032 : 1.
+  // Checked before allocating: raw data has the image's size, zlib (PNG's too) expands at most
+  // ~1032 : 1.
   if (size > kMaxRecordBytes || (codec == ImageCodec::kRaw && size != n) ||
-      ((codec == ImageCodec::kZlib || codec == ImageCodec::kPlanesZlib) && size > 1032.0 * n + 64)) {
+      (codec != ImageCodec::kRaw && size > 1032.0 * n + 64)) {
     throw Malformed("an image of " + std::to_string(rows) + " x " + std::to_string(cols) +
                     ", type " + std::to_string(type) + " in " + std::to_string(n) + " bytes");
   }
@@ -382,6 +395,10 @@ cv::Mat GetImage(In& in) {
       break;
     }
     case ImageCodec::kPng: {
+      // The decoder allocates what the PNG's own header says: that must be the record's size.
+      if (!PngSizeIs(data, n, rows, cols)) {
+        throw Malformed("a PNG image that does not decode to its size and type");
+      }
       const cv::Mat buffer(1, static_cast<int>(n), CV_8U, const_cast<std::uint8_t*>(data));
       m = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
       if (m.rows != rows || m.cols != cols || m.type() != type) {

@@ -524,6 +524,33 @@ TEST(FrameLog, ARecordLongerThanTheFileIsTruncationNotAnAllocation) {
   EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 256 * 1024) << "kB more at peak";
 }
 
+// Found by fuzzing (tests/fuzz/frame_log_fuzz.cpp): a PNG-coded image whose record claimed
+// 16000 x 16000 pixels was allocated (768 MB) before the few bytes of PNG were decoded. A PNG's
+// pixels, like zlib's, are now bounded by its bytes before anything is allocated.
+TEST(FrameLog, APngImageLargerThanItsBytesCanHoldIsMalformed) {
+  Scratch dir;
+  WriteHandLog(dir / "good.rsf");  // colour images as PNG
+  const std::string good = Slurp(dir / "good.rsf");
+  const size_t frame0 = 12 + 9 + (std::uint8_t(good[13]) | std::uint8_t(good[14]) << 8) + 4;
+  std::string payload = good.substr(frame0 + 9, good.size());
+  payload = payload.substr(0, std::uint8_t(good[frame0 + 1]) | std::uint8_t(good[frame0 + 2]) << 8 |
+                                  std::uint8_t(good[frame0 + 3]) << 16);
+  // Frame 0's first image: after index, time, lap, distance, the vehicle's 16 doubles, the
+  // camera count and the camera's name ("kinect") and fault come its rows and columns.
+  const size_t rows_at = 4 * 8 + 16 * 8 + 4 + 4 + 6 + 1;
+  ASSERT_EQ(payload.substr(rows_at - 7, 6), "kinect");
+  const std::int32_t side = 16000;
+  payload.replace(rows_at, 4, reinterpret_cast<const char*>(&side), 4);
+  payload.replace(rows_at + 4, 4, reinterpret_cast<const char*>(&side), 4);
+  Spill(dir / "big.rsf", ReplacePayload(good, 1, payload));
+  rusage before{}, after{};
+  getrusage(RUSAGE_SELF, &before);
+  const std::string e = ReadAllError(dir / "big.rsf");
+  getrusage(RUSAGE_SELF, &after);
+  EXPECT_NE(e.find("big.rsf: frame 0: malformed record (an image of 16000 x 16000"), std::string::npos) << e;
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 256 * 1024) << "kB more at peak";
+}
+
 TEST(FrameLog, ForeignFilesAndNewerVersionsAreRefused) {
   Scratch dir;
   Spill(dir / "image.png", "\x89PNG\r\n\x1a\n and then some");
