@@ -1,6 +1,7 @@
 #include "cli/sequence.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -37,6 +38,91 @@ std::vector<std::string> Split(const std::string& line, char sep) {
   if (!line.empty() && line.back() == sep) out.push_back("");
   return out;
 }
+
+std::uint32_t Be(const std::string& b, size_t at, int bytes) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < bytes; ++i) v = v << 8 | static_cast<unsigned char>(b[at + i]);
+  return v;
+}
+std::uint32_t Le(const std::string& b, size_t at, int bytes) {
+  std::uint32_t v = 0;
+  for (int i = bytes - 1; i >= 0; --i) v = v << 8 | static_cast<unsigned char>(b[at + i]);
+  return v;
+}
+
+// Width and height an image declares in its header (PNG, JPEG, BMP, PGM/PPM/PBM, TIFF): the
+// decoder allocates that much before it reads a pixel, so it is checked first. False for any
+// other content or a header cut short.
+bool DeclaredImageSize(const std::string& b, std::uint64_t* width, std::uint64_t* height) {
+  const size_t n = b.size();
+  if (n >= 24 && b.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0 && b.compare(12, 4, "IHDR") == 0) {
+    *width = Be(b, 16, 4), *height = Be(b, 20, 4);
+    return true;
+  }
+  if (n >= 26 && b.compare(0, 2, "BM") == 0) {
+    if (Le(b, 14, 4) == 12) {  // OS/2 header: 16-bit sizes
+      *width = Le(b, 18, 2), *height = Le(b, 20, 2);
+    } else {  // a negative height is a top-down image
+      *width = Le(b, 18, 4);
+      *height = static_cast<std::uint64_t>(std::abs(std::int64_t{static_cast<std::int32_t>(Le(b, 22, 4))}));
+    }
+    return true;
+  }
+  if (n >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6') {
+    // "P5 <width> <height> ...", with '#' comments to the end of their line.
+    std::uint64_t v[2] = {0, 0};
+    size_t at = 2;
+    for (std::uint64_t& x : v) {
+      while (at < n && (std::isspace(static_cast<unsigned char>(b[at])) || b[at] == '#')) {
+        if (b[at] == '#') at = b.find('\n', at);
+        if (at == std::string::npos) return false;
+        ++at;
+      }
+      if (at >= n || !std::isdigit(static_cast<unsigned char>(b[at]))) return false;
+      for (; at < n && std::isdigit(static_cast<unsigned char>(b[at])) && x < (1ull << 40); ++at) x = x * 10 + (b[at] - '0');
+    }
+    *width = v[0], *height = v[1];
+    return true;
+  }
+  if (n >= 4 && static_cast<unsigned char>(b[0]) == 0xff && static_cast<unsigned char>(b[1]) == 0xd8) {
+    // Segments up to a start of frame (SOFn: C0-CF but C4 DHT, C8 JPG, CC DAC).
+    for (size_t at = 2; at + 4 <= n && static_cast<unsigned char>(b[at]) == 0xff;) {
+      const unsigned marker = static_cast<unsigned char>(b[at + 1]);
+      if (marker == 0xff) {
+        ++at;  // fill byte
+        continue;
+      }
+      if (marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc) {
+        if (at + 9 > n) return false;
+        *height = Be(b, at + 5, 2), *width = Be(b, at + 7, 2);
+        return true;
+      }
+      at += 2 + Be(b, at + 2, 2);
+    }
+    return false;
+  }
+  if (n >= 8 && (b.compare(0, 4, std::string("II*\0", 4)) == 0 || b.compare(0, 4, std::string("MM\0*", 4)) == 0)) {
+    // The first directory's ImageWidth (256) and ImageLength (257), SHORT or LONG.
+    const bool le = b[0] == 'I';
+    auto get = [&](size_t at, int bytes) { return le ? Le(b, at, bytes) : Be(b, at, bytes); };
+    const size_t ifd = get(4, 4);
+    if (ifd + 2 > n) return false;
+    const size_t entries = get(ifd, 2);
+    bool have_w = false, have_h = false;
+    for (size_t i = 0; i < entries && ifd + 2 + 12 * (i + 1) <= n; ++i) {
+      const size_t e = ifd + 2 + 12 * i;
+      const unsigned tag = get(e, 2), type = get(e + 2, 2);
+      const std::uint64_t value = type == 3 ? get(e + 8, 2) : get(e + 8, 4);
+      if (tag == 256) *width = value, have_w = true;
+      if (tag == 257) *height = value, have_h = true;
+    }
+    return have_w && have_h;
+  }
+  return false;
+}
+
+// Frames beyond this many pixels are refused before decoding (8192 x 8192).
+constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;
 
 }  // namespace
 
@@ -142,7 +228,20 @@ bool ImageSequence::Next(cv::Mat* image, double* timestamp_s, std::string* name)
   } else {
     if (next_ >= size_) return false;
     const fs::path& file = files_[next_];
-    *image = cv::imread(file.string(), cv::IMREAD_COLOR);
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    const std::string bytes = buffer.str();
+    std::uint64_t width = 0, height = 0;
+    if (!in || !DeclaredImageSize(bytes, &width, &height)) {
+      throw InputError(file.string() + ": cannot be read as an image (PNG, JPEG, BMP, PGM/PPM or TIFF)");
+    }
+    if (width > kMaxImagePixels || height > kMaxImagePixels || width * height > kMaxImagePixels) {
+      throw InputError(fmt::format("{}: image is {}x{}, above the {} pixels a frame may have", file.string(),
+                                   width, height, kMaxImagePixels));
+    }
+    *image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
+                          cv::IMREAD_COLOR);
     if (image->empty()) throw InputError(file.string() + ": cannot be read as an image");
     *timestamp_s = timestamps_[next_];
     *name = file.filename().string();

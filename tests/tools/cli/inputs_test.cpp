@@ -165,5 +165,35 @@ TEST(ImageSequence, RejectsBadInput) {
   ExpectInputError([&] { ImageSequence::Open(d / "video.avi", 10); }, {"video.avi", "video"});
 }
 
+// Reproduced with tests/fuzz/image_sequence_fuzz.cpp: a 30-byte PGM declaring 30000 x 30000
+// pixels made OpenCV allocate 2.7 GB before it found no pixels. The size an image declares is
+// checked before decoding, for every format the folder reader takes.
+TEST(ImageSequence, RefusesImagesThatDeclareTooManyPixels) {
+  ScratchDir d;
+  fs::create_directories(d / "big");
+  WriteFile(d / "big" / "a.pgm", "P5\n30000 30000\n255\nxxxx");
+  auto seq = ImageSequence::Open(d / "big", 10);
+  cv::Mat im;
+  double t;
+  std::string name;
+  ExpectInputError([&] { seq.Next(&im, &t, &name); }, {"a.pgm", "30000x30000", "pixels a frame may have"});
+  // Each format's header is read: an 8192 x 8192 frame is the largest taken.
+  const cv::Mat small(6, 8, CV_8UC3, cv::Scalar(1, 2, 3));
+  for (const char* ext : {".png", ".jpg", ".bmp", ".pgm", ".ppm", ".tiff"}) {
+    fs::remove_all(d / "ok");
+    fs::create_directories(d / "ok");
+    const cv::Mat image = std::string(ext) == ".pgm" ? cv::Mat(6, 8, CV_8U, cv::Scalar(7)) : small;
+    ASSERT_TRUE(cv::imwrite((d / "ok" / (std::string("a") + ext)).string(), image)) << ext;
+    auto ok = ImageSequence::Open(d / "ok", 10);
+    ASSERT_TRUE(ok.Next(&im, &t, &name)) << ext;
+    EXPECT_EQ(im.size(), cv::Size(8, 6)) << ext;
+  }
+  fs::remove_all(d / "ok");
+  fs::create_directories(d / "ok");
+  WriteFile(d / "ok" / "a.png", "GIF89a not a format the folder reader takes");
+  auto other = ImageSequence::Open(d / "ok", 10);
+  ExpectInputError([&] { other.Next(&im, &t, &name); }, {"a.png", "cannot be read as an image"});
+}
+
 }  // namespace
 }  // namespace ratsim
