@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Fuzz stage: installs clang and its libFuzzer (Debian 12 packages), builds the harnesses of
+# tests/fuzz with ASan+UBSan in build-fuzz, and fuzzes each for RATSIM_FUZZ_SECONDS (default 20)
+# from its seed corpus. Any crash, sanitizer report, hang or oversized allocation fails the run;
+# the input is kept in build-fuzz/tests/fuzz/run/<harness>/artifacts/.
+#   .ci/fuzz.sh                          the CI run
+#   RATSIM_FUZZ_SECONDS=300 .ci/fuzz.sh  a longer search
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+./setup.sh --no-build  # the project's own libraries and headers
+packages=(clang-14 libclang-rt-14-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "fuzz: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# Only the libraries the harnesses link: no unit tests, no benchmarks, no tools' mains.
+cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_COMPILER=clang++-14 -DRATSIM_FUZZ=ON -DRATSIM_FUZZ_SECONDS="${RATSIM_FUZZ_SECONDS:-20}" \
+  -DRATSIM_BUILD_TESTS=OFF -DRATSIM_BUILD_BENCHMARKS=OFF
+cmake --build build-fuzz --target fuzz -j "$(nproc)"
+ctest --test-dir build-fuzz -L fuzz --output-on-failure -j "$(nproc)"
