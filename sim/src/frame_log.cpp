@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -345,6 +346,18 @@ void Inflate(const std::uint8_t* p, size_t n, std::uint8_t* out, size_t expected
   }
 }
 
+// Whether `p` starts as a PNG of rows x cols: the signature, then the IHDR chunk with width and
+// height big-endian.
+bool PngSizeIs(const std::uint8_t* p, size_t n, std::int32_t rows, std::int32_t cols) {
+  static const std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  auto be32 = [&](size_t at) {
+    return std::uint32_t{p[at]} << 24 | std::uint32_t{p[at + 1]} << 16 |
+           std::uint32_t{p[at + 2]} << 8 | std::uint32_t{p[at + 3]};
+  };
+  return n >= 24 && std::memcmp(p, kSignature, 8) == 0 && std::memcmp(p + 12, "IHDR", 4) == 0 &&
+         be32(16) == static_cast<std::uint32_t>(cols) && be32(20) == static_cast<std::uint32_t>(rows);
+}
+
 cv::Mat GetImage(In& in) {
   const std::int32_t rows = in.I32(), cols = in.I32(), type = in.I32();
   const auto codec = static_cast<ImageCodec>(in.U8());
@@ -359,9 +372,10 @@ cv::Mat GetImage(In& in) {
     return rows == 0 && cols == 0 && type == 0 ? cv::Mat() : cv::Mat(rows, cols, type);
   }
   const double size = static_cast<double>(rows) * cols * CV_ELEM_SIZE(type);
-  // Checked before allocating: raw data has the image's size, zlib expands at most ~1032 : 1.
+  // Checked before allocating: raw data has the image's size, zlib (PNG's too) expands at most
+  // ~1032 : 1.
   if (size > kMaxRecordBytes || (codec == ImageCodec::kRaw && size != n) ||
-      ((codec == ImageCodec::kZlib || codec == ImageCodec::kPlanesZlib) && size > 1032.0 * n + 64)) {
+      (codec != ImageCodec::kRaw && size > 1032.0 * n + 64)) {
     throw Malformed("an image of " + std::to_string(rows) + " x " + std::to_string(cols) +
                     ", type " + std::to_string(type) + " in " + std::to_string(n) + " bytes");
   }
@@ -381,6 +395,10 @@ cv::Mat GetImage(In& in) {
       break;
     }
     case ImageCodec::kPng: {
+      // The decoder allocates what the PNG's own header says: that must be the record's size.
+      if (!PngSizeIs(data, n, rows, cols)) {
+        throw Malformed("a PNG image that does not decode to its size and type");
+      }
       const cv::Mat buffer(1, static_cast<int>(n), CV_8U, const_cast<std::uint8_t*>(data));
       m = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
       if (m.rows != rows || m.cols != cols || m.type() != type) {
@@ -601,6 +619,13 @@ void FrameLogWriter::Close() {
 FrameLogReader::FrameLogReader(std::filesystem::path path) : path_(std::move(path)) {
   file_ = std::fopen(path_.c_str(), "rb");
   if (!file_) Fail(std::string("cannot open (") + std::strerror(errno) + ")");
+  std::error_code ec;
+  size_ = std::filesystem::file_size(path_, ec);
+  if (ec) {
+    std::fclose(file_);
+    file_ = nullptr;
+    Fail("cannot open (" + ec.message() + ")");
+  }
   std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
   char magic[8];
   std::uint8_t version[4];
@@ -661,6 +686,11 @@ bool FrameLogReader::ReadRecord(char* type, const std::string& what) {
   const std::string name = *type == kEnd ? "end record" : what;
   const std::uint32_t length = GetLe32(head + 1);
   if (length > kMaxRecordBytes) Fail(name + ": record of " + std::to_string(length) + " bytes");
+  // A length beyond the end of the file is a cut file: said before allocating it.
+  const long at = std::ftell(file_);
+  if (at < 0 || std::uint64_t{length} + 4 > size_ - std::min<std::uint64_t>(size_, at)) {
+    Fail(header ? "truncated in the header" : Truncated());
+  }
   payload_.resize(length);
   std::uint8_t crc[4];
   if (std::fread(payload_.data(), 1, length, file_) != length || std::fread(crc, 1, 4, file_) != 4) {

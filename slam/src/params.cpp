@@ -164,7 +164,8 @@ void Validate(const PipelineParams& params) {
   require(o.image_width_px >= 16 && o.image_height_px >= 16 && o.image_width_px <= 4096 && o.image_height_px <= 4096,
           "odometry.image_width_px/height_px", "must be in [16, 4096]");
   require(o.patch_size_px >= 4 && o.patch_size_px <= 4096, "odometry.patch_size_px", "must be in [4, 4096]");
-  require(o.offset_range_px >= 0 && o.offset_range_px <= 4096, "odometry.offset_range_px", "must be in [0, 4096]");
+  // The search costs (2 * offset + 1) patch comparisons a frame: 256 keeps a frame's work bounded.
+  require(o.offset_range_px >= 0 && o.offset_range_px <= 256, "odometry.offset_range_px", "must be in [0, 256]");
   // Sums in 64 bits: every check runs, the out-of-range values too, and must not overflow.
   require(int64_t{o.patch_size_px} + 2 * int64_t{o.offset_range_px} <= std::min(o.image_width_px, o.image_height_px),
           "odometry.patch_size_px", "plus 2 * offset_range_px must fit in the odometry image");

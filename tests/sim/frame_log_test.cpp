@@ -3,6 +3,7 @@
 #include "ratsim/sim/frame_log.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -501,6 +502,53 @@ TEST(FrameLog, MalformedRecordsWithGoodCrcsAreErrors) {
   EXPECT_NE(ReadAllError(dir / "count.rsf").find("count.rsf: the end record counts 7 frames, the file holds 5"),
             std::string::npos)
       << ReadAllError(dir / "count.rsf");
+}
+
+// Found by fuzzing (tests/fuzz/frame_log_fuzz.cpp): a record length near the 1 GiB limit in a
+// small file was allocated (and zeroed) before the read found the file too short. It is now a
+// truncated file, said before anything is allocated.
+TEST(FrameLog, ARecordLongerThanTheFileIsTruncationNotAnAllocation) {
+  Scratch dir;
+  WriteHandLog(dir / "good.rsf");
+  std::string b = Slurp(dir / "good.rsf");
+  const std::uint32_t length = (1u << 30) - 1;
+  for (int i = 0; i < 4; ++i) b[13 + i] = char(length >> (8 * i));  // the header's length
+  const std::uint32_t head_crc = std::uint32_t(crc32(0L, reinterpret_cast<const Bytef*>(b.data() + 12), 5));
+  for (int i = 0; i < 4; ++i) b[17 + i] = char(head_crc >> (8 * i));
+  Spill(dir / "long.rsf", b);
+  rusage before{}, after{};
+  getrusage(RUSAGE_SELF, &before);
+  EXPECT_NE(ReadAllError(dir / "long.rsf").find("long.rsf: truncated in the header"), std::string::npos)
+      << ReadAllError(dir / "long.rsf");
+  getrusage(RUSAGE_SELF, &after);
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 256 * 1024) << "kB more at peak";
+}
+
+// Found by fuzzing (tests/fuzz/frame_log_fuzz.cpp): a PNG-coded image whose record claimed
+// 16000 x 16000 pixels was allocated (768 MB) before the few bytes of PNG were decoded. A PNG's
+// pixels, like zlib's, are now bounded by its bytes before anything is allocated.
+TEST(FrameLog, APngImageLargerThanItsBytesCanHoldIsMalformed) {
+  Scratch dir;
+  WriteHandLog(dir / "good.rsf");  // colour images as PNG
+  const std::string good = Slurp(dir / "good.rsf");
+  const size_t frame0 = 12 + 9 + (std::uint8_t(good[13]) | std::uint8_t(good[14]) << 8) + 4;
+  std::string payload = good.substr(frame0 + 9, good.size());
+  payload = payload.substr(0, std::uint8_t(good[frame0 + 1]) | std::uint8_t(good[frame0 + 2]) << 8 |
+                                  std::uint8_t(good[frame0 + 3]) << 16);
+  // Frame 0's first image: after index, time, lap, distance, the vehicle's 16 doubles, the
+  // camera count and the camera's name ("kinect") and fault come its rows and columns.
+  const size_t rows_at = 4 * 8 + 16 * 8 + 4 + 4 + 6 + 1;
+  ASSERT_EQ(payload.substr(rows_at - 7, 6), "kinect");
+  const std::int32_t side = 16000;
+  payload.replace(rows_at, 4, reinterpret_cast<const char*>(&side), 4);
+  payload.replace(rows_at + 4, 4, reinterpret_cast<const char*>(&side), 4);
+  Spill(dir / "big.rsf", ReplacePayload(good, 1, payload));
+  rusage before{}, after{};
+  getrusage(RUSAGE_SELF, &before);
+  const std::string e = ReadAllError(dir / "big.rsf");
+  getrusage(RUSAGE_SELF, &after);
+  EXPECT_NE(e.find("big.rsf: frame 0: malformed record (an image of 16000 x 16000"), std::string::npos) << e;
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 256 * 1024) << "kB more at peak";
 }
 
 TEST(FrameLog, ForeignFilesAndNewerVersionsAreRefused) {

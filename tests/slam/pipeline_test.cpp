@@ -1,4 +1,5 @@
 #include "ratslam/pipeline.h"
+#include "ratslam/serialization.h"
 
 #include <gtest/gtest.h>
 
@@ -204,6 +205,32 @@ TEST(Pipeline, LoadNamesAnOlderFormat) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("format 2"), std::string::npos) << e.what();
   }
+}
+
+// Found by fuzzing (tests/fuzz/map_state_fuzz.cpp): a length of 2 GiB in a small file made Load
+// allocate it before finding the file too short. Lengths past the end of the data are rejected,
+// inside a section whose CRC holds (a crafted file) as well as in a damaged one.
+TEST(Pipeline, LoadRejectsALengthPastTheEndOfTheData) {
+  std::ostringstream payload;
+  BinaryWriter w(payload);
+  w.Write<uint64_t>(uint64_t{1} << 31);
+  w.Write<double>(1.0);
+  std::istringstream in(payload.str());
+  BinaryReader r(in);
+  try {
+    r.ReadVector<double>();
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("runs past the end"), std::string::npos) << e.what();
+  }
+  // A section header that claims 2^40 bytes in a file of a few: truncation, not an allocation.
+  std::ostringstream file;
+  WriteSection(file, "PARA", "x");
+  std::string bytes = file.str();
+  const uint64_t huge = uint64_t{1} << 40;
+  bytes.replace(4, 8, reinterpret_cast<const char*>(&huge), 8);
+  std::istringstream section(bytes);
+  EXPECT_THROW(ReadSection(section, "PARA", "map state"), std::runtime_error);
 }
 
 TEST(Pipeline, CorruptedFramesAreFlaggedAndLearnNothing) {
