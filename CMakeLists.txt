@@ -13,9 +13,15 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 option(RATSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RATSIM_TSAN "Build with ThreadSanitizer (tests labelled tsan)" OFF)
 option(RATSIM_WERROR "Treat warnings as errors" OFF)
 option(RATSIM_BUILD_TESTS "Build the Google Test suite" ON)
 option(RATSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# The runtimes of ASan and TSan cannot share one process.
+if(RATSIM_SANITIZE AND RATSIM_TSAN)
+  message(FATAL_ERROR "RATSIM_SANITIZE and RATSIM_TSAN cannot both be ON; use two build folders")
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(RatsimWarnings)

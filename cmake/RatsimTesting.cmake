@@ -17,3 +17,20 @@ function(ratsim_unit_test name)
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS unit ${env} DISCOVERY_TIMEOUT 60)
 endfunction()
+
+# ratsim_tsan_test(NAME TARGET FILTER): the Google Tests of TARGET matching FILTER as one ctest test
+# `tsan.NAME` with the label `tsan`, in the ThreadSanitizer build only. The target `tsan_tests`
+# builds just what these tests run (a whole-project TSan build is slow).
+if(RATSIM_TSAN)
+  add_custom_target(tsan_tests)
+endif()
+function(ratsim_tsan_test name target filter)
+  if(NOT RATSIM_TSAN)
+    return()
+  endif()
+  add_test(NAME tsan.${name} COMMAND ${target} --gtest_filter=${filter})
+  # Mesa's llvmpipe synchronises its own threads in code TSan does not see; see tests/tsan.supp.
+  set_tests_properties(tsan.${name} PROPERTIES LABELS tsan TIMEOUT 1200 ENVIRONMENT
+                       "TSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp")
+  add_dependencies(tsan_tests ${target})
+endfunction()

@@ -3,3 +3,8 @@ add_subdirectory(tools)
 add_subdirectory(sim)
 add_subdirectory(worlds)
 add_subdirectory(scenarios)
+
+# Under ThreadSanitizer (RATSIM_TSAN): the tests whose work runs on threads of ours, i.e. the
+# simulation's render workers (render_threads defaults to 2) and the local sweep and batch pools.
+ratsim_tsan_test(render_threads simulation_test "Simulation.*")
+ratsim_tsan_test(sweep_jobs cli_test "Sweep.*:Batch.*")
