@@ -24,7 +24,8 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # Only the libraries the harnesses link: no unit tests, no benchmarks, no tools' mains.
-cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# -O1 -g1: a quicker build for a 20 s run; reports still give file and line.
+cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
   -DCMAKE_CXX_COMPILER=clang++-14 -DRATSIM_FUZZ=ON -DRATSIM_FUZZ_SECONDS="${RATSIM_FUZZ_SECONDS:-20}" \
   -DRATSIM_BUILD_TESTS=OFF -DRATSIM_BUILD_BENCHMARKS=OFF
 cmake --build build-fuzz --target fuzz -j "$(nproc)"
