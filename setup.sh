@@ -3,6 +3,7 @@
 #   ./setup.sh              install + Release build in ./build
 #   ./setup.sh --no-build   install only
 #   BUILD_DIR=... CMAKE_ARGS=... ./setup.sh   other build folder / extra CMake options
+#   RATSIM_EXTRA_PACKAGES="a b" ./setup.sh     more Debian packages (e.g. clang for .ci/fuzz.sh)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -17,6 +18,8 @@ packages=(
   parallel  # GNU parallel: runs the job lists of `ratsim sweep --emit gnu-parallel`
 )
 
+# shellcheck disable=SC2206
+packages+=(${RATSIM_EXTRA_PACKAGES:-})
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -8,22 +8,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-./setup.sh --no-build  # the project's own libraries and headers
-packages=(clang-14 libclang-rt-14-dev)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "fuzz: installing ${missing[*]}"
-  SUDO=""
-  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-  export DEBIAN_FRONTEND=noninteractive
-  $SUDO apt-get update -qq
-  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+# The project's own libraries and headers, and clang with its libFuzzer runtime.
+RATSIM_EXTRA_PACKAGES="clang-14 libclang-rt-14-dev" ./setup.sh --no-build
 
-# Only the libraries the harnesses link: no unit tests, no benchmarks, no tools' mains.
 # -O1 -g1: a quicker build for a 20 s run; reports still give file and line.
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
   -DCMAKE_CXX_COMPILER=clang++-14 -DRATSIM_FUZZ=ON -DRATSIM_FUZZ_SECONDS="${RATSIM_FUZZ_SECONDS:-20}" \
