@@ -2,6 +2,7 @@
 // accepts must save again and go on processing frames.
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <exception>
 #include <sstream>
 #include <string>
@@ -9,6 +10,34 @@
 #include <opencv2/core.hpp>
 
 #include "ratslam/pipeline.h"
+#include "ratslam/serialization.h"
+
+// Every section carries a CRC-32 (format 3), so almost every mutation would stop at the first
+// check: after mutating, the CRCs of the sections whose lengths still fit are made right again,
+// and the fuzzer reaches the parsers behind them.
+namespace {
+constexpr size_t kMagicBytes = 16;  // "RATSLAM-STATE-3\n"
+
+void RepairCrcs(std::uint8_t* data, size_t size) {
+  for (size_t at = kMagicBytes; at + 16 <= size;) {
+    std::uint64_t length = 0;
+    std::memcpy(&length, data + at + 4, sizeof(length));
+    if (length > size - at - 16) return;
+    const std::uint32_t crc = ratslam::Crc32(data + at, 12 + static_cast<size_t>(length));  // tag, length, payload
+    std::memcpy(data + at + 12 + length, &crc, sizeof(crc));
+    at += 16 + static_cast<size_t>(length);
+  }
+}
+}  // namespace
+
+extern "C" size_t LLVMFuzzerMutate(std::uint8_t* data, size_t size, size_t max_size);
+
+extern "C" size_t LLVMFuzzerCustomMutator(std::uint8_t* data, size_t size, size_t max_size,
+                                          unsigned int /*seed*/) {
+  size = LLVMFuzzerMutate(data, size, max_size);
+  RepairCrcs(data, size);
+  return size;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
