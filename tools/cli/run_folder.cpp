@@ -16,6 +16,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// In a temporary folder only: which host and process writes it, so a later command can tell a
+// dead writer's leftovers from a live one's. Removed before the folder is moved into place (the
+// folder's bytes do not depend on the process).
+constexpr char kWriterFile[] = ".ratsim-writer";
+
 constexpr FolderKind kKinds[] = {FolderKind::kRun,   FolderKind::kRecording, FolderKind::kDataset,
                                  FolderKind::kRender, FolderKind::kSweep,    FolderKind::kBatch,
                                  FolderKind::kSample};
@@ -44,9 +49,9 @@ std::string HostName() {
   return name;
 }
 
-// The value of `key=` in a marker file, or "".
-std::string MarkerField(const fs::path& marker, const std::string& key) {
-  std::ifstream in(marker);
+// The value of `key=` in a writer file, or "".
+std::string WriterField(const fs::path& file, const std::string& key) {
+  std::ifstream in(file);
   std::string line;
   while (std::getline(in, line)) {
     if (line.rfind(key + "=", 0) == 0) return line.substr(key.size() + 1);
@@ -124,9 +129,7 @@ void CheckOutputFolder(const fs::path& target, FolderKind kind, const OutputRule
 
 void MarkFolder(const fs::path& folder, FolderKind kind) {
   WriteTextFile(folder / MarkerName(kind),
-                "written by ratsim (" + KindName(kind) +
-                    "); a later ratsim command of the same kind may replace this folder\nhost=" + HostName() +
-                    "\npid=" + std::to_string(getpid()) + "\n");
+                "written by ratsim (" + KindName(kind) + "); a later ratsim command of the same kind may replace this folder\n");
 }
 
 int CleanStaleTemporaries(const fs::path& target) {
@@ -137,11 +140,9 @@ int CleanStaleTemporaries(const fs::path& target) {
   for (const auto& e : fs::directory_iterator(target.parent_path(), ec)) {
     const std::string name = e.path().filename().string();
     if (name.rfind(partial, 0) == 0) {
-      // The writer's marker says which host and process made it: only a dead local one's goes.
-      const std::optional<FolderKind> kind = MarkedKind(e.path());
-      if (!kind) continue;
-      const fs::path marker = e.path() / MarkerName(*kind);
-      if (MarkerField(marker, "host") != HostName() || !ProcessGone(MarkerField(marker, "pid"))) continue;
+      // The writer file says which host and process made it: only a dead local one's goes.
+      const fs::path writer = e.path() / kWriterFile;
+      if (WriterField(writer, "host") != HostName() || !ProcessGone(WriterField(writer, "pid"))) continue;
       if (fs::remove_all(e.path(), ec) > 0) ++cleaned;
     } else if (name.rfind(old, 0) == 0 && ProcessGone(name.substr(old.size()))) {
       // The previous target, moved aside by a commit that died half-way: put it back if nothing
@@ -170,6 +171,7 @@ RunFolder::RunFolder(const fs::path& target, FolderKind kind, const OutputRules&
   fs::create_directories(tmp_, ec);
   if (ec) throw InputError(tmp_.string() + ": cannot create folder: " + ec.message());
   MarkFolder(tmp_, kind);
+  WriteTextFile(tmp_ / kWriterFile, "host=" + HostName() + "\npid=" + std::to_string(getpid()) + "\n");
 }
 
 RunFolder::~RunFolder() {
@@ -180,6 +182,7 @@ RunFolder::~RunFolder() {
 
 void RunFolder::Commit() {
   std::error_code ec;
+  fs::remove(tmp_ / kWriterFile, ec);
   fs::path old;
   if (fs::exists(target_, ec)) {
     old = target_.parent_path() / ("." + target_.filename().string() + ".old-" + std::to_string(getpid()));

@@ -73,6 +73,9 @@ TEST(RunFolder, MarksItsKindAndRefusesAnother) {
     RunFolder f(d / "rec", FolderKind::kRecording);
     f.Commit();
   }
+  // The committed folder does not depend on the process that wrote it (same bytes every run).
+  EXPECT_FALSE(fs::exists(d / "rec" / ".ratsim-writer"));
+  EXPECT_EQ(ReadFile(d / "rec" / ".ratsim-recording").find("pid"), std::string::npos);
   EXPECT_EQ(MarkedKind(d / "rec"), FolderKind::kRecording);
   EXPECT_THROW(RunFolder(d / "rec", FolderKind::kRun), InputError);
   EXPECT_THROW(RunFolder(d / "rec", FolderKind::kDataset), InputError);
@@ -109,11 +112,11 @@ TEST(RunFolder, CleansStaleTemporariesOfDeadProcesses) {
     return std::string(name);
   }();
   fs::create_directories(d / (".run.partial-" + dead));
-  WriteFile(d / (".run.partial-" + dead) / ".ratsim-run", "x\nhost=" + host + "\npid=" + dead + "\n");
+  WriteFile(d / (".run.partial-" + dead) / ".ratsim-writer", "host=" + host + "\npid=" + dead + "\n");
   fs::create_directories(d / ".run.partial-1");  // pid 1 is alive
-  WriteFile(d / ".run.partial-1" / ".ratsim-run", "x\nhost=" + host + "\npid=1\n");
+  WriteFile(d / ".run.partial-1" / ".ratsim-writer", "host=" + host + "\npid=1\n");
   fs::create_directories(d / (".run.partial-" + dead + "x"));  // another host's
-  WriteFile(d / (".run.partial-" + dead + "x") / ".ratsim-run", "x\nhost=elsewhere\npid=" + dead + "\n");
+  WriteFile(d / (".run.partial-" + dead + "x") / ".ratsim-writer", "host=elsewhere\npid=" + dead + "\n");
   fs::create_directories(d / (".run.old-" + dead));
   WriteFile(d / (".run.old-" + dead) / "summary.json", "the earlier run");
   fs::create_directories(d / ".other.partial-7");  // another target's: never touched
