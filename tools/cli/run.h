@@ -14,7 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/run_folder.h"
+#include "ratsim/scenarios/runner.h"
 #include "ratsim/scenarios/scenario.h"
+#include "ratsim/scenarios/system.h"
 
 namespace ratsim {
 
@@ -33,6 +35,7 @@ struct RunOptions {
   // Set from outside (Ctrl-C) to stop after the current frame; what was done is written.
   const std::atomic<bool>* stop = nullptr;
   bool profile = false;  // profile.csv: wall time and resident memory per frame
+  std::string system = "ratslam";  // built-in system under test: "ratslam" or "seqslam"
 };
 
 // The scenario the options describe (file or built-in, with the command line's overrides).
@@ -40,6 +43,9 @@ struct RunOptions {
 scenarios::Scenario ResolveScenario(const RunOptions& options);
 
 // Returns the summary; summary["bounds_pass"] says whether every bound of the scenario held.
-nlohmann::json RunLive(const RunOptions& options, const RunFolder& folder);
+// `system`: the system under test (a Python object's adapter, say); nullptr: options.system's
+// built-in. `result`, when given, receives the runner's typed result.
+nlohmann::json RunLive(const RunOptions& options, const RunFolder& folder,
+                       scenarios::SystemUnderTest* system = nullptr, scenarios::RunResult* result = nullptr);
 
 }  // namespace ratsim
