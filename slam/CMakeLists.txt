@@ -8,6 +8,7 @@ add_library(ratslam
   src/pipeline.cpp
   src/pose_cells.cpp
   src/sad.cpp
+  src/seqslam.cpp
   src/serialization.cpp
   src/view_templates.cpp
   src/visual_odometry.cpp
