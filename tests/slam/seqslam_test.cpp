@@ -243,6 +243,38 @@ TEST(SeqSlam, SequenceResolvesAnAliasedFrame) {
   }
 }
 
+// A continuous route: frame i is the 128 x 64 window at x = 4 i of one long seeded texture, so
+// neighbouring frames overlap and unrelated stretches are now and then faintly alike.
+TEST(SeqSlam, ContinuousRouteNeedsTheWideContrastWindow) {
+  const int n = 300;
+  std::mt19937 rng(77);
+  std::uniform_int_distribution<int> byte(0, 255);
+  cv::Mat noise(64, 4 * n + 128, CV_32F);
+  for (int y = 0; y < noise.rows; ++y)
+    for (int x = 0; x < noise.cols; ++x) noise.at<float>(y, x) = static_cast<float>(byte(rng));
+  cv::GaussianBlur(noise, noise, cv::Size(0, 0), 1.5, 1.5, cv::BORDER_REFLECT);
+  cv::normalize(noise, noise, 0, 255, cv::NORM_MINMAX);
+  cv::Mat strip;
+  noise.convertTo(strip, CV_8U);
+  const auto view = [&](int i) { return strip(cv::Rect(4 * i, 0, 128, 64)).clone(); };
+
+  SeqSlamParams paper;
+  paper.contrast_window = 10;  // the paper's R_window
+  SeqSlam s{SeqSlamParams{}}, narrow(paper);
+  int false_recalls = 0, narrow_false_recalls = 0;
+  for (int i = 0; i < n; ++i) {
+    const cv::Mat v = view(i);
+    false_recalls += s.Process(v).matched ? 1 : 0;
+    narrow_false_recalls += narrow.Process(v).matched ? 1 : 0;
+  }
+  EXPECT_EQ(false_recalls, 0);
+  // Capped at sqrt(20) = 4.5 local std, a true match is hardly better than chance likeness.
+  EXPECT_GT(narrow_false_recalls, 5);
+  std::vector<SeqSlamMatch> pass;
+  for (int i = 0; i < n; ++i) pass.push_back(s.Process(Revisit(view(i), rng)));
+  EXPECT_GE(RecallShare(pass, s.params().sequence_length, n, [](int i) { return i; }), 0.95);
+}
+
 TEST(SeqSlam, RecentFramesAreNeverCandidates) {
   // A robot standing still: the same view every frame. Its templates are all recent.
   SeqSlam s{SeqSlamParams{}};
