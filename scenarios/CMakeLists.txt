@@ -5,8 +5,11 @@
 add_library(ratsim_scenarios
   src/evaluation.cpp
   src/geometry.cpp
+  src/ratslam_system.cpp
+  src/runner.cpp
   src/scenario.cpp
   src/scenario_source.cpp
+  src/system.cpp
   src/world_setup.cpp
 )
 add_library(ratsim::scenarios ALIAS ratsim_scenarios)

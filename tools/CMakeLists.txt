@@ -9,6 +9,7 @@ add_library(ratsim_cli
   cli/jobs.cpp
   cli/map_plot.cpp
   cli/plots.cpp
+  cli/place_recorder.cpp
   cli/progress.cpp
   cli/record.cpp
   cli/report.cpp

@@ -144,6 +144,10 @@ int main(int argc, char** argv) {
   run->add_option("--camera", rno.camera, "camera for templates and VO (default: the scenario's)");
   run->add_flag("--wheel-odometry", rno.wheel_odometry,
                 "use the simulator's (noisy) odometry instead of visual odometry");
+  run->add_option("--system", rno.system,
+                  "system under test: ratslam (RatSLAM) or seqslam (the sequence-matching baseline, docs/seqslam.md)")
+      ->default_val("ratslam")
+      ->check(CLI::IsMember({"ratslam", "seqslam"}));
   run->add_option("--set", rno.overrides, "override one slam parameter: group.field=value (repeatable)");
   run->add_option("--max-frames", rno.max_frames, "stop after N simulated frames")->default_val(-1)->check(kFrameCount);
   run->add_flag("--check", run_check, "exit 1 when a bound of the scenario fails");

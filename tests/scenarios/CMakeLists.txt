@@ -1,5 +1,6 @@
 ratsim_unit_test(scenarios_test SOURCES evaluation_test.cpp LIBS ratsim::scenarios)
 ratsim_unit_test(scenario_file_test SOURCES scenario_test.cpp LIBS ratsim::scenarios)
+ratsim_unit_test(runner_test SOURCES runner_test.cpp LIBS ratsim::scenarios)
 
 # Scenario regression tests (label `scenario`): each short scenario of scenarios/ci run end to end
 # against the bounds in its file. Stress tests (label `stress`): drops, darkness, noise frames and
@@ -10,6 +11,11 @@ function(ratsim_scenario_test label file)
   set(extra "")
   if(ARGN)
     set(extra ${ARGN})
+  endif()
+  # The digests of every output, from before a refactoring (run_scenario.cmake, GOLDEN).
+  set(golden ${CMAKE_CURRENT_SOURCE_DIR}/golden/${label}_${name}.sha256)
+  if(EXISTS ${golden})
+    list(APPEND extra -DGOLDEN=${golden} -DSRC=${PROJECT_SOURCE_DIR})
   endif()
   add_test(NAME ${label}.${name}
            COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim> -DSCENARIO=${file}

@@ -3,7 +3,11 @@
 # - `ratsim run --check` exits non-zero when a bound of the scenario fails (or on any error);
 # - the experience-map trajectory holds no NaN or infinity;
 # - TWICE: a second run of the same scenario and seed gives identical bytes in every output
-#   except timing.json (wall-clock times) and report.html, which shows them.
+#   except timing.json (wall-clock times) and report.html, which shows them;
+# - GOLDEN=file.sha256 (with SRC=source dir): every output has the digest the file lists, the
+#   source and run folder paths in summary.json, summary.txt and scenario.yaml written as <src>
+#   and <out>. So a refactoring that changes any byte of any output fails here. WRITE_GOLDEN=1
+#   writes the file instead (tests/scenarios/golden/README.md: when and how to regenerate).
 function(run_once out)
   execute_process(COMMAND ${RATSIM} run ${SCENARIO} --check --quiet --out ${out}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
@@ -40,4 +44,36 @@ if(TWICE)
     endif()
   endforeach()
   message("identical bytes in ${n} files (timing.json aside)")
+endif()
+
+if(GOLDEN)
+  file(GLOB_RECURSE files RELATIVE ${OUT} ${OUT}/*)
+  list(SORT files)
+  set(digests "")
+  foreach(f ${files})
+    if(f STREQUAL "timing.json" OR f STREQUAL "report.html")
+      continue()
+    endif()
+    if(f STREQUAL "summary.json" OR f STREQUAL "summary.txt" OR f STREQUAL "scenario.yaml")
+      file(READ ${OUT}/${f} text)
+      string(REPLACE "${SRC}" "<src>" text "${text}")
+      string(REPLACE "${OUT}" "<out>" text "${text}")
+      string(SHA256 d "${text}")
+    else()
+      file(SHA256 ${OUT}/${f} d)
+    endif()
+    string(APPEND digests "${d}  ${f}\n")
+  endforeach()
+  if(WRITE_GOLDEN)
+    file(WRITE ${GOLDEN} "${digests}")
+    message("wrote ${GOLDEN}")
+  else()
+    file(READ ${GOLDEN} expected)
+    if(NOT digests STREQUAL expected)
+      file(WRITE ${OUT}.digests "${digests}")
+      message(FATAL_ERROR "outputs of ${SCENARIO} differ from ${GOLDEN}: compare with ${OUT}.digests "
+                          "(diff the two; regenerate only for an intended change, see tests/scenarios/golden/README.md)")
+    endif()
+    message("every output matches ${GOLDEN}")
+  endif()
 endif()

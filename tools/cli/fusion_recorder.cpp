@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include "cli/exact_number.h"
-#include "cli/errors.h"
 #include "ratslam/fusion.h"
 
 namespace ratsim {
@@ -15,26 +14,6 @@ namespace {
 using nlohmann::json;
 
 std::string Num(double v) { return ExactNum(v); }
-
-bool EndsWith(const std::string& s, const std::string& tail) {
-  return s.size() > tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
-std::vector<float> CameraImage(const sim::CameraSample& c, const ratslam::SensorSpec& spec, int width_px,
-                               int height_px) {
-  const auto [cols, rows] = ReadingGrid(spec.length, width_px, height_px, spec.name);
-  // Dropped: no light reached the sensor, as far as fusion can tell.
-  if (c.bgr.empty()) return std::vector<float>(static_cast<size_t>(spec.length), 0.0f);
-  return ratslam::ImageReading(c.bgr, cols, rows);
-}
-
-std::vector<float> CameraDepth(const sim::CameraSample& c, const ratslam::SensorSpec& spec, int width_px,
-                               int height_px) {
-  const auto [cols, rows] = ReadingGrid(spec.length, width_px, height_px, spec.name);
-  // Dropped: nothing returned.
-  if (c.depth_m.empty()) return std::vector<float>(static_cast<size_t>(spec.length), float(spec.max_reading));
-  return ratslam::DepthReading(c.depth_m, spec.max_reading, cols, rows);
-}
 
 std::vector<std::string> Names(const ratslam::FusionParams& p) {
   std::vector<std::string> out;
@@ -49,77 +28,6 @@ json WeightJson(const std::vector<std::string>& names, const std::vector<double>
 }
 
 }  // namespace
-
-std::pair<int, int> ReadingGrid(int length, int width_px, int height_px, const std::string& sensor) {
-  if (length < 1) throw InputError("fusion sensor '" + sensor + "': length must be >= 1");
-  const double aspect = height_px > 0 && width_px > 0 ? double(width_px) / double(height_px) : 4.0 / 3.0;
-  int best_cols = length;
-  double best = std::numeric_limits<double>::infinity();
-  for (int cols = 1; cols <= length; ++cols) {
-    if (length % cols != 0) continue;
-    const double err = std::abs(std::log(double(cols) / double(length / cols) / aspect));
-    if (err < best - 1e-12) {
-      best = err;
-      best_cols = cols;
-    }
-  }
-  return {best_cols, length / best_cols};
-}
-
-ratslam::SensorReadings FusionReadings(const sim::SensorFrame& f, const sim::StreamInfo& info,
-                                       const ratslam::FusionParams& params, size_t slam_camera) {
-  if (f.cameras.size() != info.cameras.size()) throw std::logic_error("FusionReadings: camera count");
-  auto camera = [&](const std::string& name) -> int {
-    for (size_t i = 0; i < info.cameras.size(); ++i) {
-      if (info.cameras[i].name == name) return static_cast<int>(i);
-    }
-    return -1;
-  };
-  ratslam::SensorReadings out;
-  for (const ratslam::SensorSpec& spec : params.sensors) {
-    const std::string& name = spec.name;
-    const sim::RangeSample* range = nullptr;
-    for (const auto& r : f.ranges) {
-      if (r.name == name) range = &r;
-    }
-    const std::string base = name.size() > 6 ? name.substr(0, name.size() - 6) : "";
-    std::vector<float> v;
-    int cam = -1;
-    bool depth = false;
-    if (range) {
-      if (range->silent || range->ranges_m.empty()) {
-        v.assign(static_cast<size_t>(spec.length), static_cast<float>(range->max_range_m));
-      } else {
-        v = ratslam::RangeReading(range->ranges_m, range->max_range_m, range->no_return);
-      }
-    } else if ((cam = camera(name)) >= 0) {
-      depth = info.cameras[cam].depth;
-    } else if (EndsWith(name, "_depth") && (cam = camera(base)) >= 0) {
-      if (!info.cameras[cam].depth) throw InputError("fusion sensor '" + name + "': camera '" + base + "' has no depth");
-      depth = true;
-    } else if (EndsWith(name, "_image") && (cam = camera(base)) >= 0) {
-      depth = false;
-    } else if (name == "camera" && slam_camera < info.cameras.size()) {
-      cam = static_cast<int>(slam_camera);
-    } else {
-      std::string have;
-      for (const auto& c : info.cameras) have += (have.empty() ? "" : ", ") + c.name;
-      for (const auto& r : f.ranges) have += (have.empty() ? "" : ", ") + r.name;
-      throw InputError("fusion sensor '" + name + "' is none of the scenario's sensors (" + have + ")");
-    }
-    if (cam >= 0) {
-      const sim::CameraInfo& ci = info.cameras[cam];
-      const sim::CameraSample& c = f.cameras[cam];
-      v = depth ? CameraDepth(c, spec, ci.width_px, ci.height_px) : CameraImage(c, spec, ci.width_px, ci.height_px);
-    }
-    if (v.size() != static_cast<size_t>(spec.length)) {
-      throw InputError(fmt::format("fusion sensor '{}': the scenario's sensor gives {} values, fusion.sensors "
-                                   "says length {}", name, v.size(), spec.length));
-    }
-    out[name] = std::move(v);
-  }
-  return out;
-}
 
 FusionRecorder::FusionRecorder(const RunFolder& folder, const ratslam::FusionParams& params, double tolerance_m)
     : folder_(folder), names_(Names(params)), tolerance_m_(tolerance_m) {

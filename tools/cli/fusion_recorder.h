@@ -1,5 +1,4 @@
-// Multi-sensor fusion (seed 002, docs/fusion.md) in a run: the simulator's sensors shaped into
-// fusion readings, and the per-frame fusion outputs written to fusion.csv with a summary of the
+// Multi-sensor fusion (docs/fusion.md) in a run: the per-frame fusion outputs written to fusion.csv with a summary of the
 // dark frames (fusion.json) that scenario bounds can check under `fusion.`.
 #pragma once
 
@@ -18,24 +17,6 @@
 #include "ratsim/sim/frame_source.h"
 
 namespace ratsim {
-
-// A reading for every sensor of `params.sensors`, by name, from one frame. A sensor name means:
-//  - a range sensor of the frame ("laser", "sonar"): its ranges (RangeReading);
-//  - a camera: its depth image when it has one (DepthReading), else its image (ImageReading);
-//  - "<camera>_depth" / "<camera>_image": that camera's depth / image explicitly;
-//  - "camera", when no camera has that name: the image of camera `slam_camera` (the SLAM camera).
-// Whether a camera has depth and its image size come from `info`. So Seed002Sensors() reads
-// the Kinect's depth as "kinect" and its colour image as "camera".
-// Images are averaged to the cols x rows grid with cols * rows = length closest to the image's
-// aspect ratio. What delivered nothing reads as nothing: a silent range sensor as out of range on
-// every beam, a dropped camera as black and out of range; fusion then finds it unfamiliar.
-// Throws InputError naming the sensor when the frame has no such sensor or the length does not fit.
-ratslam::SensorReadings FusionReadings(const sim::SensorFrame& frame, const sim::StreamInfo& info,
-                                       const ratslam::FusionParams& params, size_t slam_camera);
-
-// The cols x rows grid (cols * rows == length) whose aspect is closest to width / height; throws
-// InputError naming `sensor` when length is not positive.
-std::pair<int, int> ReadingGrid(int length, int width_px, int height_px, const std::string& sensor);
 
 // fusion.csv, one row per processed frame:
 //   frame,timestamp_s,lap,lights_on,chi,

@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "cli/errors.h"
+#include "ratsim/scenarios/ratslam_system.h"
 #include "ratsim/scenarios/scenario.h"
 #include "test_util.h"
 
@@ -49,17 +50,22 @@ struct LabFrame {
   }
 };
 
+// The fusion readings RatSLAM takes from the robot's view of the frame.
+ratslam::SensorReadings Readings(const LabFrame& lab, const ratslam::FusionParams& p) {
+  return scenarios::FusionReadings(scenarios::Observe(lab.frame, lab.info, 0, std::nullopt), p);
+}
+
 TEST(RunFusionReadings, ReadingGridFollowsTheImageAspect) {
-  EXPECT_EQ(ReadingGrid(108, 640, 480, "x"), (std::pair<int, int>{12, 9}));
-  EXPECT_EQ(ReadingGrid(108, 480, 640, "x"), (std::pair<int, int>{9, 12}));
-  EXPECT_EQ(ReadingGrid(7, 640, 480, "x"), (std::pair<int, int>{7, 1}));  // a prime: one row
-  EXPECT_THROW(ReadingGrid(0, 640, 480, "x"), InputError);
+  EXPECT_EQ(scenarios::ReadingGrid(108, 640, 480, "x"), (std::pair<int, int>{12, 9}));
+  EXPECT_EQ(scenarios::ReadingGrid(108, 480, 640, "x"), (std::pair<int, int>{9, 12}));
+  EXPECT_EQ(scenarios::ReadingGrid(7, 640, 480, "x"), (std::pair<int, int>{7, 1}));  // a prime: one row
+  EXPECT_THROW(scenarios::ReadingGrid(0, 640, 480, "x"), scenarios::ScenarioError);
 }
 
 TEST(RunFusionReadings, Seed002SensorsFromTheLabRobot) {
   LabFrame lab;
   const ratslam::FusionParams p;  // Seed002Sensors(): kinect depth, laser, sonar, camera image
-  const ratslam::SensorReadings r = FusionReadings(lab.frame, lab.info, p, 0);
+  const ratslam::SensorReadings r = Readings(lab, p);
   ASSERT_EQ(r.size(), 4u);
   ASSERT_EQ(r.at("kinect").size(), 108u);
   ASSERT_EQ(r.at("camera").size(), 108u);
@@ -80,7 +86,7 @@ TEST(RunFusionReadings, SilentAndDroppedSensorsReadAsNothing) {
   lab.frame.cameras[0].fault = sim::FrameFault::kDropped;
   lab.frame.cameras[0].bgr = cv::Mat();
   lab.frame.cameras[0].depth_m = cv::Mat();
-  const ratslam::SensorReadings r = FusionReadings(lab.frame, lab.info, ratslam::FusionParams{}, 0);
+  const ratslam::SensorReadings r = Readings(lab, ratslam::FusionParams{});
   for (float v : r.at("sonar")) EXPECT_FLOAT_EQ(v, 5.0f);   // out of range on every beam
   for (float v : r.at("kinect")) EXPECT_FLOAT_EQ(v, 4.5f);  // no depth return
   for (float v : r.at("camera")) EXPECT_FLOAT_EQ(v, 0.0f);  // black
@@ -91,13 +97,13 @@ TEST(RunFusionReadings, ExplicitCameraChannelsAndErrors) {
   LabFrame lab;
   ratslam::FusionParams p;
   p.sensors = ratslam::ParseSensors("kinect_image:12:0.1:255,kinect_depth:12:0.1:4.5");
-  const ratslam::SensorReadings r = FusionReadings(lab.frame, lab.info, p, 0);
+  const ratslam::SensorReadings r = Readings(lab, p);
   EXPECT_FLOAT_EQ(r.at("kinect_image")[0], 100.0f);
   EXPECT_FLOAT_EQ(r.at("kinect_depth")[0], 2.0f);
   p.sensors = ratslam::ParseSensors("radar:10:0.1:30");
-  EXPECT_THROW(FusionReadings(lab.frame, lab.info, p, 0), InputError);
+  EXPECT_THROW(Readings(lab, p), scenarios::ScenarioError);
   p.sensors = ratslam::ParseSensors("laser:180:0.07:8");
-  EXPECT_THROW(FusionReadings(lab.frame, lab.info, p, 0), InputError);
+  EXPECT_THROW(Readings(lab, p), scenarios::ScenarioError);
 }
 
 ratslam::FrameResult Result(int64_t frame, int super_id, bool learnt, double camera_weight) {

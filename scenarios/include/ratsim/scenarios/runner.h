@@ -13,6 +13,8 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +44,9 @@ struct RunnerOptions {
   std::filesystem::path asset_dir;  // where live worlds are generated ("": a temporary folder)
   std::int64_t max_frames = -1;     // stop after this many frames of the stream (-1: all)
   const std::atomic<bool>* stop = nullptr;  // set: end after the current frame
+  // Set: each phase's frames come from here instead of the simulator or the recording (a user's
+  // own stream, hand-made frames in tests).
+  std::function<std::unique_ptr<sim::FrameSource>(const Phase&)> source;
 };
 
 struct PhaseSummary {
