@@ -1,30 +1,52 @@
-# ratsim_cli: the command line's jobs (replay, inputs, run folders, plots) as a library, so tests
-# can drive them without a process.
+# The command line in layers, each a library so tests drive them without a process:
+#   ratsim_tools_common  errors, run folders (atomic, marked), progress bars, image headers
+#   ratsim_report        figures (plots/) and report.html of run and sweep folders
+#   ratsim_datasets      dataset formats: TUM RGB-D, EuRoC, KITTI, folders (write and read),
+#                        image sequences and trajectories
+#   ratsim_cli           the subcommands' jobs: replay, run (over scenarios::RunScenario),
+#                        record, sweep, export, batch, render
+# and `ratsim` (main.cpp), which parses arguments and calls them.
+add_library(ratsim_tools_common
+  common/image_header.cpp
+  common/progress.cpp
+  common/run_folder.cpp
+)
+target_include_directories(ratsim_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ratsim_tools_common PUBLIC opencv_core opencv_imgcodecs opencv_videoio fmt::fmt
+                                                 nlohmann_json::nlohmann_json)
+ratsim_target_options(ratsim_tools_common)
+
+add_library(ratsim_report
+  report/map_plot.cpp
+  report/plots.cpp
+  report/report.cpp
+)
+target_link_libraries(ratsim_report PUBLIC ratsim_tools_common ratslam ratsim::scenarios opencv_imgproc)
+ratsim_target_options(ratsim_report)
+
+add_library(ratsim_datasets
+  datasets/dataset_export.cpp
+  datasets/dataset_import.cpp
+  datasets/sequence.cpp
+)
+target_link_libraries(ratsim_datasets PUBLIC ratsim_tools_common ratslam ratsim::sim ratsim::scenarios opencv_imgproc)
+ratsim_target_options(ratsim_datasets)
+
 add_library(ratsim_cli
   cli/batch.cpp
-  cli/dataset_export.cpp
   cli/export.cpp
   cli/fusion_recorder.cpp
-  cli/dataset_import.cpp
   cli/jobs.cpp
-  cli/map_plot.cpp
-  cli/plots.cpp
   cli/place_recorder.cpp
-  cli/progress.cpp
   cli/record.cpp
-  cli/report.cpp
   cli/render.cpp
   cli/replay.cpp
   cli/run.cpp
-  cli/run_folder.cpp
   cli/run_recorder.cpp
-  cli/image_header.cpp
-  cli/sequence.cpp
   cli/sweep.cpp
 )
-target_include_directories(ratsim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ratsim_cli PUBLIC ratslam ratslam_io ratsim::sim ratsim::worlds ratsim::scenarios opencv_imgcodecs opencv_videoio
-                                        fmt::fmt nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
+target_link_libraries(ratsim_cli PUBLIC ratsim_tools_common ratsim_report ratsim_datasets ratslam ratslam_io
+                                        ratsim::sim ratsim::worlds ratsim::scenarios PRIVATE yaml-cpp)
 ratsim_target_options(ratsim_cli)
 
 add_subdirectory(sample)

@@ -8,15 +8,15 @@
 #include <iostream>
 
 #include "cli/batch.h"
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "cli/export.h"
 #include "cli/record.h"
 #include "cli/sweep.h"
 #include "cli/render.h"
-#include "cli/report.h"
+#include "report/report.h"
 #include "cli/run.h"
 #include "cli/replay.h"
-#include "cli/run_folder.h"
+#include "common/run_folder.h"
 #include "ratslam/io/params_json.h"
 #include "sample/sample_sequence.h"
 

@@ -8,7 +8,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "cli/sequence.h"
+#include "datasets/sequence.h"
 #include "fuzz_files.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <exception>
 
-#include "cli/sequence.h"
+#include "datasets/sequence.h"
 #include "fuzz_files.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <exception>
 
-#include "cli/dataset_import.h"
+#include "datasets/dataset_import.h"
 #include "fuzz_files.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {

@@ -5,7 +5,7 @@
 #include <exception>
 #include <vector>
 
-#include "cli/sequence.h"
+#include "datasets/sequence.h"
 #include "fuzz_files.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {

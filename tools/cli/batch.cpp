@@ -8,11 +8,11 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "cli/export.h"
 #include "cli/jobs.h"
-#include "cli/progress.h"
-#include "cli/run_folder.h"
+#include "common/progress.h"
+#include "common/run_folder.h"
 #include "ratsim/scenarios/scenario.h"
 
 namespace ratsim {

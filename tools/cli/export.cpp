@@ -9,11 +9,11 @@
 
 #include <fmt/format.h>
 
-#include "cli/dataset_export.h"
-#include "cli/errors.h"
-#include "cli/progress.h"
+#include "datasets/dataset_export.h"
+#include "common/errors.h"
+#include "common/progress.h"
 #include "cli/run.h"
-#include "cli/run_folder.h"
+#include "common/run_folder.h"
 #include "ratsim/scenarios/scenario_source.h"
 #include "ratsim/sim/frame_log.h"
 

@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "cli/exact_number.h"
+#include "common/exact_number.h"
 #include "ratslam/fusion.h"
 
 namespace ratsim {

@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/run_folder.h"
+#include "common/run_folder.h"
 #include "ratslam/pipeline.h"
 #include "ratsim/sim/frame_source.h"
 

@@ -5,8 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "cli/errors.h"
-#include "cli/run_folder.h"
+#include "common/errors.h"
+#include "common/run_folder.h"
 
 namespace ratsim {
 

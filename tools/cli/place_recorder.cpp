@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "cli/exact_number.h"
+#include "common/exact_number.h"
 
 namespace ratsim {
 namespace {

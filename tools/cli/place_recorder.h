@@ -15,7 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/run_folder.h"
+#include "common/run_folder.h"
 #include "ratsim/scenarios/runner.h"
 
 namespace ratsim {

@@ -4,8 +4,8 @@
 
 #include <fmt/format.h>
 
-#include "cli/errors.h"
-#include "cli/progress.h"
+#include "common/errors.h"
+#include "common/progress.h"
 #include "cli/run.h"
 #include "ratsim/scenarios/scenario_source.h"
 #include "ratsim/sim/frame_log.h"

@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/depth_picture.h"
 

@@ -7,11 +7,11 @@
 
 #include <fmt/format.h>
 
-#include "cli/errors.h"
-#include "cli/map_plot.h"
-#include "cli/progress.h"
+#include "common/errors.h"
+#include "report/map_plot.h"
+#include "common/progress.h"
 #include "cli/run_recorder.h"
-#include "cli/sequence.h"
+#include "datasets/sequence.h"
 #include "ratslam/io/params_json.h"
 #include "ratslam/pipeline.h"
 #include "ratslam/sad.h"

@@ -7,10 +7,10 @@
 
 #include <fmt/format.h>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "cli/fusion_recorder.h"
 #include "cli/place_recorder.h"
-#include "cli/progress.h"
+#include "common/progress.h"
 #include "cli/run_recorder.h"
 #include "ratslam/io/params_json.h"
 #include "ratsim/scenarios/ratslam_system.h"

@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/run_folder.h"
+#include "common/run_folder.h"
 #include "ratsim/scenarios/runner.h"
 #include "ratsim/scenarios/scenario.h"
 #include "ratsim/scenarios/system.h"

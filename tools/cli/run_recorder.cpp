@@ -8,8 +8,8 @@
 
 #include <fmt/format.h>
 
-#include "cli/exact_number.h"
-#include "cli/map_plot.h"
+#include "common/exact_number.h"
+#include "report/map_plot.h"
 #include "ratslam/sad.h"
 
 namespace ratsim {

@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/run_folder.h"
+#include "common/run_folder.h"
 #include "ratslam/pipeline.h"
 #include "ratsim/scenarios/evaluation.h"
 

@@ -7,13 +7,13 @@
 
 #include <fmt/format.h>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "cli/jobs.h"
-#include "cli/progress.h"
+#include "common/progress.h"
 #include "cli/record.h"
-#include "cli/plots.h"
+#include "report/plots.h"
 #include "cli/run.h"
-#include "cli/run_folder.h"
+#include "common/run_folder.h"
 #include "ratsim/scenarios/evaluation.h"
 #include "ratsim/scenarios/scenario.h"
 

@@ -1,4 +1,4 @@
-#include "cli/dataset_export.h"
+#include "datasets/dataset_export.h"
 
 #include <gtest/gtest.h>
 
@@ -20,8 +20,8 @@
 extern "C" size_t __sanitizer_get_current_allocated_bytes();
 #endif
 
-#include "cli/dataset_geometry.h"
-#include "cli/errors.h"
+#include "datasets/dataset_geometry.h"
+#include "common/errors.h"
 #include "dataset_test_source.h"
 #include "test_util.h"
 

@@ -1,4 +1,4 @@
-#include "cli/dataset_import.h"
+#include "datasets/dataset_import.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -8,11 +8,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/dataset_export.h"
-#include "cli/dataset_geometry.h"
-#include "cli/errors.h"
+#include "datasets/dataset_export.h"
+#include "datasets/dataset_geometry.h"
+#include "common/errors.h"
 #include "cli/replay.h"
-#include "cli/sequence.h"
+#include "datasets/sequence.h"
 #include "dataset_test_source.h"
 #include "test_util.h"
 

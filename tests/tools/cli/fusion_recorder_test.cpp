@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <functional>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "ratsim/scenarios/ratslam_system.h"
 #include "ratsim/scenarios/scenario.h"
 #include "test_util.h"

@@ -1,4 +1,4 @@
-#include "cli/image_header.h"
+#include "common/image_header.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "cli/errors.h"
-#include "cli/sequence.h"
+#include "common/errors.h"
+#include "datasets/sequence.h"
 #include "test_util.h"
 
 namespace ratsim {

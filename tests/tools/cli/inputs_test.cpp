@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "cli/errors.h"
-#include "cli/sequence.h"
+#include "common/errors.h"
+#include "datasets/sequence.h"
 #include "test_util.h"
 
 namespace ratsim {

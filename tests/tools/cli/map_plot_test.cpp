@@ -1,4 +1,4 @@
-#include "cli/map_plot.h"
+#include "report/map_plot.h"
 
 #include <gtest/gtest.h>
 

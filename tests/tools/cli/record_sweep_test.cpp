@@ -3,7 +3,7 @@
 #include <fstream>
 
 #include "cli/batch.h"
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "cli/export.h"
 #include "cli/record.h"
 #include "cli/run.h"

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "ratsim/sim/world.h"
 #include "test_util.h"
 

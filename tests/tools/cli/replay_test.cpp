@@ -5,7 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "test_util.h"
 
 namespace ratsim {

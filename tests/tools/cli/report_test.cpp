@@ -1,6 +1,6 @@
 // Figures and report.html from hand-made run folders: sizes, curve colours where they belong,
 // embedded images only, stable bytes, errors naming the file and line; the sweep figures.
-#include "cli/report.h"
+#include "report/report.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -12,8 +12,8 @@
 #include <regex>
 #include <sstream>
 
-#include "cli/errors.h"
-#include "cli/plots.h"
+#include "common/errors.h"
+#include "report/plots.h"
 #include "test_util.h"
 
 namespace ratsim {

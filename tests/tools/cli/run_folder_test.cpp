@@ -1,9 +1,9 @@
-#include "cli/run_folder.h"
+#include "common/run_folder.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "test_util.h"
 
 namespace ratsim {

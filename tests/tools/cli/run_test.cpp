@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "test_util.h"
 
 namespace ratsim {

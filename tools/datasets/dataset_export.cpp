@@ -1,4 +1,4 @@
-#include "cli/dataset_export.h"
+#include "datasets/dataset_export.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +10,9 @@
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "cli/dataset_geometry.h"
-#include "cli/errors.h"
-#include "cli/run_folder.h"
+#include "datasets/dataset_geometry.h"
+#include "common/errors.h"
+#include "common/run_folder.h"
 
 namespace ratsim {
 namespace {

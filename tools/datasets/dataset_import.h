@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/sequence.h"
+#include "datasets/sequence.h"
 #include "ratsim/scenarios/evaluation.h"
 
 namespace ratsim {

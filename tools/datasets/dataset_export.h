@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/run_folder.h"
+#include "common/run_folder.h"
 #include "ratsim/scenarios/evaluation.h"
 #include "ratsim/sim/faults.h"
 #include "ratsim/sim/frame_source.h"

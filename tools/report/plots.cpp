@@ -1,4 +1,4 @@
-#include "cli/plots.h"
+#include "report/plots.h"
 
 #include <fmt/format.h>
 
@@ -12,7 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "ratsim/scenarios/evaluation.h"
 #include "ratsim/scenarios/geometry.h"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/plots.h"
+#include "report/plots.h"
 
 namespace ratsim {
 

@@ -1,4 +1,4 @@
-#include "cli/dataset_import.h"
+#include "datasets/dataset_import.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "cli/dataset_geometry.h"
-#include "cli/errors.h"
+#include "datasets/dataset_geometry.h"
+#include "common/errors.h"
 #include "ratslam/io/params_json.h"
 
 namespace ratsim {

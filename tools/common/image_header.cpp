@@ -1,4 +1,4 @@
-#include "cli/image_header.h"
+#include "common/image_header.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -12,7 +12,7 @@
 
 #include <fmt/format.h>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 
 namespace ratsim {
 namespace {

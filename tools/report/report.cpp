@@ -1,4 +1,4 @@
-#include "cli/report.h"
+#include "report/report.h"
 
 #include <fmt/format.h>
 
@@ -11,8 +11,8 @@
 #include <optional>
 #include <sstream>
 
-#include "cli/errors.h"
-#include "cli/run_folder.h"
+#include "common/errors.h"
+#include "common/run_folder.h"
 #include "ratsim/scenarios/evaluation.h"
 
 namespace ratsim {

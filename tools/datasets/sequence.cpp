@@ -1,4 +1,4 @@
-#include "cli/sequence.h"
+#include "datasets/sequence.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +10,9 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "cli/dataset_import.h"
-#include "cli/errors.h"
-#include "cli/image_header.h"
+#include "datasets/dataset_import.h"
+#include "common/errors.h"
+#include "common/image_header.h"
 
 namespace ratsim {
 namespace {

@@ -1,4 +1,4 @@
-#include "cli/run_folder.h"
+#include "common/run_folder.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 
 namespace ratsim {
 
