@@ -5,7 +5,12 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <functional>
 #include <iostream>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli/batch.h"
 #include "cli/errors.h"
@@ -60,86 +65,166 @@ std::vector<fs::path> Paths(std::initializer_list<std::string> texts) {
   return out;
 }
 
-}  // namespace
+// Ranges of the numeric options (docs/reliability.md): no option can ask for unbounded work.
+const CLI::Range kFrameCount(-1.0, 1e12);  // -1: all
+const CLI::Range kDuration(0.0, 1e6);      // simulated seconds (11.6 days)
+const CLI::Range kJobs(0, 256);            // 0: one per core
 
-int main(int argc, char** argv) {
-  CLI::App app{"ratsim: simulation-in-the-loop testbed for appearance-based RatSLAM"};
-  // Ranges of the numeric options (docs/reliability.md): no option can ask for unbounded work.
-  const CLI::Range kFrameCount(-1.0, 1e12);  // -1: all
-  const CLI::Range kDuration(0.0, 1e6);      // simulated seconds (11.6 days)
-  const CLI::Range kJobs(0, 256);            // 0: one per core
-  app.require_subcommand(1);
-  app.set_version_flag("--version", "ratsim 0.1.0");
+constexpr const char* kForceHelp =
+    "replace a ratsim folder of another kind (never one that holds this command's input)";
 
-  // replay
+// What a subcommand does once its options are parsed; returns the exit code.
+using Action = std::function<int()>;
+// The command line, recorded in summaries (JoinArgs).
+struct Context { int argc; char** argv; };
+using Commands = std::vector<std::pair<CLI::App*, Action>>;
+
+// The exit code of a command that ran to its end: 128 + the signal if one stopped it early.
+int Finished() { return g_signal != 0 ? 128 + g_signal : 0; }
+
+struct ReplayArgs {
   ratsim::ReplayOptions ro;
   std::string input, out, odometry, groundtruth, load_state;
   std::vector<std::string> params_files;
-  bool demo = false;
+  bool demo = false, force = false;
   uint64_t seed = 1;
+  double tolerance_m = 5;
+  CLI::Option* tolerance = nullptr;
+};
+
+int Replay(ReplayArgs& a, const Context& c) {
+  ratsim::ReplayOptions& ro = a.ro;
+  if (a.demo == !a.input.empty()) {
+    throw ratsim::InputError("replay: give either INPUT or --demo");
+  }
+  ro.command_line = JoinArgs(c.argc, c.argv);
+  for (const auto& p : a.params_files) ro.params_files.emplace_back(p);
+  if (!a.odometry.empty()) ro.odometry = a.odometry;
+  if (!a.groundtruth.empty()) ro.groundtruth = a.groundtruth;
+  if (!a.load_state.empty()) ro.load_state = a.load_state;
+  if (a.tolerance->count() > 0) ro.tolerance_m = a.tolerance_m;
+  ro.stop = &g_stop;
+  StopOnSignals();
+  ratsim::OutputRules rules{Paths({a.input, a.odometry, a.groundtruth, a.load_state}), a.force};
+  for (const auto& p : a.params_files) rules.inputs.emplace_back(p);
+  ratsim::RunFolder folder(a.out, ratsim::FolderKind::kRun, rules);
+  if (a.demo) {
+    ratsim::SampleOptions demo_options;
+    demo_options.seed = a.seed;
+    const fs::path dir = folder / "input";
+    ratsim::WriteSample(demo_options, dir);
+    ro.input = dir / "images";
+    ro.input_label = fmt::format("built-in sample (seed {}), written to input/", a.seed);
+    ro.groundtruth = dir / "groundtruth.txt";
+    ro.params_files.insert(ro.params_files.begin(), dir / "params.json");
+  } else {
+    ro.input = a.input;
+  }
+  const auto summary = ratsim::RunReplay(ro, folder);
+  Report(folder);
+  folder.Commit();
+  std::cout << summary["text"].get<std::string>() << "run folder: " << a.out << "\n";
+  return Finished();
+}
+
+void AddReplay(CLI::App& app, const Context& c, Commands* commands) {
+  auto a = std::make_shared<ReplayArgs>();
+  ratsim::ReplayOptions& ro = a->ro;
   auto* replay = app.add_subcommand(
       "replay",
       "Run RatSLAM on an image folder (sorted by name), a video file, or a TUM RGB-D or EuRoC "
       "dataset folder (images, timestamps and ground truth from its files)");
-  replay->add_option("input", input,
+  replay->add_option("input", a->input,
                      "image folder, video file, TUM RGB-D folder (rgb.txt) or EuRoC folder (mav0/)");
-  replay->add_flag("--demo", demo,
+  replay->add_flag("--demo", a->demo,
                    "generate the built-in sample sequence (two laps of a synthetic arena) into "
                    "OUT/input and replay it against its ground truth");
-  replay->add_option("--seed", seed, "seed of the --demo sequence")->default_val(1);
-  replay->add_option("--out", out, "run folder to write (replaced if it holds an earlier run)")
+  replay->add_option("--seed", a->seed, "seed of the --demo sequence")->default_val(1);
+  replay->add_option("--out", a->out, "run folder to write (replaced if it holds an earlier run)")
       ->required();
-  replay->add_option("--odometry", odometry,
+  replay->add_option("--odometry", a->odometry,
                      "odometry CSV (timestamp_s,translation_m,rotation_rad per frame); replaces "
                      "visual odometry");
-  replay->add_option("--groundtruth", groundtruth,
+  replay->add_option("--groundtruth", a->groundtruth,
                      "ground truth trajectory, TUM format (default for a dataset folder: its own)");
   replay->add_option("--preset", ro.preset, "parameter preset: aerial (seed 000) or road (seed 001)")
       ->default_val("aerial");
-  replay->add_option("--params", params_files, "JSON parameter file(s), applied after the preset");
+  replay->add_option("--params", a->params_files, "JSON parameter file(s), applied after the preset");
   replay->add_option("--set", ro.overrides, "override one parameter: group.field=value (repeatable)");
   replay->add_option("--rate", ro.rate_hz, "frame rate for timestamps of folders without them, Hz")
       ->default_val(10)->check(CLI::Range(0.001, 10000.0));
   replay->add_option("--max-frames", ro.max_frames, "stop after N frames")->default_val(-1)->check(kFrameCount);
-  replay->add_option("--load-state", load_state, "continue from a saved map_state.bin");
-  double replay_tolerance_m = 5;
-  auto* replay_tolerance = replay->add_option(
-      "--tolerance", replay_tolerance_m,
+  replay->add_option("--load-state", a->load_state, "continue from a saved map_state.bin");
+  a->tolerance = replay->add_option(
+      "--tolerance", a->tolerance_m,
       "recall error above which a recall is false, metres (default 5; a ratsim export: its evaluation.json)")
       ->check(CLI::Range(1e-6, 1e6));
   replay->add_flag("--quiet", ro.quiet, "no progress bar");
   replay->add_flag("--profile", ro.profile, "write profile.csv: wall time and resident memory per frame");
-  bool replay_force = false;
-  replay->add_flag("--force", replay_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
+  replay->add_flag("--force", a->force, kForceHelp);
+  commands->emplace_back(replay, [a, c] { return Replay(*a, c); });
+}
 
-  // sample
-  ratsim::SampleOptions so;
-  std::string sample_out;
+void AddSample(CLI::App& app, const Context&, Commands* commands) {
+  struct Args { ratsim::SampleOptions so; std::string out; bool force = false; };
+  auto a = std::make_shared<Args>();
   auto* sample = app.add_subcommand(
       "sample", "Write the built-in synthetic image sequence (images, ground truth, odometry)");
-  sample->add_option("--out", sample_out, "folder to write")->required();
-  sample->add_option("--seed", so.seed, "random seed")->default_val(1);
-  sample->add_option("--laps", so.laps, "laps of the route")->default_val(2)->check(CLI::Range(1, 100));
-  bool sample_force = false;
-  sample->add_flag("--force", sample_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
+  sample->add_option("--out", a->out, "folder to write")->required();
+  sample->add_option("--seed", a->so.seed, "random seed")->default_val(1);
+  sample->add_option("--laps", a->so.laps, "laps of the route")->default_val(2)->check(CLI::Range(1, 100));
+  sample->add_flag("--force", a->force, kForceHelp);
+  commands->emplace_back(sample, [a] {
+    ratsim::RunFolder folder(a->out, ratsim::FolderKind::kSample, {{}, a->force});
+    const auto s = ratsim::WriteSample(a->so, folder.dir());
+    folder.Commit();
+    std::cout << fmt::format("{} frames, {:.0f} m ({} laps of {:.0f} m) written to {}\n", s.frames,
+                             s.route_length_m, a->so.laps, s.lap_length_m, a->out);
+    return Finished();
+  });
+}
 
-  // run
+struct RunArgs {
   ratsim::RunOptions rno;
-  std::string run_out, run_scenario;
-  uint64_t run_seed = 0;
-  double run_duration = 0;
-  bool run_check = false;
+  std::string out, scenario, replay;
+  uint64_t seed = 0;
+  double duration = 0;
+  CLI::Option *seed_opt = nullptr, *duration_opt = nullptr;
+  bool check = false, force = false;
+};
+
+int Run(RunArgs& a, const Context& c) {
+  ratsim::RunOptions& rno = a.rno;
+  rno.command_line = JoinArgs(c.argc, c.argv);
+  rno.scenario = a.scenario;
+  rno.replay = a.replay;
+  if (*a.seed_opt) rno.seed = a.seed;
+  if (*a.duration_opt) rno.duration_s = a.duration;
+  rno.stop = &g_stop;
+  StopOnSignals();
+  ratsim::RunFolder folder(a.out, ratsim::FolderKind::kRun, {Paths({a.scenario, a.replay}), a.force});
+  const auto summary = ratsim::RunLive(rno, folder);
+  Report(folder);
+  folder.Commit();
+  std::cout << summary["text"].get<std::string>() << "run folder: " << a.out << "\n";
+  if (g_signal != 0) return 128 + g_signal;
+  if (a.check && !summary["bounds_pass"].get<bool>()) return 1;
+  return Finished();
+}
+
+void AddRun(CLI::App& app, const Context& c, Commands* commands) {
+  auto a = std::make_shared<RunArgs>();
+  ratsim::RunOptions& rno = a->rno;
   auto* run = app.add_subcommand(
       "run", "Simulate a scenario and run RatSLAM on it live (default: the built-in park flight)");
-  run->add_option("scenario", run_scenario, "scenario file (YAML, see docs/scenarios.md)");
-  std::string run_replay;
-  run->add_option("--replay", run_replay, "run slam on a recording folder (ratsim record) instead of simulating");
+  run->add_option("scenario", a->scenario, "scenario file (YAML, see docs/scenarios.md)");
+  run->add_option("--replay", a->replay, "run slam on a recording folder (ratsim record) instead of simulating");
   run->add_option("--world", rno.world, "without a scenario file: the defaults of park, suburb, lab or campus");
-  run->add_option("--out", run_out, "run folder to write (replaced if it holds an earlier run)")
+  run->add_option("--out", a->out, "run folder to write (replaced if it holds an earlier run)")
       ->required();
-  auto* seed_opt = run->add_option("--seed", run_seed, "random_seed: route variation, faults, noise");
-  auto* duration_opt =
-      run->add_option("--duration", run_duration, "simulated seconds once under way (replaces run.laps)")
+  a->seed_opt = run->add_option("--seed", a->seed, "random_seed: route variation, faults, noise");
+  a->duration_opt =
+      run->add_option("--duration", a->duration, "simulated seconds once under way (replaces run.laps)")
           ->check(kDuration);
   run->add_option("--camera", rno.camera, "camera for templates and VO (default: the scenario's)");
   run->add_flag("--wheel-odometry", rno.wheel_odometry,
@@ -150,83 +235,147 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"ratslam", "seqslam"}));
   run->add_option("--set", rno.overrides, "override one slam parameter: group.field=value (repeatable)");
   run->add_option("--max-frames", rno.max_frames, "stop after N simulated frames")->default_val(-1)->check(kFrameCount);
-  run->add_flag("--check", run_check, "exit 1 when a bound of the scenario fails");
+  run->add_flag("--check", a->check, "exit 1 when a bound of the scenario fails");
   run->add_flag("--quiet", rno.quiet, "no progress bar");
   run->add_flag("--profile", rno.profile, "write profile.csv: wall time and resident memory per frame");
-  bool run_force = false;
-  run->add_flag("--force", run_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
+  run->add_flag("--force", a->force, kForceHelp);
+  commands->emplace_back(run, [a, c] { return Run(*a, c); });
+}
 
-  // record
-  ratsim::RecordOptions rco;
-  std::string record_out, record_scenario;
-  uint64_t record_seed = 0;
-  double record_duration = 0;
+void AddRecord(CLI::App& app, const Context& c, Commands* commands) {
+  struct Args {
+    ratsim::RecordOptions rco;
+    std::string out, scenario;
+    uint64_t seed = 0;
+    double duration = 0;
+    CLI::Option *seed_opt = nullptr, *duration_opt = nullptr;
+    bool force = false;
+  };
+  auto a = std::make_shared<Args>();
   auto* record = app.add_subcommand(
       "record", "Simulate a scenario and store its whole sensor stream for `run --replay` and `export`");
-  record->add_option("scenario", record_scenario, "scenario file (default: the built-in park flight)");
-  record->add_option("--world", rco.world, "without a scenario file: the defaults of park, suburb, lab or campus");
-  record->add_option("--out", record_out, "recording folder to write (replaced if it holds an earlier one)")
+  record->add_option("scenario", a->scenario, "scenario file (default: the built-in park flight)");
+  record->add_option("--world", a->rco.world, "without a scenario file: the defaults of park, suburb, lab or campus");
+  record->add_option("--out", a->out, "recording folder to write (replaced if it holds an earlier one)")
       ->required();
-  auto* record_seed_opt = record->add_option("--seed", record_seed, "random_seed of the scenario");
-  auto* record_duration_opt =
-      record->add_option("--duration", record_duration, "simulated seconds once under way")->check(kDuration);
-  record->add_flag("--quiet", rco.quiet, "no progress bar");
-  bool record_force = false;
-  record->add_flag("--force", record_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
+  a->seed_opt = record->add_option("--seed", a->seed, "random_seed of the scenario");
+  a->duration_opt =
+      record->add_option("--duration", a->duration, "simulated seconds once under way")->check(kDuration);
+  record->add_flag("--quiet", a->rco.quiet, "no progress bar");
+  record->add_flag("--force", a->force, kForceHelp);
+  commands->emplace_back(record, [a, c] {
+    a->rco.command_line = JoinArgs(c.argc, c.argv);
+    a->rco.scenario = a->scenario;
+    if (*a->seed_opt) a->rco.seed = a->seed;
+    if (*a->duration_opt) a->rco.duration_s = a->duration;
+    a->rco.stop = &g_stop;
+    StopOnSignals();
+    ratsim::RunFolder folder(a->out, ratsim::FolderKind::kRecording, {Paths({a->scenario}), a->force});
+    const auto r = ratsim::RecordScenario(a->rco, folder);
+    folder.Commit();
+    std::cout << r["text"].get<std::string>() << "recording: " << a->out << "\n";
+    return Finished();
+  });
+}
 
-  // sweep
-  ratsim::SweepOptions swo;
-  std::string sweep_out, sweep_scenario, sweep_recording, sweep_merge;
-  std::vector<std::string> sweep_params;
+void AddSweep(CLI::App& app, const Context& c, Commands* commands) {
+  struct Args {
+    ratsim::SweepOptions swo;
+    std::string out, scenario, recording, merge;
+    std::vector<std::string> params;
+  };
+  auto a = std::make_shared<Args>();
+  ratsim::SweepOptions& swo = a->swo;
   auto* sweep = app.add_subcommand(
       "sweep", "Run a grid of slam parameters over one recording of a scenario, with the seeds' figures");
-  sweep->add_option("scenario", sweep_scenario, "scenario file (default: the built-in park flight)");
-  sweep->add_option("--out", sweep_out, "sweep folder to write");
-  sweep->add_option("--param", sweep_params,
+  sweep->add_option("scenario", a->scenario, "scenario file (default: the built-in park flight)");
+  sweep->add_option("--out", a->out, "sweep folder to write");
+  sweep->add_option("--param", a->params,
                     "swept parameter: group.field=start:stop:step or group.field=a,b,c (repeatable; the "
                     "first is the curve's x, the others make groups)");
   sweep->add_option("--set", swo.fixed_overrides, "fixed parameter for every trial: group.field=value");
-  sweep->add_option("--recording", sweep_recording, "reuse a recording folder instead of recording");
+  sweep->add_option("--recording", a->recording, "reuse a recording folder instead of recording");
   sweep->add_option("--jobs", swo.jobs, "local trials at once (default: one per core)")->default_val(0)->check(kJobs);
   sweep->add_option("--emit", swo.emit, "write job lists instead of running: gnu-parallel or slurm");
-  sweep->add_option("--merge", sweep_merge, "merge the trial folders of a sweep folder (after --emit)");
+  sweep->add_option("--merge", a->merge, "merge the trial folders of a sweep folder (after --emit)");
   sweep->add_option("--min-precision", swo.min_precision, "precision floor for 'best recall'")
       ->default_val(0.99)->check(CLI::Range(0.0, 1.0));
   sweep->add_flag("--quiet", swo.quiet, "no progress bar");
-  sweep->add_flag("--force", swo.force, "replace a ratsim folder of another kind (never one that holds this command's input)");
+  sweep->add_flag("--force", swo.force, kForceHelp);
+  commands->emplace_back(sweep, [a, c] {
+    if (!a->merge.empty()) {
+      const auto r = ratsim::MergeSweep(a->merge, a->swo.min_precision);
+      std::cout << r["text"].get<std::string>() << "sweep folder: " << a->merge << "\n";
+      return 0;
+    }
+    if (a->out.empty()) throw ratsim::InputError("--out is required (or --merge DIR)");
+    a->swo.command_line = JoinArgs(c.argc, c.argv);
+    a->swo.scenario = a->scenario;
+    a->swo.recording = a->recording;
+    for (const auto& p : a->params) a->swo.params.push_back(ratsim::ParseSweepParam(p));
+    a->swo.stop = &g_stop;
+    StopOnSignals();
+    const auto r = ratsim::RunSweep(a->swo, a->out);
+    std::cout << r["text"].get<std::string>() << "sweep folder: " << a->out << "\n";
+    return Finished();
+  });
+}
 
-  // export
-  ratsim::ExportCommandOptions exo;
-  std::string export_source, export_out;
+void AddExport(CLI::App& app, const Context& c, Commands* commands) {
+  struct Args { ratsim::ExportCommandOptions exo; std::string source, out; };
+  auto a = std::make_shared<Args>();
+  ratsim::ExportCommandOptions& exo = a->exo;
   auto* exp = app.add_subcommand(
       "export", "Write a dataset (TUM RGB-D, EuRoC, KITTI odometry, folders) from a recording or a scenario");
-  exp->add_option("source", export_source,
+  exp->add_option("source", a->source,
                   "recording folder (ratsim record) or scenario file (simulated live); default: the built-in park flight");
   exp->add_option("--format", exo.format, "tum, euroc, kitti or folder")->default_val("tum");
-  exp->add_option("--out", export_out, "dataset folder to write (replaced if it holds an earlier export)")->required();
+  exp->add_option("--out", a->out, "dataset folder to write (replaced if it holds an earlier export)")->required();
   exp->add_option("--camera", exo.cameras, "camera(s) to export, the first the primary (default: the format's choice)");
   exp->add_flag("--quiet", exo.quiet, "no progress bar");
-  exp->add_flag("--force", exo.force, "replace a ratsim folder of another kind (never one that holds this command's input)");
+  exp->add_flag("--force", exo.force, kForceHelp);
+  commands->emplace_back(exp, [a, c] {
+    a->exo.command_line = JoinArgs(c.argc, c.argv);
+    a->exo.source = a->source;
+    a->exo.out = a->out;
+    a->exo.stop = &g_stop;
+    StopOnSignals();
+    const auto r = ratsim::RunExport(a->exo);
+    std::cout << r["text"].get<std::string>() << "dataset: " << a->out << "\n";
+    return Finished();
+  });
+}
 
-  // batch
-  ratsim::BatchOptions bao;
-  std::string batch_manifest, batch_out;
+void AddBatch(CLI::App& app, const Context&, Commands* commands) {
+  struct Args { ratsim::BatchOptions bao; std::string manifest, out; };
+  auto a = std::make_shared<Args>();
+  ratsim::BatchOptions& bao = a->bao;
   auto* batch = app.add_subcommand(
       "batch", "Generate many datasets from a manifest of scenarios x seeds x variants (see docs/datasets.md)");
-  batch->add_option("manifest", batch_manifest, "manifest file (YAML)")->required();
-  batch->add_option("--out", batch_out, "batch folder to write")->required();
+  batch->add_option("manifest", a->manifest, "manifest file (YAML)")->required();
+  batch->add_option("--out", a->out, "batch folder to write")->required();
   batch->add_option("--jobs", bao.jobs, "local exports at once (default: one per core)")->default_val(0)->check(kJobs);
   batch->add_option("--emit", bao.emit, "write job lists instead of running: gnu-parallel or slurm");
   batch->add_flag("--quiet", bao.quiet, "no progress bar");
-  batch->add_flag("--force", bao.force, "replace a ratsim folder of another kind (never one that holds this command's input)");
+  batch->add_flag("--force", bao.force, kForceHelp);
+  commands->emplace_back(batch, [a] {
+    a->bao.manifest = a->manifest;
+    a->bao.stop = &g_stop;
+    StopOnSignals();
+    const auto r = ratsim::RunBatch(a->bao, a->out);
+    std::cout << r["text"].get<std::string>();
+    return Finished();
+  });
+}
 
-  // render
-  ratsim::RenderOptions rdo;
-  std::string render_out;
+void AddRender(CLI::App& app, const Context&, Commands* commands) {
+  struct Args { ratsim::RenderOptions rdo; std::string out; bool force = false; };
+  auto a = std::make_shared<Args>();
+  ratsim::RenderOptions& rdo = a->rdo;
   auto* render = app.add_subcommand(
       "render", "Render one sample of every camera and range sensor of a world, and a top view");
   render->add_option("world", rdo.world, "park, suburb, lab or campus")->required();
-  render->add_option("--out", render_out, "folder to write (replaced if it holds an earlier render)")
+  render->add_option("--out", a->out, "folder to write (replaced if it holds an earlier render)")
       ->required();
   render->add_option("--seed", rdo.seed, "world and route seed")->default_val(1);
   render->add_option("--variant", rdo.variant, "world variant (suburb: day1, weeks_later)");
@@ -234,28 +383,62 @@ int main(int argc, char** argv) {
   render->add_option("--top-view-px", rdo.top_view_px, "size of the top view")
       ->default_val(1000)->check(CLI::Range(64, 8000));
   render->add_flag("--shadows", rdo.shadows, "render shadows");
-  bool render_force = false;
-  render->add_flag("--force", render_force, "replace a ratsim folder of another kind (never one that holds this command's input)");
+  render->add_flag("--force", a->force, kForceHelp);
   render->add_option("--render-backend", rdo.render_backend,
                      "osmesa or egl (default: $RATSIM_RENDER_BACKEND, else osmesa)")
       ->check(CLI::IsMember({"osmesa", "egl"}));
+  commands->emplace_back(render, [a] {
+    ratsim::RunFolder folder(a->out, ratsim::FolderKind::kRender, {{}, a->force});
+    const auto r = ratsim::RunRender(a->rdo, folder);
+    folder.Commit();
+    std::cout << fmt::format("{}: {} geoms, sample at t = {:.1f} s took {:.1f} s; written to {}\n",
+                             a->rdo.world, r["geoms"].get<int>(), r["time_s"].get<double>(),
+                             r["sample_wall_s"].get<double>(), a->out);
+    return Finished();
+  });
+}
 
-  // report
-  std::string report_folder;
+void AddReport(CLI::App& app, const Context&, Commands* commands) {
+  auto folder = std::make_shared<std::string>();
   auto* report = app.add_subcommand(
       "report", "Rewrite a run folder's figures (plots/) and its self-contained report.html");
-  report->add_option("run_folder", report_folder, "run folder written by replay or run")->required();
+  report->add_option("run_folder", *folder, "run folder written by replay or run")->required();
   report->footer(
       "Writes plots/trajectory.png, templates.png, recall_error.png, template_graph.png and "
       "report.html (figures, metrics and sample frames embedded; see docs/report.md). A trials.csv "
       "in the folder adds the sweep figures.");
+  commands->emplace_back(report, [folder] {
+    const fs::path page = ratsim::WriteRunReport(*folder);
+    std::cout << "report: " << page.string() << "\n";
+    return Finished();
+  });
+}
 
-  // params
-  std::string preset_name = "aerial";
-  bool as_json = false;
+void AddParams(CLI::App& app, const Context&, Commands* commands) {
+  struct Args { std::string preset_name = "aerial"; bool as_json = false; };
+  auto a = std::make_shared<Args>();
   auto* params = app.add_subcommand("params", "Print a preset's parameters with their meaning");
-  params->add_option("--preset", preset_name, "aerial or road")->default_val("aerial");
-  params->add_flag("--json", as_json, "print JSON instead of text");
+  params->add_option("--preset", a->preset_name, "aerial or road")->default_val("aerial");
+  params->add_flag("--json", a->as_json, "print JSON instead of text");
+  commands->emplace_back(params, [a] {
+    const auto p = ratslam::PresetByName(a->preset_name);
+    std::cout << (a->as_json ? ratslam::ToJson(p).dump(2) + "\n" : ratslam::ToText(p));
+    return Finished();
+  });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ratsim: simulation-in-the-loop testbed for appearance-based RatSLAM"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "ratsim 0.1.0");
+  const Context c{argc, argv};
+  Commands commands;
+  for (auto add : {AddReplay, AddSample, AddRun, AddRecord, AddSweep, AddExport, AddBatch,
+                   AddRender, AddReport, AddParams}) {
+    add(app, c, &commands);
+  }
 
   try {
     app.parse(argc, argv);
@@ -270,125 +453,21 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  const std::string name = app.get_subcommands().front()->get_name();
   try {
-    if (*replay) {
-      if (demo == !input.empty()) {
-        throw ratsim::InputError("replay: give either INPUT or --demo");
-      }
-      ro.command_line = JoinArgs(argc, argv);
-      for (const auto& p : params_files) ro.params_files.emplace_back(p);
-      if (!odometry.empty()) ro.odometry = odometry;
-      if (!groundtruth.empty()) ro.groundtruth = groundtruth;
-      if (!load_state.empty()) ro.load_state = load_state;
-      if (replay_tolerance->count() > 0) ro.tolerance_m = replay_tolerance_m;
-      ro.stop = &g_stop;
-      StopOnSignals();
-      ratsim::OutputRules rules{Paths({input, odometry, groundtruth, load_state}), replay_force};
-      for (const auto& p : params_files) rules.inputs.emplace_back(p);
-      ratsim::RunFolder folder(out, ratsim::FolderKind::kRun, rules);
-      if (demo) {
-        ratsim::SampleOptions demo_options;
-        demo_options.seed = seed;
-        const fs::path dir = folder / "input";
-        ratsim::WriteSample(demo_options, dir);
-        ro.input = dir / "images";
-        ro.input_label = fmt::format("built-in sample (seed {}), written to input/", seed);
-        ro.groundtruth = dir / "groundtruth.txt";
-        ro.params_files.insert(ro.params_files.begin(), dir / "params.json");
-      } else {
-        ro.input = input;
-      }
-      const auto summary = ratsim::RunReplay(ro, folder);
-      Report(folder);
-      folder.Commit();
-      std::cout << summary["text"].get<std::string>() << "run folder: " << out << "\n";
-    } else if (*run) {
-      rno.command_line = JoinArgs(argc, argv);
-      rno.scenario = run_scenario;
-      rno.replay = run_replay;
-      if (*seed_opt) rno.seed = run_seed;
-      if (*duration_opt) rno.duration_s = run_duration;
-      rno.stop = &g_stop;
-      StopOnSignals();
-      ratsim::RunFolder folder(run_out, ratsim::FolderKind::kRun, {Paths({run_scenario, run_replay}), run_force});
-      const auto summary = ratsim::RunLive(rno, folder);
-      Report(folder);
-      folder.Commit();
-      std::cout << summary["text"].get<std::string>() << "run folder: " << run_out << "\n";
-      if (g_signal != 0) return 128 + g_signal;
-      if (run_check && !summary["bounds_pass"].get<bool>()) return 1;
-    } else if (*record) {
-      rco.command_line = JoinArgs(argc, argv);
-      rco.scenario = record_scenario;
-      if (*record_seed_opt) rco.seed = record_seed;
-      if (*record_duration_opt) rco.duration_s = record_duration;
-      rco.stop = &g_stop;
-      StopOnSignals();
-      ratsim::RunFolder folder(record_out, ratsim::FolderKind::kRecording, {Paths({record_scenario}), record_force});
-      const auto r = ratsim::RecordScenario(rco, folder);
-      folder.Commit();
-      std::cout << r["text"].get<std::string>() << "recording: " << record_out << "\n";
-    } else if (*sweep) {
-      if (!sweep_merge.empty()) {
-        const auto r = ratsim::MergeSweep(sweep_merge, swo.min_precision);
-        std::cout << r["text"].get<std::string>() << "sweep folder: " << sweep_merge << "\n";
-        return 0;
-      }
-      if (sweep_out.empty()) throw ratsim::InputError("--out is required (or --merge DIR)");
-      swo.command_line = JoinArgs(argc, argv);
-      swo.scenario = sweep_scenario;
-      swo.recording = sweep_recording;
-      for (const auto& p : sweep_params) swo.params.push_back(ratsim::ParseSweepParam(p));
-      swo.stop = &g_stop;
-      StopOnSignals();
-      const auto r = ratsim::RunSweep(swo, sweep_out);
-      std::cout << r["text"].get<std::string>() << "sweep folder: " << sweep_out << "\n";
-    } else if (*exp) {
-      exo.command_line = JoinArgs(argc, argv);
-      exo.source = export_source;
-      exo.out = export_out;
-      exo.stop = &g_stop;
-      StopOnSignals();
-      const auto r = ratsim::RunExport(exo);
-      std::cout << r["text"].get<std::string>() << "dataset: " << export_out << "\n";
-    } else if (*batch) {
-      bao.manifest = batch_manifest;
-      bao.stop = &g_stop;
-      StopOnSignals();
-      const auto r = ratsim::RunBatch(bao, batch_out);
-      std::cout << r["text"].get<std::string>();
-    } else if (*render) {
-      ratsim::RunFolder folder(render_out, ratsim::FolderKind::kRender, {{}, render_force});
-      const auto r = ratsim::RunRender(rdo, folder);
-      folder.Commit();
-      std::cout << fmt::format("{}: {} geoms, sample at t = {:.1f} s took {:.1f} s; written to {}\n",
-                               rdo.world, r["geoms"].get<int>(), r["time_s"].get<double>(),
-                               r["sample_wall_s"].get<double>(), render_out);
-    } else if (*sample) {
-      ratsim::RunFolder folder(sample_out, ratsim::FolderKind::kSample, {{}, sample_force});
-      const auto s = ratsim::WriteSample(so, folder.dir());
-      folder.Commit();
-      std::cout << fmt::format("{} frames, {:.0f} m ({} laps of {:.0f} m) written to {}\n", s.frames,
-                               s.route_length_m, so.laps, s.lap_length_m, sample_out);
-    } else if (*report) {
-      const fs::path page = ratsim::WriteRunReport(report_folder);
-      std::cout << "report: " << page.string() << "\n";
-    } else if (*params) {
-      const auto p = ratslam::PresetByName(preset_name);
-      std::cout << (as_json ? ratslam::ToJson(p).dump(2) + "\n" : ratslam::ToText(p));
+    for (const auto& [sub, action] : commands) {
+      if (*sub) return action();
     }
   } catch (const ratsim::InputError& e) {
-    std::fprintf(stderr, "ratsim %s: error: %s\n", app.get_subcommands().front()->get_name().c_str(),
-                 e.what());
+    std::fprintf(stderr, "ratsim %s: error: %s\n", name.c_str(), e.what());
     return 2;
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "ratsim %s: error: %s\n", app.get_subcommands().front()->get_name().c_str(),
-                 e.what());
+    std::fprintf(stderr, "ratsim %s: error: %s\n", name.c_str(), e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "ratsim %s: %s: %s\n", app.get_subcommands().front()->get_name().c_str(),
+    std::fprintf(stderr, "ratsim %s: %s: %s\n", name.c_str(),
                  g_signal != 0 ? "interrupted" : "failed", e.what());
     return g_signal != 0 ? 128 + g_signal : 1;
   }
-  return g_signal != 0 ? 128 + g_signal : 0;
+  return Finished();
 }
