@@ -121,10 +121,30 @@ class PlaceObserver : public scenarios::RunObserver {
   PlaceRecorder recorder_;
 };
 
-std::unique_ptr<scenarios::SystemUnderTest> BuiltInSystem(const std::string& name, const scenarios::Scenario& s) {
-  if (name == "ratslam") return std::make_unique<scenarios::RatSlamSystem>(s.slam);
-  if (name == "seqslam") return std::make_unique<scenarios::SeqSlamSystem>(ratslam::SeqSlamParams{});
-  throw InputError("--system: '" + name + "' is not a built-in system (ratslam, seqslam)");
+bool IsSeqSlamOverride(const std::string& assignment) { return assignment.rfind("seqslam.", 0) == 0; }
+
+// The built-in system, with its --set seqslam.* overrides; seqslam.json records its parameters.
+std::unique_ptr<scenarios::SystemUnderTest> BuiltInSystem(const RunOptions& o, const scenarios::Scenario& s,
+                                                          const RunFolder& folder) {
+  if (o.system == "ratslam") {
+    for (const auto& a : o.overrides) {
+      if (IsSeqSlamOverride(a)) throw InputError("--set " + a + ": only with --system seqslam");
+    }
+    return std::make_unique<scenarios::RatSlamSystem>(s.slam);
+  }
+  if (o.system == "seqslam") {
+    ratslam::SeqSlamParams p;
+    try {
+      for (const auto& a : o.overrides) {
+        if (IsSeqSlamOverride(a)) ratslam::ApplyOverride(a, &p);
+      }
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+    WriteTextFile(folder / "seqslam.json", ratslam::ToJson(p).dump(2) + "\n");
+    return std::make_unique<scenarios::SeqSlamSystem>(p);
+  }
+  throw InputError("--system: '" + o.system + "' is not a built-in system (ratslam, seqslam)");
 }
 
 json RunSummary(const RunOptions& o, const scenarios::Scenario& s, const scenarios::RunResult& r) {
@@ -220,7 +240,9 @@ scenarios::Scenario ResolveScenario(const RunOptions& o) {
     s.slam.odometry = "wheel";
   }
   try {
-    for (const auto& a : o.overrides) ratslam::ApplyOverride(a, &s.slam.params);
+    for (const auto& a : o.overrides) {
+      if (!IsSeqSlamOverride(a)) ratslam::ApplyOverride(a, &s.slam.params);
+    }
     ratslam::Validate(s.slam.params);
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("--set: ") + e.what());
@@ -232,7 +254,7 @@ json RunLive(const RunOptions& o, const RunFolder& folder, scenarios::SystemUnde
              scenarios::RunResult* result_out) {
   const scenarios::Scenario s = ResolveScenario(o);
   std::unique_ptr<scenarios::SystemUnderTest> built_in;
-  if (!external) built_in = AsInput([&] { return BuiltInSystem(o.system, s); });
+  if (!external) built_in = BuiltInSystem(o, s, folder);
   scenarios::SystemUnderTest& system = external ? *external : *built_in;
   WriteTextFile(folder / "scenario.yaml", scenarios::EffectiveYaml(s));
   WriteTextFile(folder / "params.json", ratslam::ToJson(s.slam.params).dump(2) + "\n");

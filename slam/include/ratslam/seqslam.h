@@ -38,6 +38,22 @@ struct SeqSlamParams {
   // place is also more than this many ids from j*'s place (a later lap's templates carry the
   // place they recalled, so laps of one route do not compete with each other).
   int uniqueness_window = 10;
+
+  // The field list that JSON and --set go through (ratslam/io/params_json.h).
+  template <class V>
+  void Visit(V&& v) {
+    v("image_width_px", image_width_px, "downsampled image width");
+    v("image_height_px", image_height_px, "downsampled image height");
+    v("patch_size_px", patch_size_px, "patch normalisation patch size");
+    v("sequence_length", sequence_length, "ds: frames in the matched sequence");
+    v("velocity_min", velocity_min, "slowest velocity, template frames per frame");
+    v("velocity_max", velocity_max, "fastest velocity, template frames per frame");
+    v("velocity_steps", velocity_steps, "velocities searched");
+    v("contrast_window", contrast_window, "+- templates of the local contrast enhancement");
+    v("exclude_recent", exclude_recent, "templates of the last N frames are never candidates");
+    v("uniqueness_threshold", uniqueness_threshold, "recall when best / best competitor < this");
+    v("uniqueness_window", uniqueness_window, "+- templates (and places) that do not compete");
+  }
 };
 
 struct SeqSlamMatch {

@@ -277,6 +277,39 @@ void ApplyOverride(const std::string& assignment, PipelineParams* params) {
   ApplyJson(j, params, "--set " + assignment);
 }
 
+json ToJson(const SeqSlamParams& params) {
+  SeqSlamParams p = params;
+  json out = json::object();
+  ToJsonVisitor v(&out);
+  p.Visit(v);
+  return out;
+}
+
+void ApplyOverride(const std::string& assignment, SeqSlamParams* params) {
+  const auto eq = assignment.find('=');
+  std::string key = eq == std::string::npos ? "" : assignment.substr(0, eq);
+  if (key.rfind("seqslam.", 0) == 0) key = key.substr(8);
+  if (key.empty() || key.find('.') != std::string::npos) {
+    throw std::invalid_argument("--set " + assignment + ": expected seqslam.field=value");
+  }
+  const std::string text = assignment.substr(eq + 1);
+  json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (value.is_discarded()) value = text;
+  const std::string source = "--set " + assignment;
+  SeqSlamParams p = *params;
+  json j = json::object();
+  j[key] = value;
+  FromJsonVisitor v(j, "seqslam.", source);
+  p.Visit(v);
+  v.RejectUnknown();
+  try {
+    SeqSlam check(p);  // its validation names the field
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+  *params = p;
+}
+
 std::string ToText(const PipelineParams& params) {
   PipelineParams p = params;
   std::ostringstream out;

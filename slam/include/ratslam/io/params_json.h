@@ -5,6 +5,7 @@
 #include <string>
 
 #include "ratslam/params.h"
+#include "ratslam/seqslam.h"
 
 namespace ratslam {
 
@@ -25,6 +26,11 @@ void ApplyJson(const nlohmann::json& j, PipelineParams* params, const std::strin
 
 // Applies "group.field=value" (value parsed as JSON, or taken as a string if that fails).
 void ApplyOverride(const std::string& assignment, PipelineParams* params);
+
+// The sequence-matching baseline's parameters (docs/seqslam.md) the same way: every field; and
+// "seqslam.field=value" or "field=value" overrides, checked by SeqSlam's own validation.
+nlohmann::json ToJson(const SeqSlamParams& params);
+void ApplyOverride(const std::string& assignment, SeqSlamParams* params);
 
 // One line per field: "templates.subframe_px = 24    # s: template sub frame size".
 std::string ToText(const PipelineParams& params);
