@@ -18,6 +18,7 @@ option(RATSIM_WERROR "Treat warnings as errors" OFF)
 option(RATSIM_BUILD_TESTS "Build the Google Test suite" ON)
 option(RATSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(RATSIM_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only; ctest -L fuzz)" OFF)
+option(RATSIM_PYTHON "Build the Python module ratsim (python/, needs pybind11-dev)" ON)
 
 # The runtimes of ASan and TSan cannot share one process.
 if(RATSIM_SANITIZE AND RATSIM_TSAN)
@@ -40,6 +41,12 @@ if(RATSIM_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The Python module is a shared object that links the static libraries: their code must be
+# position independent (Debian's default PIE code is not enough for a shared object).
+if(RATSIM_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(nlohmann_json 3 REQUIRED)
@@ -56,6 +63,9 @@ add_subdirectory(tools)
 
 # Always on, so `ctest -L benchmark` works in a build without the unit tests too.
 enable_testing()
+if(RATSIM_PYTHON)
+  add_subdirectory(python)  # after enable_testing(): it adds the `python` tests
+endif()
 if(RATSIM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -16,6 +16,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev libyaml-cpp-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   parallel  # GNU parallel: runs the job lists of `ratsim sweep --emit gnu-parallel`
+  pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module (python/) and its tests
 )
 
 # shellcheck disable=SC2206
