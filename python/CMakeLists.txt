@@ -28,6 +28,8 @@ pybind11_add_module(ratsim_python NO_EXTRAS
   src/common.cpp
   src/frames.cpp
   src/scenario.cpp
+  src/run.cpp
+  src/score.cpp
   src/slam.cpp
 )
 set_target_properties(ratsim_python PROPERTIES OUTPUT_NAME _ratsim

@@ -25,20 +25,22 @@ from ._ratsim import (  # noqa: F401  (the public API)
 )
 from . import _ratsim
 from ._types import Odometry, Pose  # noqa: F401
+from ._run import RunResult, run, score  # noqa: F401
 
 __all__ = [
     "CameraInfo", "Frame", "FrameResult", "InputError", "Odometry", "Pose", "RangeInfo", "RatSlam",
-    "Recording", "Scenario", "Simulation", "StreamInfo", "load_scenario",
+    "Recording", "RunResult", "Scenario", "Simulation", "StreamInfo", "load_scenario", "run", "score",
 ]
 
 
-def load_scenario(path=None, *, world=None, seed=None, duration_s=None, camera=None,
-                  wheel_odometry=False, params=None):
+def load_scenario(path=None, *, recording=None, world=None, seed=None, duration_s=None,
+                  camera=None, wheel_odometry=False, params=None):
     """A scenario, resolved exactly as ``ratsim run`` resolves it.
 
     path: a scenario file (YAML, docs/scenarios.md); None: the built-in default (seed 000's
     quadrotor over the park), or with ``world`` that world's defaults ("park", "suburb", "lab",
-    "campus"; only without a path).
+    "campus"; only without a path). recording: a `ratsim record` folder instead: its
+    scenario.yaml, and ratsim.run() replays its frames (``--replay``; no seed or duration).
     seed: overrides random_seed (``--seed``). duration_s: simulated seconds once under way; clears
     the lap count (``--duration``). camera: the SLAM camera (``slam.camera``).
     wheel_odometry: slam.odometry = wheel (``--wheel-odometry``). params: SLAM parameter
@@ -47,4 +49,5 @@ def load_scenario(path=None, *, world=None, seed=None, duration_s=None, camera=N
     Raises ratsim.InputError (a ValueError) with the CLI's message for a missing or malformed
     file, an unknown camera, a bad override.
     """
-    return _ratsim._load_scenario(path, world, seed, duration_s, camera, bool(wheel_odometry), params)
+    return _ratsim._load_scenario(path, recording, world, seed, duration_s, camera,
+                                  bool(wheel_odometry), params)

@@ -1,10 +1,10 @@
 #include "common.h"
 
+#include <pybind11/stl.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
-
-#include <pybind11/stl.h>
 
 #include "cli/errors.h"
 
@@ -14,12 +14,18 @@ void ThrowInputError(const std::string& message) { throw InputError(message); }
 
 py::object ToPython(const nlohmann::json& j) {
   switch (j.type()) {
-    case nlohmann::json::value_t::null: return py::none();
-    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
-    case nlohmann::json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
-    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
-    case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
-    case nlohmann::json::value_t::string: return py::str(j.get_ref<const std::string&>());
+    case nlohmann::json::value_t::null:
+      return py::none();
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.get<double>());
+    case nlohmann::json::value_t::string:
+      return py::str(j.get_ref<const std::string&>());
     case nlohmann::json::value_t::array: {
       py::list l;
       for (const auto& v : j) l.append(ToPython(v));
@@ -30,7 +36,8 @@ py::object ToPython(const nlohmann::json& j) {
       for (const auto& [k, v] : j.items()) d[py::str(k)] = ToPython(v);
       return std::move(d);
     }
-    default: return py::none();  // binary, discarded: never produced here
+    default:
+      return py::none();  // binary, discarded: never produced here
   }
 }
 
@@ -58,7 +65,8 @@ nlohmann::json ToJson(py::handle obj, const std::string& where) {
   py::module_ np = py::module_::import("numpy");
   if (py::isinstance(obj, np.attr("generic"))) return ToJson(obj.attr("item")(), where);
   if (py::isinstance<py::array>(obj)) return ToJson(obj.attr("tolist")(), where);
-  throw py::type_error(where + ": " + py::str(py::type::of(obj).attr("__name__")).cast<std::string>() +
+  throw py::type_error(where + ": " +
+                       py::str(py::type::of(obj).attr("__name__")).cast<std::string>() +
                        " is not a JSON value (number, bool, str, list or dict)");
 }
 
@@ -67,15 +75,25 @@ py::array MatView(const cv::Mat& mat) {
   py::capsule base(keep, [](void* p) { delete static_cast<cv::Mat*>(p); });
   py::dtype dtype;
   switch (mat.depth()) {
-    case CV_8U: dtype = py::dtype::of<std::uint8_t>(); break;
-    case CV_16U: dtype = py::dtype::of<std::uint16_t>(); break;
-    case CV_32F: dtype = py::dtype::of<float>(); break;
-    case CV_64F: dtype = py::dtype::of<double>(); break;
-    default: throw std::runtime_error("image of an unsupported element type");
+    case CV_8U:
+      dtype = py::dtype::of<std::uint8_t>();
+      break;
+    case CV_16U:
+      dtype = py::dtype::of<std::uint16_t>();
+      break;
+    case CV_32F:
+      dtype = py::dtype::of<float>();
+      break;
+    case CV_64F:
+      dtype = py::dtype::of<double>();
+      break;
+    default:
+      throw std::runtime_error("image of an unsupported element type");
   }
   const auto rows = static_cast<py::ssize_t>(mat.rows), cols = static_cast<py::ssize_t>(mat.cols);
   const auto row = static_cast<py::ssize_t>(mat.step[0]);
-  const auto elem = static_cast<py::ssize_t>(mat.elemSize()), elem1 = static_cast<py::ssize_t>(mat.elemSize1());
+  const auto elem = static_cast<py::ssize_t>(mat.elemSize()),
+             elem1 = static_cast<py::ssize_t>(mat.elemSize1());
   py::array a = mat.channels() == 1
                     ? py::array(dtype, {rows, cols}, {row, elem}, keep->data, base)
                     : py::array(dtype, {rows, cols, static_cast<py::ssize_t>(mat.channels())},
@@ -86,9 +104,7 @@ py::array MatView(const cv::Mat& mat) {
 }
 
 namespace {
-py::object TypesAttr(const char* name) {
-  return py::module_::import("ratsim._types").attr(name);
-}
+py::object TypesAttr(const char* name) { return py::module_::import("ratsim._types").attr(name); }
 }  // namespace
 
 py::object MakeOdometry(double translation_m, double rotation_rad) {
@@ -99,7 +115,8 @@ py::object MakeOdometry(double translation_m, double rotation_rad) {
 py::object MakePose(const sim::TruthState& s) {
   static py::handle type = TypesAttr("Pose").release();
   return type(s.x_m, s.y_m, s.z_m, s.roll_rad, s.pitch_rad, s.yaw_rad, s.qw, s.qx, s.qy, s.qz,
-              s.vx_m_per_s, s.vy_m_per_s, s.vz_m_per_s, s.wx_rad_per_s, s.wy_rad_per_s, s.wz_rad_per_s);
+              s.vx_m_per_s, s.vy_m_per_s, s.vz_m_per_s, s.wx_rad_per_s, s.wy_rad_per_s,
+              s.wz_rad_per_s);
 }
 
 std::filesystem::path ToPath(py::handle obj) {
@@ -125,14 +142,16 @@ void Flatten(py::handle obj, const std::string& prefix, std::vector<std::string>
 std::vector<std::string> OverrideList(py::handle params) {
   std::vector<std::string> out;
   if (params.is_none()) return out;
-  if (!py::isinstance<py::dict>(params)) throw py::type_error("params: expected a dict {\"group.field\": value}");
+  if (!py::isinstance<py::dict>(params))
+    throw py::type_error("params: expected a dict {\"group.field\": value}");
   Flatten(params, "", &out);
   return out;
 }
 
 std::filesystem::path MakeTempDir() {
   std::string pattern = (std::filesystem::temp_directory_path() / "ratsim-XXXXXX").string();
-  if (!::mkdtemp(pattern.data())) throw std::runtime_error("cannot make a temporary folder in " + pattern);
+  if (!::mkdtemp(pattern.data()))
+    throw std::runtime_error("cannot make a temporary folder in " + pattern);
   return pattern;
 }
 

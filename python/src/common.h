@@ -2,17 +2,18 @@
 // vectors, the package's named tuples, and the error types.
 #pragma once
 
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
-#include <pybind11/numpy.h>
-#include <pybind11/pybind11.h>
-
+#include "cli/run.h"
 #include "ratsim/scenarios/scenario.h"
 #include "ratsim/sim/sensor_frame.h"
 
@@ -42,8 +43,8 @@ template <class T>
 py::array VectorView(const T* data, size_t n, std::shared_ptr<const void> owner) {
   auto* keep = new std::shared_ptr<const void>(std::move(owner));
   py::capsule base(keep, [](void* p) { delete static_cast<std::shared_ptr<const void>*>(p); });
-  py::array a(py::dtype::of<T>(), {static_cast<py::ssize_t>(n)}, {static_cast<py::ssize_t>(sizeof(T))},
-              data, base);
+  py::array a(py::dtype::of<T>(), {static_cast<py::ssize_t>(n)},
+              {static_cast<py::ssize_t>(sizeof(T))}, data, base);
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return a;
 }
@@ -55,8 +56,15 @@ py::object MakePose(const sim::TruthState& s);
 // A path argument: str or os.PathLike.
 std::filesystem::path ToPath(py::handle obj);
 
+// A ratsim.Scenario: the resolved scenario and the options that resolved it, so a run folder
+// written from Python (RunLive) resolves it again exactly as `ratsim run` would.
+struct ScenarioHandle {
+  scenarios::Scenario scenario;
+  RunOptions options;
+};
 // A Scenario argument: a ratsim.Scenario, or a path to load like load_scenario(path).
-std::shared_ptr<const scenarios::Scenario> ToScenario(py::handle obj);
+std::shared_ptr<ScenarioHandle> ToScenario(py::handle obj);
+bool IsScenario(py::handle obj);
 
 // "group.field=value" overrides from a dict of slam parameters: dotted keys as given, nested
 // dicts flattened ({"templates": {"default_threshold": 0.04}}), values as JSON.

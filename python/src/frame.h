@@ -20,7 +20,8 @@ class Frame {
         std::string camera, bool observation, std::int64_t index);
 
   // A system's input: the observation's sensors (the pixels shared) as a frame of their own.
-  static Frame FromObservation(const scenarios::Observation& o, std::shared_ptr<const sim::StreamInfo> info);
+  static Frame FromObservation(const scenarios::Observation& o,
+                               std::shared_ptr<const sim::StreamInfo> info);
 
   const sim::SensorFrame& frame() const { return *frame_; }
   const std::shared_ptr<const sim::SensorFrame>& frame_ptr() const { return frame_; }

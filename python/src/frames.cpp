@@ -1,8 +1,8 @@
 // ratsim.Frame, ratsim.StreamInfo, ratsim.Simulation (a scenario simulated live) and
 // ratsim.Recording (a `ratsim record` folder played back).
-#include <system_error>
-
 #include <pybind11/stl.h>
+
+#include <system_error>
 
 #include "cli/errors.h"
 #include "frame.h"
@@ -27,14 +27,19 @@ const sim::CameraInfo* FindCamera(const sim::StreamInfo& info, const std::string
 
 }  // namespace
 
-Frame::Frame(std::shared_ptr<const sim::SensorFrame> frame, std::shared_ptr<const sim::StreamInfo> info,
-             std::string camera, bool observation, std::int64_t index)
-    : frame_(std::move(frame)), info_(std::move(info)), camera_(std::move(camera)), observation_(observation),
+Frame::Frame(std::shared_ptr<const sim::SensorFrame> frame,
+             std::shared_ptr<const sim::StreamInfo> info, std::string camera, bool observation,
+             std::int64_t index)
+    : frame_(std::move(frame)),
+      info_(std::move(info)),
+      camera_(std::move(camera)),
+      observation_(observation),
       index_(index) {
   if (camera_.empty() && !frame_->cameras.empty()) camera_ = frame_->cameras.front().name;
 }
 
-Frame Frame::FromObservation(const scenarios::Observation& o, std::shared_ptr<const sim::StreamInfo> info) {
+Frame Frame::FromObservation(const scenarios::Observation& o,
+                             std::shared_ptr<const sim::StreamInfo> info) {
   auto f = std::make_shared<sim::SensorFrame>();
   f->index = o.stream_index;
   f->time_s = o.time_s;
@@ -78,7 +83,8 @@ size_t Frame::camera_index() const {
 py::object Frame::images() const {
   if (!images_) {
     py::dict d;
-    for (const auto& c : frame_->cameras) d[py::str(c.name)] = c.bgr.empty() ? py::none() : py::object(MatView(c.bgr));
+    for (const auto& c : frame_->cameras)
+      d[py::str(c.name)] = c.bgr.empty() ? py::none() : py::object(MatView(c.bgr));
     images_ = std::move(d);
   }
   return images_;
@@ -101,7 +107,8 @@ py::object Frame::ranges() const {
   if (!ranges_) {
     py::dict d;
     for (const auto& r : frame_->ranges) {
-      d[py::str(r.name)] = r.silent ? py::object(py::none()) : VectorView(r.ranges_m.data(), r.ranges_m.size(), frame_);
+      d[py::str(r.name)] = r.silent ? py::object(py::none())
+                                    : VectorView(r.ranges_m.data(), r.ranges_m.size(), frame_);
     }
     ranges_ = std::move(d);
   }
@@ -112,12 +119,14 @@ py::object Frame::scans() const {
   py::dict d;
   for (const auto& r : frame_->ranges) {
     py::dict s;
-    s["ranges_m"] = r.silent ? py::object(py::none()) : VectorView(r.ranges_m.data(), r.ranges_m.size(), frame_);
+    s["ranges_m"] = r.silent ? py::object(py::none())
+                             : VectorView(r.ranges_m.data(), r.ranges_m.size(), frame_);
     s["angles_rad"] = VectorView(r.angles_rad.data(), r.angles_rad.size(), frame_);
     // uint8 0/1 bytes read as numpy bools without a copy.
-    s["no_return"] = r.silent ? py::none()
-                              : py::object(VectorView(r.no_return.data(), r.no_return.size(), frame_)
-                                               .attr("view")(py::dtype("bool")));
+    s["no_return"] = r.silent
+                         ? py::none()
+                         : py::object(VectorView(r.no_return.data(), r.no_return.size(), frame_)
+                                          .attr("view")(py::dtype("bool")));
     s["max_range_m"] = r.max_range_m;
     s["silent"] = r.silent;
     d[py::str(r.name)] = s;
@@ -173,11 +182,11 @@ class Stream {
     return Frame(std::move(shared), info(), camera_, /*observation=*/false, index);
   }
   std::int64_t frames() const { return frames_; }
-  const std::shared_ptr<scenarios::Scenario>& scenario() const { return scenario_; }
+  const std::shared_ptr<ScenarioHandle>& scenario() const { return scenario_; }
 
  protected:
   virtual void Finished() {}
-  std::shared_ptr<scenarios::Scenario> scenario_;
+  std::shared_ptr<ScenarioHandle> scenario_;
   std::string camera_;
 
  private:
@@ -188,8 +197,8 @@ class Stream {
 class Simulation : public Stream {
  public:
   Simulation(py::handle scenario, py::object asset_dir) {
-    scenario_ = std::const_pointer_cast<scenarios::Scenario>(ToScenario(scenario));
-    camera_ = SlamCamera(*scenario_);
+    scenario_ = ToScenario(scenario);
+    camera_ = SlamCamera(scenario_->scenario);
     if (asset_dir.is_none()) {
       asset_dir_ = MakeTempDir();
       owns_dir_ = true;
@@ -197,7 +206,7 @@ class Simulation : public Stream {
       asset_dir_ = ToPath(asset_dir);
     }
     try {
-      source_ = std::make_unique<scenarios::SimulatedSource>(*scenario_, asset_dir_);
+      source_ = std::make_unique<scenarios::SimulatedSource>(scenario_->scenario, asset_dir_);
     } catch (...) {
       Close();
       throw;  // ScenarioError -> ratsim.InputError, SimError -> RuntimeError
@@ -246,11 +255,14 @@ class Recording : public Stream {
         ThrowInputError(path.string() + ": not a recording folder (no scenario.yaml)");
       }
       try {
-        scenario_ = std::make_shared<scenarios::Scenario>(scenarios::LoadScenario(yaml));
+        // As a Scenario: the recorded scenario (simulating it gives these frames again).
+        scenario_ = std::make_shared<ScenarioHandle>();
+        scenario_->scenario = scenarios::LoadScenario(yaml);
+        scenario_->options.scenario = yaml;
       } catch (const scenarios::ScenarioError& e) {
         ThrowInputError(e.what());
       }
-      camera_ = SlamCamera(*scenario_);
+      camera_ = SlamCamera(scenario_->scenario);
     } else if (!std::filesystem::exists(path)) {
       ThrowInputError(path.string() + ": no such recording folder or frame log");
     }
@@ -270,69 +282,88 @@ class Recording : public Stream {
   std::unique_ptr<sim::FrameLogReader> reader_;
 };
 
-py::object MaybeTruth(const Frame& f, py::object value) { return f.observation() ? py::none() : std::move(value); }
+py::object MaybeTruth(const Frame& f, py::object value) {
+  return f.observation() ? py::none() : std::move(value);
+}
 
 }  // namespace
 
 void BindFrames(py::module_& m) {
-  py::class_<sim::CameraInfo>(m, "CameraInfo", "Intrinsics of one camera stream (OpenCV's camera frame).")
+  py::class_<sim::CameraInfo>(m, "CameraInfo",
+                              "Intrinsics of one camera stream (OpenCV's camera frame).")
       .def_readonly("name", &sim::CameraInfo::name)
-      .def_readonly("model", &sim::CameraInfo::model, "\"pinhole\" or \"equidistant\" (fisheye, r = f theta).")
+      .def_readonly("model", &sim::CameraInfo::model,
+                    "\"pinhole\" or \"equidistant\" (fisheye, r = f theta).")
       .def_readonly("width_px", &sim::CameraInfo::width_px)
       .def_readonly("height_px", &sim::CameraInfo::height_px)
       .def_readonly("fx_px", &sim::CameraInfo::fx_px)
       .def_readonly("fy_px", &sim::CameraInfo::fy_px)
       .def_readonly("cx_px", &sim::CameraInfo::cx_px)
       .def_readonly("cy_px", &sim::CameraInfo::cy_px)
-      .def_readonly("fov_deg", &sim::CameraInfo::fov_deg, "Pinhole: vertical; fisheye: across the width.")
-      .def_readonly("depth", &sim::CameraInfo::depth, "Whether the camera delivers depth images too.")
+      .def_readonly("fov_deg", &sim::CameraInfo::fov_deg,
+                    "Pinhole: vertical; fisheye: across the width.")
+      .def_readonly("depth", &sim::CameraInfo::depth,
+                    "Whether the camera delivers depth images too.")
       .def_readonly("depth_min_m", &sim::CameraInfo::depth_min_m)
       .def_readonly("depth_max_m", &sim::CameraInfo::depth_max_m)
       .def_readonly("radio_link", &sim::CameraInfo::radio_link)
-      .def_property_readonly("K", [](const sim::CameraInfo& c) {
-        py::array_t<double> k({3, 3});
-        auto v = k.mutable_unchecked<2>();
-        for (py::ssize_t r = 0; r < 3; ++r)
-          for (py::ssize_t col = 0; col < 3; ++col) v(r, col) = 0;
-        v(0, 0) = c.fx_px;
-        v(1, 1) = c.fy_px;
-        v(0, 2) = c.cx_px;
-        v(1, 2) = c.cy_px;
-        v(2, 2) = 1;
-        return k;
-      }, "The 3x3 camera matrix [[fx, 0, cx], [0, fy, cy], [0, 0, 1]].")
+      .def_property_readonly(
+          "K",
+          [](const sim::CameraInfo& c) {
+            py::array_t<double> k({3, 3});
+            auto v = k.mutable_unchecked<2>();
+            for (py::ssize_t r = 0; r < 3; ++r)
+              for (py::ssize_t col = 0; col < 3; ++col) v(r, col) = 0;
+            v(0, 0) = c.fx_px;
+            v(1, 1) = c.fy_px;
+            v(0, 2) = c.cx_px;
+            v(1, 2) = c.cy_px;
+            v(2, 2) = 1;
+            return k;
+          },
+          "The 3x3 camera matrix [[fx, 0, cx], [0, fy, cy], [0, 0, 1]].")
       .def("__repr__", [](const sim::CameraInfo& c) {
-        return "<ratsim.CameraInfo '" + c.name + "' " + c.model + " " + std::to_string(c.width_px) + "x" +
-               std::to_string(c.height_px) + (c.depth ? " depth" : "") + ">";
+        return "<ratsim.CameraInfo '" + c.name + "' " + c.model + " " + std::to_string(c.width_px) +
+               "x" + std::to_string(c.height_px) + (c.depth ? " depth" : "") + ">";
       });
   py::class_<sim::RangeInfo>(m, "RangeInfo", "A range sensor's fixed model.")
       .def_readonly("name", &sim::RangeInfo::name, "\"laser\" or \"sonar\".")
-      .def_property_readonly("angles_rad", [](const sim::RangeInfo& r) { return py::array_t<double>(
-                                                                              static_cast<py::ssize_t>(r.angles_rad.size()),
-                                                                              r.angles_rad.data()); },
-                             "Beam directions in the sensor frame, CCW from +x.")
+      .def_property_readonly(
+          "angles_rad",
+          [](const sim::RangeInfo& r) {
+            return py::array_t<double>(static_cast<py::ssize_t>(r.angles_rad.size()),
+                                       r.angles_rad.data());
+          },
+          "Beam directions in the sensor frame, CCW from +x.")
       .def_readonly("max_range_m", &sim::RangeInfo::max_range_m)
       .def("__repr__", [](const sim::RangeInfo& r) {
-        return "<ratsim.RangeInfo '" + r.name + "' " + std::to_string(r.angles_rad.size()) + " beams>";
+        return "<ratsim.RangeInfo '" + r.name + "' " + std::to_string(r.angles_rad.size()) +
+               " beams>";
       });
-  py::class_<sim::StreamInfo, std::shared_ptr<sim::StreamInfo>>(m, "StreamInfo",
-                                                               "What is fixed over a stream: sensor models, rates, provenance.")
+  py::class_<sim::StreamInfo, std::shared_ptr<sim::StreamInfo>>(
+      m, "StreamInfo", "What is fixed over a stream: sensor models, rates, provenance.")
       .def_readonly("world", &sim::StreamInfo::world)
       .def_readonly("vehicle", &sim::StreamInfo::vehicle)
       .def_readonly("seed", &sim::StreamInfo::seed)
       .def_readonly("frame_rate_hz", &sim::StreamInfo::frame_rate_hz, "Nominal.")
       .def_readonly("imu_rate_hz", &sim::StreamInfo::imu_rate_hz, "0: no IMU samples.")
-      .def_readonly("cameras", &sim::StreamInfo::cameras, "CameraInfo per camera, in Frame.images order.")
-      .def_readonly("ranges", &sim::StreamInfo::ranges, "RangeInfo per range sensor, in Frame.ranges order.")
+      .def_readonly("cameras", &sim::StreamInfo::cameras,
+                    "CameraInfo per camera, in Frame.images order.")
+      .def_readonly("ranges", &sim::StreamInfo::ranges,
+                    "RangeInfo per range sensor, in Frame.ranges order.")
       .def_readonly("provenance", &sim::StreamInfo::provenance)
-      .def("camera", [](const sim::StreamInfo& i, const std::string& name) {
-        const sim::CameraInfo* c = FindCamera(i, name);
-        if (!c) throw py::key_error("no camera '" + name + "'");
-        return *c;
-      }, py::arg("name"), "The CameraInfo of the camera called `name` (KeyError if none).")
+      .def(
+          "camera",
+          [](const sim::StreamInfo& i, const std::string& name) {
+            const sim::CameraInfo* c = FindCamera(i, name);
+            if (!c) throw py::key_error("no camera '" + name + "'");
+            return *c;
+          },
+          py::arg("name"), "The CameraInfo of the camera called `name` (KeyError if none).")
       .def("__repr__", [](const sim::StreamInfo& i) {
         return "<ratsim.StreamInfo world=" + i.world + " vehicle=" + i.vehicle + " " +
-               std::to_string(i.cameras.size()) + " cameras, " + std::to_string(i.ranges.size()) + " range sensors>";
+               std::to_string(i.cameras.size()) + " cameras, " + std::to_string(i.ranges.size()) +
+               " range sensors>";
       });
 
   py::class_<Frame>(m, "Frame", R"doc(
@@ -342,79 +373,114 @@ makes a writable copy). Images are BGR (OpenCV's order; img[..., ::-1] for RGB).
 A frame a system under test receives in ratsim.run() is the robot's view (is_observation True):
 truth, true_odometry, imu_true, camera_truth, faults, lights_on, light_gain, events and lap are
 None there.)doc")
-      .def_property_readonly("index", &Frame::index,
-                             "The stream's frame index; in a system's process(), the index among the frames it was "
-                             "given (0, 1, ... over the run), as scores and errors name it.")
-      .def_property_readonly("stream_index", [](const Frame& f) { return f.frame().index; },
-                             "The stream's frame index (frames a system did not take included).")
-      .def_property_readonly("t", [](const Frame& f) { return f.frame().time_s; }, "Simulated time, seconds.")
-      .def_property_readonly("time_s", [](const Frame& f) { return f.frame().time_s; }, "Same as t.")
+      .def_property_readonly(
+          "index", &Frame::index,
+          "The stream's frame index; in a system's process(), the index among the frames it was "
+          "given (0, 1, ... over the run), as scores and errors name it.")
+      .def_property_readonly(
+          "stream_index", [](const Frame& f) { return f.frame().index; },
+          "The stream's frame index (frames a system did not take included).")
+      .def_property_readonly(
+          "t", [](const Frame& f) { return f.frame().time_s; }, "Simulated time, seconds.")
+      .def_property_readonly(
+          "time_s", [](const Frame& f) { return f.frame().time_s; }, "Same as t.")
       .def_property_readonly("camera", &Frame::camera, "Name of the scenario's SLAM camera.")
-      .def_property_readonly("image", [](const Frame& f) -> py::object {
-        if (f.frame().cameras.empty()) return py::none();
-        return f.images()[py::str(f.camera())];
-      }, "The SLAM camera's image (images[camera]): HxWx3 uint8 BGR, or None when dropped.")
-      .def_property_readonly("images", &Frame::images,
-                             "Camera name -> HxWx3 uint8 BGR array (a read-only view), or None when the frame "
-                             "was dropped. Every camera of the stream has a key, in StreamInfo order.")
-      .def_property_readonly("depth", &Frame::depth,
-                             "Depth camera name -> HxW float32 metres (0 = no return), None when dropped. "
-                             "Only depth cameras have a key.")
-      .def_property_readonly("ranges", &Frame::ranges,
-                             "Range sensor name -> float64 array of ranges in metres (max_range_m where nothing "
-                             "returned), None while the sensor is silent.")
-      .def_property_readonly("scans", &Frame::scans,
-                             "Range sensor name -> dict(ranges_m, angles_rad, no_return (bool array), "
-                             "max_range_m, silent); ranges_m and no_return are None while silent.")
-      .def_property_readonly("odometry", [](const Frame& f) -> py::object {
-        const auto& o = f.frame().odometry;
-        return o ? MakeOdometry(o->translation_m, o->rotation_rad) : py::none();
-      }, "Wheel odometry since the previous frame, ratsim.Odometry(translation_m, rotation_rad), with noise; "
-         "None without an odometry sensor. In a system's frame: since the previous frame it was given.")
-      .def_property_readonly("true_odometry", [](const Frame& f) -> py::object {
-        const auto& o = f.frame().true_odometry;
-        return o && !f.observation() ? MakeOdometry(o->translation_m, o->rotation_rad) : py::none();
-      }, "The exact odometry (None in a system's frame).")
-      .def_property_readonly("imu", [](const Frame& f) { return f.imu(false); },
-                             "IMU samples since the previous frame as an Nx7 float64 array (a copy): columns "
-                             "time_s, gyro x y z (rad/s), accel x y z (m/s^2, specific force), with noise and "
-                             "bias; N = 0 without an IMU.")
-      .def_property_readonly("imu_true", [](const Frame& f) { return MaybeTruth(f, f.imu(true)); },
-                             "The same columns without noise or bias (None in a system's frame).")
-      .def_property_readonly("truth", [](const Frame& f) { return MaybeTruth(f, MakePose(f.frame().vehicle)); },
-                             "The vehicle's exact pose, a ratsim.Pose (x_m, y_m, z_m, roll_rad, pitch_rad, yaw_rad, "
-                             "quaternion, velocities); None in a system's frame.")
-      .def_property_readonly("camera_truth", [](const Frame& f) -> py::object {
-        if (f.observation()) return py::none();
-        py::dict d;
-        for (const auto& c : f.frame().cameras) d[py::str(c.name)] = MakePose(c.pose);
-        return std::move(d);
-      }, "Camera name -> the camera's exact pose (x along the view), or None in a system's frame.")
-      .def_property_readonly("faults", [](const Frame& f) -> py::object {
-        if (f.observation()) return py::none();
-        py::dict d;
-        for (const auto& c : f.frame().cameras) d[py::str(c.name)] = sim::FrameFaultName(c.fault);
-        return std::move(d);
-      }, "Camera name -> fault: none, dropped, noise_bands, tearing, frozen, colour_shift or snow "
-         "(None in a system's frame, where a dropped image is None in images).")
-      .def_property_readonly("lights_on", [](const Frame& f) { return MaybeTruth(f, py::bool_(f.frame().lights_on)); })
-      .def_property_readonly("light_gain", [](const Frame& f) { return MaybeTruth(f, py::float_(f.frame().light_gain)); })
-      .def_property_readonly("events", [](const Frame& f) {
-        return MaybeTruth(f, py::cast(f.frame().active_events));
-      }, "Names of the scheduled events in force (None in a system's frame).")
-      .def_property_readonly("lap", [](const Frame& f) { return MaybeTruth(f, py::int_(f.frame().lap)); },
-                             "Lap of the route plan (None in a system's frame).")
-      .def_property_readonly("route_distance_m", [](const Frame& f) {
-        return MaybeTruth(f, py::float_(f.frame().route_distance_m));
-      })
-      .def_property_readonly("info", [](const Frame& f) { return std::const_pointer_cast<sim::StreamInfo>(f.info()); },
-                             "The stream's StreamInfo.")
+      .def_property_readonly(
+          "image",
+          [](const Frame& f) -> py::object {
+            if (f.frame().cameras.empty()) return py::none();
+            return f.images()[py::str(f.camera())];
+          },
+          "The SLAM camera's image (images[camera]): HxWx3 uint8 BGR, or None when dropped.")
+      .def_property_readonly(
+          "images", &Frame::images,
+          "Camera name -> HxWx3 uint8 BGR array (a read-only view), or None when the frame "
+          "was dropped. Every camera of the stream has a key, in StreamInfo order.")
+      .def_property_readonly(
+          "depth", &Frame::depth,
+          "Depth camera name -> HxW float32 metres (0 = no return), None when dropped. "
+          "Only depth cameras have a key.")
+      .def_property_readonly(
+          "ranges", &Frame::ranges,
+          "Range sensor name -> float64 array of ranges in metres (max_range_m where nothing "
+          "returned), None while the sensor is silent.")
+      .def_property_readonly(
+          "scans", &Frame::scans,
+          "Range sensor name -> dict(ranges_m, angles_rad, no_return (bool array), "
+          "max_range_m, silent); ranges_m and no_return are None while silent.")
+      .def_property_readonly(
+          "odometry",
+          [](const Frame& f) -> py::object {
+            const auto& o = f.frame().odometry;
+            return o ? MakeOdometry(o->translation_m, o->rotation_rad) : py::none();
+          },
+          "Wheel odometry since the previous frame, ratsim.Odometry(translation_m, rotation_rad), "
+          "with noise; "
+          "None without an odometry sensor. In a system's frame: since the previous frame it was "
+          "given.")
+      .def_property_readonly(
+          "true_odometry",
+          [](const Frame& f) -> py::object {
+            const auto& o = f.frame().true_odometry;
+            return o && !f.observation() ? MakeOdometry(o->translation_m, o->rotation_rad)
+                                         : py::none();
+          },
+          "The exact odometry (None in a system's frame).")
+      .def_property_readonly(
+          "imu", [](const Frame& f) { return f.imu(false); },
+          "IMU samples since the previous frame as an Nx7 float64 array (a copy): columns "
+          "time_s, gyro x y z (rad/s), accel x y z (m/s^2, specific force), with noise and "
+          "bias; N = 0 without an IMU.")
+      .def_property_readonly(
+          "imu_true", [](const Frame& f) { return MaybeTruth(f, f.imu(true)); },
+          "The same columns without noise or bias (None in a system's frame).")
+      .def_property_readonly(
+          "truth", [](const Frame& f) { return MaybeTruth(f, MakePose(f.frame().vehicle)); },
+          "The vehicle's exact pose, a ratsim.Pose (x_m, y_m, z_m, roll_rad, pitch_rad, yaw_rad, "
+          "quaternion, velocities); None in a system's frame.")
+      .def_property_readonly(
+          "camera_truth",
+          [](const Frame& f) -> py::object {
+            if (f.observation()) return py::none();
+            py::dict d;
+            for (const auto& c : f.frame().cameras) d[py::str(c.name)] = MakePose(c.pose);
+            return std::move(d);
+          },
+          "Camera name -> the camera's exact pose (x along the view), or None in a system's frame.")
+      .def_property_readonly(
+          "faults",
+          [](const Frame& f) -> py::object {
+            if (f.observation()) return py::none();
+            py::dict d;
+            for (const auto& c : f.frame().cameras)
+              d[py::str(c.name)] = sim::FrameFaultName(c.fault);
+            return std::move(d);
+          },
+          "Camera name -> fault: none, dropped, noise_bands, tearing, frozen, colour_shift or snow "
+          "(None in a system's frame, where a dropped image is None in images).")
+      .def_property_readonly(
+          "lights_on", [](const Frame& f) { return MaybeTruth(f, py::bool_(f.frame().lights_on)); })
+      .def_property_readonly(
+          "light_gain",
+          [](const Frame& f) { return MaybeTruth(f, py::float_(f.frame().light_gain)); })
+      .def_property_readonly(
+          "events", [](const Frame& f) { return MaybeTruth(f, py::cast(f.frame().active_events)); },
+          "Names of the scheduled events in force (None in a system's frame).")
+      .def_property_readonly(
+          "lap", [](const Frame& f) { return MaybeTruth(f, py::int_(f.frame().lap)); },
+          "Lap of the route plan (None in a system's frame).")
+      .def_property_readonly(
+          "route_distance_m",
+          [](const Frame& f) { return MaybeTruth(f, py::float_(f.frame().route_distance_m)); })
+      .def_property_readonly(
+          "info", [](const Frame& f) { return std::const_pointer_cast<sim::StreamInfo>(f.info()); },
+          "The stream's StreamInfo.")
       .def_property_readonly("is_observation", &Frame::observation,
                              "True for the robot's view a system under test receives (no truth).")
       .def("__repr__", [](const Frame& f) {
-        return "<ratsim.Frame " + std::to_string(f.index()) + " t=" +
-               py::repr(py::float_(f.frame().time_s)).cast<std::string>() + (f.observation() ? " observation" : "") +
-               ">";
+        return "<ratsim.Frame " + std::to_string(f.index()) +
+               " t=" + py::repr(py::float_(f.frame().time_s)).cast<std::string>() +
+               (f.observation() ? " observation" : "") + ">";
       });
 
   py::class_<Simulation>(m, "Simulation", R"doc(
@@ -426,26 +492,35 @@ A scenario simulated live: iterate it for its Frames, until its duration or lap 
 scenario: a ratsim.Scenario or a scenario file's path. asset_dir: where the world's generated
 assets go; None: a temporary folder, removed by close() or when the Simulation is garbage-collected.
 Usable as a context manager (closes on exit). A Simulation is one stream: it iterates once.)doc")
-      .def(py::init<py::handle, py::object>(), py::arg("scenario"), py::arg("asset_dir") = py::none())
+      .def(py::init<py::handle, py::object>(), py::arg("scenario"),
+           py::arg("asset_dir") = py::none())
       .def("__iter__", [](py::object self) { return self; })
-      .def("__next__", [](Simulation& s) {
-        s.Require();
-        return s.Next();
-      })
+      .def("__next__",
+           [](Simulation& s) {
+             s.Require();
+             return s.Next();
+           })
       .def("close", &Simulation::Close, "Frees the simulator and removes a temporary asset folder.")
       .def("__enter__", [](py::object self) { return self; })
       .def("__exit__", [](Simulation& s, py::args) { s.Close(); })
       .def_property_readonly("scenario", [](const Simulation& s) { return s.scenario(); })
-      .def_property_readonly("info", [](Simulation& s) {
-        s.Require();
-        return std::const_pointer_cast<sim::StreamInfo>(s.info());
-      }, "The StreamInfo: cameras with intrinsics, range sensors, rates.")
-      .def_property_readonly("expected_frames", &Simulation::expected_frames,
-                             "Frames the scenario should give (from its duration or laps and speed): an estimate "
-                             "for progress, hence no len().")
-      .def_property_readonly("frames", [](const Simulation& s) { return s.frames(); }, "Frames given so far.")
-      .def_property_readonly("under_way_s", &Simulation::under_way_s, "Simulated seconds since the vehicle got under way.")
-      .def_property_readonly("asset_dir", [](const Simulation& s) { return s.asset_dir().string(); });
+      .def_property_readonly(
+          "info",
+          [](Simulation& s) {
+            s.Require();
+            return std::const_pointer_cast<sim::StreamInfo>(s.info());
+          },
+          "The StreamInfo: cameras with intrinsics, range sensors, rates.")
+      .def_property_readonly(
+          "expected_frames", &Simulation::expected_frames,
+          "Frames the scenario should give (from its duration or laps and speed): an estimate "
+          "for progress, hence no len().")
+      .def_property_readonly(
+          "frames", [](const Simulation& s) { return s.frames(); }, "Frames given so far.")
+      .def_property_readonly("under_way_s", &Simulation::under_way_s,
+                             "Simulated seconds since the vehicle got under way.")
+      .def_property_readonly("asset_dir",
+                             [](const Simulation& s) { return s.asset_dir().string(); });
 
   py::class_<Recording>(m, "Recording", R"doc(
 Recording(path)
@@ -456,12 +531,18 @@ Errors (no such folder, a corrupt or truncated log) raise ratsim.InputError.)doc
       .def(py::init<py::handle>(), py::arg("path"))
       .def("__iter__", [](py::object self) { return self; })
       .def("__next__", [](Recording& r) { return r.Next(); })
-      .def_property_readonly("scenario", [](const Recording& r) { return r.scenario(); }, "The recording's scenario.yaml (None for a bare log).")
-      .def_property_readonly("info", [](Recording& r) { return std::const_pointer_cast<sim::StreamInfo>(r.info()); })
-      .def_property_readonly("metadata", [](const Recording& r) { return r.reader().metadata(); },
-                             "The log's metadata text (JSON by convention).")
-      .def_property_readonly("frames", [](const Recording& r) { return r.frames(); }, "Frames read so far.")
-      .def_property_readonly("path", [](const Recording& r) { return r.path().string(); }, "The .rlog file.");
+      .def_property_readonly(
+          "scenario", [](const Recording& r) { return r.scenario(); },
+          "The recording's scenario.yaml (None for a bare log).")
+      .def_property_readonly(
+          "info", [](Recording& r) { return std::const_pointer_cast<sim::StreamInfo>(r.info()); })
+      .def_property_readonly(
+          "metadata", [](const Recording& r) { return r.reader().metadata(); },
+          "The log's metadata text (JSON by convention).")
+      .def_property_readonly(
+          "frames", [](const Recording& r) { return r.frames(); }, "Frames read so far.")
+      .def_property_readonly(
+          "path", [](const Recording& r) { return r.path().string(); }, "The .rlog file.");
 }
 
 }  // namespace ratsim::python

@@ -27,4 +27,6 @@ PYBIND11_MODULE(_ratsim, m) {
   ratsim::python::BindScenario(m);
   ratsim::python::BindFrames(m);
   ratsim::python::BindSlam(m);
+  ratsim::python::BindScore(m);
+  ratsim::python::BindRun(m);
 }

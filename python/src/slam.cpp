@@ -1,14 +1,14 @@
 // ratsim.RatSlam: the RatSLAM pipeline (slam/include/ratslam/pipeline.h) one frame at a time, on
 // ratsim Frames or plain images, and ratsim.FrameResult, what it answers per frame.
+#include <pybind11/stl.h>
+
 #include <fstream>
 #include <sstream>
 
-#include <pybind11/stl.h>
-
 #include "cli/errors.h"
-#include "cli/fusion_recorder.h"
 #include "common.h"
 #include "frame.h"
+#include "ratsim/scenarios/ratslam_system.h"
 #include "ratslam/io/params_json.h"
 #include "ratslam/pipeline.h"
 
@@ -23,7 +23,7 @@ nlohmann::json NestedParams(py::handle params) {
   nlohmann::json flat = ToJson(params, "params");
   nlohmann::json out = nlohmann::json::object();
   std::function<void(const nlohmann::json&, nlohmann::json*)> merge = [&](const nlohmann::json& in,
-                                                                           nlohmann::json* into) {
+                                                                          nlohmann::json* into) {
     for (const auto& [key, value] : in.items()) {
       nlohmann::json* node = into;
       std::stringstream parts(key);
@@ -57,7 +57,8 @@ ratslam::Odometry ToOdometry(py::handle o) {
 cv::Mat ImageOf(py::handle obj, py::object* keep) {
   auto a = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(obj);
   if (!a) throw py::type_error("image: expected a uint8 numpy array (HxW, HxWx3 BGR or HxWx4)");
-  if (!(a.ndim() == 2 || (a.ndim() == 3 && (a.shape(2) == 1 || a.shape(2) == 3 || a.shape(2) == 4)))) {
+  if (!(a.ndim() == 2 ||
+        (a.ndim() == 3 && (a.shape(2) == 1 || a.shape(2) == 3 || a.shape(2) == 4)))) {
     throw py::value_error("image: expected shape HxW, HxWx3 or HxWx4");
   }
   *keep = a;  // a converted copy must outlive the cv::Mat
@@ -70,20 +71,23 @@ class RatSlam {
  public:
   RatSlam(py::object params, py::object camera, py::object wheel_odometry)
       : pipeline_(Params(params)), params_(pipeline_.params()) {
-    if (py::isinstance<scenarios::Scenario>(params)) {
-      const auto s = params.cast<std::shared_ptr<scenarios::Scenario>>();
-      camera_ = s->slam.camera;
-      wheel_ = s->slam.odometry == "wheel";
+    if (IsScenario(params)) {
+      const scenarios::Scenario& s = ToScenario(params)->scenario;
+      camera_ = s.slam.camera;
+      wheel_ = s.slam.odometry == "wheel";
     }
     if (!camera.is_none()) camera_ = camera.cast<std::string>();
     if (!wheel_odometry.is_none()) wheel_ = wheel_odometry.cast<bool>();
   }
   RatSlam(ratslam::Pipeline pipeline, std::string camera, bool wheel)
-      : pipeline_(std::move(pipeline)), params_(pipeline_.params()), camera_(std::move(camera)), wheel_(wheel) {}
+      : pipeline_(std::move(pipeline)),
+        params_(pipeline_.params()),
+        camera_(std::move(camera)),
+        wheel_(wheel) {}
 
   static ratslam::PipelineParams Params(py::handle params) {
     if (params.is_none()) return ratslam::PipelineParams{};
-    if (py::isinstance<scenarios::Scenario>(params)) return params.cast<std::shared_ptr<scenarios::Scenario>>()->slam.params;
+    if (IsScenario(params)) return ToScenario(params)->scenario.slam.params;
     try {
       if (py::isinstance<py::str>(params)) return ratslam::PresetByName(params.cast<std::string>());
       if (py::isinstance<py::dict>(params)) {
@@ -94,7 +98,8 @@ class RatSlam {
     } catch (const std::invalid_argument& e) {
       throw InputError(std::string(py::isinstance<py::str>(params) ? "params: " : "") + e.what());
     }
-    throw py::type_error("params: expected None, a preset name, a dict of parameters or a ratsim.Scenario");
+    throw py::type_error(
+        "params: expected None, a preset name, a dict of parameters or a ratsim.Scenario");
   }
 
   py::object Process(py::handle input, py::object odometry, py::object timestamp_s) {
@@ -106,7 +111,8 @@ class RatSlam {
       const sim::SensorFrame& sf = f.frame();
       const size_t cam = CameraIndex(f);
       if (wheel_ && odometry.is_none()) {
-        if (!sf.odometry) throw py::value_error("wheel odometry: the frame has no odometry (no odometry sensor)");
+        if (!sf.odometry)
+          throw py::value_error("wheel odometry: the frame has no odometry (no odometry sensor)");
         pending_.translation_m += sf.odometry->translation_m;
         pending_.rotation_rad += sf.odometry->rotation_rad;
       }
@@ -114,7 +120,8 @@ class RatSlam {
       // As `ratsim run`: a frame whose image never arrived is not processed (its wheel
       // odometry carries over), except with fusion on wheel odometry, where the other sensors
       // carry it.
-      if ((c.fault == sim::FrameFault::kDropped || c.bgr.empty()) && !(fusion && wheel_)) return py::none();
+      if ((c.fault == sim::FrameFault::kDropped || c.bgr.empty()) && !(fusion && wheel_))
+        return py::none();
       in.image = c.bgr;
       in.timestamp_s = sf.time_s;
       if (wheel_ && odometry.is_none()) {
@@ -123,10 +130,13 @@ class RatSlam {
       }
       if (fusion) {
         if (!f.info()) throw py::value_error("fusion: the frame has no stream info");
-        in.sensors = FusionReadings(sf, *f.info(), params_.fusion, cam);
+        in.sensors = scenarios::FusionReadings(scenarios::Observe(sf, *f.info(), cam, std::nullopt),
+                                               params_.fusion);
       }
     } else {
-      if (fusion) throw py::type_error("fusion reads every sensor: process() needs a ratsim.Frame, not an image");
+      if (fusion)
+        throw py::type_error(
+            "fusion reads every sensor: process() needs a ratsim.Frame, not an image");
       in.image = ImageOf(input, &keep);
       in.timestamp_s = static_cast<double>(pipeline_.frames());
     }
@@ -139,7 +149,8 @@ class RatSlam {
       throw py::value_error(e.what());
     }
     if (r.experience_created) {
-      if (created_.size() <= static_cast<size_t>(r.experience_id)) created_.resize(static_cast<size_t>(r.experience_id) + 1, -1);
+      if (created_.size() <= static_cast<size_t>(r.experience_id))
+        created_.resize(static_cast<size_t>(r.experience_id) + 1, -1);
       created_[static_cast<size_t>(r.experience_id)] = r.frame;
     }
     return py::cast(std::move(r));
@@ -197,7 +208,8 @@ class RatSlam {
     std::ifstream in(p, std::ios::binary);
     if (!in) throw InputError(p.string() + ": cannot read");
     try {
-      return RatSlam(ratslam::Pipeline::Load(in), camera.is_none() ? "" : camera.cast<std::string>(), wheel);
+      return RatSlam(ratslam::Pipeline::Load(in),
+                     camera.is_none() ? "" : camera.cast<std::string>(), wheel);
     } catch (const std::exception& e) {
       throw InputError(p.string() + ": " + e.what());
     }
@@ -212,15 +224,34 @@ class RatSlam {
   ratslam::PipelineParams params_;
   std::string camera_;  // "": the frame's SLAM camera
   bool wheel_ = false;
-  ratslam::Odometry pending_;  // wheel odometry of frames not processed
+  ratslam::Odometry pending_;          // wheel odometry of frames not processed
   std::vector<std::int64_t> created_;  // pipeline frame that created each experience
 };
 
-const char* const kResultFields[] = {
-    "frame", "timestamp_s", "corrupted", "template_id", "learnt", "template_score", "template_threshold",
-    "best_template_id", "shift_px", "frame_difference", "vo_valid", "vo", "odometry", "external_odometry",
-    "pose_cells", "experience_id", "experience_created", "map_x_m", "map_y_m", "map_th_rad", "templates",
-    "experiences", "links", "fusion"};
+const char* const kResultFields[] = {"frame",
+                                     "timestamp_s",
+                                     "corrupted",
+                                     "template_id",
+                                     "learnt",
+                                     "template_score",
+                                     "template_threshold",
+                                     "best_template_id",
+                                     "shift_px",
+                                     "frame_difference",
+                                     "vo_valid",
+                                     "vo",
+                                     "odometry",
+                                     "external_odometry",
+                                     "pose_cells",
+                                     "experience_id",
+                                     "experience_created",
+                                     "map_x_m",
+                                     "map_y_m",
+                                     "map_th_rad",
+                                     "templates",
+                                     "experiences",
+                                     "links",
+                                     "fusion"};
 
 py::object FusionDict(const ratslam::FusionResult& f) {
   py::dict d;
@@ -259,41 +290,67 @@ to_dict() gives every field.)doc")
       .def_readonly("corrupted", &R::corrupted, "Judged corrupted (no template matched or learnt).")
       .def_property_readonly("template_id", [](const R& r) { return r.view.id; })
       .def_property_readonly("learnt", [](const R& r) { return r.view.learnt; })
-      .def_property_readonly("template_score", [](const R& r) { return r.view.score; }, "D of the best template (NaN: none).")
-      .def_property_readonly("template_threshold", [](const R& r) { return r.view.threshold; }, "T of the best template.")
+      .def_property_readonly(
+          "template_score", [](const R& r) { return r.view.score; },
+          "D of the best template (NaN: none).")
+      .def_property_readonly(
+          "template_threshold", [](const R& r) { return r.view.threshold; },
+          "T of the best template.")
       .def_property_readonly("best_template_id", [](const R& r) { return r.view.best_id; })
-      .def_property_readonly("shift_px", [](const R& r) { return py::make_tuple(r.view.shift_x_px, r.view.shift_y_px); })
+      .def_property_readonly(
+          "shift_px",
+          [](const R& r) { return py::make_tuple(r.view.shift_x_px, r.view.shift_y_px); })
       .def_readonly("frame_difference", &R::frame_difference)
       .def_readonly("vo_valid", &R::vo_valid)
-      .def_property_readonly("vo", [](const R& r) { return MakeOdometry(r.vo.translation_m, r.vo.rotation_rad); },
-                             "The visual odometry estimate, a ratsim.Odometry.")
-      .def_property_readonly("odometry", [](const R& r) { return MakeOdometry(r.odometry.translation_m, r.odometry.rotation_rad); },
-                             "What drove pose cells and map: the external odometry if given, else vo.")
+      .def_property_readonly(
+          "vo", [](const R& r) { return MakeOdometry(r.vo.translation_m, r.vo.rotation_rad); },
+          "The visual odometry estimate, a ratsim.Odometry.")
+      .def_property_readonly(
+          "odometry",
+          [](const R& r) {
+            return MakeOdometry(r.odometry.translation_m, r.odometry.rotation_rad);
+          },
+          "What drove pose cells and map: the external odometry if given, else vo.")
       .def_readonly("external_odometry", &R::external_odometry)
-      .def_property_readonly("pose_cells", [](const R& r) { return py::make_tuple(r.pose_cells.x, r.pose_cells.y, r.pose_cells.th); },
-                             "Decoded best pose-cell pose (x, y, th), in cells.")
+      .def_property_readonly(
+          "pose_cells",
+          [](const R& r) {
+            return py::make_tuple(r.pose_cells.x, r.pose_cells.y, r.pose_cells.th);
+          },
+          "Decoded best pose-cell pose (x, y, th), in cells.")
       .def_readonly("experience_id", &R::experience_id)
       .def_readonly("experience_created", &R::experience_created)
       .def_readonly("map_x_m", &R::map_x_m)
       .def_readonly("map_y_m", &R::map_y_m)
       .def_readonly("map_th_rad", &R::map_th_rad)
-      .def_property_readonly("map_pose", [](const R& r) { return py::make_tuple(r.map_x_m, r.map_y_m, r.map_th_rad); },
-                             "(map_x_m, map_y_m, map_th_rad).")
+      .def_property_readonly(
+          "map_pose", [](const R& r) { return py::make_tuple(r.map_x_m, r.map_y_m, r.map_th_rad); },
+          "(map_x_m, map_y_m, map_th_rad).")
       .def_readonly("templates", &R::templates, "Local view cells after this frame.")
       .def_readonly("experiences", &R::experiences)
       .def_readonly("links", &R::links)
-      .def_property_readonly("fusion", [](const R& r) -> py::object {
-        return r.fusion.super_id < 0 && r.fusion.sensors.empty() ? py::none() : FusionDict(r.fusion);
-      }, "With fusion: dict(super_id, super_learnt, super_best_id, super_distance, majority_familiar, "
-         "sensors=[dict(template_id, distance, familiar, recognition, weight, learnt_id)], coherence); else None.")
-      .def("to_dict", [](py::object self) {
-        py::dict d;
-        for (const char* k : kResultFields) d[k] = self.attr(k);
-        return d;
-      }, "Every field as a dict.")
+      .def_property_readonly(
+          "fusion",
+          [](const R& r) -> py::object {
+            return r.fusion.super_id < 0 && r.fusion.sensors.empty() ? py::none()
+                                                                     : FusionDict(r.fusion);
+          },
+          "With fusion: dict(super_id, super_learnt, super_best_id, super_distance, "
+          "majority_familiar, "
+          "sensors=[dict(template_id, distance, familiar, recognition, weight, learnt_id)], "
+          "coherence); else None.")
+      .def(
+          "to_dict",
+          [](py::object self) {
+            py::dict d;
+            for (const char* k : kResultFields) d[k] = self.attr(k);
+            return d;
+          },
+          "Every field as a dict.")
       .def("__repr__", [](const R& r) {
-        return "<ratsim.FrameResult frame " + std::to_string(r.frame) + " template " + std::to_string(r.view.id) +
-               (r.view.learnt ? " (learnt)" : "") + " experience " + std::to_string(r.experience_id) + ">";
+        return "<ratsim.FrameResult frame " + std::to_string(r.frame) + " template " +
+               std::to_string(r.view.id) + (r.view.learnt ? " (learnt)" : "") + " experience " +
+               std::to_string(r.experience_id) + ">";
       });
 
   py::class_<RatSlam>(m, "RatSlam", R"doc(
@@ -320,23 +377,36 @@ odometry: (translation_m, rotation_rad) since the last frame processed, replacin
 odometry. timestamp_s: carried through (default: the frame's t, or the frame count).)doc")
       .def("map", &RatSlam::Map,
            "The experience map: dict(experiences=Nx3 (x_m, y_m, th_rad), template_ids=N, "
-           "created_frames=N (FrameResult.frame that created each; -1 unknown), links=Mx2 (from, to)).")
-      .def("save", &RatSlam::Save, py::arg("path"), "Writes the whole state (load() continues bit-identically).")
+           "created_frames=N (FrameResult.frame that created each; -1 unknown), links=Mx2 (from, "
+           "to)).")
+      .def("save", &RatSlam::Save, py::arg("path"),
+           "Writes the whole state (load() continues bit-identically).")
       .def_static("load", &RatSlam::Load, py::arg("path"), py::arg("camera") = py::none(),
-                  py::arg("wheel_odometry") = false, "A RatSlam continuing from a state save() wrote.")
-      .def_property_readonly("params", [](const RatSlam& s) { return ToPython(ratslam::ToJson(s.pipeline().params())); },
-                             "Every parameter, as a dict.")
-      .def_property_readonly("frames", [](const RatSlam& s) { return s.pipeline().frames(); }, "Frames processed.")
-      .def_property_readonly("templates", [](const RatSlam& s) { return s.pipeline().templates().size(); },
-                             "Visual templates learnt (without fusion).")
-      .def_property_readonly("experiences", [](const RatSlam& s) { return s.pipeline().experience_map().size(); })
-      .def_property_readonly("links", [](const RatSlam& s) { return s.pipeline().experience_map().links().size(); })
-      .def_property_readonly("camera", [](const RatSlam& s) { return s.camera().empty() ? py::object(py::none()) : py::str(s.camera()); })
+                  py::arg("wheel_odometry") = false,
+                  "A RatSlam continuing from a state save() wrote.")
+      .def_property_readonly(
+          "params",
+          [](const RatSlam& s) { return ToPython(ratslam::ToJson(s.pipeline().params())); },
+          "Every parameter, as a dict.")
+      .def_property_readonly(
+          "frames", [](const RatSlam& s) { return s.pipeline().frames(); }, "Frames processed.")
+      .def_property_readonly(
+          "templates", [](const RatSlam& s) { return s.pipeline().templates().size(); },
+          "Visual templates learnt (without fusion).")
+      .def_property_readonly("experiences",
+                             [](const RatSlam& s) { return s.pipeline().experience_map().size(); })
+      .def_property_readonly(
+          "links", [](const RatSlam& s) { return s.pipeline().experience_map().links().size(); })
+      .def_property_readonly("camera",
+                             [](const RatSlam& s) {
+                               return s.camera().empty() ? py::object(py::none())
+                                                         : py::str(s.camera());
+                             })
       .def_property_readonly("wheel_odometry", &RatSlam::wheel)
       .def("__repr__", [](const RatSlam& s) {
-        return "<ratsim.RatSlam preset=" + s.pipeline().params().preset + " frames=" +
-               std::to_string(s.pipeline().frames()) + " experiences=" +
-               std::to_string(s.pipeline().experience_map().size()) + ">";
+        return "<ratsim.RatSlam preset=" + s.pipeline().params().preset +
+               " frames=" + std::to_string(s.pipeline().frames()) +
+               " experiences=" + std::to_string(s.pipeline().experience_map().size()) + ">";
       });
 }
 
