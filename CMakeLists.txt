@@ -42,7 +42,12 @@ if(RATSIM_FUZZ)
 endif()
 
 # The Python module is a shared object that links the static libraries: their code must be
-# position independent (Debian's default PIE code is not enough for a shared object).
+# position independent (Debian's default PIE code is not enough for a shared object). Not in
+# sanitizer or fuzz builds: a plain python cannot load a module built with their runtimes.
+if(RATSIM_PYTHON AND (RATSIM_SANITIZE OR RATSIM_TSAN OR RATSIM_FUZZ))
+  message(STATUS "ratsim Python module: not built with sanitizers or fuzzing (RATSIM_PYTHON ignored)")
+  set(RATSIM_PYTHON OFF)
+endif()
 if(RATSIM_PYTHON)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()

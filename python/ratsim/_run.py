@@ -59,8 +59,8 @@ class RunResult:
 
     def __repr__(self):
         return (f"<ratsim.RunResult {self.system}: {len(self.records['frame'])} frames, precision "
-                f"{self.precision:.3f}, recall {self.recall:.3f}, bounds "
-                f"{'pass' if self.bounds_pass else 'FAIL'}>")
+                f"{self.precision:.3f}, recall {self.recall:.3f}, loop-closure recall "
+                f"{self.loop_closure_recall:.3f}, bounds {'pass' if self.bounds_pass else 'FAIL'}>")
 
 
 def run(scenario=None, system=None, out=None, *, max_frames=None, progress=False, asset_dir=None):
