@@ -23,7 +23,8 @@ class RunResult:
     records: per frame taken, numpy arrays frame, timestamp_s, truth (Nx3 x_m, y_m, yaw_rad),
     place_id, new_place, undecided, pose (Nx3, NaN without an estimate), pass, scored; what
     ratsim.score() takes. out / summary: the run folder and `ratsim run`'s summary (its "text" is
-    what the CLI prints), None without out.
+    what the CLI prints), None without out. python_timing: for a Python system, wall seconds
+    spent building its frames (frame_s) and inside its process() calls (process_s); else None.
     """
 
     def __init__(self, fields):

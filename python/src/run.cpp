@@ -5,6 +5,7 @@
 
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <csignal>
 
 #include "cli/errors.h"
@@ -61,10 +62,20 @@ class PySystem : public scenarios::SystemUnderTest {
   }
 
   scenarios::PlaceDecision Process(const scenarios::Observation& o) override {
+    const auto start = Clock::now();
     const py::object frame = FrameFor(o);
     cached_ = py::object();
-    return Decision(process_(frame), o);
+    const auto called = Clock::now();
+    const py::object answer = process_(frame);
+    const auto answered = Clock::now();
+    frame_s_ += std::chrono::duration<double>(called - start).count();
+    process_s_ += std::chrono::duration<double>(answered - called).count();
+    return Decision(answer, o);
   }
+
+  // Wall time building Python frames, and inside process() (the call included).
+  double frame_s() const { return frame_s_; }
+  double process_s() const { return process_s_; }
 
  private:
   std::string Where(const scenarios::Observation& o, const char* method) const {
@@ -148,8 +159,10 @@ class PySystem : public scenarios::SystemUnderTest {
     return d;
   }
 
+  using Clock = std::chrono::steady_clock;
   py::object obj_, process_, takes_;
   std::string name_;
+  double frame_s_ = 0, process_s_ = 0;
   using Key = std::tuple<std::int64_t, std::int64_t, double>;
   mutable py::object cached_;
   mutable Key cached_key_{-1, -1, 0};
@@ -280,8 +293,22 @@ py::dict ResultDict(const scenarios::RunResult& r) {
   return d;
 }
 
+// "_trivial" (not advertised): recalls the first place forever, no work, the C++ twin of a
+// trivial Python system, so bench/python_overhead.py can time the Python call alone.
+class TrivialSystem : public scenarios::SystemUnderTest {
+ public:
+  std::string name() const override { return "_trivial"; }
+  scenarios::PlaceDecision Process(const scenarios::Observation& o) override {
+    scenarios::PlaceDecision d;
+    d.new_place = o.frame == 0;
+    d.place_id = o.frame == 0 ? -1 : 0;
+    return d;
+  }
+};
+
 std::unique_ptr<scenarios::SystemUnderTest> BuiltIn(const std::string& name,
                                                     const scenarios::Scenario& s) {
+  if (name == "_trivial") return std::make_unique<TrivialSystem>();
   if (name == "ratslam") return std::make_unique<scenarios::RatSlamSystem>(s.slam);
   if (name == "seqslam")
     return std::make_unique<scenarios::SeqSlamSystem>(ratslam::SeqSlamParams{});
@@ -360,13 +387,24 @@ py::dict Run(py::handle scenario_obj, py::handle system_obj, py::object out, py:
       if (!p.empty()) rules.inputs.push_back(p);
     }
     RunFolder folder(target, FolderKind::kRun, rules);
-    const nlohmann::json summary = RunLive(o, folder, py_system.get(), &result);
+    std::unique_ptr<scenarios::SystemUnderTest> trivial;
+    if (built_in == "_trivial") trivial = BuiltIn(built_in, h->scenario);
+    scenarios::SystemUnderTest* external = py_system ? py_system.get() : trivial.get();
+    const nlohmann::json summary = RunLive(o, folder, external, &result);
     interrupt.RaiseIfInterrupted();
     WriteRunReport(folder.dir());
     folder.Commit();
     d = ResultDict(result);
     d["out"] = target.string();
     d["summary"] = ToPython(summary);
+  }
+  if (py_system) {
+    py::dict timing;
+    timing["frame_s"] = py_system->frame_s();
+    timing["process_s"] = py_system->process_s();
+    d["python_timing"] = timing;
+  } else {
+    d["python_timing"] = py::none();
   }
   return d;
 }

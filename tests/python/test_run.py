@@ -33,6 +33,7 @@ def test_python_system_sees_the_robots_view_and_is_scored(short):
     system = EveryTenth()
     r = ratsim.run(ratsim.load_scenario(LAB_SHORT, duration_s=2), system)
     assert r.system == "every_tenth" and r.out is None and r.summary is None
+    assert r.python_timing["frame_s"] > 0 and r.python_timing["process_s"] > 0
     f = system.frames[0]
     assert f.is_observation
     assert f.truth is None and f.faults is None and f.lap is None and f.imu_true is None
@@ -121,7 +122,7 @@ def test_run_folder_matches_the_command_line(short, tmp_path):
 
 def test_built_in_ratslam_is_deterministic_and_matches_ratslam_process(short):
     a, b = ratsim.run(short), ratsim.run(short, "ratslam")
-    assert a.metrics == b.metrics
+    assert a.metrics == b.metrics and a.python_timing is None
     assert np.array_equal(a.records["place_id"], b.records["place_id"])
     slam = ratsim.RatSlam(short)
     ids = [slam.process(f).template_id for f in ratsim.Simulation(short)]
