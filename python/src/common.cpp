@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 
 namespace ratsim::python {
 

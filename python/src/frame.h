@@ -45,7 +45,7 @@ class Frame {
   bool observation_ = false;
   std::int64_t index_ = 0;
   // Built on first access. No cycle: the arrays' bases hold C++ references, not this frame.
-  mutable py::object images_, depth_, ranges_;
+  mutable py::object images_, depth_, ranges_, scans_;
 };
 
 }  // namespace ratsim::python

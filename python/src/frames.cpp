@@ -4,7 +4,7 @@
 
 #include <system_error>
 
-#include "cli/errors.h"
+#include "common/errors.h"
 #include "frame.h"
 #include "ratsim/scenarios/scenario_source.h"
 #include "ratsim/sim/frame_log.h"
@@ -116,11 +116,12 @@ py::object Frame::ranges() const {
 }
 
 py::object Frame::scans() const {
+  if (scans_) return scans_;
   py::dict d;
+  const py::object ranges_m = ranges();
   for (const auto& r : frame_->ranges) {
     py::dict s;
-    s["ranges_m"] = r.silent ? py::object(py::none())
-                             : VectorView(r.ranges_m.data(), r.ranges_m.size(), frame_);
+    s["ranges_m"] = ranges_m[py::str(r.name)];  // the very array of ranges[name]
     s["angles_rad"] = VectorView(r.angles_rad.data(), r.angles_rad.size(), frame_);
     // uint8 0/1 bytes read as numpy bools without a copy.
     s["no_return"] = r.silent
@@ -131,7 +132,8 @@ py::object Frame::scans() const {
     s["silent"] = r.silent;
     d[py::str(r.name)] = s;
   }
-  return d;
+  scans_ = std::move(d);
+  return scans_;
 }
 
 py::object Frame::imu(bool truth) const {

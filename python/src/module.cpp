@@ -1,6 +1,6 @@
 // The extension module ratsim._ratsim; python/ratsim/__init__.py is the public face.
-#include "cli/errors.h"
 #include "common.h"
+#include "common/errors.h"
 #include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/frame_log.h"
 

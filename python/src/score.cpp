@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "cli/errors.h"
 #include "common.h"
+#include "common/errors.h"
 #include "ratsim/scenarios/evaluation.h"
 #include "ratsim/scenarios/runner.h"
 

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "cli/errors.h"
 #include "common.h"
+#include "common/errors.h"
 #include "frame.h"
 #include "ratsim/scenarios/ratslam_system.h"
 #include "ratslam/io/params_json.h"

@@ -160,3 +160,15 @@ def lambda_system():
     class P:
         process = staticmethod(lambda frame: None)
     return P()
+
+
+def test_fusion_metrics_without_a_run_folder_match_the_run_folders(tmp_path):
+    # ratsim run adds fusion.json's summary to the metrics (bounds check fusion.*): so does run().
+    text = (LAB_SHORT.parent / "lab_lights_out_short.yaml").read_text()
+    f = tmp_path / "lights_out_1s.yaml"
+    f.write_text(text.replace("run: {laps: 3}", "run: {duration_s: 1}"))
+    s = ratsim.load_scenario(f)
+    direct, folder = ratsim.run(s), ratsim.run(s, out=tmp_path / "run")
+    assert "fusion" in direct.metrics and direct.fusion["dark"]["frames"] == 0
+    assert direct.metrics == folder.metrics and direct.bounds == folder.bounds
+    assert sorted(os.listdir(tmp_path)) == ["lights_out_1s.yaml", "run"]

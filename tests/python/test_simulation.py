@@ -60,6 +60,7 @@ def test_depth_ranges_imu_odometry(run):
     assert np.all((laser > 0) & (laser <= info["laser"].max_range_m))
     scan = f.scans["laser"]
     assert np.array_equal(scan["angles_rad"], info["laser"].angles_rad)
+    assert scan["ranges_m"] is laser and f.scans is f.scans
     assert scan["no_return"].dtype == np.bool_
     assert np.all(laser[scan["no_return"]] == scan["max_range_m"])
     assert f.imu.shape[1] == 7 and f.imu.dtype == np.float64  # (N, 7); N = 0 without an IMU
