@@ -70,7 +70,8 @@ def run(scenario=None, system=None, out=None, *, max_frames=None, progress=False
     scenario: a ratsim.Scenario (load_scenario(); with load_scenario(recording=DIR) the
     recording's frames are replayed) or a scenario file's path; None: the built-in default.
     system: None or "ratslam" (built-in RatSLAM with the scenario's slam settings), "seqslam"
-    (the sequence-matching baseline), or any object with a method process(frame) -> place. Each
+    (the sequence-matching baseline; its parameters from load_scenario(params={"seqslam.field":
+    value})), or any object with a method process(frame) -> place. Each
     frame it gets is the robot's view (Frame.is_observation: images, depth, ranges, odometry,
     imu, t, index; no truth) and it answers with an int >= 0 (the place recalled), None or -1
     (a new place, numbered by the runner: the n-th new place gets id n - 1), or a tuple

@@ -16,6 +16,7 @@
 #include "ratsim/scenarios/ratslam_system.h"
 #include "ratsim/scenarios/runner.h"
 #include "ratsim/scenarios/seqslam_system.h"
+#include "ratslam/io/params_json.h"
 #include "report/report.h"
 
 namespace ratsim::python {
@@ -339,12 +340,29 @@ class TrivialSystem : public scenarios::SystemUnderTest {
   }
 };
 
+// As `ratsim run --system NAME` (tools/cli/run.cpp): "seqslam.*" parameter overrides of the
+// scenario (load_scenario(params=...)) go to SeqSLAM, and only with it.
 std::unique_ptr<scenarios::SystemUnderTest> BuiltIn(const std::string& name,
-                                                    const scenarios::Scenario& s) {
+                                                    const ScenarioHandle& h) {
+  const auto seqslam_override = [](const std::string& a) { return a.rfind("seqslam.", 0) == 0; };
   if (name == "_trivial") return std::make_unique<TrivialSystem>();
-  if (name == "ratslam") return std::make_unique<scenarios::RatSlamSystem>(s.slam);
-  if (name == "seqslam")
-    return std::make_unique<scenarios::SeqSlamSystem>(ratslam::SeqSlamParams{});
+  if (name == "ratslam") {
+    for (const auto& a : h.options.overrides) {
+      if (seqslam_override(a)) throw InputError("params: " + a + ": only with system 'seqslam'");
+    }
+    return std::make_unique<scenarios::RatSlamSystem>(h.scenario.slam);
+  }
+  if (name == "seqslam") {
+    ratslam::SeqSlamParams p;
+    try {
+      for (const auto& a : h.options.overrides) {
+        if (seqslam_override(a)) ratslam::ApplyOverride(a, &p);
+      }
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+    return std::make_unique<scenarios::SeqSlamSystem>(p);
+  }
   throw InputError("system: '" + name + "' is not a built-in system (ratslam, seqslam)");
 }
 
@@ -379,7 +397,7 @@ py::dict Run(py::handle scenario_obj, py::handle system_obj, py::object out, py:
   std::unique_ptr<PySystem> py_system;
   if (py::isinstance<py::str>(system_obj)) {
     built_in = system_obj.cast<std::string>();
-    BuiltIn(built_in, h->scenario);  // checks the name before anything is written
+    BuiltIn(built_in, *h);  // checks the name before anything is written
   } else if (!system_obj.is_none()) {
     py_system = std::make_unique<PySystem>(py::reinterpret_borrow<py::object>(system_obj));
   }
@@ -392,7 +410,7 @@ py::dict Run(py::handle scenario_obj, py::handle system_obj, py::object out, py:
   if (out.is_none()) {
     std::unique_ptr<scenarios::SystemUnderTest> own;
     scenarios::SystemUnderTest* system = py_system.get();
-    if (!system) system = (own = BuiltIn(built_in, h->scenario)).get();
+    if (!system) system = (own = BuiltIn(built_in, *h)).get();
     scenarios::RunnerOptions ro;
     ro.recording = h->options.replay;
     if (!asset_dir.is_none()) ro.asset_dir = ToPath(asset_dir);
@@ -427,7 +445,7 @@ py::dict Run(py::handle scenario_obj, py::handle system_obj, py::object out, py:
     }
     RunFolder folder(target, FolderKind::kRun, rules);
     std::unique_ptr<scenarios::SystemUnderTest> trivial;
-    if (built_in == "_trivial") trivial = BuiltIn(built_in, h->scenario);
+    if (built_in == "_trivial") trivial = BuiltIn(built_in, *h);
     scenarios::SystemUnderTest* external = py_system ? py_system.get() : trivial.get();
     const nlohmann::json summary = RunLive(o, folder, external, &result);
     interrupt.RaiseIfInterrupted();

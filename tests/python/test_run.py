@@ -172,3 +172,15 @@ def test_fusion_metrics_without_a_run_folder_match_the_run_folders(tmp_path):
     assert "fusion" in direct.metrics and direct.fusion["dark"]["frames"] == 0
     assert direct.metrics == folder.metrics and direct.bounds == folder.bounds
     assert sorted(os.listdir(tmp_path)) == ["lights_out_1s.yaml", "run"]
+
+
+def test_seqslam_and_its_overrides(tmp_path):
+    s = ratsim.load_scenario(LAB_SHORT, duration_s=1, params={"seqslam.sequence_length": 5})
+    direct = ratsim.run(s, "seqslam")
+    folder = ratsim.run(s, "seqslam", out=tmp_path / "seq")
+    assert direct.system == folder.system == "seqslam" and direct.metrics == folder.metrics
+    assert json.loads((tmp_path / "seq" / "seqslam.json").read_text())["sequence_length"] == 5
+    with pytest.raises(ratsim.InputError, match="only with"):
+        ratsim.run(s, "ratslam")
+    with pytest.raises(ratsim.InputError, match="seqslam.nope"):
+        ratsim.run(ratsim.load_scenario(LAB_SHORT, duration_s=1, params={"seqslam.nope": 1}), "seqslam")
