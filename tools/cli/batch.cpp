@@ -32,48 +32,51 @@ struct Job {
                                : file.string() + ": " + what);
 }
 
-}  // namespace
+// The manifest's settings, every check on them done.
+struct Manifest {
+  YAML::Node doc;
+  std::string format;
+  std::vector<std::uint64_t> seeds;                            // empty: each scenario's own
+  std::vector<std::pair<std::string, std::string>> variants;  // name, overlay YAML
+};
 
-json RunBatch(const BatchOptions& o, const fs::path& out) {
+YAML::Node LoadManifest(const fs::path& manifest) {
   YAML::Node doc;
   try {
-    doc = YAML::LoadFile(o.manifest.string());
+    doc = YAML::LoadFile(manifest.string());
   } catch (const YAML::BadFile&) {
-    throw InputError(o.manifest.string() + ": cannot read the manifest");
+    throw InputError(manifest.string() + ": cannot read the manifest");
   } catch (const YAML::Exception& e) {
-    throw InputError(fmt::format("{}:{}:{}: malformed YAML: {}", o.manifest.string(), e.mark.line + 1,
+    throw InputError(fmt::format("{}:{}:{}: malformed YAML: {}", manifest.string(), e.mark.line + 1,
                                  e.mark.column + 1, e.msg));
   }
   try {
-    scenarios::RejectDuplicateKeys(doc, o.manifest.string());
+    scenarios::RejectDuplicateKeys(doc, manifest.string());
   } catch (const scenarios::ScenarioError& e) {
     throw InputError(e.what());
   }
-  if (!doc.IsMap()) throw InputError(o.manifest.string() + ": a manifest is a mapping (format, scenarios, seeds, variants)");
-  for (const auto& kv : doc) {
-    const std::string k = kv.first.as<std::string>();
-    if (k != "format" && k != "scenarios" && k != "seeds" && k != "variants") {
-      Fail(o.manifest, kv.first, k + ": unknown key (known: format, scenarios, seeds, variants)");
-    }
-  }
-  const std::string format = doc["format"] ? doc["format"].as<std::string>() : "tum";
-  if (!doc["scenarios"] || !doc["scenarios"].IsSequence() || doc["scenarios"].size() == 0) {
-    Fail(o.manifest, doc, "scenarios: a non-empty list of scenario files");
-  }
+  return doc;
+}
+
+std::vector<std::uint64_t> ManifestSeeds(const fs::path& manifest, YAML::Node doc) {
   std::vector<std::uint64_t> seeds;
-  if (doc["seeds"]) {
-    if (!doc["seeds"].IsSequence()) Fail(o.manifest, doc["seeds"], "seeds: a list of whole numbers");
-    for (const auto& s : doc["seeds"]) {
-      try {
-        seeds.push_back(s.as<std::uint64_t>());
-      } catch (const YAML::Exception&) {
-        Fail(o.manifest, s, "seeds: '" + s.as<std::string>() + "' is not a whole number");
-      }
+  if (!doc["seeds"]) return seeds;
+  if (!doc["seeds"].IsSequence()) Fail(manifest, doc["seeds"], "seeds: a list of whole numbers");
+  for (const auto& s : doc["seeds"]) {
+    try {
+      seeds.push_back(s.as<std::uint64_t>());
+    } catch (const YAML::Exception&) {
+      Fail(manifest, s, "seeds: '" + s.as<std::string>() + "' is not a whole number");
     }
   }
-  std::vector<std::pair<std::string, std::string>> variants;  // name, overlay YAML
+  return seeds;
+}
+
+std::vector<std::pair<std::string, std::string>> ManifestVariants(const fs::path& manifest,
+                                                                 YAML::Node doc) {
+  std::vector<std::pair<std::string, std::string>> variants;
   if (doc["variants"]) {
-    if (!doc["variants"].IsMap()) Fail(o.manifest, doc["variants"], "variants: a mapping name: {scenario fields}");
+    if (!doc["variants"].IsMap()) Fail(manifest, doc["variants"], "variants: a mapping name: {scenario fields}");
     for (const auto& kv : doc["variants"]) {
       YAML::Emitter e;
       e << kv.second;
@@ -81,28 +84,49 @@ json RunBatch(const BatchOptions& o, const fs::path& out) {
     }
   }
   if (variants.empty()) variants.emplace_back("default", "{}");
+  return variants;
+}
 
-  CheckOutputFolder(out, FolderKind::kBatch, {{o.manifest}, o.force});
-  fs::create_directories(out / "scenarios");
-  fs::create_directories(out / "datasets");
-  MarkFolder(out, FolderKind::kBatch);
+// Checked in the order the errors are reported: file, keys, format, scenarios, seeds, variants.
+Manifest ReadManifest(const fs::path& manifest) {
+  Manifest m;
+  m.doc = LoadManifest(manifest);
+  YAML::Node& doc = m.doc;
+  if (!doc.IsMap()) throw InputError(manifest.string() + ": a manifest is a mapping (format, scenarios, seeds, variants)");
+  for (const auto& kv : doc) {
+    const std::string k = kv.first.as<std::string>();
+    if (k != "format" && k != "scenarios" && k != "seeds" && k != "variants") {
+      Fail(manifest, kv.first, k + ": unknown key (known: format, scenarios, seeds, variants)");
+    }
+  }
+  m.format = doc["format"] ? doc["format"].as<std::string>() : "tum";
+  if (!doc["scenarios"] || !doc["scenarios"].IsSequence() || doc["scenarios"].size() == 0) {
+    Fail(manifest, doc, "scenarios: a non-empty list of scenario files");
+  }
+  m.seeds = ManifestSeeds(manifest, doc);
+  m.variants = ManifestVariants(manifest, doc);
+  return m;
+}
 
-  // Every derived scenario is parsed and validated before anything runs.
+// Writes DIR/scenarios/<scenario>_s<seed>_<variant>.yaml for every combination, each parsed and
+// validated before anything runs.
+std::vector<Job> WriteJobScenarios(const fs::path& manifest_file, const Manifest& m,
+                                   const fs::path& out) {
   std::vector<Job> jobs;
-  for (const auto& f : doc["scenarios"]) {
-    const fs::path file = o.manifest.parent_path() / f.as<std::string>();
+  for (const auto& f : m.doc["scenarios"]) {
+    const fs::path file = manifest_file.parent_path() / f.as<std::string>();
     scenarios::Scenario base;
     try {
       base = scenarios::LoadScenario(file);
     } catch (const scenarios::ScenarioError& e) {
       throw InputError(e.what());
     }
-    const std::vector<std::uint64_t> ss = seeds.empty() ? std::vector<std::uint64_t>{base.random_seed} : seeds;
+    const std::vector<std::uint64_t> ss = m.seeds.empty() ? std::vector<std::uint64_t>{base.random_seed} : m.seeds;
     for (const std::uint64_t seed : ss) {
-      for (const auto& [vname, overlay] : variants) {
+      for (const auto& [vname, overlay] : m.variants) {
         scenarios::Scenario s;
         try {
-          s = scenarios::OverlayScenario(base, overlay, o.manifest.string() + ": variants." + vname);
+          s = scenarios::OverlayScenario(base, overlay, manifest_file.string() + ": variants." + vname);
         } catch (const scenarios::ScenarioError& e) {
           throw InputError(e.what());
         }
@@ -114,16 +138,19 @@ json RunBatch(const BatchOptions& o, const fs::path& out) {
       }
     }
   }
-  auto command = [&](const Job& j) {
-    return fmt::format("{} export {} --format {} --quiet --out {}", ShellQuote(SelfExecutable().string()),
-                       ShellQuote(j.scenario_file.string()), format,
-                       ShellQuote((out / "datasets" / j.name).string()));
-  };
-  if (!o.emit.empty()) {
-    std::vector<std::string> commands;
-    for (const auto& j : jobs) commands.push_back(command(j));
-    return {{"datasets", jobs.size()}, {"text", EmitJobs(out, "batch", commands, o.emit, "")}};
-  }
+  return jobs;
+}
+
+// The command that makes one dataset (what the local runner does in-process).
+std::string ExportCommand(const fs::path& out, const std::string& format, const Job& j) {
+  return fmt::format("{} export {} --format {} --quiet --out {}", ShellQuote(SelfExecutable().string()),
+                     ShellQuote(j.scenario_file.string()), format,
+                     ShellQuote((out / "datasets" / j.name).string()));
+}
+
+// A pool of threads, each job an export in-process; the first failure is rethrown once all end.
+void ExportLocally(const BatchOptions& o, const std::vector<Job>& jobs, const std::string& format,
+                   const fs::path& out) {
   const int n = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<size_t> next{0};
   std::mutex mutex;
@@ -140,7 +167,7 @@ json RunBatch(const BatchOptions& o, const fs::path& out) {
         e.out = out / "datasets" / jobs[i].name;
         e.quiet = true;
         e.stop = o.stop;
-        e.command_line = command(jobs[i]);
+        e.command_line = ExportCommand(out, format, jobs[i]);
         RunExport(e);
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -155,8 +182,27 @@ json RunBatch(const BatchOptions& o, const fs::path& out) {
   for (auto& t : pool) t.join();
   progress.Finish();
   if (!first_error.empty()) throw std::runtime_error(first_error);
+}
+
+}  // namespace
+
+json RunBatch(const BatchOptions& o, const fs::path& out) {
+  const Manifest m = ReadManifest(o.manifest);
+
+  CheckOutputFolder(out, FolderKind::kBatch, {{o.manifest}, o.force});
+  fs::create_directories(out / "scenarios");
+  fs::create_directories(out / "datasets");
+  MarkFolder(out, FolderKind::kBatch);
+
+  const std::vector<Job> jobs = WriteJobScenarios(o.manifest, m, out);
+  if (!o.emit.empty()) {
+    std::vector<std::string> commands;
+    for (const auto& j : jobs) commands.push_back(ExportCommand(out, m.format, j));
+    return {{"datasets", jobs.size()}, {"text", EmitJobs(out, "batch", commands, o.emit, "")}};
+  }
+  ExportLocally(o, jobs, m.format, out);
   return {{"datasets", jobs.size()},
-          {"text", fmt::format("{} datasets ({}) in {}\n", jobs.size(), format, (out / "datasets").string())}};
+          {"text", fmt::format("{} datasets ({}) in {}\n", jobs.size(), m.format, (out / "datasets").string())}};
 }
 
 }  // namespace ratsim
