@@ -38,6 +38,87 @@ class ScratchAssets {
   fs::path dir_;
 };
 
+// What the export reads from, and what the summary calls it.
+struct OpenedSource {
+  std::unique_ptr<sim::FrameSource> source;
+  std::unique_ptr<ScratchAssets> assets;  // a live scenario's world; removed before the source
+  int64_t expected = 0;                   // frames, for the progress bar (0: unknown)
+  std::string what;
+};
+
+OpenedSource OpenRecording(const ExportCommandOptions& o, ExportOptions* e) {
+  OpenedSource r;
+  const fs::path log = o.source / "frames.rlog";
+  if (!fs::exists(log)) throw InputError(o.source.string() + ": not a recording folder (no frames.rlog)");
+  try {
+    r.source = std::make_unique<sim::FrameLogReader>(log);
+  } catch (const sim::SimError& err) {
+    throw InputError(err.what());
+  }
+  // The IMU noise the recording was made with, for the formats that state it.
+  RunOptions ro;
+  ro.replay = o.source;
+  const scenarios::Scenario s = ResolveScenario(ro);
+  e->imu_noise = s.simulation.imu_noise;
+  e->evaluation = s.evaluation;
+  r.what = "recording " + o.source.string();
+  return r;
+}
+
+// Camera names are checked before the world is generated.
+void CheckCameraNames(const scenarios::Scenario& s, const std::vector<std::string>& cameras) {
+  std::string known;
+  for (const auto& c : s.simulation.cameras) known += (known.empty() ? "" : ", ") + c.name;
+  for (const std::string& name : cameras) {
+    if (std::none_of(s.simulation.cameras.begin(), s.simulation.cameras.end(),
+                     [&](const sim::CameraSpec& c) { return c.name == name; })) {
+      throw InputError("--camera " + name + ": the scenario's cameras are " + known);
+    }
+  }
+}
+
+OpenedSource OpenScenario(const ExportCommandOptions& o, ExportOptions* e) {
+  OpenedSource r;
+  RunOptions ro;
+  ro.scenario = o.source;
+  const scenarios::Scenario s = ResolveScenario(ro);
+  if (!s.after.empty()) {
+    std::fprintf(stderr, "ratsim export: note: exporting %s only, not the scenario it runs after\n",
+                 s.name.c_str());
+  }
+  CheckCameraNames(s, o.cameras);
+  r.assets = std::make_unique<ScratchAssets>(o.out);
+  try {
+    auto live = std::make_unique<scenarios::SimulatedSource>(s, r.assets->dir());
+    r.expected = live->expected_frames();
+    r.source = std::move(live);
+  } catch (const scenarios::ScenarioError& err) {
+    throw InputError(err.what());
+  }
+  e->imu_noise = s.simulation.imu_noise;
+  e->evaluation = s.evaluation;
+  r.what = "scenario " + s.name;
+  return r;
+}
+
+json ExportSummary(const ExportResult& r, const std::string& what, DatasetFormat format,
+                   double elapsed_s) {
+  json out;
+  out["frames"] = r.frames;
+  out["imu_samples"] = r.imu_samples;
+  out["interrupted"] = r.interrupted;
+  std::string images;
+  for (const auto& [cam, n] : r.images) {
+    const auto dropped = r.dropped.find(cam);  // none recorded: none dropped
+    images += fmt::format("{}{} {} images ({} dropped)", images.empty() ? "" : ", ", cam, n,
+                          dropped == r.dropped.end() ? std::int64_t{0} : dropped->second);
+  }
+  out["text"] = fmt::format("{}{} as {}: {} frames, {}; {:.1f} frames/s\n", r.interrupted ? "interrupted: " : "",
+                            what, DatasetFormatName(format), r.frames, images,
+                            elapsed_s > 0 ? double(r.frames) / elapsed_s : 0.0);
+  return out;
+}
+
 }  // namespace
 
 json RunExport(const ExportCommandOptions& o) {
@@ -50,77 +131,20 @@ json RunExport(const ExportCommandOptions& o) {
   e.output = {{o.source}, o.force};
   CheckOutputFolder(o.out, FolderKind::kDataset, e.output);  // before anything is simulated
 
-  std::unique_ptr<sim::FrameSource> source;
-  std::unique_ptr<ScratchAssets> assets;
-  int64_t expected = 0;
-  std::string what;
-  if (!o.source.empty() && fs::is_directory(o.source)) {
-    const fs::path log = o.source / "frames.rlog";
-    if (!fs::exists(log)) throw InputError(o.source.string() + ": not a recording folder (no frames.rlog)");
-    try {
-      source = std::make_unique<sim::FrameLogReader>(log);
-    } catch (const sim::SimError& err) {
-      throw InputError(err.what());
-    }
-    // The IMU noise the recording was made with, for the formats that state it.
-    RunOptions ro;
-    ro.replay = o.source;
-    const scenarios::Scenario s = ResolveScenario(ro);
-    e.imu_noise = s.simulation.imu_noise;
-    e.evaluation = s.evaluation;
-    what = "recording " + o.source.string();
-  } else {
-    RunOptions ro;
-    ro.scenario = o.source;
-    const scenarios::Scenario s = ResolveScenario(ro);
-    if (!s.after.empty()) {
-      std::fprintf(stderr, "ratsim export: note: exporting %s only, not the scenario it runs after\n",
-                   s.name.c_str());
-    }
-    // Camera names are checked now, not after the world is generated.
-    std::string known;
-    for (const auto& c : s.simulation.cameras) known += (known.empty() ? "" : ", ") + c.name;
-    for (const std::string& name : o.cameras) {
-      if (std::none_of(s.simulation.cameras.begin(), s.simulation.cameras.end(),
-                       [&](const sim::CameraSpec& c) { return c.name == name; })) {
-        throw InputError("--camera " + name + ": the scenario's cameras are " + known);
-      }
-    }
-    assets = std::make_unique<ScratchAssets>(o.out);
-    try {
-      auto live = std::make_unique<scenarios::SimulatedSource>(s, assets->dir());
-      expected = live->expected_frames();
-      source = std::move(live);
-    } catch (const scenarios::ScenarioError& err) {
-      throw InputError(err.what());
-    }
-    e.imu_noise = s.simulation.imu_noise;
-    e.evaluation = s.evaluation;
-    what = "scenario " + s.name;
-  }
-  Progress progress("export " + o.format, expected, o.quiet);
+  const OpenedSource in =
+      !o.source.empty() && fs::is_directory(o.source) ? OpenRecording(o, &e) : OpenScenario(o, &e);
+  Progress progress("export " + o.format, in.expected, o.quiet);
   e.on_frame = [&](int64_t n) { progress.Update(n); };
   const auto start = std::chrono::steady_clock::now();
   ExportResult r;
   try {
-    r = ExportDataset(*source, e);
+    r = ExportDataset(*in.source, e);
   } catch (const sim::SimError& err) {
     throw InputError(err.what());
   }
   progress.Finish();
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  json out;
-  out["frames"] = r.frames;
-  out["imu_samples"] = r.imu_samples;
-  out["interrupted"] = r.interrupted;
-  std::string images;
-  for (const auto& [cam, n] : r.images) {
-    images += fmt::format("{}{} {} images ({} dropped)", images.empty() ? "" : ", ", cam, n, r.dropped[cam]);
-  }
-  out["text"] = fmt::format("{}{} as {}: {} frames, {}; {:.1f} frames/s\n", r.interrupted ? "interrupted: " : "",
-                            what, DatasetFormatName(e.format), r.frames, images,
-                            elapsed > 0 ? double(r.frames) / elapsed : 0.0);
-  return out;
+  return ExportSummary(r, in.what, e.format, elapsed);
 }
 
 }  // namespace ratsim
