@@ -58,10 +58,9 @@ cv::Mat RangePicture(const sim::SensorFrame& f, int size_px) {
   return img;
 }
 
-}  // namespace
-
-nlohmann::json RunRender(const RenderOptions& o, const RunFolder& folder) {
-  const fs::path assets = folder / "assets";
+// The world as `render` shows it: the options' shadows and backend, no link losses or
+// degradations (a sample of what the cameras see).
+scenarios::WorldSetup SetUpWorld(const RenderOptions& o, const fs::path& assets) {
   scenarios::WorldSetup setup;
   try {
     setup = scenarios::DefaultWorldSetup(o.world, o.seed, assets, o.variant);
@@ -76,24 +75,23 @@ nlohmann::json RunRender(const RenderOptions& o, const RunFolder& folder) {
   } catch (const sim::SimError& e) {
     throw InputError(e.what());
   }
-  // A sample of what the cameras see: no link losses or degradations.
   setup.simulation.radio.reset();
   for (auto& cam : setup.simulation.cameras) cam.radio_link = false;
-  const auto t0 = std::chrono::steady_clock::now();
-  sim::Simulation simulation(setup.simulation);
-  const double at = o.at_s >= 0 ? o.at_s : setup.settle_s;
-  simulation.AdvanceTo(at);
-  const sim::SensorFrame f = simulation.Next();
-  const double sample_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return setup;
+}
 
-  // The MJCF names its textures by the temporary folder's path; point it at the final one.
-  std::string mjcf = setup.simulation.world_mjcf;
+// The MJCF names its textures by the temporary folder's path; point it at the final one.
+void WriteWorldMjcf(const RunFolder& folder, std::string mjcf) {
   const std::string tmp = folder.dir().string(), final_dir = folder.target().string();
   for (size_t pos = 0; (pos = mjcf.find(tmp, pos)) != std::string::npos; pos += final_dir.size()) {
     mjcf.replace(pos, tmp.size(), final_dir);
   }
   WriteTextFile(folder / "world.xml", mjcf);
+}
 
+// CAMERA.png (and CAMERA_depth.png for depth cameras) of the sample; returns render.json's
+// "cameras".
+nlohmann::json WriteCameraPictures(const RunFolder& folder, const sim::SensorFrame& f) {
   nlohmann::json cams = nlohmann::json::array();
   for (const auto& c : f.cameras) {
     if (c.bgr.empty()) continue;
@@ -107,10 +105,13 @@ nlohmann::json RunRender(const RenderOptions& o, const RunFolder& folder) {
     }
     cams.push_back(j);
   }
-  // Depth pictures for cameras without depth in the stream: render depth once more.
-  sim::Renderer& renderer = *simulation.renderer();
-  const sim::World& world = simulation.world();
-  for (const auto& spec : setup.simulation.cameras) {
+  return cams;
+}
+
+// Depth pictures for cameras without depth in the stream: render depth once more.
+void WriteExtraDepthPictures(const RunFolder& folder, const std::vector<sim::CameraSpec>& cameras,
+                             sim::Renderer& renderer, const sim::World& world) {
+  for (const auto& spec : cameras) {
     if (spec.depth) continue;
     sim::RenderOptions ro;
     ro.rgb = false;
@@ -125,23 +126,35 @@ nlohmann::json RunRender(const RenderOptions& o, const RunFolder& folder) {
     }
     WritePng(folder / (spec.name + "_depth.png"), sim::WriteDepthPicture(d.depth_m, 0.5, 60));
   }
-  if (!f.ranges.empty()) WritePng(folder / "ranges.png", RangePicture(f, 600));
+}
 
-  // Top view: a camera straight down over the route's centre, high enough to see all of it.
-  const sim::Route route(setup.route.waypoints, setup.route.options);
+// The route sampled every 0.25 m, with its bounding box.
+struct RoutePath {
+  std::vector<std::array<double, 2>> points;
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  std::vector<std::array<double, 2>> path;
+};
+
+RoutePath SampleRoute(const sim::Route& route) {
+  RoutePath r;
   for (double s = 0; s <= route.length_m(); s += 0.25) {
     const auto p = route.At(s);
-    path.push_back({p.x_m, p.y_m});
-    x0 = std::min(x0, p.x_m); x1 = std::max(x1, p.x_m);
-    y0 = std::min(y0, p.y_m); y1 = std::max(y1, p.y_m);
+    r.points.push_back({p.x_m, p.y_m});
+    r.x0 = std::min(r.x0, p.x_m); r.x1 = std::max(r.x1, p.x_m);
+    r.y0 = std::min(r.y0, p.y_m); r.y1 = std::max(r.y1, p.y_m);
   }
-  const double span = std::max(x1 - x0, y1 - y0) * 1.25 + 4;
+  return r;
+}
+
+// Top view: a camera straight down over the route's centre, high enough to see all of it, with
+// the route, its start, the vehicle and the base station (if any) drawn on it.
+cv::Mat TopView(const RenderOptions& o, const sim::Route& route, const sim::SensorFrame& f,
+                sim::Renderer& renderer, const sim::World& world) {
+  const RoutePath path = SampleRoute(route);
+  const double span = std::max(path.x1 - path.x0, path.y1 - path.y0) * 1.25 + 4;
   const double fovy = 50;
   const double height = 0.5 * span / std::tan(0.5 * fovy * M_PI / 180);
   sim::CameraView top;
-  top.pos_m = {0.5 * (x0 + x1), 0.5 * (y0 + y1), height};
+  top.pos_m = {0.5 * (path.x0 + path.x1), 0.5 * (path.y0 + path.y1), height};
   top.forward = {0, 0, -1};
   top.up = {0, 1, 0};
   top.fovy_deg = fovy;
@@ -157,11 +170,12 @@ nlohmann::json RunRender(const RenderOptions& o, const RunFolder& folder) {
     return cv::Point(static_cast<int>(std::lround(0.5 * n + (x - top.pos_m[0]) / height / px)),
                      static_cast<int>(std::lround(0.5 * n - (y - top.pos_m[1]) / height / px)));
   };
-  for (size_t i = 1; i < path.size(); ++i) {
-    cv::line(view, to_px(path[i - 1][0], path[i - 1][1]), to_px(path[i][0], path[i][1]),
+  const auto& pts = path.points;
+  for (size_t i = 1; i < pts.size(); ++i) {
+    cv::line(view, to_px(pts[i - 1][0], pts[i - 1][1]), to_px(pts[i][0], pts[i][1]),
              cv::Scalar(0, 215, 255), 2, cv::LINE_AA);
   }
-  cv::circle(view, to_px(path[0][0], path[0][1]), 7, cv::Scalar(0, 160, 0), cv::FILLED, cv::LINE_AA);
+  cv::circle(view, to_px(pts[0][0], pts[0][1]), 7, cv::Scalar(0, 160, 0), cv::FILLED, cv::LINE_AA);
   cv::circle(view, to_px(f.vehicle.x_m, f.vehicle.y_m), 7, cv::Scalar(0, 0, 230), 2, cv::LINE_AA);
   const int station = mj_name2id(world.model(), mjOBJ_SITE, "base_station");
   if (station >= 0) {
@@ -171,7 +185,28 @@ nlohmann::json RunRender(const RenderOptions& o, const RunFolder& folder) {
   cv::putText(view, fmt::format("{} (seed {}): route {:.0f} m (yellow, start green), vehicle red{}",
                                 o.world, o.seed, route.length_m(), station >= 0 ? ", base station magenta" : ""),
               {10, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
-  WritePng(folder / "top_view.png", view);
+  return view;
+}
+
+}  // namespace
+
+nlohmann::json RunRender(const RenderOptions& o, const RunFolder& folder) {
+  const scenarios::WorldSetup setup = SetUpWorld(o, folder / "assets");
+  const auto t0 = std::chrono::steady_clock::now();
+  sim::Simulation simulation(setup.simulation);
+  const double at = o.at_s >= 0 ? o.at_s : setup.settle_s;
+  simulation.AdvanceTo(at);
+  const sim::SensorFrame f = simulation.Next();
+  const double sample_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  WriteWorldMjcf(folder, setup.simulation.world_mjcf);
+  const nlohmann::json cams = WriteCameraPictures(folder, f);
+  sim::Renderer& renderer = *simulation.renderer();
+  const sim::World& world = simulation.world();
+  WriteExtraDepthPictures(folder, setup.simulation.cameras, renderer, world);
+  if (!f.ranges.empty()) WritePng(folder / "ranges.png", RangePicture(f, 600));
+  const sim::Route route(setup.route.waypoints, setup.route.options);
+  WritePng(folder / "top_view.png", TopView(o, route, f, renderer, world));
 
   const mjModel* m = world.model();
   nlohmann::json out = {
