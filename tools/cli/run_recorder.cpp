@@ -153,15 +153,17 @@ void RunRecorder::WriteFrameClasses(const scenarios::EvaluationResult& m) const 
   WriteTextFile(folder_ / "frame_classes.csv", text);
 }
 
-json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_state,
-                         double elapsed_s) {
+void RunRecorder::CloseStreams() {
   frames_.close();
   trajectory_.close();
   if (truth_file_.is_open()) truth_file_.close();
   if (!frames_ || !trajectory_ || !truth_file_.good()) {
     throw std::runtime_error("cannot write frames.csv / trajectory.txt / groundtruth.txt");
   }
-  const auto& map = pipeline.experience_map();
+}
+
+// experience_map.json and experience_map.png; returns the map's alignment onto the truth.
+Similarity2 RunRecorder::WriteExperienceMap(const ratslam::ExperienceMap& map) const {
   WriteTextFile(folder_ / "experience_map.json", MapJson(map).dump(1) + "\n");
   // Experiences are placed on the ground truth by the similarity that best maps their final
   // (relaxed) map positions onto where the vehicle truly was when each was made.
@@ -172,12 +174,21 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
   }
   const Similarity2 align = FitSimilarity(exp_map_pts, exp_truth_pts);
   DrawExperienceMap(map, align, truth_path_, folder_ / "experience_map.png");
-  if (save_state) {
-    std::ofstream state(folder_ / "map_state.bin", std::ios::binary);
-    pipeline.Save(state);
-    state.close();
-    if (!state) throw std::runtime_error("cannot write map_state.bin");
-  }
+  return align;
+}
+
+void RunRecorder::SaveState(const ratslam::Pipeline& pipeline) const {
+  std::ofstream state(folder_ / "map_state.bin", std::ios::binary);
+  pipeline.Save(state);
+  state.close();
+  if (!state) throw std::runtime_error("cannot write map_state.bin");
+}
+
+// The counts, and with ground truth the recall evaluation against the recall tolerance.
+void RunRecorder::AddCounts(const ratslam::Pipeline& pipeline, const Similarity2& align,
+                            json* summary) const {
+  json& s = *summary;
+  const auto& map = pipeline.experience_map();
   s["frames"] = n_;
   s["corrupted_frames"] = corrupted_;
   s["templates_learnt"] = learnt_;
@@ -186,55 +197,59 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
   s["experiences"] = map.size();
   s["links"] = map.links().size();
   s["sad_kernel"] = ratslam::SadKernelName();
-  const bool truth = !truth_path_.empty();
-  if (truth) {
-    json e;
-    e["tolerance_m"] = evaluation_.er_distance_m;
-    e["recalls_true"] = tp_;
-    e["recalls_false"] = fp_;
-    e["recall_precision"] = tp_ + fp_ > 0 ? json(double(tp_) / double(tp_ + fp_)) : json(nullptr);
-    e["mean_recall_error_m"] = tp_ + fp_ > 0 ? json(error_sum_ / double(tp_ + fp_)) : json(nullptr);
-    e["map_alignment"] = {{"scale", align.scale}, {"angle_rad", align.angle_rad}};
-    s["evaluation"] = e;
+  if (truth_path_.empty()) return;
+  json e;
+  e["tolerance_m"] = evaluation_.er_distance_m;
+  e["recalls_true"] = tp_;
+  e["recalls_false"] = fp_;
+  e["recall_precision"] = tp_ + fp_ > 0 ? json(double(tp_) / double(tp_ + fp_)) : json(nullptr);
+  e["mean_recall_error_m"] = tp_ + fp_ > 0 ? json(error_sum_ / double(tp_ + fp_)) : json(nullptr);
+  e["map_alignment"] = {{"scale", align.scale}, {"angle_rad", align.angle_rad}};
+  s["evaluation"] = e;
+}
+
+// The seeds' evaluation against the ground truth (docs/evaluation.md): metrics.json and
+// frame_classes.csv.
+scenarios::EvaluationResult RunRecorder::WriteMetrics(const ratslam::ExperienceMap& map) {
+  const scenarios::EvaluationResult metrics =
+      scenarios::Evaluate(records_, scenarios::ToMapRecord(map, created_frames_), evaluation_);
+  metrics_ = scenarios::ToJson(metrics);
+  WriteTextFile(folder_ / "metrics.json", metrics_.dump(2) + "\n");
+  WriteFrameClasses(metrics);
+  return metrics;
+}
+
+// profile.csv; returns timing.json's "profile": peak memory and the map's heap bytes.
+json RunRecorder::WriteProfile(const ratslam::Pipeline& pipeline) const {
+  const auto& map = pipeline.experience_map();
+  std::string csv = "frame,wall_ms,rss_mb,templates,experiences,links\n";
+  double peak = 0;
+  for (size_t i = 0; i < profile_rows_.size(); ++i) {
+    const ProfileRow& p = profile_rows_[i];
+    csv += fmt::format("{},{:.3f},{:.2f},{},{},{}\n", records_[i].frame, p.wall_ms, p.rss_mb, p.templates,
+                       p.experiences, p.links);
+    peak = std::max(peak, p.rss_mb);
   }
-  // The seeds' evaluation against the ground truth (docs/evaluation.md).
-  std::optional<scenarios::EvaluationResult> metrics;
-  if (truth) {
-    metrics = scenarios::Evaluate(records_, scenarios::ToMapRecord(map, created_frames_), evaluation_);
-    metrics_ = scenarios::ToJson(*metrics);
-    WriteTextFile(folder_ / "metrics.json", metrics_.dump(2) + "\n");
-    WriteFrameClasses(*metrics);
-  }
-  const double fps = elapsed_s > 0 ? static_cast<double>(n_) / elapsed_s : 0.0;
-  // Timing varies run to run; it is kept apart so every other byte is reproducible.
-  json timing = {{"elapsed_s", elapsed_s}, {"frames_per_s", fps}};
-  if (profile_) {
-    std::string csv = "frame,wall_ms,rss_mb,templates,experiences,links\n";
-    double peak = 0;
-    for (size_t i = 0; i < profile_rows_.size(); ++i) {
-      const ProfileRow& p = profile_rows_[i];
-      csv += fmt::format("{},{:.3f},{:.2f},{},{},{}\n", records_[i].frame, p.wall_ms, p.rss_mb, p.templates,
-                         p.experiences, p.links);
-      peak = std::max(peak, p.rss_mb);
-    }
-    WriteTextFile(folder_ / "profile.csv", csv);
-    const size_t template_bytes = pipeline.templates().MemoryBytes(), map_bytes = map.MemoryBytes();
-    const int templates = pipeline.templates().size();
-    timing["profile"] = {
-        {"peak_rss_mb", peak},
-        {"template_bytes", template_bytes},
-        {"bytes_per_template", templates > 0 ? json(double(template_bytes) / templates) : json(nullptr)},
-        {"experience_map_bytes", map_bytes},
-        {"bytes_per_experience", map.size() > 0 ? json(double(map_bytes) / map.size()) : json(nullptr)},
-        {"recorder_bytes_per_frame",
-         sizeof(scenarios::FrameRecord) + sizeof(std::array<double, 2>) + sizeof(ProfileRow)}};
-  }
-  WriteTextFile(folder_ / "summary.json", s.dump(2) + "\n");
-  WriteTextFile(folder_ / "timing.json", timing.dump(2) + "\n");
+  WriteTextFile(folder_ / "profile.csv", csv);
+  const size_t template_bytes = pipeline.templates().MemoryBytes(), map_bytes = map.MemoryBytes();
+  const int templates = pipeline.templates().size();
+  return {
+      {"peak_rss_mb", peak},
+      {"template_bytes", template_bytes},
+      {"bytes_per_template", templates > 0 ? json(double(template_bytes) / templates) : json(nullptr)},
+      {"experience_map_bytes", map_bytes},
+      {"bytes_per_experience", map.size() > 0 ? json(double(map_bytes) / map.size()) : json(nullptr)},
+      {"recorder_bytes_per_frame",
+       sizeof(scenarios::FrameRecord) + sizeof(std::array<double, 2>) + sizeof(ProfileRow)}};
+}
+
+// summary.txt's text (reproducible: no timing).
+std::string RunRecorder::SummaryText(const ratslam::ExperienceMap& map,
+                                     const std::optional<scenarios::EvaluationResult>& metrics) const {
   std::string text = fmt::format(
       "frames {}  corrupted {}  templates learnt {}  frames recalled {}  experiences {}  links {}\n",
       n_, corrupted_, learnt_, recalled_, map.size(), map.links().size());
-  if (truth && tp_ + fp_ > 0) {
+  if (!truth_path_.empty() && tp_ + fp_ > 0) {
     text += fmt::format("recalls within {} m of where the template was learnt: {}/{} ({:.1f} %), "
                         "mean recall error {:.2f} m\n",
                         evaluation_.er_distance_m, tp_, tp_ + fp_, 100.0 * double(tp_) / double(tp_ + fp_),
@@ -249,6 +264,25 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
         evaluation_.pr_heading_rad * 180 / M_PI, metrics->loop_closure.recall,
         metrics->map ? metrics->map->rms_error_m : std::nan(""));
   }
+  return text;
+}
+
+json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_state,
+                         double elapsed_s) {
+  CloseStreams();
+  const auto& map = pipeline.experience_map();
+  const Similarity2 align = WriteExperienceMap(map);
+  if (save_state) SaveState(pipeline);
+  AddCounts(pipeline, align, &s);
+  std::optional<scenarios::EvaluationResult> metrics;
+  if (!truth_path_.empty()) metrics = WriteMetrics(map);
+  const double fps = elapsed_s > 0 ? static_cast<double>(n_) / elapsed_s : 0.0;
+  // Timing varies run to run; it is kept apart so every other byte is reproducible.
+  json timing = {{"elapsed_s", elapsed_s}, {"frames_per_s", fps}};
+  if (profile_) timing["profile"] = WriteProfile(pipeline);
+  WriteTextFile(folder_ / "summary.json", s.dump(2) + "\n");
+  WriteTextFile(folder_ / "timing.json", timing.dump(2) + "\n");
+  const std::string text = SummaryText(map, metrics);
   // The frame rate goes to the terminal, not into summary.txt (which is reproducible).
   WriteTextFile(folder_ / "summary.txt", text);
   s["text"] = text + fmt::format("{:.1f} frames/s\n", fps);

@@ -53,7 +53,17 @@ class RunRecorder {
                         double elapsed_s);
 
  private:
+  // The steps of Finish(), in order.
+  void CloseStreams();
+  scenarios::Similarity2 WriteExperienceMap(const ratslam::ExperienceMap& map) const;
+  void SaveState(const ratslam::Pipeline& pipeline) const;
+  void AddCounts(const ratslam::Pipeline& pipeline, const scenarios::Similarity2& align,
+                 nlohmann::json* summary) const;
+  scenarios::EvaluationResult WriteMetrics(const ratslam::ExperienceMap& map);
   void WriteFrameClasses(const scenarios::EvaluationResult& metrics) const;
+  nlohmann::json WriteProfile(const ratslam::Pipeline& pipeline) const;
+  std::string SummaryText(const ratslam::ExperienceMap& map,
+                          const std::optional<scenarios::EvaluationResult>& metrics) const;
 
   const RunFolder& folder_;
   scenarios::EvaluationConfig evaluation_;
