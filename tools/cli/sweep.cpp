@@ -51,6 +51,111 @@ std::string TrialCommand(const fs::path& out, const SweepTrial& t, const std::ve
   return cmd;
 }
 
+// Every trial's parameters must be valid before anything runs (a typo fails at once).
+void CheckTrialParams(const SweepOptions& o, const std::vector<SweepTrial>& trials) {
+  RunOptions check;
+  check.scenario = o.scenario;
+  for (const auto& t : trials) {
+    check.overrides = o.fixed_overrides;
+    check.overrides.insert(check.overrides.end(), t.overrides.begin(), t.overrides.end());
+    ResolveScenario(check);
+  }
+}
+
+// The sweep folder: new, or an earlier sweep's (its trials are replaced; never other data).
+void PrepareSweepFolder(const SweepOptions& o, const fs::path& out) {
+  std::error_code ec;
+  // A re-sweep of the folder's own recording keeps it (only trials and merged files are replaced).
+  std::error_code same_ec;
+  const bool own_recording = !o.recording.empty() && fs::equivalent(o.recording, out / "recording", same_ec);
+  CheckOutputFolder(out, FolderKind::kSweep, {{o.scenario, own_recording ? fs::path() : o.recording}, o.force});
+  fs::remove_all(out / "trials");
+  for (const char* f : {"trials.csv", "sweep.json", "plan.json", "jobs.txt", "sweep.slurm"}) fs::remove(out / f, ec);
+  fs::create_directories(out / "trials");
+  MarkFolder(out, FolderKind::kSweep);
+}
+
+// One recording for all trials: --recording (linked as OUT/recording), else the scenario
+// recorded into OUT/recording. Returns the folder the trials replay.
+fs::path ProvideRecording(const SweepOptions& o, const fs::path& out) {
+  fs::path recording = out / "recording";
+  if (!o.recording.empty()) {
+    recording = o.recording;
+    if (!fs::exists(recording / "scenario.yaml")) {
+      throw InputError("--recording " + o.recording.string() + ": not a recording folder (no scenario.yaml)");
+    }
+    if (fs::absolute(recording) != fs::absolute(out / "recording")) {
+      fs::remove_all(out / "recording");
+      fs::create_directory_symlink(fs::absolute(recording), out / "recording");
+    }
+  } else {
+    RecordOptions ro;
+    ro.scenario = o.scenario;
+    ro.quiet = o.quiet;
+    ro.command_line = o.command_line;
+    ro.stop = o.stop;
+    RunFolder folder(out / "recording", FolderKind::kRecording, {{o.scenario}});
+    RecordScenario(ro, folder);
+    folder.Commit();
+  }
+  return recording;
+}
+
+// plan.json: what `sweep --merge` reads back.
+void WritePlan(const SweepOptions& o, const std::vector<SweepTrial>& trials, const fs::path& out) {
+  json plan;
+  plan["scenario"] = o.scenario.string();
+  plan["command"] = o.command_line;
+  plan["fixed_overrides"] = o.fixed_overrides;
+  json params = json::array();
+  for (const auto& p : o.params) params.push_back({{"field", p.field}, {"values", p.values}});
+  plan["params"] = params;
+  json list = json::array();
+  for (const auto& t : trials) {
+    list.push_back({{"name", t.name}, {"overrides", t.overrides}, {"group", t.group}, {"x", t.x}});
+  }
+  plan["trials"] = list;
+  WriteTextFile(out / "plan.json", plan.dump(2) + "\n");
+}
+
+// Local: a pool of threads, each trial a replay in-process; the first failure is rethrown once
+// all end.
+void RunTrialsLocally(const SweepOptions& o, const std::vector<SweepTrial>& trials,
+                      const fs::path& recording, const fs::path& out) {
+  const int jobs_n = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex mutex;
+  std::string first_error;
+  Progress progress("sweep", static_cast<int64_t>(trials.size()), o.quiet);
+  auto worker = [&] {
+    for (size_t i; (i = next++) < trials.size();) {
+      if (o.stop && o.stop->load()) return;
+      try {
+        RunOptions r;
+        r.replay = recording;
+        r.overrides = o.fixed_overrides;
+        r.overrides.insert(r.overrides.end(), trials[i].overrides.begin(), trials[i].overrides.end());
+        r.quiet = true;
+        r.stop = o.stop;
+        r.command_line = TrialCommand(out, trials[i], o.fixed_overrides);
+        RunFolder folder(out / "trials" / trials[i].name, FolderKind::kRun, {{recording}});
+        RunLive(r, folder);
+        folder.Commit();
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (first_error.empty()) first_error = "trial " + trials[i].name + ": " + e.what();
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      progress.Update(static_cast<int64_t>(++done));
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 0; k < jobs_n; ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  progress.Finish();
+  if (!first_error.empty()) throw std::runtime_error(first_error);
+}
+
 }  // namespace
 
 SweepParam ParseSweepParam(const std::string& spec) {
@@ -118,62 +223,10 @@ json RunSweep(const SweepOptions& o, const fs::path& out) {
     throw InputError("--emit: '" + o.emit + "' is not gnu-parallel or slurm");
   }
   const std::vector<SweepTrial> trials = SweepTrials(o.params);
-  // Every trial's parameters must be valid before anything runs (a typo fails at once).
-  {
-    RunOptions check;
-    check.scenario = o.scenario;
-    for (const auto& t : trials) {
-      check.overrides = o.fixed_overrides;
-      check.overrides.insert(check.overrides.end(), t.overrides.begin(), t.overrides.end());
-      ResolveScenario(check);
-    }
-  }
-  // The sweep folder: new, or an earlier sweep's (its trials are replaced; never other data).
-  std::error_code ec;
-  // A re-sweep of the folder's own recording keeps it (only trials and merged files are replaced).
-  std::error_code same_ec;
-  const bool own_recording = !o.recording.empty() && fs::equivalent(o.recording, out / "recording", same_ec);
-  CheckOutputFolder(out, FolderKind::kSweep, {{o.scenario, own_recording ? fs::path() : o.recording}, o.force});
-  fs::remove_all(out / "trials");
-  for (const char* f : {"trials.csv", "sweep.json", "plan.json", "jobs.txt", "sweep.slurm"}) fs::remove(out / f, ec);
-  fs::create_directories(out / "trials");
-  MarkFolder(out, FolderKind::kSweep);
-
-  // One recording for all trials.
-  fs::path recording = out / "recording";
-  if (!o.recording.empty()) {
-    recording = o.recording;
-    if (!fs::exists(recording / "scenario.yaml")) {
-      throw InputError("--recording " + o.recording.string() + ": not a recording folder (no scenario.yaml)");
-    }
-    if (fs::absolute(recording) != fs::absolute(out / "recording")) {
-      fs::remove_all(out / "recording");
-      fs::create_directory_symlink(fs::absolute(recording), out / "recording");
-    }
-  } else {
-    RecordOptions ro;
-    ro.scenario = o.scenario;
-    ro.quiet = o.quiet;
-    ro.command_line = o.command_line;
-    ro.stop = o.stop;
-    RunFolder folder(out / "recording", FolderKind::kRecording, {{o.scenario}});
-    RecordScenario(ro, folder);
-    folder.Commit();
-  }
-
-  json plan;
-  plan["scenario"] = o.scenario.string();
-  plan["command"] = o.command_line;
-  plan["fixed_overrides"] = o.fixed_overrides;
-  json params = json::array();
-  for (const auto& p : o.params) params.push_back({{"field", p.field}, {"values", p.values}});
-  plan["params"] = params;
-  json list = json::array();
-  for (const auto& t : trials) {
-    list.push_back({{"name", t.name}, {"overrides", t.overrides}, {"group", t.group}, {"x", t.x}});
-  }
-  plan["trials"] = list;
-  WriteTextFile(out / "plan.json", plan.dump(2) + "\n");
+  CheckTrialParams(o, trials);
+  PrepareSweepFolder(o, out);
+  const fs::path recording = ProvideRecording(o, out);
+  WritePlan(o, trials, out);
   const std::string merge = ShellQuote(SelfExecutable().string()) + " sweep --merge " + ShellQuote(out.string());
 
   if (!o.emit.empty()) {
@@ -181,40 +234,7 @@ json RunSweep(const SweepOptions& o, const fs::path& out) {
     for (const auto& t : trials) commands.push_back(TrialCommand(out, t, o.fixed_overrides));
     return {{"text", EmitJobs(out, "sweep", commands, o.emit, merge)}};
   }
-
-  // Local: a pool of threads, each trial a replay in-process.
-  const int jobs_n = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<size_t> next{0}, done{0};
-  std::mutex mutex;
-  std::string first_error;
-  Progress progress("sweep", static_cast<int64_t>(trials.size()), o.quiet);
-  auto worker = [&] {
-    for (size_t i; (i = next++) < trials.size();) {
-      if (o.stop && o.stop->load()) return;
-      try {
-        RunOptions r;
-        r.replay = recording;
-        r.overrides = o.fixed_overrides;
-        r.overrides.insert(r.overrides.end(), trials[i].overrides.begin(), trials[i].overrides.end());
-        r.quiet = true;
-        r.stop = o.stop;
-        r.command_line = TrialCommand(out, trials[i], o.fixed_overrides);
-        RunFolder folder(out / "trials" / trials[i].name, FolderKind::kRun, {{recording}});
-        RunLive(r, folder);
-        folder.Commit();
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (first_error.empty()) first_error = "trial " + trials[i].name + ": " + e.what();
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      progress.Update(static_cast<int64_t>(++done));
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < jobs_n; ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  progress.Finish();
-  if (!first_error.empty()) throw std::runtime_error(first_error);
+  RunTrialsLocally(o, trials, recording, out);
   if (o.stop && o.stop->load()) throw std::runtime_error("interrupted; finished trials are in " + (out / "trials").string());
   return MergeSweep(out, o.min_precision);
 }
