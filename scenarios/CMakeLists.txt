@@ -4,6 +4,7 @@
 # simulated runs are scored alike.
 add_library(ratsim_scenarios
   src/evaluation.cpp
+  src/fusion_score.cpp
   src/geometry.cpp
   src/ratslam_system.cpp
   src/runner.cpp

@@ -8,7 +8,6 @@
 #include <chrono>
 #include <csignal>
 
-#include "cli/fusion_recorder.h"
 #include "common.h"
 #include "common/errors.h"
 #include "common/run_folder.h"
@@ -205,38 +204,6 @@ class InterruptGuard {
   bool installed_ = false;
 };
 
-// RatSLAM with fusion, without a run folder: fusion.json's summary as the run's "fusion" metrics,
-// as `ratsim run` adds them (its bounds check fusion.*). FusionRecorder writes fusion.csv as it
-// goes, so it gets a scratch folder, removed with the observer.
-class FusionObserver : public scenarios::RunObserver {
- public:
-  FusionObserver(const scenarios::Scenario& s, const scenarios::RatSlamSystem& system)
-      : system_(system),
-        folder_(scratch_.path / "run"),
-        recorder_(folder_, s.slam.params.fusion, s.evaluation.er_distance_m) {}
-  void FrameDecided(const scenarios::FrameContext& c) override {
-    const sim::TruthState& v = c.frame.vehicle;
-    recorder_.Add(system_.last_result(), c.frame.lap, c.frame.lights_on, c.phase.scored,
-                  std::array<double, 2>{v.x_m, v.y_m});
-  }
-  void AddMetrics(const scenarios::RunResult&, nlohmann::json* extra) override {
-    (*extra)["fusion"] = recorder_.Finish(system_.pipeline().experience_map().links());
-  }
-
- private:
-  struct Scratch {  // destroyed last, after the files in it are closed
-    std::filesystem::path path = MakeTempDir();
-    ~Scratch() {
-      std::error_code ec;
-      std::filesystem::remove_all(path, ec);
-    }
-  };
-  const scenarios::RatSlamSystem& system_;
-  Scratch scratch_;
-  RunFolder folder_;  // never committed
-  FusionRecorder recorder_;
-};
-
 py::object NanToNone(double v) { return std::isnan(v) ? py::object(py::none()) : py::float_(v); }
 
 py::dict ResultDict(const scenarios::RunResult& r) {
@@ -416,13 +383,8 @@ py::dict Run(py::handle scenario_obj, py::handle system_obj, py::object out, py:
     if (!asset_dir.is_none()) ro.asset_dir = ToPath(asset_dir);
     ro.max_frames = frames;
     ro.stop = interrupt.flag();
-    std::vector<scenarios::RunObserver*> observers;
-    std::optional<FusionObserver> fusion;
-    auto* ratslam_system = dynamic_cast<scenarios::RatSlamSystem*>(system);
-    if (ratslam_system && h->scenario.slam.params.fusion.enabled) {
-      observers.push_back(&fusion.emplace(h->scenario, *ratslam_system));
-    }
-    result = scenarios::RunScenario(h->scenario, *system, ro, observers);
+    // The runner scores RatSLAM's fusion itself (Metrics::fusion), as `ratsim run` reports it.
+    result = scenarios::RunScenario(h->scenario, *system, ro);
     interrupt.RaiseIfInterrupted();
     d = ResultDict(result);
     d["out"] = py::none();

@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 
+#include "ratsim/scenarios/ratslam_system.h"
 #include "ratsim/scenarios/scenario_source.h"
 #include "ratsim/sim/frame_log.h"
 
@@ -152,6 +153,22 @@ struct Loop {
   }
 };
 
+// RatSLAM with fusion: the fusion paper's measures, frame by frame.
+class FusionObserver : public RunObserver {
+ public:
+  FusionObserver(const RatSlamSystem& system, double tolerance_m)
+      : system_(system), score_(system.pipeline().params().fusion, tolerance_m) {}
+  void FrameDecided(const FrameContext& c) override {
+    score_.Add(system_.last_result(), c.frame.lights_on, c.phase.scored,
+               std::array<double, 2>{c.frame.vehicle.x_m, c.frame.vehicle.y_m});
+  }
+  FusionMetrics Finish() const { return score_.Finish(system_.pipeline().experience_map().links()); }
+
+ private:
+  const RatSlamSystem& system_;
+  FusionScore score_;
+};
+
 }  // namespace
 
 double Coverage::decided_share() const {
@@ -161,6 +178,7 @@ double Coverage::decided_share() const {
 nlohmann::json Metrics::ToJson(bool with_extra) const {
   nlohmann::json j = evaluation ? scenarios::ToJson(*evaluation) : nlohmann::json();
   if (with_extra) {
+    if (fusion) j["fusion"] = scenarios::ToJson(*fusion);
     for (const auto& [key, value] : extra.items()) j[key] = value;
   }
   return j;
@@ -194,7 +212,13 @@ RunResult RunScenario(const Scenario& s, SystemUnderTest& system, const RunnerOp
 
   RunResult result;
   result.system = system.name();
-  Loop loop{s, system, options, observers, result};
+  const auto* ratslam_system = dynamic_cast<const RatSlamSystem*>(&system);
+  std::optional<FusionObserver> fusion;
+  std::vector<RunObserver*> all = observers;
+  if (ratslam_system && ratslam_system->pipeline().params().fusion.enabled) {
+    all.insert(all.begin(), &fusion.emplace(*ratslam_system, s.evaluation.er_distance_m));
+  }
+  Loop loop{s, system, options, all, result};
   for (const Phase& phase : phases) {
     if (result.interrupted) break;
     std::unique_ptr<sim::FrameSource> source;
@@ -210,14 +234,15 @@ RunResult RunScenario(const Scenario& s, SystemUnderTest& system, const RunnerOp
     } else {
       source = std::make_unique<LogSource>(phase.log);
     }
-    for (RunObserver* o : observers) o->PhaseStarted(phase, expected);
+    for (RunObserver* o : all) o->PhaseStarted(phase, expected);
     loop.RunPhase(phase, *source);
   }
   if (result.records.empty()) throw std::runtime_error("no camera frame arrived");
 
   Metrics& m = result.metrics;
   m.evaluation = Evaluate(result.records, system.Map(), s.evaluation);
-  for (RunObserver* o : observers) o->AddMetrics(result, &m.extra);
+  if (fusion) m.fusion = fusion->Finish();
+  for (RunObserver* o : all) o->AddMetrics(result, &m.extra);
   if (!s.bounds.empty()) {
     result.bounds = CheckBounds(s.bounds, m.ToJson(/*with_extra=*/true));
     for (const BoundCheck& c : result.bounds) result.bounds_pass = result.bounds_pass && c.pass;

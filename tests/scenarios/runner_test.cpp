@@ -265,6 +265,29 @@ TEST(RatSlamSystem, ThroughTheRunnerEqualsThePipelineDrivenByHand) {
   EXPECT_EQ(r.metrics.evaluation->map->experiences, by_hand.experience_map().size());
 }
 
+TEST(RatSlamSystem, WithFusionTheRunnerScoresTheFusionMeasures) {
+  Scenario s = LineScenario();
+  s.slam.params = ratslam::AerialPreset();
+  s.slam.odometry = "wheel";
+  s.slam.params.fusion.enabled = true;
+  s.slam.params.fusion.sensors = ratslam::ParseSensors("camera:12:0.1:255");
+  s.bounds = {{"fusion.lit.frames", 2 * kPlaces, 1e300}, {"fusion.dark.frames", -1e300, 0}};
+  RatSlamSystem system(s.slam);
+  const RunResult r = RunScenario(s, system, LineOptions(2, /*drop=*/5));
+  ASSERT_TRUE(r.metrics.fusion);
+  const FusionMetrics& f = *r.metrics.fusion;
+  EXPECT_EQ(f.frames, 2 * kPlaces);  // with fusion and wheel odometry the dropped frame is taken
+  EXPECT_EQ(f.lit.frames, 2 * kPlaces);
+  EXPECT_EQ(f.dark.frames, 0);
+  EXPECT_TRUE(std::isnan(f.dark_recall));  // no dark frames
+  ASSERT_EQ(f.lit.mean_weight.size(), 1u);
+  EXPECT_EQ(f.lit.mean_weight[0].first, "camera");
+  EXPECT_GT(f.super_templates, 0);
+  EXPECT_EQ(f.super_templates_lit, f.super_templates);
+  EXPECT_TRUE(r.bounds_pass);  // fusion.* paths resolve against the typed measures
+  EXPECT_EQ(r.metrics.ToJson(true)["fusion"], ToJson(f));
+}
+
 TEST(SeqSlamSystem, RunsOnTheSameFramesWithoutAMap) {
   ratslam::SeqSlamParams p;
   p.sequence_length = 3;

@@ -14,6 +14,7 @@
 
 #include "common/run_folder.h"
 #include "ratslam/pipeline.h"
+#include "ratsim/scenarios/fusion_score.h"
 #include "ratsim/sim/frame_source.h"
 
 namespace ratsim {
@@ -41,20 +42,10 @@ class FusionRecorder {
   nlohmann::json Finish(const std::vector<ratslam::Link>& links = {});
 
  private:
-  struct Tally {
-    std::int64_t frames = 0, recalled_lit = 0, recalled_lit_near = 0, on_lit_experience = 0;
-    std::vector<double> weight_sum;
-  };
-
   const RunFolder& folder_;
   std::vector<std::string> names_;
-  double tolerance_m_;
   std::ofstream csv_;
-  // Per super template: where and whether in the light it was learnt.
-  std::map<int, std::array<double, 3>> learnt_;  // x, y, lit (1/0); x, y NaN without truth
-  // Per experience: where and whether in the light it was created.
-  std::map<int, std::array<double, 3>> experiences_;
-  Tally lit_, dark_;
+  scenarios::FusionScore score_;  // fusion.json's measures (scenarios/fusion_score.h)
   std::int64_t n_ = 0;
 };
 

@@ -97,8 +97,9 @@ class RatSlamObserver : public scenarios::RunObserver {
     recorder_.set_scored(c.phase.scored);
     recorder_.Add(r, FrameName(c), PlanarTruth{v.x_m, v.y_m, v.yaw_rad}, RunColumns(c), c.record.pass);
   }
-  void AddMetrics(const scenarios::RunResult&, json* extra) override {
-    if (fusion_) (*extra)["fusion"] = fusion_->Finish(system_.pipeline().experience_map().links());
+  // fusion.csv closed and fusion.json written (the runner's Metrics::fusion holds the same).
+  void AddMetrics(const scenarios::RunResult&, json*) override {
+    if (fusion_) fusion_->Finish(system_.pipeline().experience_map().links());
   }
   RunRecorder& recorder() { return recorder_; }
 
@@ -171,7 +172,7 @@ json RunSummary(const RunOptions& o, const scenarios::Scenario& s, const scenari
   summary["frames_dropped"] = r.frames_dropped;
   summary["simulated_s"] = r.simulated_s;
   summary["interrupted"] = r.interrupted;
-  if (r.metrics.extra.contains("fusion")) summary["fusion"] = r.metrics.extra["fusion"];
+  if (r.metrics.fusion) summary["fusion"] = scenarios::ToJson(*r.metrics.fusion);
   return summary;
 }
 
@@ -281,8 +282,8 @@ json RunLive(const RunOptions& o, const RunFolder& folder, scenarios::SystemUnde
   const json summary = RunSummary(o, s, r);
   json out = ratslam_system ? ratslam_observer->recorder().Finish(ratslam_system->pipeline(), summary, true, elapsed)
                             : place_observer->recorder().Finish(r.metrics, summary, elapsed);
-  if (r.metrics.extra.contains("fusion")) {
-    out["text"] = out["text"].get<std::string>() + FusionText(r.metrics.extra["fusion"], s.evaluation.er_distance_m);
+  if (r.metrics.fusion) {
+    out["text"] = out["text"].get<std::string>() + FusionText(scenarios::ToJson(*r.metrics.fusion), s.evaluation.er_distance_m);
   }
   out["bounds_pass"] = r.bounds_pass;
   if (!s.bounds.empty()) out["text"] = out["text"].get<std::string>() + WriteBounds(folder, s, r);

@@ -183,13 +183,16 @@ class TextVisitor {
 
 }  // namespace
 
-json ToJson(const PipelineParams& params) {
-  PipelineParams p = params;
+// Every field of a parameter struct, by its Visit() list (a copy: Visit takes non-const fields).
+template <class P>
+json FieldsToJson(P p) {
   json out = json::object();
   ToJsonVisitor v(&out);
   p.Visit(v);
   return out;
 }
+
+json ToJson(const PipelineParams& params) { return FieldsToJson(params); }
 
 void ApplyJson(const json& j, PipelineParams* params, const std::string& source) {
   if (!j.is_object()) throw std::invalid_argument(source + ": parameters must be a JSON object");
@@ -277,13 +280,7 @@ void ApplyOverride(const std::string& assignment, PipelineParams* params) {
   ApplyJson(j, params, "--set " + assignment);
 }
 
-json ToJson(const SeqSlamParams& params) {
-  SeqSlamParams p = params;
-  json out = json::object();
-  ToJsonVisitor v(&out);
-  p.Visit(v);
-  return out;
-}
+json ToJson(const SeqSlamParams& params) { return FieldsToJson(params); }
 
 void ApplyOverride(const std::string& assignment, SeqSlamParams* params) {
   const auto eq = assignment.find('=');

@@ -234,5 +234,29 @@ TEST(ParamsJson, ToTextListsQualifiedFields) {
   EXPECT_NE(text.find("experience_map.loops = 10"), std::string::npos);
 }
 
+TEST(ParamsJson, SeqSlamOverridesGoThroughItsFieldListAndValidation) {
+  SeqSlamParams p;
+  ApplyOverride("seqslam.sequence_length=5", &p);
+  ApplyOverride("uniqueness_threshold=0.9", &p);
+  EXPECT_EQ(p.sequence_length, 5);
+  EXPECT_DOUBLE_EQ(p.uniqueness_threshold, 0.9);
+  const json j = ToJson(p);
+  EXPECT_EQ(j.size(), 11u);
+  EXPECT_EQ(j.at("sequence_length"), 5);
+  auto message = [&](const std::string& a) {
+    try {
+      ApplyOverride(a, &p);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("seqslam.bogus=1").find("seqslam.bogus"), std::string::npos);
+  EXPECT_NE(message("seqslam.sequence_length=x").find("must be an integer"), std::string::npos);
+  EXPECT_NE(message("seqslam.sequence_length=0").find("sequence_length"), std::string::npos);
+  EXPECT_NE(message("seqslam.a.b=1").find("expected seqslam.field=value"), std::string::npos);
+  EXPECT_EQ(p.sequence_length, 5);  // a rejected override changes nothing
+}
+
 }  // namespace
 }  // namespace ratslam

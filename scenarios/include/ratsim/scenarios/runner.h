@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ratsim/scenarios/evaluation.h"
+#include "ratsim/scenarios/fusion_score.h"
 #include "ratsim/scenarios/scenario.h"
 #include "ratsim/scenarios/system.h"
 #include "ratsim/sim/frame_source.h"
@@ -72,9 +73,11 @@ struct Coverage {
 struct Metrics {
   std::optional<EvaluationResult> evaluation;  // nullopt without ground truth
   Coverage coverage;
-  // Metrics an observer added (FusionRecorder: "fusion"), for bounds and metrics files.
+  std::optional<FusionMetrics> fusion;  // RatSLAM with fusion (fusion_score.h)
+  // Metrics observers added (RunObserver::AddMetrics), for bounds.
   nlohmann::json extra = nlohmann::json::object();
-  // metrics.json: the evaluation, plus the extra fields (e.g. "fusion") when asked.
+  // metrics.json's tree: the evaluation; with_extra adds "fusion" and the observers' fields,
+  // which is what bound paths name.
   nlohmann::json ToJson(bool with_extra) const;
 };
 
