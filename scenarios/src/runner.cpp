@@ -37,21 +37,6 @@ class LogSource : public sim::FrameSource {
   std::unique_ptr<sim::FrameLogReader> reader_;
 };
 
-Scenario LoadRecorded(const std::filesystem::path& yaml) {
-  if (!std::filesystem::exists(yaml)) {
-    throw ScenarioError(yaml.parent_path().string() + ": not a recording folder (no " + yaml.filename().string() + ")");
-  }
-  return LoadScenario(yaml);
-}
-
-size_t CameraIndex(const Scenario& s, const std::string& name) {
-  if (name.empty()) return 0;
-  for (size_t i = 0; i < s.simulation.cameras.size(); ++i) {
-    if (s.simulation.cameras[i].name == name) return i;
-  }
-  throw ScenarioError("scenario " + s.name + " has no camera '" + name + "'");
-}
-
 // A folder for live worlds' assets when the caller gave none, removed with the run.
 class TemporaryFolder {
  public:
@@ -171,6 +156,21 @@ class FusionObserver : public RunObserver {
 
 }  // namespace
 
+Scenario LoadRecordedScenario(const std::filesystem::path& yaml) {
+  if (!std::filesystem::exists(yaml)) {
+    throw ScenarioError(yaml.parent_path().string() + ": not a recording folder (no " + yaml.filename().string() + ")");
+  }
+  return LoadScenario(yaml);
+}
+
+size_t CameraIndex(const Scenario& s, const std::string& name) {
+  if (name.empty()) return 0;
+  for (size_t i = 0; i < s.simulation.cameras.size(); ++i) {
+    if (s.simulation.cameras[i].name == name) return i;
+  }
+  throw ScenarioError("scenario " + s.name + " has no camera '" + name + "'");
+}
+
 double Coverage::decided_share() const {
   return frames > 0 ? double(decided) / double(frames) : std::numeric_limits<double>::quiet_NaN();
 }
@@ -188,7 +188,7 @@ std::vector<Phase> PlanPhases(const Scenario& s, const std::filesystem::path& re
   std::vector<Phase> phases;
   if (!recording.empty()) {
     if (std::filesystem::exists(recording / "after.rlog")) {
-      phases.push_back({LoadRecorded(recording / "after.yaml"), false, recording / "after.rlog"});
+      phases.push_back({LoadRecordedScenario(recording / "after.yaml"), false, recording / "after.rlog"});
     }
     phases.push_back({s, true, recording / "frames.rlog"});
   } else if (!s.after.empty()) {

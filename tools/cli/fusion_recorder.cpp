@@ -23,8 +23,8 @@ std::vector<std::string> Names(const ratslam::FusionParams& p) {
 
 }  // namespace
 
-FusionRecorder::FusionRecorder(const RunFolder& folder, const ratslam::FusionParams& params, double tolerance_m)
-    : folder_(folder), names_(Names(params)), score_(params, tolerance_m) {
+FusionRecorder::FusionRecorder(const RunFolder& folder, const ratslam::FusionParams& params)
+    : folder_(folder), names_(Names(params)) {
   csv_.open(folder / "fusion.csv", std::ios::binary);
   csv_ << "frame,timestamp_s,lap,lights_on,chi";
   for (const auto& n : names_) {
@@ -33,8 +33,7 @@ FusionRecorder::FusionRecorder(const RunFolder& folder, const ratslam::FusionPar
   csv_ << ",super_id,super_learnt,super_best_id,super_distance\n";
 }
 
-void FusionRecorder::Add(const ratslam::FrameResult& r, long lap, bool lights_on, bool scored,
-                         const std::optional<std::array<double, 2>>& truth_xy) {
+void FusionRecorder::Add(const ratslam::FrameResult& r, long lap, bool lights_on) {
   const ratslam::FusionResult& u = r.fusion;
   if (u.sensors.size() != names_.size()) throw std::logic_error("FusionRecorder: sensor count");
   csv_ << fmt::format("{},{},{},{:d},{:d}", r.frame, Num(r.timestamp_s), lap, lights_on, u.majority_familiar);
@@ -44,13 +43,12 @@ void FusionRecorder::Add(const ratslam::FrameResult& r, long lap, bool lights_on
   }
   csv_ << fmt::format(",{},{:d},{},{}\n", u.super_id, u.super_learnt, u.super_best_id, Num(u.super_distance));
   ++n_;
-  score_.Add(r, lights_on, scored, truth_xy);
 }
 
-json FusionRecorder::Finish(const std::vector<ratslam::Link>& links) {
+json FusionRecorder::Finish(const scenarios::FusionMetrics& metrics) {
   csv_.close();
   if (!csv_) throw std::runtime_error("cannot write fusion.csv");
-  const json out = scenarios::ToJson(score_.Finish(links));
+  const json out = scenarios::ToJson(metrics);
   WriteTextFile(folder_ / "fusion.json", out.dump(2) + "\n");
   return out;
 }

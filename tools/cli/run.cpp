@@ -31,18 +31,11 @@ auto AsInput(F&& f) -> decltype(f()) {
 }
 
 scenarios::Scenario LoadRecorded(const std::filesystem::path& yaml) {
-  if (!std::filesystem::exists(yaml)) {
-    throw InputError(yaml.parent_path().string() + ": not a recording folder (no " + yaml.filename().string() + ")");
-  }
-  return AsInput([&] { return scenarios::LoadScenario(yaml); });
+  return AsInput([&] { return scenarios::LoadRecordedScenario(yaml); });
 }
 
-size_t CameraIndex(const scenarios::Scenario& s, const std::string& name) {
-  if (name.empty()) return 0;
-  for (size_t i = 0; i < s.simulation.cameras.size(); ++i) {
-    if (s.simulation.cameras[i].name == name) return i;
-  }
-  throw InputError("scenario " + s.name + " has no camera '" + name + "'");
+size_t CameraIndexOrInputError(const scenarios::Scenario& s, const std::string& name) {
+  return AsInput([&] { return scenarios::CameraIndex(s, name); });
 }
 
 std::string Share(const json& v) { return v.is_number() ? fmt::format("{:.3f}", v.get<double>()) : "-"; }
@@ -88,18 +81,18 @@ class RatSlamObserver : public scenarios::RunObserver {
                   bool profile)
       : system_(system), recorder_(folder, s.evaluation, kRunColumns) {
     if (profile) recorder_.EnableProfile();
-    if (s.slam.params.fusion.enabled) fusion_.emplace(folder, s.slam.params.fusion, s.evaluation.er_distance_m);
+    if (s.slam.params.fusion.enabled) fusion_.emplace(folder, s.slam.params.fusion);
   }
   void FrameDecided(const scenarios::FrameContext& c) override {
     const ratslam::FrameResult& r = system_.last_result();
     const sim::TruthState& v = c.frame.vehicle;
-    if (fusion_) fusion_->Add(r, c.frame.lap, c.frame.lights_on, c.phase.scored, std::array<double, 2>{v.x_m, v.y_m});
+    if (fusion_) fusion_->Add(r, c.frame.lap, c.frame.lights_on);
     recorder_.set_scored(c.phase.scored);
     recorder_.Add(r, FrameName(c), PlanarTruth{v.x_m, v.y_m, v.yaw_rad}, RunColumns(c), c.record.pass);
   }
-  // fusion.csv closed and fusion.json written (the runner's Metrics::fusion holds the same).
-  void AddMetrics(const scenarios::RunResult&, json*) override {
-    if (fusion_) fusion_->Finish(system_.pipeline().experience_map().links());
+  // fusion.csv closed and the runner's fusion measures written as fusion.json.
+  void AddMetrics(const scenarios::RunResult& r, json*) override {
+    if (fusion_) fusion_->Finish(r.metrics.fusion.value());
   }
   RunRecorder& recorder() { return recorder_; }
 
@@ -157,7 +150,7 @@ json RunSummary(const RunOptions& o, const scenarios::Scenario& s, const scenari
   summary["world_variant"] = s.world_variant;
   summary["world_seed"] = s.world_seed;
   summary["random_seed"] = s.random_seed;
-  summary["camera"] = s.simulation.cameras[CameraIndex(s, s.slam.camera)].name;
+  summary["camera"] = s.simulation.cameras[CameraIndexOrInputError(s, s.slam.camera)].name;
   summary["odometry"] = s.slam.odometry == "wheel" ? "simulator" : "visual";
   summary["command"] = o.command_line;
   if (r.system != "ratslam") summary["system"] = r.system;
@@ -233,7 +226,7 @@ scenarios::Scenario ResolveScenario(const RunOptions& o) {
     s.laps = 0;
   }
   if (!o.camera.empty()) {
-    CameraIndex(s, o.camera);
+    CameraIndexOrInputError(s, o.camera);
     s.slam.camera = o.camera;
   }
   if (o.wheel_odometry) {

@@ -118,12 +118,27 @@ ratslam::FrameResult Result(int64_t frame, int super_id, bool learnt, double cam
   return r;
 }
 
+// What a run does with fusion: the runner scores each frame (scenarios::FusionScore) and the
+// recorder writes fusion.csv as it goes, then the measures as fusion.json.
+struct Fused {
+  FusionRecorder rec;
+  scenarios::FusionScore score;
+  Fused(const RunFolder& folder, const ratslam::FusionParams& p, double tolerance_m)
+      : rec(folder, p), score(p, tolerance_m) {}
+  void Add(const ratslam::FrameResult& r, long lap, bool lights_on, bool scored, std::array<double, 2> xy) {
+    rec.Add(r, lap, lights_on);
+    score.Add(r, lights_on, scored, xy);
+  }
+  std::int64_t frames() const { return rec.frames(); }
+  json Finish(const std::vector<ratslam::Link>& links = {}) { return rec.Finish(score.Finish(links)); }
+};
+
 TEST(FusionRecorder, DarkRecallCountsLitTemplatesNearWhereTheyWereLearnt) {
   ScratchDir d;
   json out;
   {
     RunFolder folder(d / "run");
-    FusionRecorder rec(folder, ratslam::FusionParams{}, 1.0);
+    Fused rec(folder, ratslam::FusionParams{}, 1.0);
     rec.Add(Result(0, 0, true, 1.0), 0, true, true, std::array<double, 2>{0, 0});    // lit, learns 0
     rec.Add(Result(1, 0, false, 0.2), 1, false, true, std::array<double, 2>{0.5, 0});  // recalls 0 nearby
     rec.Add(Result(2, 0, false, 0.2), 1, false, true, std::array<double, 2>{3, 0});    // recalls 0 far away
@@ -153,7 +168,7 @@ TEST(FusionRecorder, DarkRecallCountsLitTemplatesNearWhereTheyWereLearnt) {
 TEST(FusionRecorder, SaysWhetherTheDarkRanOnTheLitMap) {
   ScratchDir d;
   RunFolder folder(d / "run");
-  FusionRecorder rec(folder, ratslam::FusionParams{}, 1.0);
+  Fused rec(folder, ratslam::FusionParams{}, 1.0);
   auto frame = [&](int64_t i, int experience, bool created, bool lit, double x) {
     ratslam::FrameResult r = Result(i, 0, i == 0, 1.0);
     r.experience_id = experience;
@@ -185,7 +200,7 @@ TEST(FusionRecorder, WritesExactlyTheMetricPathsBoundsMayName) {
   scenarios::Scenario s = scenarios::WorldScenario("lab");
   s.slam.params.fusion.enabled = true;
   s.slam.params.fusion.sensors = {{"kinect", 1}, {"laser", 1}};
-  FusionRecorder rec(folder, s.slam.params.fusion, 1.0);
+  Fused rec(folder, s.slam.params.fusion, 1.0);
   const json out = rec.Finish();
   std::vector<std::string> written;
   const std::function<void(const json&, const std::string&)> walk = [&](const json& j, const std::string& path) {
@@ -208,7 +223,7 @@ TEST(FusionRecorder, WritesExactlyTheMetricPathsBoundsMayName) {
 TEST(FusionRecorder, UnscoredFramesTeachButAreNotCounted) {
   ScratchDir d;
   RunFolder folder(d / "run");
-  FusionRecorder rec(folder, ratslam::FusionParams{}, 1.0);
+  Fused rec(folder, ratslam::FusionParams{}, 1.0);
   rec.Add(Result(0, 0, true, 1.0), 0, true, false, std::array<double, 2>{0, 0});
   rec.Add(Result(1, 0, false, 0.5), 0, false, true, std::array<double, 2>{0, 0});
   const json out = rec.Finish();

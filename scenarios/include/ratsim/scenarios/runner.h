@@ -36,6 +36,12 @@ struct Phase {
   std::filesystem::path log;  // a recording's frames.rlog / after.rlog; "": simulate
 };
 
+// A recording folder's scenario file (scenario.yaml or after.yaml). Throws ScenarioError "DIR: not
+// a recording folder (no FILE)" when it is missing.
+Scenario LoadRecordedScenario(const std::filesystem::path& yaml);
+// The index of the scenario's camera `name` ("": the first). Throws ScenarioError naming it.
+size_t CameraIndex(const Scenario& scenario, const std::string& name);
+
 // The phases of a run: `after` first (unscored), then the scenario. From a recording folder
 // (`ratsim record`): its after.rlog/after.yaml, then frames.rlog. Throws ScenarioError.
 std::vector<Phase> PlanPhases(const Scenario& scenario, const std::filesystem::path& recording = {});
