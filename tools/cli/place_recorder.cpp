@@ -13,11 +13,6 @@ using nlohmann::json;
 
 std::string Num(double v) { return ExactNum(v); }
 
-std::string TumLine(double t, double x, double y, double yaw) {
-  return fmt::format("{} {} {} 0 0 0 {} {}\n", Num(t), Num(x), Num(y), Num(std::sin(yaw / 2)),
-                     Num(std::cos(yaw / 2)));
-}
-
 std::string Fixed(double v, const char* spec) {
   return std::isnan(v) ? std::string("-") : fmt::format(fmt::runtime(spec), v);
 }

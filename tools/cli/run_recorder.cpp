@@ -41,12 +41,6 @@ std::string FrameRow(const ratslam::FrameResult& r, const std::string& image,
       gt ? Num(gt->yaw_rad) : "", std::isnan(recall_error) ? "" : Num(recall_error));
 }
 
-// TUM line for a planar pose.
-std::string TumLine(double t, double x, double y, double yaw) {
-  return fmt::format("{} {} {} 0 0 0 {} {}\n", Num(t), Num(x), Num(y), Num(std::sin(yaw / 2)),
-                     Num(std::cos(yaw / 2)));
-}
-
 json MapJson(const ratslam::ExperienceMap& map) {
   json exps = json::array();
   for (int i = 0; i < map.size(); ++i) {
