@@ -55,6 +55,27 @@ TEST(CommandLine, BadInputExitsTwoWithOneLine) {
   EXPECT_NE(bad_set.err.find("templates.default_threshold"), std::string::npos) << bad_set.err;
 }
 
+// `run --system`: an unknown system, a baseline parameter without the baseline, and a misspelt
+// one are bad input, rejected before anything is simulated, and leave no run folder.
+TEST(CommandLine, SystemAndItsParametersAreChecked) {
+  testing::ScratchDir d;
+  const std::string run = "run --world lab --duration 1 --quiet --out " + (d / "run").string();
+  const auto unknown = RunRatsim(run + " --system nope", d);
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.err.find("--system"), std::string::npos) << unknown.err;
+  const auto without = RunRatsim(run + " --set seqslam.sequence_length=5", d);
+  EXPECT_EQ(without.code, 2);
+  EXPECT_NE(without.err.find("only with --system seqslam"), std::string::npos) << without.err;
+  const auto misspelt = RunRatsim(run + " --system seqslam --set seqslam.sequence_lenght=5", d);
+  EXPECT_EQ(misspelt.code, 2);
+  EXPECT_NE(misspelt.err.find("seqslam.sequence_lenght"), std::string::npos) << misspelt.err;
+  EXPECT_EQ(std::count(misspelt.err.begin(), misspelt.err.end(), '\n'), 1) << misspelt.err;
+  const auto out_of_range = RunRatsim(run + " --system seqslam --set seqslam.sequence_length=0", d);
+  EXPECT_EQ(out_of_range.code, 2);
+  EXPECT_NE(out_of_range.err.find("sequence_length"), std::string::npos) << out_of_range.err;
+  EXPECT_FALSE(fs::exists(d / "run"));
+}
+
 // CLI11's own errors come out as ratsim's one line, naming the subcommand; so does an empty --out.
 TEST(CommandLine, ParseErrorsAreOneLineExitTwo) {
   testing::ScratchDir d;
