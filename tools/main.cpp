@@ -132,10 +132,15 @@ void AddReplay(CLI::App& app, const Context& c, Commands* commands) {
   ratsim::ReplayOptions& ro = a->ro;
   auto* replay = app.add_subcommand(
       "replay",
-      "Run RatSLAM on an image folder (sorted by name), a video file, or a TUM RGB-D or EuRoC "
-      "dataset folder (images, timestamps and ground truth from its files)");
+      "Run RatSLAM on an image folder (sorted by name), a video file, or a TUM RGB-D, EuRoC, KITTI "
+      "odometry or ratsim folder export (images, timestamps and ground truth from its files)");
   replay->add_option("input", a->input,
-                     "image folder, video file, TUM RGB-D folder (rgb.txt) or EuRoC folder (mav0/)");
+                     "image folder, video file, TUM RGB-D folder (rgb.txt), EuRoC folder (mav0/), KITTI "
+                     "odometry sequence (times.txt, image_0/) or ratsim `export --format folder` (timeline.csv)");
+  replay->footer(
+      "A ratsim export (any of these formats) is scored by its own evaluation.json and timeline.csv "
+      "(laps, exact times, vehicle poses): replayed with its slam_params.json it gives the live run's "
+      "metrics.json byte for byte (its README gives the command; docs/datasets.md).");
   replay->add_flag("--demo", a->demo,
                    "generate the built-in sample sequence (two laps of a synthetic arena) into "
                    "OUT/input and replay it against its ground truth");
@@ -377,7 +382,9 @@ void AddRender(CLI::App& app, const Context&, Commands* commands) {
   render->add_option("world", rdo.world, "park, suburb, lab or campus")->required();
   render->add_option("--out", a->out, "folder to write (replaced if it holds an earlier render)")
       ->required();
-  render->add_option("--seed", rdo.seed, "world and route seed")->default_val(1);
+  render->add_option("--seed", rdo.seed,
+                     "world seed: geometry, textures and route (0, as in every shipped scenario's world.seed)")
+      ->default_val(0);
   render->add_option("--variant", rdo.variant, "world variant (suburb: day1, weeks_later)");
   render->add_option("--at", rdo.at_s, "simulated time of the sample, s (default: under way)")->check(kDuration);
   render->add_option("--top-view-px", rdo.top_view_px, "size of the top view")
@@ -402,11 +409,12 @@ void AddReport(CLI::App& app, const Context&, Commands* commands) {
   auto folder = std::make_shared<std::string>();
   auto* report = app.add_subcommand(
       "report", "Rewrite a run folder's figures (plots/) and its self-contained report.html");
-  report->add_option("run_folder", *folder, "run folder written by replay or run")->required();
+  report->add_option("run_folder", *folder, "run folder (run, replay) or sweep folder (sweep, sweep --merge)")
+      ->required();
   report->footer(
       "Writes plots/trajectory.png, templates.png, recall_error.png, template_graph.png and "
-      "report.html (figures, metrics and sample frames embedded; see docs/report.md). A trials.csv "
-      "in the folder adds the sweep figures.");
+      "report.html (figures, metrics and sample frames embedded; see docs/report.md). A sweep "
+      "folder's trials.csv gives the sweep figures and the table of trials instead.");
   commands->emplace_back(report, [folder] {
     const fs::path page = ratsim::WriteRunReport(*folder);
     std::cout << "report: " << page.string() << "\n";

@@ -43,9 +43,17 @@ add_test(NAME scenario.expectation_sweep_aerial_park_short
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/expectation_sweep -DFLOOR=0.95
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_expectation.cmake)
 set_tests_properties(scenario.expectation_sweep_aerial_park_short PROPERTIES LABELS scenario TIMEOUT 1800)
-add_test(NAME scenario.dataset_round_trip
-         COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
-                 -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/round_trip_lab.yaml
-                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/round_trip
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/dataset_round_trip.cmake)
-set_tests_properties(scenario.dataset_round_trip PROPERTIES LABELS scenario TIMEOUT 1200)
+# Round trips: live runs once (fixture), then each format exported and replayed (docs/datasets.md).
+foreach(format live tum euroc kitti folder)
+  add_test(NAME roundtrip.${format}
+           COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
+                   -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/round_trip_lab.yaml
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/round_trip -DFORMAT=${format}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/round_trip.cmake)
+  if(format STREQUAL "live")
+    set_tests_properties(roundtrip.live PROPERTIES FIXTURES_SETUP round_trip_live)
+  else()
+    set_tests_properties(roundtrip.${format} PROPERTIES FIXTURES_REQUIRED round_trip_live)
+  endif()
+  set_tests_properties(roundtrip.${format} PROPERTIES LABELS "scenario;roundtrip" TIMEOUT 900)
+endforeach()

@@ -156,7 +156,7 @@ void ExportLocally(const BatchOptions& o, const std::vector<Job>& jobs, const st
   std::mutex mutex;
   std::string first_error;
   size_t done = 0;
-  Progress progress("batch", static_cast<int64_t>(jobs.size()), o.quiet);
+  Progress progress("batch", static_cast<int64_t>(jobs.size()), o.quiet, "datasets");
   auto worker = [&] {
     for (size_t i; (i = next++) < jobs.size();) {
       if (o.stop && o.stop->load()) return;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 #include "common/progress.h"
 #include "cli/run.h"
 #include "common/run_folder.h"
+#include "ratsim/scenarios/runner.h"
 #include "ratsim/scenarios/scenario_source.h"
 #include "ratsim/sim/frame_log.h"
 
@@ -46,6 +48,25 @@ struct OpenedSource {
   std::string what;
 };
 
+// What the export states of the scenario: IMU noise (EuRoC's imu0/sensor.yaml), the evaluation
+// rule and how its SLAM ran (slam_params.json and the replay command), the camera by name.
+void SetScenarioFields(const scenarios::Scenario& s, ExportOptions* e) {
+  e->imu_noise = s.simulation.imu_noise;
+  e->evaluation = s.evaluation;
+  e->slam = s.slam;
+  e->slam->camera = s.simulation.cameras.at(scenarios::CameraIndex(s, s.slam.camera)).name;
+}
+
+// The frames of a recording's frames.rlog, for the progress bar's total and ETA: recording.json's
+// count (0, unknown, when it is missing or unreadable: the log itself is checked as it is read).
+int64_t RecordedFrames(const fs::path& recording) {
+  std::ifstream in(recording / "recording.json");
+  if (!in) return 0;
+  const json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  const auto frames = j.is_object() ? j.find("frames") : j.end();
+  return j.is_object() && frames != j.end() && frames->is_number_integer() ? frames->get<int64_t>() : 0;
+}
+
 OpenedSource OpenRecording(const ExportCommandOptions& o, ExportOptions* e) {
   OpenedSource r;
   const fs::path log = o.source / "frames.rlog";
@@ -59,8 +80,8 @@ OpenedSource OpenRecording(const ExportCommandOptions& o, ExportOptions* e) {
   RunOptions ro;
   ro.replay = o.source;
   const scenarios::Scenario s = ResolveScenario(ro);
-  e->imu_noise = s.simulation.imu_noise;
-  e->evaluation = s.evaluation;
+  SetScenarioFields(s, e);
+  r.expected = RecordedFrames(o.source);
   r.what = "recording " + o.source.string();
   return r;
 }
@@ -95,8 +116,7 @@ OpenedSource OpenScenario(const ExportCommandOptions& o, ExportOptions* e) {
   } catch (const scenarios::ScenarioError& err) {
     throw InputError(err.what());
   }
-  e->imu_noise = s.simulation.imu_noise;
-  e->evaluation = s.evaluation;
+  SetScenarioFields(s, e);
   r.what = "scenario " + s.name;
   return r;
 }

@@ -13,7 +13,7 @@ namespace ratsim {
 
 struct RenderOptions {
   std::string world;
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 0;  // the world seed of every shipped scenario
   std::string variant;
   double at_s = -1;       // time of the sample; < 0: when the vehicle is under way
   int top_view_px = 1000;

@@ -74,7 +74,8 @@ scenarios::EvaluationConfig ChooseEvaluation(const ReplayOptions& o, const Image
   return evaluation;
 }
 
-// The ground truth at frame n: the given trajectory's, else the dataset folder's own.
+// The ground truth at frame n: the given trajectory's, else a ratsim export's vehicle pose, else
+// the dataset folder's own.
 std::optional<PlanarTruth> TruthAt(const std::vector<PoseStamped>& truth, const ImageSequence& seq,
                                    double timestamp_s, int64_t n) {
   // A frame further than this from every ground-truth sample has no ground truth (GPS-like
@@ -85,6 +86,10 @@ std::optional<PlanarTruth> TruthAt(const std::vector<PoseStamped>& truth, const 
     if (auto p = InterpolatePose(truth, timestamp_s, kMaxTruthGapS)) {
       gt = PlanarTruth{p->x, p->y, p->Yaw()};
     }
+  } else if (!seq.export_truth().empty()) {
+    // A ratsim export: the vehicle's exact pose, as the live run scored it.
+    const PlanarPose& p = seq.export_truth()[static_cast<size_t>(n)];
+    gt = PlanarTruth{p.x_m, p.y_m, p.yaw_rad};
   } else if (!seq.frame_truth().empty()) {
     // A dataset folder's own ground truth, associated with each image by nearest timestamp.
     if (const auto& p = seq.frame_truth()[n]) gt = PlanarTruth{p->x, p->y, p->Yaw()};
@@ -150,9 +155,13 @@ json SummaryFields(const ReplayOptions& o, const ImageSequence& seq,
                    bool interrupted) {
   json s;
   s["input"] = o.input_label.empty() ? o.input.string() : o.input_label;
-  if (seq.format() == "tum_rgbd" || seq.format() == "euroc" || seq.format() == "kitti") {
+  if (seq.format() != "images" && seq.format() != "video") {
     s["input_format"] = seq.format();
-    if (!o.groundtruth && !seq.frame_truth().empty()) s["groundtruth"] = seq.truth_file().string();
+    if (!o.groundtruth && !seq.export_truth().empty()) {
+      s["groundtruth"] = seq.export_truth_file().string() + " (vehicle pose)";
+    } else if (!o.groundtruth && !seq.frame_truth().empty()) {
+      s["groundtruth"] = seq.truth_file().string();
+    }
   }
   if (!evaluation_source.empty()) s["evaluation_rule"] = evaluation_source;
   if (!seq.passes().empty()) s["passes"] = "timeline.csv laps";

@@ -13,6 +13,7 @@
 #include "common/progress.h"
 #include "cli/run_recorder.h"
 #include "ratslam/io/params_json.h"
+#include "report/report.h"
 #include "ratsim/scenarios/ratslam_system.h"
 #include "ratsim/scenarios/seqslam_system.h"
 
@@ -73,13 +74,23 @@ std::string FrameName(const scenarios::FrameContext& c) {
   return fmt::format("{}#{}", c.frame.cameras.at(c.observation.camera).name, c.frame.index);
 }
 
+// Every decided frame's thumbnail, samples/<frame>.jpg: the report embeds a few and removes the
+// rest (a live run has no image files of its own to show). Disk, not memory: a long run stays flat.
+void SaveSample(const RunFolder& folder, int64_t frame, const scenarios::FrameContext& c) {
+  const std::string jpg = ThumbnailJpeg(c.frame.cameras.at(c.observation.camera).bgr);
+  if (jpg.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(folder / "samples", ec);
+  WriteTextFile(folder / "samples" / (std::to_string(frame) + ".jpg"), jpg);  // bytes as given
+}
+
 // RatSLAM's own files: frames.csv with the pipeline's columns, the experience map, map_state.bin,
 // and with fusion fusion.csv / fusion.json (whose summary bounds may check as fusion.*).
 class RatSlamObserver : public scenarios::RunObserver {
  public:
   RatSlamObserver(const RunFolder& folder, const scenarios::Scenario& s, const scenarios::RatSlamSystem& system,
                   bool profile)
-      : system_(system), recorder_(folder, s.evaluation, kRunColumns) {
+      : folder_(folder), system_(system), recorder_(folder, s.evaluation, kRunColumns) {
     if (profile) recorder_.EnableProfile();
     if (s.slam.params.fusion.enabled) fusion_.emplace(folder, s.slam.params.fusion);
   }
@@ -89,6 +100,7 @@ class RatSlamObserver : public scenarios::RunObserver {
     if (fusion_) fusion_->Add(r, c.frame.lap, c.frame.lights_on);
     recorder_.set_scored(c.phase.scored);
     recorder_.Add(r, FrameName(c), PlanarTruth{v.x_m, v.y_m, v.yaw_rad}, RunColumns(c), c.record.pass);
+    SaveSample(folder_, r.frame, c);
   }
   // fusion.csv closed and the runner's fusion measures written as fusion.json.
   void AddMetrics(const scenarios::RunResult& r, json*) override {
@@ -97,6 +109,7 @@ class RatSlamObserver : public scenarios::RunObserver {
   RunRecorder& recorder() { return recorder_; }
 
  private:
+  const RunFolder& folder_;
   const scenarios::RatSlamSystem& system_;
   RunRecorder recorder_;
   std::optional<FusionRecorder> fusion_;
@@ -105,13 +118,16 @@ class RatSlamObserver : public scenarios::RunObserver {
 // Any other system: its decisions and pose estimates (place_recorder.h).
 class PlaceObserver : public scenarios::RunObserver {
  public:
-  PlaceObserver(const RunFolder& folder, const scenarios::Scenario& s) : recorder_(folder, s.evaluation, kRunColumns) {}
+  PlaceObserver(const RunFolder& folder, const scenarios::Scenario& s)
+      : folder_(folder), recorder_(folder, s.evaluation, kRunColumns) {}
   void FrameDecided(const scenarios::FrameContext& c) override {
     recorder_.Add(c.record, c.decision, FrameName(c), RunColumns(c));
+    SaveSample(folder_, c.record.frame, c);
   }
   PlaceRecorder& recorder() { return recorder_; }
 
  private:
+  const RunFolder& folder_;
   PlaceRecorder recorder_;
 };
 

@@ -12,6 +12,7 @@
 #include "common/progress.h"
 #include "cli/record.h"
 #include "report/plots.h"
+#include "report/report.h"
 #include "cli/run.h"
 #include "common/run_folder.h"
 #include "ratsim/scenarios/evaluation.h"
@@ -126,7 +127,7 @@ void RunTrialsLocally(const SweepOptions& o, const std::vector<SweepTrial>& tria
   std::atomic<size_t> next{0}, done{0};
   std::mutex mutex;
   std::string first_error;
-  Progress progress("sweep", static_cast<int64_t>(trials.size()), o.quiet);
+  Progress progress("sweep", static_cast<int64_t>(trials.size()), o.quiet, "trials");
   auto worker = [&] {
     for (size_t i; (i = next++) < trials.size();) {
       if (o.stop && o.stop->load()) return;
@@ -297,7 +298,8 @@ json MergeSweep(const fs::path& out, double min_precision) {
   summary["groups"] = by_group;
   summary["text"] = text;
   WriteTextFile(out / "sweep.json", summary.dump(2) + "\n");
-  if (!groups.empty()) plots::WriteSweepPlots(out / "trials.csv", out / "plots");
+  // The sweep figures and report.html (its table of trials and groups).
+  if (!groups.empty()) WriteReportFiles(out);
   return summary;
 }
 

@@ -6,9 +6,10 @@
 
 namespace ratsim {
 
-Progress::Progress(std::string label, int64_t total, bool quiet)
+Progress::Progress(std::string label, int64_t total, bool quiet, std::string unit)
     : label_(std::move(label)),
       total_(total),
+      unit_(std::move(unit)),
       enabled_(!quiet && isatty(fileno(stderr))),
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_ - std::chrono::seconds(1)) {}
@@ -31,12 +32,12 @@ void Progress::Update(int64_t done) {
     for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '=' : (i == filled ? '>' : ' ');
     bar[kWidth] = 0;
     const double eta = rate > 0 ? (total_ - done) / rate : 0;
-    std::fprintf(stderr, "\r%s [%s] %lld/%lld %3.0f%% %6.1f fps ETA %d:%02d ", label_.c_str(), bar,
-                 static_cast<long long>(done), static_cast<long long>(total_), 100 * f, rate,
-                 static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
+    std::fprintf(stderr, "\r%s [%s] %lld/%lld %s %3.0f%% %6.*f %s/s ETA %d:%02d ", label_.c_str(), bar,
+                 static_cast<long long>(done), static_cast<long long>(total_), unit_.c_str(), 100 * f,
+                 rate < 10 ? 2 : 1, rate, unit_.c_str(), static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
   } else {
-    std::fprintf(stderr, "\r%s %lld frames %6.1f fps ", label_.c_str(),
-                 static_cast<long long>(done), rate);
+    std::fprintf(stderr, "\r%s %lld %s %6.*f %s/s ", label_.c_str(), static_cast<long long>(done), unit_.c_str(),
+                 rate < 10 ? 2 : 1, rate, unit_.c_str());
   }
   std::fflush(stderr);
 }

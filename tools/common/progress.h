@@ -10,8 +10,9 @@ namespace ratsim {
 
 class Progress {
  public:
-  // total <= 0: unknown length (count and rate only).
-  Progress(std::string label, int64_t total, bool quiet);
+  // total <= 0: unknown length (count and rate only). unit names what is counted ("frames",
+  // "trials", "datasets") in the count and the rate.
+  Progress(std::string label, int64_t total, bool quiet, std::string unit = "frames");
   ~Progress();
   void Update(int64_t done);
   void Finish();
@@ -19,6 +20,7 @@ class Progress {
  private:
   std::string label_;
   int64_t total_;
+  std::string unit_;
   bool enabled_;
   bool finished_ = false;
   std::chrono::steady_clock::time_point start_, last_draw_;

@@ -13,6 +13,7 @@
 #include "datasets/dataset_geometry.h"
 #include "common/errors.h"
 #include "common/run_folder.h"
+#include "ratslam/io/params_json.h"
 
 namespace ratsim {
 namespace {
@@ -669,7 +670,7 @@ class CommonFiles {
     std::string header = "frame,timestamp_s,lap,route_distance_m,lights_on,light_gain";
     for (const auto& c : ctx_.cameras) header += "," + CsvField(c.info.name + "_fault") + "," + CsvField(c.info.name + "_image");
     header += ",silent_sensors,events,odometry_translation_m,odometry_rotation_rad,true_translation_m,"
-              "true_rotation_rad\n";
+              "true_rotation_rad,vehicle_x_m,vehicle_y_m,vehicle_yaw_rad\n";
     timeline_.Open(ctx_.root / "timeline.csv");
     timeline_.Write(header);
     odometry_.Open(ctx_.root / "odometry.csv");
@@ -693,8 +694,11 @@ class CommonFiles {
     const auto odo = [](const std::optional<sim::OdometrySample>& o) {
       return o ? fmt::format("{},{}", Num(o->translation_m), Num(o->rotation_rad)) : std::string(",");
     };
-    row += fmt::format(",{},{},{},{}\n", CsvField(Join(silent, ";")), CsvField(Join(f.active_events, ";")),
-                       odo(f.odometry), odo(f.true_odometry));
+    // The body's exact planar pose, what `ratsim run` scores: replay of any format scores it too,
+    // where the format's own truth is the camera's or rounded.
+    row += fmt::format(",{},{},{},{},{},{},{}\n", CsvField(Join(silent, ";")), CsvField(Join(f.active_events, ";")),
+                       odo(f.odometry), odo(f.true_odometry), Num(f.vehicle.x_m), Num(f.vehicle.y_m),
+                       Num(f.vehicle.yaw_rad));
     timeline_.Write(row);
 
     // Odometry aligned with the primary camera's images: the motion of frames without an image is
@@ -761,7 +765,8 @@ class CommonFiles {
         "  frozen, colour_shift, snow) and `<camera>_image` (the file written, empty when dropped),\n"
         "  `silent_sensors` and `events` (names in force, `;`-separated), the reported odometry and\n"
         "  the exact odometry of the frame (motion since the previous frame: metres along the\n"
-        "  heading, radians counter-clockwise).\n";
+        "  heading, radians counter-clockwise), and the vehicle's exact planar pose\n"
+        "  (`vehicle_x_m,vehicle_y_m,vehicle_yaw_rad`, world axes), the truth `ratsim run` scores.\n";
     if (any_odometry_) {
       s += "- `odometry.csv`: `timestamp_s,translation_m,rotation_rad`, the file `ratsim replay\n"
            "  --odometry` reads: " +
@@ -916,6 +921,37 @@ const char* DatasetFormatName(DatasetFormat f) {
     case DatasetFormat::kFolder: return "folder";
   }
   return "unknown";
+}
+
+// slam_params.json and the README's command that replays the export as `ratsim run` ran it live:
+// the same parameters, odometry and camera give its metrics.json byte for byte (ctest
+// roundtrip.*). DATASET stands for the export's path: the bytes do not depend on it.
+std::string ReplayReadme(const scenarios::SlamSetup& slam, const Context& ctx, const RunFolder& folder) {
+  WriteTextFile(folder / "slam_params.json", ratslam::ToJson(slam.params).dump(2) + "\n");
+  const bool wheel = slam.odometry == "wheel";
+  std::string s = fmt::format(
+      "## Replaying as the live run\n\n"
+      "- `slam_params.json`: the scenario's RatSLAM parameters, as `ratsim run` writes them in\n"
+      "  params.json. The live run used {}. With DATASET this folder, this\n"
+      "  command gives the live run's metrics.json byte for byte (scored by evaluation.json and by\n"
+      "  timeline.csv's laps, exact times and vehicle poses, not by this format's own truth):\n\n"
+      "      ratsim replay DATASET --params DATASET/slam_params.json{}\n\n"
+      "  {}\n\n",
+      wheel ? "wheel odometry (odometry.csv)" : "visual odometry (from the images)",
+      wheel ? " --odometry DATASET/odometry.csv" : "",
+      wheel ? "Without `--odometry` replay runs visual odometry, as `ratsim run` would without wheel odometry."
+            : "With `--odometry DATASET/odometry.csv` replay uses the wheel odometry instead, as `ratsim run\n"
+              "  --wheel-odometry` does: that command gives the metrics of a live run with `--wheel-odometry`.");
+  const std::string primary = ctx.cameras.empty() ? std::string() : ctx.cameras[0].info.name;
+  if (slam.camera != primary) {
+    s += fmt::format("  The live run's SLAM camera is `{}`, not this export's primary `{}`: export with\n"
+                     "  `--camera {}` first to replay it.\n\n", slam.camera, primary, slam.camera);
+  }
+  if (slam.params.fusion.enabled) {
+    s += "  The live run fused depth, laser and sonar templates; replay runs on the camera alone, so\n"
+         "  its metrics differ from the live run's.\n\n";
+  }
+  return s;
 }
 
 ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
@@ -1096,6 +1132,7 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
         "  replay` of this folder scores its recalls with them and with timeline.csv's laps as the\n"
         "  passes, as `ratsim run` scored the live stream.\n\n";
   }
+  if (o.slam) readme += ReplayReadme(*o.slam, ctx, folder);
   WriteTextFile(folder / "README.md", readme);
 
   folder.Commit();

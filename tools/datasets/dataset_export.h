@@ -21,6 +21,7 @@
 
 #include "common/run_folder.h"
 #include "ratsim/scenarios/evaluation.h"
+#include "ratsim/scenarios/scenario.h"
 #include "ratsim/sim/faults.h"
 #include "ratsim/sim/frame_source.h"
 
@@ -49,6 +50,9 @@ struct ExportOptions {
   int png_compression = 1;
   // The scenario's evaluation rule, written as evaluation.json for replay (none: not written).
   std::optional<scenarios::EvaluationConfig> evaluation;
+  // How the scenario's SLAM ran live (camera, odometry, parameters): written as slam_params.json
+  // with the README's replay command that gives the live run's metrics.json (none: not written).
+  std::optional<scenarios::SlamSetup> slam;
   std::function<void(std::int64_t frames)> on_frame;  // progress, after each frame
 };
 

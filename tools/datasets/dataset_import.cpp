@@ -1,6 +1,7 @@
 #include "datasets/dataset_import.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -86,48 +87,91 @@ fs::path EurocRoot(const fs::path& folder) {
   return folder;
 }
 
-// A ratsim export also holds timeline.csv (one row per frame, the primary camera's image file in
-// column 8, empty when dropped) and evaluation.json: the laps of the listed images and the rule
-// the live run was scored by.
+// timeline.csv's rows that have a primary image (the first `<camera>_image` column; empty when
+// dropped): the file, exact time, lap and, in exports since the vehicle columns, the body's pose.
+struct TimelineImages {
+  std::vector<std::string> files;  // as written, relative to the export's root
+  std::vector<int> line_numbers;
+  std::vector<double> times_s;
+  std::vector<int> laps;
+  std::vector<PlanarPose> vehicle;  // empty when the timeline has no vehicle columns
+};
+
+TimelineImages ReadTimeline(const fs::path& timeline) {
+  std::ifstream in(timeline);
+  if (!in) throw InputError(timeline.string() + ": cannot open");
+  TimelineImages out;
+  std::string line;
+  int line_no = 0;
+  size_t columns = 0;
+  constexpr size_t kTime = 1, kLap = 2, kPrimaryImage = 7;
+  // vehicle_x_m, vehicle_y_m, vehicle_yaw_rad columns (npos: absent).
+  std::array<size_t, 3> vehicle = {std::string::npos, std::string::npos, std::string::npos};
+  const auto number = [&](const std::vector<std::string>& fields, size_t k) {
+    double v;
+    if (!ParseNumber(fields[k], &v)) {
+      throw InputError(fmt::format("{}: line {}: field {} '{}' is not a finite number", timeline.string(), line_no,
+                                   k + 1, fields[k]));
+    }
+    return v;
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    const auto fields = SplitCsv(line);
+    if (line_no == 1) {
+      if (fields.size() <= kPrimaryImage || fields[0] != "frame" || fields[kTime] != "timestamp_s" ||
+          fields[kLap] != "lap" || fields[kPrimaryImage].size() < 6 ||
+          fields[kPrimaryImage].compare(fields[kPrimaryImage].size() - 6, 6, "_image") != 0) {
+        throw InputError(timeline.string() + ": line 1: not a ratsim timeline header (frame,timestamp_s,lap,...)");
+      }
+      columns = fields.size();
+      const char* names[3] = {"vehicle_x_m", "vehicle_y_m", "vehicle_yaw_rad"};
+      for (size_t k = 0; k < fields.size(); ++k) {
+        for (int j = 0; j < 3; ++j) if (fields[k] == names[j]) vehicle[j] = k;
+      }
+      continue;
+    }
+    if (Trim(line).empty()) continue;
+    if (fields.size() != columns) {
+      throw InputError(fmt::format("{}: line {}: expected {} fields, found {}", timeline.string(), line_no,
+                                   columns, fields.size()));
+    }
+    if (fields[kPrimaryImage].empty()) continue;  // dropped: no image
+    double lap;
+    if (!ParseNumber(fields[kLap], &lap) || lap < 0 || lap != std::floor(lap) || lap > 1e9) {
+      throw InputError(fmt::format("{}: line {}: lap '{}' is not a whole number >= 0", timeline.string(), line_no,
+                                   fields[kLap]));
+    }
+    const double t = number(fields, kTime);
+    if (!out.times_s.empty() && !(t > out.times_s.back())) {
+      throw InputError(fmt::format("{}: line {}: timestamp does not increase", timeline.string(), line_no));
+    }
+    out.files.push_back(fields[kPrimaryImage]);
+    out.line_numbers.push_back(line_no);
+    out.times_s.push_back(t);
+    out.laps.push_back(static_cast<int>(lap));
+    if (std::none_of(vehicle.begin(), vehicle.end(), [](size_t k) { return k == std::string::npos; })) {
+      out.vehicle.push_back({number(fields, vehicle[0]), number(fields, vehicle[1]), number(fields, vehicle[2])});
+    }
+  }
+  return out;
+}
+
+// A ratsim export also holds timeline.csv and evaluation.json: the laps of the listed images, their
+// exact times and the vehicle's pose (what the live run scored), and the rule it was scored by.
 void ReadRatsimExtras(const fs::path& root, DatasetListing* out) {
   std::error_code ec;
   const fs::path timeline = root / "timeline.csv";
   if (fs::is_regular_file(timeline, ec)) {
-    std::ifstream in(timeline);
-    if (!in) throw InputError(timeline.string() + ": cannot open");
-    std::string line;
-    int line_no = 0;
-    size_t columns = 0;
-    constexpr size_t kLap = 2, kPrimaryImage = 7;
-    while (std::getline(in, line)) {
-      ++line_no;
-      const auto fields = SplitCsv(line);
-      if (line_no == 1) {
-        if (fields.size() <= kPrimaryImage || fields[0] != "frame" || fields[kLap] != "lap" ||
-            fields[kPrimaryImage].size() < 6 ||
-            fields[kPrimaryImage].compare(fields[kPrimaryImage].size() - 6, 6, "_image") != 0) {
-          throw InputError(timeline.string() + ": line 1: not a ratsim timeline header (frame,timestamp_s,lap,...)");
-        }
-        columns = fields.size();
-        continue;
-      }
-      if (Trim(line).empty()) continue;
-      if (fields.size() != columns) {
-        throw InputError(fmt::format("{}: line {}: expected {} fields, found {}", timeline.string(), line_no,
-                                     columns, fields.size()));
-      }
-      if (fields[kPrimaryImage].empty()) continue;  // dropped: no image listed
-      double lap;
-      if (!ParseNumber(fields[kLap], &lap) || lap < 0 || lap != std::floor(lap) || lap > 1e9) {
-        throw InputError(fmt::format("{}: line {}: lap '{}' is not a whole number >= 0", timeline.string(), line_no,
-                                     fields[kLap]));
-      }
-      out->passes.push_back(static_cast<int>(lap));
-    }
-    if (out->passes.size() != out->images.size()) {
+    TimelineImages rows = ReadTimeline(timeline);
+    if (rows.files.size() != out->images.size()) {
       throw InputError(fmt::format("{}: {} rows with an image but the dataset lists {} images", timeline.string(),
-                                   out->passes.size(), out->images.size()));
+                                   rows.files.size(), out->images.size()));
     }
+    out->passes = std::move(rows.laps);
+    out->export_times_s = std::move(rows.times_s);
+    out->export_truth = std::move(rows.vehicle);
+    if (!out->export_truth.empty()) out->export_truth_file = timeline;
   }
   const fs::path evaluation = root / "evaluation.json";
   if (fs::is_regular_file(evaluation, ec)) {
@@ -145,6 +189,11 @@ std::string DetectDatasetFolder(const fs::path& folder) {
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) return "";
   if (fs::exists(folder / "rgb.txt", ec)) return "tum_rgbd";
+  // ratsim's own folder export: timeline.csv beside vehicle.csv and camera.yaml.
+  if (fs::is_regular_file(folder / "timeline.csv", ec) && fs::is_regular_file(folder / "vehicle.csv", ec) &&
+      fs::is_regular_file(folder / "camera.yaml", ec)) {
+    return "ratsim_folder";
+  }
   if (fs::is_regular_file(folder / "times.txt", ec) && fs::is_directory(folder / "image_0", ec)) return "kitti";
   if (fs::is_directory(folder / "mav0", ec) || fs::is_regular_file(folder / "cam0" / "data.csv", ec)) {
     return "euroc";
@@ -375,6 +424,21 @@ DatasetListing ReadKittiFolder(const fs::path& folder) {
                                  out.images.size()));
   }
   out.groundtruth_file = gt;
+  ReadRatsimExtras(folder, &out);
+  return out;
+}
+
+DatasetListing ReadRatsimFolder(const fs::path& folder) {
+  DatasetListing out;
+  out.format = "ratsim_folder";
+  const fs::path timeline = folder / "timeline.csv";
+  const TimelineImages rows = ReadTimeline(timeline);
+  if (rows.files.empty()) throw InputError(timeline.string() + ": no frame has a primary image");
+  for (size_t i = 0; i < rows.files.size(); ++i) {
+    CheckImage(timeline, rows.line_numbers[i], folder / rows.files[i], rows.files[i]);
+    out.images.push_back(folder / rows.files[i]);
+  }
+  out.timestamps_s = rows.times_s;
   ReadRatsimExtras(folder, &out);
   return out;
 }

@@ -15,7 +15,7 @@
 namespace ratsim {
 
 struct DatasetListing {
-  std::string format;                  // "tum_rgbd", "euroc" or "kitti"
+  std::string format;                  // "tum_rgbd", "euroc", "kitti" or "ratsim_folder"
   std::vector<fs::path> images;        // in time order, each an existing non-empty file
   std::vector<double> timestamps_s;    // strictly increasing
   // Ground truth in ratsim axes (empty when the folder has none). TUM: the camera, converted from
@@ -26,10 +26,17 @@ struct DatasetListing {
   // from timeline.csv, and evaluation.json's rule.
   std::vector<int> passes;
   std::optional<scenarios::EvaluationConfig> evaluation;
+  // Also per listed image, from timeline.csv: the exact time and the vehicle's exact planar pose,
+  // which `ratsim run` scored (empty in exports older than the vehicle columns). Replay scores
+  // these, not the format's truth (the camera's, or rounded), so every format replays exactly.
+  std::vector<double> export_times_s;
+  std::vector<PlanarPose> export_truth;
+  fs::path export_truth_file;
 };
 
 // "tum_rgbd" (rgb.txt), "euroc" (mav0/cam0/data.csv, or cam0/data.csv inside mav0/), "kitti"
-// (times.txt and image_0/) or "".
+// (times.txt and image_0/), "ratsim_folder" (ratsim's folder export: timeline.csv, vehicle.csv,
+// camera.yaml) or "".
 std::string DetectDatasetFolder(const fs::path& folder);
 
 DatasetListing ReadTumRgbdFolder(const fs::path& folder);
@@ -38,6 +45,8 @@ DatasetListing ReadEurocFolder(const fs::path& folder);  // the folder holding m
 // KITTI's ../../poses/<sequence>.txt; the poses turned into ratsim camera axes within the first
 // camera's frame.
 DatasetListing ReadKittiFolder(const fs::path& folder);
+// ratsim's folder export: the primary camera's images as timeline.csv lists them.
+DatasetListing ReadRatsimFolder(const fs::path& folder);
 
 // Per timestamp, the trajectory sample nearest in time when within max_gap_s (the rule of TUM's
 // associate tool), else nothing. The trajectory must be sorted by time.

@@ -60,9 +60,10 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
   if (!fs::exists(input, ec)) throw InputError(input.string() + ": no such file or folder");
   const std::string dataset = DetectDatasetFolder(input);
   if (!dataset.empty()) {
-    DatasetListing listing = dataset == "tum_rgbd" ? ReadTumRgbdFolder(input)
-                             : dataset == "kitti"  ? ReadKittiFolder(input)
-                                                   : ReadEurocFolder(input);
+    DatasetListing listing = dataset == "tum_rgbd"        ? ReadTumRgbdFolder(input)
+                             : dataset == "kitti"         ? ReadKittiFolder(input)
+                             : dataset == "ratsim_folder" ? ReadRatsimFolder(input)
+                                                          : ReadEurocFolder(input);
     seq.format_ = listing.format;
     seq.files_ = std::move(listing.images);
     seq.timestamps_ = std::move(listing.timestamps_s);
@@ -70,6 +71,10 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
       seq.frame_truth_ = AssociateNearest(listing.groundtruth, seq.timestamps_, kDatasetTruthMaxGapS);
       seq.truth_file_ = listing.groundtruth_file;
     }
+    // A ratsim export's exact times (the format's may be rounded: TUM's 6 decimals, EuRoC's ns).
+    if (!listing.export_times_s.empty()) seq.timestamps_ = std::move(listing.export_times_s);
+    seq.export_truth_ = std::move(listing.export_truth);
+    seq.export_truth_file_ = listing.export_truth_file;
     seq.passes_ = std::move(listing.passes);
     seq.evaluation_ = listing.evaluation;
     seq.size_ = static_cast<int64_t>(seq.files_.size());

@@ -30,6 +30,11 @@ struct PoseStamped {
   double Yaw() const;
 };
 
+// A planar pose: position and heading (counter-clockwise from x east).
+struct PlanarPose {
+  double x_m = 0, y_m = 0, yaw_rad = 0;
+};
+
 // Frames in order: the images of a folder sorted by file name, the frames of a video file, or
 // the images a dataset folder lists (TUM RGB-D, EuRoC/ASL: see dataset_import.h).
 class ImageSequence {
@@ -50,12 +55,16 @@ class ImageSequence {
   cv::Size frame_size() const { return frame_size_; }
   // Timestamps of a folder sequence (empty for a video).
   const std::vector<double>& timestamps() const { return timestamps_; }
-  // "images", "video", "tum_rgbd", "euroc" or "kitti".
+  // "images", "video", "tum_rgbd", "euroc", "kitti" or "ratsim_folder".
   const std::string& format() const { return format_; }
   // Ground truth a dataset folder carries, one entry per frame (nothing where no sample is within
   // kDatasetTruthMaxGapS of the image), in ratsim axes; empty when the input has none.
   const std::vector<std::optional<PoseStamped>>& frame_truth() const { return frame_truth_; }
   const fs::path& truth_file() const { return truth_file_; }
+  // A ratsim export's exact vehicle pose per frame (timeline.csv; empty otherwise): preferred to
+  // frame_truth, it is what the live run scored. With it, timestamps() are the exact times too.
+  const std::vector<PlanarPose>& export_truth() const { return export_truth_; }
+  const fs::path& export_truth_file() const { return export_truth_file_; }
   // A ratsim export's laps per frame (empty otherwise) and its evaluation rule (evaluation.json).
   const std::vector<int>& passes() const { return passes_; }
   const std::optional<scenarios::EvaluationConfig>& evaluation() const { return evaluation_; }
@@ -67,6 +76,8 @@ class ImageSequence {
   std::string format_ = "images";
   std::vector<std::optional<PoseStamped>> frame_truth_;
   fs::path truth_file_;
+  std::vector<PlanarPose> export_truth_;
+  fs::path export_truth_file_;
   std::vector<int> passes_;
   std::optional<scenarios::EvaluationConfig> evaluation_;
   std::vector<fs::path> files_;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
@@ -222,6 +223,11 @@ std::string FigureCaption(const std::string& name, const plots::RunData& run) {
   return "";
 }
 
+// A live run's frame thumbnail (samples/<frame>.jpg, written by `ratsim run`).
+fs::path SampleFile(const plots::RunData& run, int64_t frame) {
+  return run.folder / "samples" / (std::to_string(frame) + ".jpg");
+}
+
 // Where a frames.csv image name points to, if the file is there.
 std::optional<fs::path> FindImage(const plots::RunData& run, const std::string& image) {
   if (image.empty() || image.find('#') != std::string::npos)
@@ -239,9 +245,9 @@ std::optional<fs::path> FindImage(const plots::RunData& run, const std::string& 
   return std::nullopt;
 }
 
-// A frame image downscaled for the page, as JPEG bytes; empty if unreadable.
-std::string Thumbnail(const fs::path& file) {
-  const cv::Mat img = cv::imread(file.string(), cv::IMREAD_COLOR);
+}  // namespace
+
+std::string ThumbnailJpeg(const cv::Mat& img) {
   if (img.empty()) return "";
   cv::Mat small;
   const double f = std::min(1.0, 320.0 / img.cols);
@@ -254,9 +260,26 @@ std::string Thumbnail(const fs::path& file) {
   return std::string(buf.begin(), buf.end());
 }
 
+namespace {
+
+// A frame's thumbnail for the page: a live run's sample as written, else the image downscaled;
+// empty if there is none. *used collects the samples embedded.
+std::string FrameThumbnail(const plots::RunData& run, const plots::Frame& f, std::set<fs::path>* used) {
+  std::error_code ec;
+  const fs::path sample = SampleFile(run, f.frame);
+  if (fs::is_regular_file(sample, ec)) {
+    std::ifstream in(sample, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!bytes.empty()) used->insert(sample);
+    return bytes;
+  }
+  const auto file = FindImage(run, f.image);
+  return file ? ThumbnailJpeg(cv::imread(file->string(), cv::IMREAD_COLOR)) : "";
+}
+
 // About six evenly spaced frames with their images; a recalling frame shows beside it the frame
 // that learnt its template, so a wrong recall can be seen.
-std::string SampleFrames(const plots::RunData& run) {
+std::string SampleFrames(const plots::RunData& run, std::set<fs::path>* used) {
   const size_t n = run.frames.size(), want = std::min<size_t>(6, n);
   std::map<int, size_t> learnt_by;  // template id -> frame index that learnt it
   for (size_t i = 0; i < n; ++i) {
@@ -269,9 +292,7 @@ std::string SampleFrames(const plots::RunData& run) {
   for (size_t k = 0; k < want; ++k) {
     const size_t i = want > 1 ? (k * (n - 1)) / (want - 1) : 0;
     const auto& f = run.frames[i];
-    const auto file = FindImage(run, f.image);
-    if (!file) continue;
-    const std::string jpg = Thumbnail(*file);
+    const std::string jpg = FrameThumbnail(run, f, used);
     if (jpg.empty()) continue;
     std::string caption = fmt::format("frame {}, t = {:.1f} s: ", f.frame, f.timestamp_s);
     caption += f.corrupted ? "corrupted"
@@ -287,13 +308,10 @@ std::string SampleFrames(const plots::RunData& run) {
     auto it = learnt_by.find(f.template_id);
     if (!f.learnt && it != learnt_by.end()) {
       const auto& l = run.frames[it->second];
-      if (auto lf = FindImage(run, l.image)) {
-        const std::string ljpg = Thumbnail(*lf);
-        if (!ljpg.empty()) {
-          imgs += DataImage("image/jpeg", ljpg, "frame " + std::to_string(l.frame));
-          caption += fmt::format("; below: frame {}, where template {} was learnt", l.frame,
-                                 f.template_id);
-        }
+      const std::string ljpg = FrameThumbnail(run, l, used);
+      if (!ljpg.empty()) {
+        imgs += DataImage("image/jpeg", ljpg, "frame " + std::to_string(l.frame));
+        caption += fmt::format("; below: frame {}, where template {} was learnt", l.frame, f.template_id);
       }
     }
     items += "<figure>" + imgs + "<figcaption>" + HtmlEscape(caption) + "</figcaption></figure>\n";
@@ -385,7 +403,7 @@ std::string HtmlImage(const fs::path& file, const std::string& alt) {
 }
 
 std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>& figures,
-                          const std::string& extra_html) {
+                          const std::string& extra_html, std::set<fs::path>* used_samples) {
   const json& s = run.summary;
   std::string h = PageStart(RunTitle(s));
   const json& command = At(s, {"command"});
@@ -451,7 +469,8 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
     h += "<figure>" + HtmlImage(f, name) + "<figcaption>" +
          HtmlEscape("plots/" + name + ": " + FigureCaption(name, run)) + "</figcaption></figure>\n";
   }
-  h += SampleFrames(run);
+  std::set<fs::path> used;
+  h += SampleFrames(run, used_samples ? used_samples : &used);
   h += extra_html;
   h += "<h2>Metrics</h2>\n" + MetricsTables(m);
   if (!run.scenario_yaml.empty()) {
@@ -513,9 +532,16 @@ std::string SweepHtmlSection(const fs::path& trials_csv, const fs::path& out_dir
 fs::path WriteRunReport(const fs::path& run_folder) {
   std::error_code ec;
   if (!fs::is_directory(run_folder, ec)) throw InputError(run_folder.string() + ": no such folder");
-  if (!fs::exists(run_folder / ".ratsim-run", ec)) {
-    throw InputError(run_folder.string() + ": not a run folder (no .ratsim-run marker)");
+  const std::optional<FolderKind> kind = MarkedKind(run_folder);
+  if (kind != FolderKind::kRun && kind != FolderKind::kSweep) {
+    throw InputError(run_folder.string() + ": not a run or sweep folder (no " + MarkerName(FolderKind::kRun) +
+                     " or " + MarkerName(FolderKind::kSweep) + " marker)");
   }
+  return WriteReportFiles(run_folder);
+}
+
+fs::path WriteReportFiles(const fs::path& run_folder) {
+  std::error_code ec;
   const fs::path plots_dir = run_folder / "plots", trials = run_folder / "trials.csv";
   const bool sweep = fs::exists(trials, ec);
   const bool frames = fs::exists(run_folder / "frames.csv", ec);
@@ -529,7 +555,12 @@ fs::path WriteRunReport(const fs::path& run_folder) {
   const std::string sweep_html = sweep ? SweepHtmlSection(trials, plots_dir) : "";
   std::string html;
   if (run) {
-    html = RunReportHtml(*run, plots::WriteRunPlots(*run, plots_dir), sweep_html);
+    std::set<fs::path> used;
+    html = RunReportHtml(*run, plots::WriteRunPlots(*run, plots_dir), sweep_html, &used);
+    // A live run keeps every frame's thumbnail until its report has chosen: the rest go.
+    for (const auto& e : fs::directory_iterator(run_folder / "samples", ec)) {
+      if (e.path().extension() == ".jpg" && !used.count(e.path())) fs::remove(e.path(), ec);
+    }
   } else {
     const json summary = [&] {
       std::ifstream in(run_folder / "summary.json", std::ios::binary);

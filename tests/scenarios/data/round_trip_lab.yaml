@@ -1,6 +1,7 @@
-# Dataset round trip (tests/scenarios/dataset_round_trip.cmake): two laps of the lab with a small
-# RGB-D camera, wheel odometry and 10 % dropped frames, exported and replayed from the export.
-description: "Round trip: lab, 2 laps, 160x120 RGB-D, wheel odometry, 10 % drops"
+# Dataset round trips (tests/scenarios/round_trip.cmake): two laps of the lab with a small RGB-D
+# camera and 10 % dropped frames, run live with visual odometry and with --wheel-odometry, exported
+# in every format and replayed from each export.
+description: "Round trip: lab, 2 laps, 160x120 RGB-D, 10 % drops"
 random_seed: 4
 world: {name: lab, seed: 0}
 run: {laps: 2}
@@ -10,6 +11,5 @@ sensors:
 events:
   - {kind: frame_fault, target: dropped, value: 0.1}
 slam:
-  odometry: wheel
   params:
     templates: {default_threshold: 0.04}

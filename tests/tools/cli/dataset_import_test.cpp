@@ -123,7 +123,13 @@ TEST(DatasetImport, KittiRoundTrip) {
     if (i == TestSource::kRgbdDropped) continue;
     ASSERT_TRUE(seq.Next(&im, &t, &name));
     EXPECT_EQ(cv::norm(im, source.Frame(i).cameras[0].bgr, cv::NORM_INF), 0) << name;
-    EXPECT_NEAR(t, TestSource::kDt * i, 1e-6);  // seconds since the first frame
+    // times.txt counts from the first frame; replay takes the stream's exact time from timeline.csv.
+    EXPECT_EQ(t, source.Frame(i).time_s);
+    // The scored truth is the vehicle's exact pose (timeline.csv), the format's the camera's.
+    ASSERT_EQ(seq.export_truth().size(), 5u);
+    EXPECT_EQ(seq.export_truth()[n].x_m, source.Frame(i).vehicle.x_m);
+    EXPECT_EQ(seq.export_truth()[n].y_m, source.Frame(i).vehicle.y_m);
+    EXPECT_EQ(seq.export_truth()[n].yaw_rad, source.Frame(i).vehicle.yaw_rad);
     const auto& truth = seq.frame_truth()[n++];
     ASSERT_TRUE(truth) << "frame " << i;
     const dataset::Rigid want = dataset::Compose(first_from_world, dataset::FromTruth(TestSource::RgbdPose(i)));
@@ -211,20 +217,70 @@ TEST(DatasetImport, ReplayRunsOnATumExportWithItsGroundTruthAndOdometry) {
   folder.Commit();
   EXPECT_EQ(s["frames"], 5);
   EXPECT_EQ(s["input_format"], "tum_rgbd");
-  EXPECT_EQ(s["groundtruth"], (d / "tum" / "groundtruth.txt").string());
-  // The run's ground truth: one line per frame, the camera's planar pose.
-  std::ifstream gt(d / "run" / "groundtruth.txt");
-  std::vector<std::vector<double>> rows;
-  for (std::string line; std::getline(gt, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream in(line);
-    std::vector<double> v;
-    for (double x; in >> x;) v.push_back(x);
-    rows.push_back(v);
+  // A ratsim export is scored by the vehicle's exact pose in timeline.csv, as the live run was.
+  EXPECT_EQ(s["groundtruth"], (d / "tum" / "timeline.csv").string() + " (vehicle pose)");
+  const auto truth_rows = [&](const fs::path& run) {
+    std::ifstream gt(run / "groundtruth.txt");
+    std::vector<std::vector<double>> rows;
+    for (std::string line; std::getline(gt, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream in(line);
+      std::vector<double> v;
+      for (double x; in >> x;) v.push_back(x);
+      rows.push_back(v);
+    }
+    return rows;
+  };
+  auto rows = truth_rows(d / "run");
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_NEAR(rows[3][1], TestSource().Frame(4).vehicle.x_m, 1e-9);
+  EXPECT_NEAR(rows[3][2], TestSource().Frame(4).vehicle.y_m, 1e-9);
+
+  // An export without the vehicle columns (older, or cut by hand): the format's truth, the camera's.
+  const fs::path timeline = d / "tum" / "timeline.csv";
+  std::string cut;
+  std::istringstream lines(ReadFile(timeline));
+  for (std::string line; std::getline(lines, line);) {
+    for (int k = 0; k < 3; ++k) line.erase(line.rfind(','));
+    cut += line + "\n";
   }
+  WriteFile(timeline, cut);
+  RunFolder folder2(d / "run2");
+  const auto s2 = RunReplay(o, folder2);
+  folder2.Commit();
+  EXPECT_EQ(s2["groundtruth"], (d / "tum" / "groundtruth.txt").string());
+  rows = truth_rows(d / "run2");
   ASSERT_EQ(rows.size(), 5u);
   EXPECT_NEAR(rows[3][1], TestSource::RgbdPose(4).x_m, 1e-9);
   EXPECT_NEAR(rows[3][2], TestSource::RgbdPose(4).y_m, 1e-9);
+}
+
+TEST(DatasetImport, FolderExportReplaysItsPrimaryCamera) {
+  ScratchDir d;
+  Export(DatasetFormat::kFolder, d / "f", {"rgbd"});
+  EXPECT_EQ(DetectDatasetFolder(d / "f"), "ratsim_folder");
+  auto seq = ImageSequence::Open(d / "f", 10);
+  EXPECT_EQ(seq.format(), "ratsim_folder");
+  ASSERT_EQ(seq.size(), 5);
+  EXPECT_EQ(seq.passes(), (std::vector<int>{0, 0, 0, 1, 1}));
+  ASSERT_EQ(seq.export_truth().size(), 5u);
+  TestSource source;
+  cv::Mat im;
+  double t;
+  std::string name;
+  int n = 0;
+  for (int i = 0; i < 6; ++i) {
+    if (i == TestSource::kRgbdDropped) continue;
+    ASSERT_TRUE(seq.Next(&im, &t, &name));
+    EXPECT_EQ(cv::norm(im, source.Frame(i).cameras[0].bgr, cv::NORM_INF), 0) << name;
+    EXPECT_EQ(t, source.Frame(i).time_s);
+    EXPECT_EQ(seq.export_truth()[n].x_m, source.Frame(i).vehicle.x_m);
+    EXPECT_EQ(seq.export_truth()[n++].yaw_rad, source.Frame(i).vehicle.yaw_rad);
+  }
+  EXPECT_FALSE(seq.Next(&im, &t, &name));
+  // A listed image that is missing: the timeline's line and file.
+  fs::remove(d / "f" / "rgbd" / fs::path(name).filename());
+  ExpectInputError([&] { ImageSequence::Open(d / "f", 10); }, {"timeline.csv", "line", "no such file"});
 }
 
 TEST(DatasetImport, CommandLineReplaysAnEurocFolderAndRejectsABrokenOne) {

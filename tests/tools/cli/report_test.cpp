@@ -405,7 +405,7 @@ TEST(RunReport, OldMinimalFolderWithoutTruth) {
 
 TEST(RunReport, ErrorsNameTheFileAndLine) {
   ScratchDir d;
-  EXPECT_NE(Message([&] { WriteRunReport(d.path()); }).find("not a run folder"), std::string::npos);
+  EXPECT_NE(Message([&] { WriteRunReport(d.path()); }).find("not a run or sweep folder"), std::string::npos);
   WriteFile(d / ".ratsim-run", "");
   std::string m = Message([&] { WriteRunReport(d.path()); });
   EXPECT_NE(m.find("frames.csv: missing"), std::string::npos) << m;
@@ -505,7 +505,7 @@ TEST(ReportCommand, ExitCodes) {
   fs::create_directories(d / "other");
   EXPECT_EQ(run((d / "other").string()), 2);
   const std::string err = ReadFile(d / "err.txt");
-  EXPECT_NE(err.find("ratsim report: error: " + (d / "other").string() + ": not a run folder"),
+  EXPECT_NE(err.find("ratsim report: error: " + (d / "other").string() + ": not a run or sweep folder"),
             std::string::npos)
       << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1);
