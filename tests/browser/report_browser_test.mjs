@@ -4,11 +4,11 @@
 // trials.csv), formatted as tools/report/report.cpp formats them.
 //
 //   node report_browser_test.mjs [--screenshots DIR] [--chromium EXE] RUN_FOLDER [RUN_FOLDER ...]
-//   node report_browser_test.mjs --self-test [--chromium EXE] RUN_FOLDER
+//   node report_browser_test.mjs --self-test [--chromium EXE] RUN_FOLDER [RUN_FOLDER ...]
 //
 // Exit 0: no problem; 1: a problem (one line each); 2: bad arguments (e.g. no report.html).
-// --self-test builds broken copies of the first folder in a temp dir and exits 0 only if the
-// checks catch each one (and pass the unbroken copy), so the test shows it can fail.
+// --self-test builds broken copies of each folder in a temp dir and exits 0 only if the checks
+// catch each one (and pass the unbroken copy), so the test shows it can fail.
 import { chromium } from 'playwright-core';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -17,7 +17,7 @@ import { pathToFileURL } from 'node:url';
 
 const USAGE =
   'usage: node report_browser_test.mjs [--screenshots DIR] [--chromium EXE] RUN_FOLDER [RUN_FOLDER ...]\n' +
-  '       node report_browser_test.mjs --self-test [--chromium EXE] RUN_FOLDER';
+  '       node report_browser_test.mjs --self-test [--chromium EXE] RUN_FOLDER [RUN_FOLDER ...]';
 
 // ---- Numbers as report.cpp prints them (fmt 9) ----
 
@@ -864,7 +864,11 @@ async function main() {
   }
   const browser = await chromium.launch({ executablePath: opts.chromium, args: ['--no-sandbox'] });
   try {
-    if (opts.selfTest) return (await selfTest(browser, opts.folders[0])) ? 0 : 1;
+    if (opts.selfTest) {
+      let ok = true;
+      for (const f of opts.folders) ok = (await selfTest(browser, f)) && ok;
+      return ok ? 0 : 1;
+    }
     let bad = 0;
     for (const f of opts.folders) if ((await checkFolder(browser, f, opts.screenshots)).length) bad++;
     console.log(`${opts.folders.length - bad} of ${opts.folders.length} reports passed`);
