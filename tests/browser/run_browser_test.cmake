@@ -1,0 +1,117 @@
+# Headless-browser test of report.html (label `browser`): writes three run folders with ratsim
+# (a short live run, the demo replay, a two-trial sweep), opens each report in Chromium with
+# report_browser_test.mjs and fails on an image that does not decode, a failed request, a
+# script error or a table that disagrees with the folder's files; then the script's self-test
+# shows that broken copies of a report do fail.
+#   cmake -DRATSIM=exe -DSRC=tests/browser -DOUT=dir -DNODE=node -DNPM=npm [-DCHROMIUM=exe]
+#         -P run_browser_test.cmake
+# -DMISSING=why: CMake found no browser or node; fail saying so rather than skip.
+if(MISSING)
+  message(FATAL_ERROR "${MISSING}")
+endif()
+cmake_policy(VERSION 3.22)
+foreach(var RATSIM SRC OUT NODE NPM)
+  if(NOT ${var})
+    message(FATAL_ERROR "run_browser_test.cmake needs -D${var}=...")
+  endif()
+endforeach()
+if(NOT CHROMIUM)
+  set(CHROMIUM /usr/bin/chromium)
+endif()
+get_filename_component(ROOT "${SRC}/../.." ABSOLUTE)
+string(TIMESTAMP t0 "%s")
+
+# (a) playwright-core from the lock file, installed once per lock. The script is copied beside
+# node_modules: an ES module resolves its imports from its own folder, not from NODE_PATH.
+set(npm_dir ${OUT}/npm)
+file(MAKE_DIRECTORY ${npm_dir})
+foreach(f package.json package-lock.json report_browser_test.mjs)
+  file(COPY_FILE ${SRC}/${f} ${npm_dir}/${f} ONLY_IF_DIFFERENT)
+endforeach()
+file(SHA256 ${SRC}/package-lock.json lock_sha)
+set(stamp ${npm_dir}/node_modules/.ratsim-lock.sha256)
+set(installed "")
+if(EXISTS ${stamp} AND EXISTS ${npm_dir}/node_modules/playwright-core/package.json)
+  file(READ ${stamp} installed)
+endif()
+if(NOT installed STREQUAL lock_sha)
+  # Chromium is Debian's (-DCHROMIUM); playwright must never download a browser of its own.
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1
+                          npm_config_update_notifier=false
+                          ${NPM} ci --no-audit --no-fund
+                  WORKING_DIRECTORY ${npm_dir} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "npm ci in ${npm_dir} exited with ${rc}:\n${out}${err}")
+  endif()
+  file(WRITE ${stamp} "${lock_sha}")
+  message("installed playwright-core into ${npm_dir}/node_modules")
+else()
+  message("playwright-core already installed in ${npm_dir}/node_modules (same lock)")
+endif()
+
+# (b) The run folders, anew: a report left from an earlier run must not be the one checked.
+foreach(name ci_run demo sweep screenshots)
+  file(REMOVE_RECURSE ${OUT}/${name})
+endforeach()
+function(ratsim_step what)
+  execute_process(COMMAND ${RATSIM} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "ratsim ${what} exited with ${rc}:\n${out}${err}")
+  endif()
+endfunction()
+# 20 s of lab_short: no loop closure yet, so the page also shows an n/a metric; the demo has one.
+ratsim_step(run run ${ROOT}/scenarios/ci/lab_short.yaml --duration 20 --out ${OUT}/ci_run --quiet)
+ratsim_step(replay replay --demo --out ${OUT}/demo --quiet)
+ratsim_step(sweep sweep ${SRC}/sweep_lab_short.yaml --param templates.default_threshold=0.04,0.06
+            --out ${OUT}/sweep --quiet)
+string(TIMESTAMP t1 "%s")
+math(EXPR runs_s "${t1} - ${t0}")
+message("run folders written in ${runs_s} s")
+
+set(folders "")
+set(missing "")
+foreach(pair ci_run:run demo:replay sweep:sweep)
+  string(REPLACE ":" ";" pair ${pair})
+  list(GET pair 0 name)
+  list(GET pair 1 command)
+  set(dir ${OUT}/${name})
+  # `ratsim report` rewrites plots/ and report.html; only for a folder its command left without.
+  set(why "")
+  if(NOT EXISTS ${dir}/report.html)
+    execute_process(COMMAND ${RATSIM} report ${dir} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    string(STRIP "${out}${err}" why)
+  endif()
+  if(EXISTS ${dir}/report.html)
+    list(APPEND folders ${dir})
+  else()
+    string(APPEND missing "\n  ${dir}: `ratsim ${command}` wrote no report.html, and `ratsim report` on it said: ${why}")
+  endif()
+endforeach()
+
+# (c) The browser checks, then the self-test (broken copies must fail) on the live run and, for
+# its Sweep section, on the sweep.
+if(folders)
+  execute_process(COMMAND ${NODE} ${npm_dir}/report_browser_test.mjs --chromium ${CHROMIUM}
+                          --screenshots ${OUT}/screenshots ${folders}
+                  RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "report_browser_test.mjs exited with ${rc} (screenshots in ${OUT}/screenshots)")
+  endif()
+  set(self_test "")
+  foreach(dir ${OUT}/ci_run ${OUT}/sweep)
+    if(dir IN_LIST folders)
+      list(APPEND self_test ${dir})
+    endif()
+  endforeach()
+  execute_process(COMMAND ${NODE} ${npm_dir}/report_browser_test.mjs --chromium ${CHROMIUM} --self-test ${self_test}
+                  RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "report_browser_test.mjs --self-test exited with ${rc}: the checks miss a broken report")
+  endif()
+endif()
+string(TIMESTAMP t2 "%s")
+math(EXPR total_s "${t2} - ${t0}")
+message("browser test took ${total_s} s")
+if(missing)
+  message(FATAL_ERROR "a run folder has no report to check:${missing}")
+endif()
