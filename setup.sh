@@ -17,7 +17,11 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   parallel  # GNU parallel: runs the job lists of `ratsim sweep --emit gnu-parallel`
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module (python/) and its tests
+  chromium  # headless browser of the report test (ctest -L browser); its driver comes from npm
 )
+# The report test runs playwright-core (npm, pinned in tests/browser/package-lock.json) on Node.js
+# >= 20; Debian's nodejs (18) only where the machine has none, and the test says if it is too old.
+command -v node > /dev/null || packages+=(nodejs npm)
 
 # shellcheck disable=SC2206
 packages+=(${RATSIM_EXTRA_PACKAGES:-})

@@ -490,6 +490,15 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
 std::string SweepHtmlSection(const fs::path& trials_csv, const fs::path& out_dir) {
   const auto files = plots::WriteSweepPlots(trials_csv, out_dir);
   const auto trials = plots::ReadTrials(trials_csv);
+  // The precision floor the sweep summarised at (sweep.json beside trials.csv), else 99 %.
+  double floor = 0.99;
+  {
+    std::ifstream in(trials_csv.parent_path() / "sweep.json", std::ios::binary);
+    const json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object() && j.contains("min_precision") && j["min_precision"].is_number()) {
+      floor = j["min_precision"].get<double>();
+    }
+  }
   std::string s = "<section>\n<h2>Sweep</h2>\n";
   // Per group: area under the precision-recall curve and the best recall at high precision.
   std::vector<std::string> groups;
@@ -498,15 +507,15 @@ std::string SweepHtmlSection(const fs::path& trials_csv, const fs::path& out_dir
   }
   s += "<table class=\"grid\">\n<tr><th>group</th><th>trials</th><th>PR area</th><th>recall "
        "range</th>"
-       "<th>best recall at precision &gt;= 99 %</th></tr>\n";
+       "<th>best recall at precision &gt;= " + HtmlEscape(Pct(floor)) + "</th></tr>\n";
   for (const auto& g : groups) {
     std::vector<scenarios::TrialPoint> pts;
     for (const auto& t : trials) {
       if (t.group == g)
         pts.push_back({t.label, t.precision, t.recall, t.mean_error_m, t.template_radius_m});
     }
-    const auto sum = scenarios::SummarizeSweep(pts, 0.99);
-    s += "<tr><td>" + HtmlEscape(g) + "</td><td>" + std::to_string(pts.size()) + "</td><td>" +
+    const auto sum = scenarios::SummarizeSweep(pts, floor);
+    s += "<tr><td>" + HtmlEscape(g.empty() ? "all" : g) + "</td><td>" + std::to_string(pts.size()) + "</td><td>" +
          ValueText(sum.pr_auc) + "</td><td>" +
          HtmlEscape(ValueText(sum.recall_min) + " to " + ValueText(sum.recall_max)) + "</td><td>" +
          (sum.found ? HtmlEscape(Pct(sum.recall_at_precision) + " (" + sum.best_label + ")")
@@ -567,7 +576,9 @@ fs::path WriteReportFiles(const fs::path& run_folder) {
       json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
       return j.is_discarded() ? json(nullptr) : j;
     }();
-    html = PageStart(RunTitle(summary)) + sweep_html + "</body>\n</html>\n";
+    // A sweep folder: no summary.json of its own.
+    const std::string title = summary.is_object() ? RunTitle(summary) : "ratsim sweep";
+    html = PageStart(title) + sweep_html + "</body>\n</html>\n";
   }
   const fs::path out = run_folder / "report.html";
   WriteTextFile(out, html);
