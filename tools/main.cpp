@@ -335,6 +335,9 @@ void AddExport(CLI::App& app, const Context& c, Commands* commands) {
   exp->add_option("source", a->source,
                   "recording folder (ratsim record) or scenario file (simulated live); default: the built-in park flight");
   exp->add_option("--format", exo.format, "tum, euroc, kitti or folder")->default_val("tum");
+  exp->footer("--format rpg takes a run folder (ratsim run or replay) as the source and writes "
+              "rpg_trajectory_evaluation's stamped_groundtruth.txt, stamped_traj_estimate.txt (the final "
+              "map's trajectory_final.txt) and eval_cfg.yaml.");
   exp->add_option("--out", a->out, "dataset folder to write (replaced if it holds an earlier export)")->required();
   exp->add_option("--camera", exo.cameras, "camera(s) to export, the first the primary (default: the format's choice)");
   exp->add_flag("--quiet", exo.quiet, "no progress bar");

@@ -89,6 +89,10 @@ FrameResult Pipeline::Process(const FrameInput& input) {
   map_.Relax(params_.experience_map.loops);
 
   r.experience_id = map_.current();
+  if (r.experience_id >= 0) {
+    const Experience& e = map_.experience(r.experience_id);
+    r.experience_x_m = e.x_m, r.experience_y_m = e.y_m, r.experience_th_rad = e.th_rad;
+  }
   map_.CurrentPose(&r.map_x_m, &r.map_y_m, &r.map_th_rad);
   r.templates = ViewCount();
   r.experiences = map_.size();

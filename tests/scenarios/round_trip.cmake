@@ -23,7 +23,7 @@ function(expect_same_bytes a b)
 endfunction()
 
 function(expect_same_run live replay)
-  foreach(f metrics.json experience_map.json trajectory.txt groundtruth.txt frame_classes.csv)
+  foreach(f metrics.json experience_map.json trajectory.txt trajectory_final.txt groundtruth.txt frame_classes.csv)
     expect_same_bytes(${live}/${f} ${replay}/${f})
   endforeach()
   file(READ ${replay}/summary.json summary)

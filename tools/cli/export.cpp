@@ -139,9 +139,51 @@ json ExportSummary(const ExportResult& r, const std::string& what, DatasetFormat
   return out;
 }
 
+// A run folder's TUM-format trajectory without its comment lines; InputError if it is missing.
+std::string TrajectoryLines(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": missing (a run with ground truth writes it)");
+  std::string out, line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#') out += line + "\n";
+  }
+  return out;
+}
+
+// rpg_trajectory_evaluation's layout from a run folder: the estimate of the final (relaxed) map
+// against the truth, aligned by a similarity (RatSLAM's map scale comes from its odometry).
+json ExportRpg(const ExportCommandOptions& o) {
+  if (o.source.empty() || MarkedKind(o.source) != FolderKind::kRun) {
+    throw InputError("--format rpg: " + (o.source.empty() ? std::string("(no source)") : o.source.string()) +
+                     " is not a run folder (ratsim run or replay writes one)");
+  }
+  const std::string header = "# timestamp tx ty tz qx qy qz qw\n";
+  const std::string truth = TrajectoryLines(o.source / "groundtruth.txt");
+  const std::string estimate = TrajectoryLines(o.source / "trajectory_final.txt");
+  RunFolder folder(o.out, FolderKind::kDataset, {{o.source}, o.force});
+  WriteTextFile(folder / "stamped_groundtruth.txt", header + truth);
+  WriteTextFile(folder / "stamped_traj_estimate.txt", header + estimate);
+  WriteTextFile(folder / "eval_cfg.yaml", "align_type: sim3\nalign_num_frames: -1\n");
+  WriteTextFile(folder / "README.md",
+                "# ratsim run for rpg_trajectory_evaluation\n\n"
+                "From the run folder `" + o.source.string() + "` (`" + o.command_line + "`).\n\n"
+                "- `stamped_groundtruth.txt`: the run's groundtruth.txt (the vehicle's planar pose).\n"
+                "- `stamped_traj_estimate.txt`: its trajectory_final.txt, every frame's pose in the final\n"
+                "  experience map (after loop closures and relaxation).\n"
+                "- `eval_cfg.yaml`: `align_type: sim3` over all frames.\n\n"
+                "Evaluate with `rosrun rpg_trajectory_evaluation analyze_trajectory_single.py <this folder>`.\n");
+  folder.Commit();
+  json out;
+  out["text"] = fmt::format("run {} as rpg: {} estimated poses, {} truth poses\n", o.source.string(),
+                            std::count(estimate.begin(), estimate.end(), '\n'),
+                            std::count(truth.begin(), truth.end(), '\n'));
+  return out;
+}
+
 }  // namespace
 
 json RunExport(const ExportCommandOptions& o) {
+  if (o.format == "rpg") return ExportRpg(o);
   ExportOptions e;
   e.format = ParseDatasetFormat(o.format);
   e.out = o.out;

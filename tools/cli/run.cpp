@@ -200,21 +200,61 @@ std::string FusionText(const json& fusion, double tolerance_m) {
 }
 
 // bounds.json and the bounds' lines of the summary text.
+std::string XmlEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string BoundLimits(const scenarios::Bound& b) {
+  return fmt::format("{}{}", b.min > -1e300 ? fmt::format("  (min {:g})", b.min) : "",
+                     b.max < 1e300 ? fmt::format("  (max {:g})", b.max) : "");
+}
+
+// bounds.xml: JUnit's format, one test case per bound, so a CI system lists which bound failed.
+std::string BoundsJunit(const scenarios::Scenario& s, const scenarios::RunResult& r) {
+  int failures = 0;
+  std::string cases;
+  for (const auto& c : r.bounds) {
+    cases += fmt::format("    <testcase classname=\"ratsim.bounds.{}\" name=\"{}\"", XmlEscape(s.name),
+                         XmlEscape(c.bound.metric));
+    if (c.pass) {
+      cases += "/>\n";
+      continue;
+    }
+    ++failures;
+    cases += fmt::format(">\n      <failure message=\"{} = {:.6g}{}\"/>\n    </testcase>\n", XmlEscape(c.bound.metric),
+                         c.value, XmlEscape(BoundLimits(c.bound)));
+  }
+  const std::string counts = fmt::format("tests=\"{}\" failures=\"{}\"", r.bounds.size(), failures);
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"ratsim\" " + counts +
+         ">\n  <testsuite name=\"" + XmlEscape(s.name) + "\" " + counts + ">\n" + cases + "  </testsuite>\n</testsuites>\n";
+}
+
+// bounds.json and bounds.xml; returns the text, failing bounds first.
 std::string WriteBounds(const RunFolder& folder, const scenarios::Scenario& s, const scenarios::RunResult& r) {
   json list = json::array();
-  std::string text;
+  std::string failed, passed;
   for (const auto& c : r.bounds) {
     json b = {{"metric", c.bound.metric}, {"pass", c.pass}};
     b["value"] = std::isnan(c.value) ? json(nullptr) : json(c.value);
     if (c.bound.min > -1e300) b["min"] = c.bound.min;
     if (c.bound.max < 1e300) b["max"] = c.bound.max;
     list.push_back(b);
-    text += fmt::format("  {} {} = {:.4g}{}{}\n", c.pass ? "pass" : "FAIL", c.bound.metric, c.value,
-                        c.bound.min > -1e300 ? fmt::format("  (min {:g})", c.bound.min) : "",
-                        c.bound.max < 1e300 ? fmt::format("  (max {:g})", c.bound.max) : "");
+    (c.pass ? passed : failed) +=
+        fmt::format("  {} {} = {:.4g}{}\n", c.pass ? "pass" : "FAIL", c.bound.metric, c.value, BoundLimits(c.bound));
   }
   WriteTextFile(folder / "bounds.json", json({{"pass", r.bounds_pass}, {"bounds", list}}).dump(2) + "\n");
-  return fmt::format("bounds of {}: {}\n{}", s.name, r.bounds_pass ? "all pass" : "FAILED", text);
+  WriteTextFile(folder / "bounds.xml", BoundsJunit(s, r));
+  return fmt::format("bounds of {}: {}\n{}{}", s.name, r.bounds_pass ? "all pass" : "FAILED", failed, passed);
 }
 
 }  // namespace
@@ -295,7 +335,11 @@ json RunLive(const RunOptions& o, const RunFolder& folder, scenarios::SystemUnde
     out["text"] = out["text"].get<std::string>() + FusionText(scenarios::ToJson(*r.metrics.fusion), s.evaluation.er_distance_m);
   }
   out["bounds_pass"] = r.bounds_pass;
-  if (!s.bounds.empty()) out["text"] = out["text"].get<std::string>() + WriteBounds(folder, s, r);
+  if (!s.bounds.empty()) {
+    // A failing bound is the first thing the reader sees; passing ones follow the summary.
+    const std::string bounds = WriteBounds(folder, s, r);
+    out["text"] = r.bounds_pass ? out["text"].get<std::string>() + bounds : bounds + out["text"].get<std::string>();
+  }
   if (r.interrupted) out["text"] = "interrupted: " + out["text"].get<std::string>();
   if (result_out) *result_out = std::move(r);
   return out;

@@ -128,6 +128,14 @@ void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
   for (const auto& v : extra) frames_ << "," << v;
   frames_ << "\n";
   trajectory_ << TumLine(r.timestamp_s, r.map_x_m, r.map_y_m, r.map_th_rad);
+  if (r.experience_id >= 0) {
+    const double dx = r.map_x_m - r.experience_x_m, dy = r.map_y_m - r.experience_y_m;
+    const double c = std::cos(r.experience_th_rad), s = std::sin(r.experience_th_rad);
+    anchors_.push_back({r.experience_id, r.timestamp_s, c * dx + s * dy, -s * dx + c * dy,
+                        r.map_th_rad - r.experience_th_rad});
+  } else {
+    anchors_.push_back({-1, r.timestamp_s, r.map_x_m, r.map_y_m, r.map_th_rad});
+  }
   ++n_;
   if (profile_) {
     const auto now = std::chrono::steady_clock::now();
@@ -154,6 +162,24 @@ void RunRecorder::CloseStreams() {
   if (!frames_ || !trajectory_ || !truth_file_.good()) {
     throw std::runtime_error("cannot write frames.csv / trajectory.txt / groundtruth.txt");
   }
+}
+
+// trajectory_final.txt: every frame's pose read from the final (relaxed) map, its experience's
+// final pose composed with the frame's offset from it: the estimate after loop closure, which
+// evo and rpg_trajectory_evaluation compare (trajectory.txt is the online one).
+void RunRecorder::WriteFinalTrajectory(const ratslam::ExperienceMap& map) const {
+  std::string text = "# timestamp tx ty tz qx qy qz qw (experience map after relaxation, planar)\n";
+  for (const MapAnchor& a : anchors_) {
+    if (a.experience < 0) {
+      text += TumLine(a.timestamp_s, a.x_m, a.y_m, a.th_rad);
+      continue;
+    }
+    const ratslam::Experience& e = map.experience(a.experience);
+    const double c = std::cos(e.th_rad), s = std::sin(e.th_rad);
+    text += TumLine(a.timestamp_s, e.x_m + c * a.x_m - s * a.y_m, e.y_m + s * a.x_m + c * a.y_m,
+                    ratslam::WrapPi(e.th_rad + a.th_rad));
+  }
+  WriteTextFile(folder_ / "trajectory_final.txt", text);
 }
 
 // experience_map.json and experience_map.png; returns the map's alignment onto the truth.
@@ -266,6 +292,7 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
   CloseStreams();
   const auto& map = pipeline.experience_map();
   const Similarity2 align = WriteExperienceMap(map);
+  WriteFinalTrajectory(map);
   if (save_state) SaveState(pipeline);
   AddCounts(pipeline, align, &s);
   std::optional<scenarios::EvaluationResult> metrics;

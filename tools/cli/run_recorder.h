@@ -55,6 +55,7 @@ class RunRecorder {
  private:
   // The steps of Finish(), in order.
   void CloseStreams();
+  void WriteFinalTrajectory(const ratslam::ExperienceMap& map) const;
   scenarios::Similarity2 WriteExperienceMap(const ratslam::ExperienceMap& map) const;
   void SaveState(const ratslam::Pipeline& pipeline) const;
   void AddCounts(const ratslam::Pipeline& pipeline, const scenarios::Similarity2& align,
@@ -74,6 +75,13 @@ class RunRecorder {
   std::map<int, std::array<double, 2>> learnt_at_;  // where each template was first learnt
   std::map<int, std::array<double, 2>> exp_truth_;  // where the vehicle was when each was made
   std::vector<std::array<double, 2>> truth_path_;
+  // Per frame, for trajectory_final.txt: its experience (-1: none yet) and the vehicle's pose in
+  // that experience's frame, or the map pose itself when there is no experience.
+  struct MapAnchor {
+    int experience;
+    double timestamp_s, x_m, y_m, th_rad;
+  };
+  std::vector<MapAnchor> anchors_;
   std::int64_t n_ = 0, corrupted_ = 0, learnt_ = 0, recalled_ = 0, tp_ = 0, fp_ = 0;
   double error_sum_ = 0;
   bool scored_ = true;

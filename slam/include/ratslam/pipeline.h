@@ -52,6 +52,9 @@ struct FrameResult {
   int experience_id = -1;
   bool experience_created = false;
   double map_x_m = 0, map_y_m = 0, map_th_rad = 0;  // current experience-map pose estimate
+  // The current experience's map pose at this frame. Later relaxation moves the experience; the
+  // vehicle's offset from it does not change, which gives its pose in the final map.
+  double experience_x_m = 0, experience_y_m = 0, experience_th_rad = 0;
   int templates = 0, experiences = 0, links = 0;    // sizes after this frame
 };
 
