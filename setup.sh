@@ -18,6 +18,11 @@ packages=(
   parallel  # GNU parallel: runs the job lists of `ratsim sweep --emit gnu-parallel`
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module (python/) and its tests
   chromium  # headless browser of the report test (ctest -L browser); its driver comes from npm
+  # ROS 1 bags: `export --format rosbag` and replay of bags (librosbag-dev brings rosbag_storage)
+  # with the messages they hold; python3-rosbag and python3-opencv write the interop test's bag.
+  librosbag-dev librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+  libtf2-msgs-dev libstd-msgs-dev
+  python3-rosbag python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-opencv
 )
 # The report test runs playwright-core (npm, pinned in tests/browser/package-lock.json) on Node.js
 # >= 20; Debian's nodejs (18) only where the machine has none, and the test says if it is too old.

@@ -1,8 +1,8 @@
 # The command line in layers, each a library so tests drive them without a process:
 #   ratsim_tools_common  errors, run folders (atomic, marked), progress bars, image headers
 #   ratsim_report        figures (plots/) and report.html of run and sweep folders
-#   ratsim_datasets      dataset formats: TUM RGB-D, EuRoC, KITTI, folders (write and read),
-#                        image sequences and trajectories
+#   ratsim_datasets      dataset formats: TUM RGB-D, EuRoC, KITTI, folders, ROS bags (write and
+#                        read), image sequences and trajectories
 #   ratsim_cli           the subcommands' jobs: replay, run (over scenarios::RunScenario),
 #                        record, sweep, export, batch, render
 # and `ratsim` (main.cpp), which parses arguments and calls them.
@@ -27,10 +27,19 @@ ratsim_target_options(ratsim_report)
 add_library(ratsim_datasets
   datasets/dataset_export.cpp
   datasets/dataset_import.cpp
+  datasets/rosbag_export.cpp
+  datasets/rosbag_import.cpp
   datasets/sequence.cpp
 )
 target_link_libraries(ratsim_datasets PUBLIC ratsim_tools_common ratslam ratsim::sim ratsim::scenarios opencv_imgproc)
 ratsim_target_options(ratsim_datasets)
+# ROS bags are optional: without librosbag-dev the rosbag files compile to a clear error.
+include(FindRatsimRosbag)
+if(RATSIM_HAVE_ROSBAG)
+  target_link_libraries(ratsim_datasets PRIVATE ratsim_rosbag)
+  set_source_files_properties(datasets/rosbag_export.cpp datasets/rosbag_import.cpp
+                              PROPERTIES COMPILE_DEFINITIONS RATSIM_HAVE_ROSBAG=1)
+endif()
 
 add_library(ratsim_cli
   cli/batch.cpp

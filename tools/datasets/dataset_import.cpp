@@ -157,6 +157,8 @@ TimelineImages ReadTimeline(const fs::path& timeline) {
   return out;
 }
 
+}  // namespace
+
 // A ratsim export also holds timeline.csv and evaluation.json: the laps of the listed images, their
 // exact times and the vehicle's pose (what the live run scored), and the rule it was scored by.
 void ReadRatsimExtras(const fs::path& root, DatasetListing* out) {
@@ -164,9 +166,9 @@ void ReadRatsimExtras(const fs::path& root, DatasetListing* out) {
   const fs::path timeline = root / "timeline.csv";
   if (fs::is_regular_file(timeline, ec)) {
     TimelineImages rows = ReadTimeline(timeline);
-    if (rows.files.size() != out->images.size()) {
+    if (rows.files.size() != out->timestamps_s.size()) {
       throw InputError(fmt::format("{}: {} rows with an image but the dataset lists {} images", timeline.string(),
-                                   rows.files.size(), out->images.size()));
+                                   rows.files.size(), out->timestamps_s.size()));
     }
     out->passes = std::move(rows.laps);
     out->export_times_s = std::move(rows.times_s);
@@ -183,12 +185,11 @@ void ReadRatsimExtras(const fs::path& root, DatasetListing* out) {
   }
 }
 
-}  // namespace
-
 std::string DetectDatasetFolder(const fs::path& folder) {
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) return "";
   if (fs::exists(folder / "rgb.txt", ec)) return "tum_rgbd";
+  if (fs::is_regular_file(folder / "data.bag", ec)) return "rosbag";  // ratsim's rosbag export
   // ratsim's own folder export: timeline.csv beside vehicle.csv and camera.yaml.
   if (fs::is_regular_file(folder / "timeline.csv", ec) && fs::is_regular_file(folder / "vehicle.csv", ec) &&
       fs::is_regular_file(folder / "camera.yaml", ec)) {

@@ -36,7 +36,7 @@ struct DatasetListing {
 
 // "tum_rgbd" (rgb.txt), "euroc" (mav0/cam0/data.csv, or cam0/data.csv inside mav0/), "kitti"
 // (times.txt and image_0/), "ratsim_folder" (ratsim's folder export: timeline.csv, vehicle.csv,
-// camera.yaml) or "".
+// camera.yaml), "rosbag" (data.bag, ratsim's rosbag export) or "".
 std::string DetectDatasetFolder(const fs::path& folder);
 
 DatasetListing ReadTumRgbdFolder(const fs::path& folder);
@@ -47,6 +47,10 @@ DatasetListing ReadEurocFolder(const fs::path& folder);  // the folder holding m
 DatasetListing ReadKittiFolder(const fs::path& folder);
 // ratsim's folder export: the primary camera's images as timeline.csv lists them.
 DatasetListing ReadRatsimFolder(const fs::path& folder);
+
+// A ratsim export's timeline.csv and evaluation.json in root, when there: the laps, exact times
+// and vehicle poses of out's timestamps_s.size() images (checked against it) and the rule.
+void ReadRatsimExtras(const fs::path& root, DatasetListing* out);
 
 // Per timestamp, the trajectory sample nearest in time when within max_gap_s (the rule of TUM's
 // associate tool), else nothing. The trajectory must be sorted by time.

@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "datasets/dataset_import.h"
+#include "datasets/rosbag_import.h"
 #include "common/errors.h"
 #include "common/image_header.h"
 
@@ -49,7 +50,35 @@ bool ParseNumber(const std::string& text, double* value) {
   return in && in.peek() == std::char_traits<char>::eof() && std::isfinite(*value);
 }
 
-ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
+// A bag's images, their times and the topics' odometry and truth; beside a ratsim export's
+// data.bag, its timeline.csv and evaluation.json as for the other formats.
+void ImageSequence::OpenBag(const fs::path& bag, const BagTopics& topics) {
+  bag_ = std::make_shared<RosbagImages>(bag, topics);
+  bag_file_ = bag;
+  format_ = "rosbag";
+  timestamps_ = bag_->timestamps_s();
+  size_ = static_cast<int64_t>(bag_->size());
+  topic_odometry_ = bag_->odometry();
+  if (!topics.groundtruth.empty()) {
+    frame_truth_ = AssociateNearest(bag_->groundtruth(), timestamps_, kDatasetTruthMaxGapS);
+    truth_file_ = bag.string() + ":" + topics.groundtruth;
+  }
+  std::error_code ec;
+  if (bag.filename() != "data.bag" || !fs::is_regular_file(bag.parent_path() / "timeline.csv", ec)) return;
+  DatasetListing listing;
+  listing.timestamps_s = timestamps_;
+  ReadRatsimExtras(bag.parent_path(), &listing);
+  // The exact times and the vehicle's pose the live run scored; a truth topic given overrides.
+  if (!listing.export_times_s.empty()) timestamps_ = std::move(listing.export_times_s);
+  if (topics.groundtruth.empty()) {
+    export_truth_ = std::move(listing.export_truth);
+    export_truth_file_ = listing.export_truth_file;
+  }
+  passes_ = std::move(listing.passes);
+  evaluation_ = listing.evaluation;
+}
+
+ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz, const BagTopics& topics) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) {
     throw InputError(fmt::format("--rate {}: must be a positive frame rate", rate_hz));
   }
@@ -59,7 +88,14 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz) {
   std::error_code ec;
   if (!fs::exists(input, ec)) throw InputError(input.string() + ": no such file or folder");
   const std::string dataset = DetectDatasetFolder(input);
-  if (!dataset.empty()) {
+  const bool topic_given = !topics.image.empty() || !topics.odometry.empty() || !topics.groundtruth.empty();
+  if (topic_given && dataset != "rosbag" && !LooksLikeRosbag(input)) {
+    throw InputError(input.string() + ": --image-topic, --odometry-topic and --groundtruth-topic need a ROS bag");
+  }
+  if (dataset == "rosbag" || LooksLikeRosbag(input)) {
+    seq.input_ = input;
+    seq.OpenBag(dataset == "rosbag" ? input / "data.bag" : input, topics);
+  } else if (!dataset.empty()) {
     DatasetListing listing = dataset == "tum_rgbd"        ? ReadTumRgbdFolder(input)
                              : dataset == "kitti"         ? ReadKittiFolder(input)
                              : dataset == "ratsim_folder" ? ReadRatsimFolder(input)
@@ -153,7 +189,13 @@ void ImageSequence::CheckHeaders() const {
 }
 
 bool ImageSequence::Next(cv::Mat* image, double* timestamp_s, std::string* name) {
-  if (video_) {
+  if (bag_) {
+    if (next_ >= size_) return false;
+    *image = bag_->Read(static_cast<size_t>(next_));
+    CheckImageSize(bag_file_, image->size());
+    *timestamp_s = timestamps_[next_];
+    *name = bag_->Name(static_cast<size_t>(next_));
+  } else if (video_) {
     bool got = false;
     {
       const QuietStderr quiet;
@@ -177,7 +219,10 @@ bool ImageSequence::Next(cv::Mat* image, double* timestamp_s, std::string* name)
   if (next_ == 0) frame_size_ = image->size();
   if (image->size() != frame_size_) {
     throw InputError(fmt::format("{}: image is {}x{} but the sequence started at {}x{}",
-                                 video_ ? *name : files_[next_].string(), image->cols, image->rows,
+                                 bag_     ? bag_file_.string() + ": topic " + *name
+                                 : video_ ? *name
+                                          : files_[next_].string(),
+                                 image->cols, image->rows,
                                  frame_size_.width, frame_size_.height));
   }
   ++next_;

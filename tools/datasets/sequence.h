@@ -35,15 +35,30 @@ struct PlanarPose {
   double x_m = 0, y_m = 0, yaw_rad = 0;
 };
 
-// Frames in order: the images of a folder sorted by file name, the frames of a video file, or
-// the images a dataset folder lists (TUM RGB-D, EuRoC/ASL: see dataset_import.h).
+// Odometry of one frame: the motion since the previous frame (rotation positive counter-clockwise).
+struct OdometryRow {
+  double timestamp_s;
+  ratslam::Odometry odometry;
+};
+
+// Topics of a ROS bag input (rosbag_import.h); empty: image the only image topic, no odometry,
+// no ground truth.
+struct BagTopics {
+  std::string image, odometry, groundtruth;
+};
+
+class RosbagImages;
+
+// Frames in order: the images of a folder sorted by file name, the frames of a video file, the
+// images a dataset folder lists (TUM RGB-D, EuRoC/ASL: see dataset_import.h) or those of a ROS
+// bag's image topic (a .bag file, or a folder holding data.bag: rosbag_import.h).
 class ImageSequence {
  public:
   // rate_hz sets timestamps (frame / rate) where nothing better is known: for a folder whose
   // file names are all decimal timestamps ("1305031102.175304.png") those are used instead (and
   // give the order); a video uses its own frame times when it reports a frame rate; a dataset
   // folder gives its own timestamps and ground truth.
-  static ImageSequence Open(const fs::path& input, double rate_hz);
+  static ImageSequence Open(const fs::path& input, double rate_hz, const BagTopics& topics = {});
 
   // Next frame (8-bit BGR), or false at the end. Throws InputError on an unreadable or empty
   // image or one whose size differs from the first.
@@ -55,7 +70,7 @@ class ImageSequence {
   cv::Size frame_size() const { return frame_size_; }
   // Timestamps of a folder sequence (empty for a video).
   const std::vector<double>& timestamps() const { return timestamps_; }
-  // "images", "video", "tum_rgbd", "euroc", "kitti" or "ratsim_folder".
+  // "images", "video", "tum_rgbd", "euroc", "kitti", "ratsim_folder" or "rosbag".
   const std::string& format() const { return format_; }
   // Ground truth a dataset folder carries, one entry per frame (nothing where no sample is within
   // kDatasetTruthMaxGapS of the image), in ratsim axes; empty when the input has none.
@@ -68,9 +83,14 @@ class ImageSequence {
   // A ratsim export's laps per frame (empty otherwise) and its evaluation rule (evaluation.json).
   const std::vector<int>& passes() const { return passes_; }
   const std::optional<scenarios::EvaluationConfig>& evaluation() const { return evaluation_; }
+  // The folder of the input's own files (evaluation.json, timeline.csv): a bag's folder.
+  fs::path root() const { return bag_ ? bag_file_.parent_path() : input_; }
+  // A bag's odometry topic as per-frame motion (empty without --odometry-topic).
+  const std::vector<OdometryRow>& topic_odometry() const { return topic_odometry_; }
 
  private:
   void CheckHeaders() const;  // empty or oversized image files, before any is decoded
+  void OpenBag(const fs::path& bag, const BagTopics& topics);
 
   fs::path input_;
   std::string format_ = "images";
@@ -83,18 +103,17 @@ class ImageSequence {
   std::vector<fs::path> files_;
   std::vector<double> timestamps_;
   std::shared_ptr<cv::VideoCapture> video_;
+  std::shared_ptr<RosbagImages> bag_;
+  fs::path bag_file_;
+  std::vector<OdometryRow> topic_odometry_;
   double rate_hz_ = 10;
   int64_t next_ = 0;
   int64_t size_ = 0;
   cv::Size frame_size_;
 };
 
-// Odometry CSV: header "timestamp_s,translation_m,rotation_rad", one row per frame with the
-// motion since the previous frame (rotation positive counter-clockwise).
-struct OdometryRow {
-  double timestamp_s;
-  ratslam::Odometry odometry;
-};
+// Odometry CSV: header "timestamp_s,translation_m,rotation_rad" (OdometryRow above), one row
+// per frame with the motion since the previous frame (rotation positive counter-clockwise).
 std::vector<OdometryRow> ReadOdometryCsv(const fs::path& file);
 
 // TUM trajectory: "timestamp tx ty tz qx qy qz qw" per line, '#' comments.
