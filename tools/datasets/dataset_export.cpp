@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "datasets/dataset_geometry.h"
+#include "datasets/rosbag_export.h"
 #include "common/errors.h"
 #include "common/run_folder.h"
 #include "ratslam/io/params_json.h"
@@ -215,6 +216,8 @@ class FormatWriter {
   virtual void Frame(const sim::SensorFrame& f, std::vector<std::string>* files) = 0;
   virtual void End() = 0;
   virtual std::string Readme() const = 0;  // the README section on this format's files
+  // What `ratsim replay` is given to replay the export (DATASET: the export's folder).
+  virtual std::string ReplayInput() const { return "DATASET"; }
 
  protected:
   Context& ctx_;
@@ -659,6 +662,126 @@ class FolderWriter : public FormatWriter {
   TextFile vehicle_;
 };
 
+// ---- ROS 1 bag --------------------------------------------------------------------------------
+
+// A ROS graph name from a sensor name: letters, digits and '_' kept, the rest '_'.
+std::string RosName(const std::string& name) {
+  std::string out = name;
+  for (char& c : out) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+  }
+  if (out.empty() || std::isdigit(static_cast<unsigned char>(out[0]))) out = "_" + out;
+  return out;
+}
+
+class RosbagWriter : public FormatWriter {
+ public:
+  using FormatWriter::FormatWriter;
+  void Begin() override {
+    std::set<std::string> seen;
+    for (const auto& c : ctx_.cameras) {
+      names_.push_back(RosName(c.info.name));
+      if (!seen.insert(names_.back()).second) {
+        throw InputError("stream info: camera '" + c.info.name + "' has the ROS name of another camera");
+      }
+    }
+    images_.assign(ctx_.cameras.size(), 0);
+    bag_ = std::make_unique<BagWriter>(ctx_.root / "data.bag");
+  }
+
+  void Frame(const sim::SensorFrame& f, std::vector<std::string>* files) override {
+    ticks_.Next(f);
+    if (ctx_.frames == 0) StaticTransforms(f.time_s);
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) CameraFrame(f, k, files);
+    for (const sim::RangeSample& r : f.ranges) {
+      if (!r.silent) bag_->Scan("/" + RosName(r.name), f.time_s, RosName(r.name), r);
+    }
+    for (const sim::ImuSample& s : f.imu) bag_->Imu("/imu", "base_link", s);
+    if (f.odometry) OdometryFrame(f);
+    bag_->Truth("/ground_truth", f.time_s, "world", "base_link", f.vehicle);
+    bag_->Transforms("/tf", f.time_s, {{"world", "base_link", dataset::FromTruth(f.vehicle)}}, false);
+    last_time_s_ = f.time_s;
+  }
+
+  void End() override { bag_->Close(); }
+
+  std::string ReplayInput() const override {
+    return "DATASET/data.bag --image-topic /" + names_[0] + "/image_raw";
+  }
+
+  std::string Readme() const override {
+    std::string s =
+        "## ROS bag files\n\n"
+        "- `data.bag`: a ROS 1 bag (format 2.0, LZ4 chunks), stamps in simulated seconds (rounded to\n"
+        "  the nanosecond; timeline.csv has them exact):\n\n"
+        "| topic | type | content |\n|---|---|---|\n";
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      const sim::CameraInfo& c = ctx_.cameras[k].info;
+      const std::string t = "/" + names_[k];
+      s += fmt::format("| `{}/image_raw` | sensor_msgs/Image | camera `{}`, bgr8, frame `{}_optical` |\n", t, c.name,
+                       names_[k]);
+      s += fmt::format("| `{}/camera_info` | sensor_msgs/CameraInfo | {} |\n", t,
+                       IsFisheye(c) ? "equidistant, D = 0 (r = f * theta)" : "plumb_bob, D = 0");
+      if (c.depth) {
+        s += fmt::format("| `{}/depth/image_raw` | sensor_msgs/Image | 32FC1 metres, NaN = no return ({}) |\n", t,
+                         IsFisheye(c) ? "range along the ray" : "along the optical axis");
+      }
+    }
+    for (const auto& r : ctx_.info->ranges) {
+      s += fmt::format("| `/{}` | sensor_msgs/LaserScan | `{}`: +inf = no return; beams on an even grid, NaN where "
+                       "the sensor has none |\n", RosName(r.name), r.name);
+    }
+    s += "| `/imu` | sensor_msgs/Imu | measured gyro and specific force, frame `base_link`, no orientation |\n"
+         "| `/odom` | nav_msgs/Odometry | the wheel odometry integrated, `odom` to `base_link` |\n"
+         "| `/ground_truth` | nav_msgs/Odometry | the body's exact pose, `world` to `base_link`, twist in body axes |\n"
+         "| `/tf` | tf2_msgs/TFMessage | `world` to `base_link`, the truth, per frame |\n"
+         "| `/tf_static` | tf2_msgs/TFMessage | latched: `base_link` to each sensor (the mounts below) |\n\n"
+         "- `/odom` integrates odometry.csv's motion: translate along the heading, then turn. The exact\n"
+         "  per-frame motion `ratsim replay --odometry` reads is odometry.csv.\n"
+         "- timeline.csv's `<camera>_image` names each image `<topic>#<k>`, the k-th message on the topic.\n\n";
+    return s;
+  }
+
+ private:
+  void StaticTransforms(double time_s) {
+    std::vector<BagTransform> mounts;
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      mounts.push_back({"base_link", names_[k] + "_optical", ctx_.body_from_optical[k]});
+    }
+    for (size_t i = 0; i < ctx_.info->ranges.size(); ++i) {
+      mounts.push_back({"base_link", RosName(ctx_.info->ranges[i].name), ctx_.body_from_range[i]});
+    }
+    bag_->Transforms("/tf_static", time_s, mounts, true);
+  }
+
+  void CameraFrame(const sim::SensorFrame& f, size_t k, std::vector<std::string>* files) {
+    if (!ctx_.Delivered(f, k)) return;
+    const sim::CameraSample& c = f.cameras[ctx_.cameras[k].index];
+    const std::string topic = "/" + names_[k], frame = names_[k] + "_optical";
+    bag_->Image(topic + "/image_raw", f.time_s, frame, c.bgr);
+    bag_->CameraInfo(topic + "/camera_info", f.time_s, frame, ctx_.cameras[k].info);
+    if (ctx_.HasDepth(f, k)) bag_->Depth(topic + "/depth/image_raw", f.time_s, frame, c.depth_m);
+    (*files)[k] = fmt::format("{}/image_raw#{}", topic, images_[k]++);
+  }
+
+  // Dead reckoning of the reported motion: along the heading, then the turn.
+  void OdometryFrame(const sim::SensorFrame& f) {
+    const double d = f.odometry->translation_m, a = f.odometry->rotation_rad;
+    x_m_ += d * std::cos(yaw_rad_);
+    y_m_ += d * std::sin(yaw_rad_);
+    yaw_rad_ += a;
+    const double dt = ctx_.frames > 0 ? f.time_s - last_time_s_ : 0;
+    bag_->Odometry("/odom", f.time_s, "odom", "base_link", x_m_, y_m_, yaw_rad_, dt > 0 ? d / dt : 0,
+                   dt > 0 ? a / dt : 0);
+  }
+
+  std::unique_ptr<BagWriter> bag_;
+  std::vector<std::string> names_;
+  std::vector<std::int64_t> images_;
+  TickCheck ticks_{"nanosecond", 1e9};
+  double x_m_ = 0, y_m_ = 0, yaw_rad_ = 0, last_time_s_ = 0;
+};
+
 // ---- the files every format shares ----------------------------------------------------------
 
 class CommonFiles {
@@ -892,6 +1015,7 @@ std::string LongName(DatasetFormat f) {
     case DatasetFormat::kEuroc: return "EuRoC / ASL";
     case DatasetFormat::kKitti: return "KITTI odometry";
     case DatasetFormat::kFolder: return "plain folders";
+    case DatasetFormat::kRosbag: return "ROS 1 bag";
   }
   return "";
 }
@@ -910,7 +1034,8 @@ DatasetFormat ParseDatasetFormat(const std::string& name) {
   if (name == "euroc") return DatasetFormat::kEuroc;
   if (name == "kitti") return DatasetFormat::kKitti;
   if (name == "folder") return DatasetFormat::kFolder;
-  throw InputError("--format " + name + ": unknown; formats are tum, euroc, kitti, folder");
+  if (name == "rosbag") return DatasetFormat::kRosbag;
+  throw InputError("--format " + name + ": unknown; formats are tum, euroc, kitti, folder, rosbag");
 }
 
 const char* DatasetFormatName(DatasetFormat f) {
@@ -919,6 +1044,7 @@ const char* DatasetFormatName(DatasetFormat f) {
     case DatasetFormat::kEuroc: return "euroc";
     case DatasetFormat::kKitti: return "kitti";
     case DatasetFormat::kFolder: return "folder";
+    case DatasetFormat::kRosbag: return "rosbag";
   }
   return "unknown";
 }
@@ -926,7 +1052,8 @@ const char* DatasetFormatName(DatasetFormat f) {
 // slam_params.json and the README's command that replays the export as `ratsim run` ran it live:
 // the same parameters, odometry and camera give its metrics.json byte for byte (ctest
 // roundtrip.*). DATASET stands for the export's path: the bytes do not depend on it.
-std::string ReplayReadme(const scenarios::SlamSetup& slam, const Context& ctx, const RunFolder& folder) {
+std::string ReplayReadme(const scenarios::SlamSetup& slam, const Context& ctx, const RunFolder& folder,
+                         const std::string& input) {
   WriteTextFile(folder / "slam_params.json", ratslam::ToJson(slam.params).dump(2) + "\n");
   const bool wheel = slam.odometry == "wheel";
   std::string s = fmt::format(
@@ -935,9 +1062,9 @@ std::string ReplayReadme(const scenarios::SlamSetup& slam, const Context& ctx, c
       "  params.json. The live run used {}. With DATASET this folder, this\n"
       "  command gives the live run's metrics.json byte for byte (scored by evaluation.json and by\n"
       "  timeline.csv's laps, exact times and vehicle poses, not by this format's own truth):\n\n"
-      "      ratsim replay DATASET --params DATASET/slam_params.json{}\n\n"
+      "      ratsim replay {} --params DATASET/slam_params.json{}\n\n"
       "  {}\n\n",
-      wheel ? "wheel odometry (odometry.csv)" : "visual odometry (from the images)",
+      wheel ? "wheel odometry (odometry.csv)" : "visual odometry (from the images)", input,
       wheel ? " --odometry DATASET/odometry.csv" : "",
       wheel ? "Without `--odometry` replay runs visual odometry, as `ratsim run` would without wheel odometry."
             : "With `--odometry DATASET/odometry.csv` replay uses the wheel odometry instead, as `ratsim run\n"
@@ -1031,6 +1158,7 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
     case DatasetFormat::kEuroc: writer = std::make_unique<EurocWriter>(ctx); break;
     case DatasetFormat::kKitti: writer = std::make_unique<KittiWriter>(ctx); break;
     case DatasetFormat::kFolder: writer = std::make_unique<FolderWriter>(ctx, folder_names); break;
+    case DatasetFormat::kRosbag: writer = std::make_unique<RosbagWriter>(ctx); break;
   }
   CommonFiles common(ctx, range_files);
   writer->Begin();
@@ -1132,7 +1260,7 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
         "  replay` of this folder scores its recalls with them and with timeline.csv's laps as the\n"
         "  passes, as `ratsim run` scored the live stream.\n\n";
   }
-  if (o.slam) readme += ReplayReadme(*o.slam, ctx, folder);
+  if (o.slam) readme += ReplayReadme(*o.slam, ctx, folder, writer->ReplayInput());
   WriteTextFile(folder / "README.md", readme);
 
   folder.Commit();
