@@ -132,15 +132,19 @@ void AddReplay(CLI::App& app, const Context& c, Commands* commands) {
   ratsim::ReplayOptions& ro = a->ro;
   auto* replay = app.add_subcommand(
       "replay",
-      "Run RatSLAM on an image folder (sorted by name), a video file, or a TUM RGB-D, EuRoC, KITTI "
-      "odometry or ratsim folder export (images, timestamps and ground truth from its files)");
+      "Run RatSLAM on an image folder (sorted by name), a video file, a TUM RGB-D, EuRoC, KITTI "
+      "odometry or ratsim folder export (images, timestamps and ground truth from its files), or a ROS 1 "
+      "bag (an image topic, with odometry and ground truth topics)");
   replay->add_option("input", a->input,
                      "image folder, video file, TUM RGB-D folder (rgb.txt), EuRoC folder (mav0/), KITTI "
-                     "odometry sequence (times.txt, image_0/) or ratsim `export --format folder` (timeline.csv)");
+                     "odometry sequence (times.txt, image_0/), ratsim `export --format folder` (timeline.csv), "
+                     "ROS bag (FILE.bag, or a folder holding data.bag)");
   replay->footer(
       "A ratsim export (any of these formats) is scored by its own evaluation.json and timeline.csv "
       "(laps, exact times, vehicle poses): replayed with its slam_params.json it gives the live run's "
-      "metrics.json byte for byte (its README gives the command; docs/datasets.md).");
+      "metrics.json byte for byte (its README gives the command; docs/datasets.md). A ROS bag from "
+      "elsewhere (St Lucia, iRat): ratsim replay stlucia.bag --image-topic /camera/image/compressed "
+      "--preset road --out runs/stlucia.");
   replay->add_flag("--demo", a->demo,
                    "generate the built-in sample sequence (two laps of a synthetic arena) into "
                    "OUT/input and replay it against its ground truth");
@@ -152,6 +156,14 @@ void AddReplay(CLI::App& app, const Context& c, Commands* commands) {
                      "visual odometry");
   replay->add_option("--groundtruth", a->groundtruth,
                      "ground truth trajectory, TUM format (default for a dataset folder: its own)");
+  replay->add_option("--image-topic", ro.image_topic,
+                     "ROS bag: sensor_msgs/Image or CompressedImage topic (default: the bag's only image topic)");
+  replay->add_option("--odometry-topic", ro.odometry_topic,
+                     "ROS bag: nav_msgs/Odometry topic, turned into the motion between images; replaces visual "
+                     "odometry");
+  replay->add_option("--groundtruth-topic", ro.groundtruth_topic,
+                     "ROS bag: ground truth topic (nav_msgs/Odometry, geometry_msgs/PoseStamped or "
+                     "TransformStamped; nearest within 0.02 s)");
   replay->add_option("--preset", ro.preset, "parameter preset: aerial (seed 000) or road (seed 001)")
       ->default_val("aerial");
   replay->add_option("--params", a->params_files, "JSON parameter file(s), applied after the preset");
@@ -331,10 +343,10 @@ void AddExport(CLI::App& app, const Context& c, Commands* commands) {
   auto a = std::make_shared<Args>();
   ratsim::ExportCommandOptions& exo = a->exo;
   auto* exp = app.add_subcommand(
-      "export", "Write a dataset (TUM RGB-D, EuRoC, KITTI odometry, folders) from a recording or a scenario");
+      "export", "Write a dataset (TUM RGB-D, EuRoC, KITTI odometry, folders, ROS 1 bag) from a recording or a scenario");
   exp->add_option("source", a->source,
                   "recording folder (ratsim record) or scenario file (simulated live); default: the built-in park flight");
-  exp->add_option("--format", exo.format, "tum, euroc, kitti or folder")->default_val("tum");
+  exp->add_option("--format", exo.format, "tum, euroc, kitti, folder or rosbag (DIR/data.bag)")->default_val("tum");
   exp->add_option("--out", a->out, "dataset folder to write (replaced if it holds an earlier export)")->required();
   exp->add_option("--camera", exo.cameras, "camera(s) to export, the first the primary (default: the format's choice)");
   exp->add_flag("--quiet", exo.quiet, "no progress bar");

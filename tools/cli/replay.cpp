@@ -21,9 +21,19 @@ namespace {
 
 using nlohmann::json;
 
+// Where per-frame odometry comes from, for errors ("": visual odometry).
+std::string OdometrySource(const ReplayOptions& o) {
+  if (o.odometry) return o.odometry->string();
+  return o.odometry_topic.empty() ? "" : o.input.string() + ": topic " + o.odometry_topic;
+}
+
 // Odometry rows, one per frame when the sequence's length is known.
 std::vector<OdometryRow> ReadOdometry(const ReplayOptions& o, const ImageSequence& seq) {
   std::vector<OdometryRow> odometry;
+  if (o.odometry && !o.odometry_topic.empty()) {
+    throw InputError("--odometry and --odometry-topic: give one of them");
+  }
+  if (!o.odometry_topic.empty()) return seq.topic_odometry();  // one row per image
   if (!o.odometry) return odometry;
   odometry = ReadOdometryCsv(*o.odometry);
   if (seq.size() >= 0 && static_cast<int64_t>(odometry.size()) != seq.size()) {
@@ -60,7 +70,7 @@ scenarios::EvaluationConfig ChooseEvaluation(const ReplayOptions& o, const Image
   if (seq.evaluation() && !o.tolerance_m) {
     // A ratsim export: scored by the rule its scenario was scored by live.
     evaluation = *seq.evaluation();
-    *source = (seq.input() / "evaluation.json").string();
+    *source = (seq.root() / "evaluation.json").string();
   } else {
     // Seed 000's rule by default (5 m, heading ignored); --tolerance sets the distance.
     const double tolerance_m = o.tolerance_m.value_or(5.0);
@@ -118,6 +128,7 @@ LoopResult ProcessFrames(const ReplayOptions& o, ImageSequence& seq,
   std::string name;
   LoopResult loop;
   int64_t& n = loop.frames;
+  const std::string odometry_source = OdometrySource(o);
   while ((o.max_frames < 0 || n < o.max_frames) && seq.Next(&image, &t, &name)) {
     if (o.stop && o.stop->load()) {
       loop.interrupted = true;
@@ -126,9 +137,9 @@ LoopResult ProcessFrames(const ReplayOptions& o, ImageSequence& seq,
     ratslam::FrameInput in;
     in.image = image;
     in.timestamp_s = t;
-    if (o.odometry) {
+    if (!odometry_source.empty()) {
       if (n >= static_cast<int64_t>(odometry.size())) {
-        throw InputError(fmt::format("{}: fewer rows than frames", o.odometry->string()));
+        throw InputError(fmt::format("{}: fewer rows than frames", odometry_source));
       }
       in.timestamp_s = odometry[n].timestamp_s;
       in.odometry = odometry[n].odometry;
@@ -199,7 +210,7 @@ ratslam::PipelineParams ResolveParams(const ReplayOptions& o) {
 
 json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   // 1. Check every input before any work.
-  ImageSequence seq = ImageSequence::Open(o.input, o.rate_hz);
+  ImageSequence seq = ImageSequence::Open(o.input, o.rate_hz, {o.image_topic, o.odometry_topic, o.groundtruth_topic});
   const std::vector<OdometryRow> odometry = ReadOdometry(o, seq);
   std::vector<PoseStamped> truth;
   if (o.groundtruth) truth = ReadTumTrajectory(*o.groundtruth);

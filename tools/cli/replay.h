@@ -15,7 +15,10 @@
 namespace ratsim {
 
 struct ReplayOptions {
-  std::filesystem::path input;                       // image folder, video or dataset folder
+  std::filesystem::path input;                       // image folder, video, dataset folder or ROS bag
+  // A ROS bag's topics: images (empty: its only image topic), odometry (nav_msgs/Odometry, in
+  // place of visual odometry), ground truth (in place of a ratsim export's).
+  std::string image_topic, odometry_topic, groundtruth_topic;
   std::optional<std::filesystem::path> odometry;     // odometry CSV (replaces visual odometry)
   std::optional<std::filesystem::path> groundtruth;  // TUM trajectory (else a dataset's own)
   std::optional<std::filesystem::path> load_state;   // continue from a saved map state
