@@ -44,7 +44,10 @@ add_test(NAME scenario.expectation_sweep_aerial_park_short
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_expectation.cmake)
 set_tests_properties(scenario.expectation_sweep_aerial_park_short PROPERTIES LABELS scenario TIMEOUT 1800)
 # Round trips: live runs once (fixture), then each format exported and replayed (docs/datasets.md).
-foreach(format live tum euroc kitti folder)
+foreach(format live tum euroc kitti folder rosbag)
+  if(format STREQUAL "rosbag" AND NOT RATSIM_HAVE_ROSBAG)
+    continue()  # built without librosbag-dev (setup.sh installs it)
+  endif()
   add_test(NAME roundtrip.${format}
            COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
                    -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/round_trip_lab.yaml

@@ -1,10 +1,11 @@
 # Export -> replay gives the live run's results byte for byte, in every format.
 #   cmake -DRATSIM=exe -DSCENARIO=file.yaml -DOUT=dir -DFORMAT=live -P round_trip.cmake
-#   cmake -DRATSIM=exe -DSCENARIO=file.yaml -DOUT=dir -DFORMAT=tum|euroc|kitti|folder -P round_trip.cmake
+#   cmake -DRATSIM=exe -DSCENARIO=file.yaml -DOUT=dir -DFORMAT=tum|euroc|kitti|folder|rosbag -P round_trip.cmake
 # FORMAT=live runs the scenario live twice, with visual odometry (as written) and with
 # --wheel-odometry. A format exports the same scenario and seed and replays the export twice:
 # with the command its README gives (visual odometry, slam_params.json) and with the main README's
-# `--odometry DATASET/odometry.csv`. Each replay's metrics, map, trajectories and per-frame classes
+# `--odometry DATASET/odometry.csv` (the replay input is the folder; for rosbag the README names
+# DATASET/data.bag, so both ways in are run). Each replay's metrics, map, trajectories and per-frame classes
 # must equal those of the matching live run, byte for byte.
 function(ratsim)
   execute_process(COMMAND ${RATSIM} ${ARGN} --quiet RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
@@ -52,7 +53,7 @@ ratsim(export ${SCENARIO} --format ${FORMAT} --out ${data})
 expect_same_bytes(${OUT}/live_visual/params.json ${data}/slam_params.json)
 
 # The export's README states the command that replays it as the live run: run exactly that.
-file(STRINGS ${data}/README.md commands REGEX "^ +ratsim replay DATASET ")
+file(STRINGS ${data}/README.md commands REGEX "^ +ratsim replay DATASET[/ ]")
 list(LENGTH commands n)
 if(NOT n EQUAL 1)
   message(FATAL_ERROR "${data}/README.md: expected one replay command, found ${n}")

@@ -273,7 +273,7 @@ TEST(DatasetExport, RejectsBadOptionsAndStreams) {
   expect_error([&] { Export(DatasetFormat::kTumRgbd, d / "a", {"rgbd", "fish"}); }, "one camera");
   expect_error([&] { Export(DatasetFormat::kEuroc, d / "a", {"front"}); }, "rgbd, fish");
   expect_error([&] { Export(DatasetFormat::kKitti, d / "a", {"rgbd", "rgbd"}); }, "twice");
-  expect_error([&] { ParseDatasetFormat("rosbag"); }, "tum, euroc, kitti, folder");
+  expect_error([&] { ParseDatasetFormat("bogus"); }, "tum, euroc, kitti, folder");
   TestSourceOptions bad;
   bad.bad_size_at = 2;
   expect_error([&] { Export(DatasetFormat::kFolder, d / "a", {}, bad); }, "frame 2: camera rgbd: image is 65x48");
