@@ -19,6 +19,7 @@ option(RATSIM_BUILD_TESTS "Build the Google Test suite" ON)
 option(RATSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(RATSIM_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only; ctest -L fuzz)" OFF)
 option(RATSIM_PYTHON "Build the Python module ratsim (python/, needs pybind11-dev)" ON)
+option(RATSIM_ROSBAG "The rosbag dataset format where librosbag-dev is found" ON)
 
 # The runtimes of ASan and TSan cannot share one process.
 if(RATSIM_SANITIZE AND RATSIM_TSAN)

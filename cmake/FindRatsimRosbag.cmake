@@ -5,6 +5,10 @@
 # Debian's rosbag_storage.pc requires pluginlib.pc, which Debian does not ship, and its CMake
 # config is catkin's: the headers and libraries are found one by one instead.
 set(RATSIM_HAVE_ROSBAG OFF CACHE INTERNAL "ROS bag support")
+if(NOT RATSIM_ROSBAG)
+  message(STATUS "ROS bags: off (RATSIM_ROSBAG=OFF)")
+  return()
+endif()
 find_path(ROSBAG_INCLUDE_DIR rosbag/bag.h)
 find_path(ROSBAG_MSGS_INCLUDE_DIR sensor_msgs/Image.h PATHS ${ROSBAG_INCLUDE_DIR})
 # rosbag/bag.h includes pluginlib, which includes class_loader, rcpputils, rcutils and

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "datasets/dataset_export.h"
+#include "datasets/rosbag_export.h"
 #include "common/errors.h"
 #include "common/progress.h"
 #include "cli/run.h"
@@ -144,6 +145,10 @@ json ExportSummary(const ExportResult& r, const std::string& what, DatasetFormat
 json RunExport(const ExportCommandOptions& o) {
   ExportOptions e;
   e.format = ParseDatasetFormat(o.format);
+  // Before the world is generated, not after.
+  if (e.format == DatasetFormat::kRosbag && !RosbagSupported()) {
+    throw InputError(std::string("--format rosbag: ") + kNoRosbagSupport);
+  }
   e.out = o.out;
   e.cameras = o.cameras;
   e.command_line = o.command_line;
