@@ -2,7 +2,7 @@
 #   ratsim_tools_common  errors, run folders (atomic, marked), progress bars, image headers
 #   ratsim_report        figures (plots/) and report.html of run and sweep folders
 #   ratsim_datasets      dataset formats: TUM RGB-D, EuRoC, KITTI, folders (write and read),
-#                        image sequences and trajectories
+#                        MCAP (write), image sequences and trajectories
 #   ratsim_cli           the subcommands' jobs: replay, run (over scenarios::RunScenario),
 #                        record, sweep, export, batch, render
 # and `ratsim` (main.cpp), which parses arguments and calls them.
@@ -24,12 +24,20 @@ add_library(ratsim_report
 target_link_libraries(ratsim_report PUBLIC ratsim_tools_common ratslam ratsim::scenarios opencv_imgproc)
 ratsim_target_options(ratsim_report)
 
+# MCAP chunks are zstd-compressed and CRC32-checked: Debian's libzstd-dev and zlib1g-dev.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+find_package(ZLIB REQUIRED)
+
 add_library(ratsim_datasets
   datasets/dataset_export.cpp
   datasets/dataset_import.cpp
+  datasets/mcap_streams.cpp
+  datasets/mcap_writer.cpp
   datasets/sequence.cpp
 )
-target_link_libraries(ratsim_datasets PUBLIC ratsim_tools_common ratslam ratsim::sim ratsim::scenarios opencv_imgproc)
+target_link_libraries(ratsim_datasets PUBLIC ratsim_tools_common ratslam ratsim::sim ratsim::scenarios opencv_imgproc
+                                      PkgConfig::ZSTD ZLIB::ZLIB)
 ratsim_target_options(ratsim_datasets)
 
 add_library(ratsim_cli
@@ -37,6 +45,7 @@ add_library(ratsim_cli
   cli/export.cpp
   cli/fusion_recorder.cpp
   cli/jobs.cpp
+  cli/mcap_recorder.cpp
   cli/place_recorder.cpp
   cli/record.cpp
   cli/render.cpp

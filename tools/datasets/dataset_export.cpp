@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "datasets/dataset_geometry.h"
+#include "datasets/mcap_streams.h"
 #include "common/errors.h"
 #include "common/run_folder.h"
 #include "ratslam/io/params_json.h"
@@ -659,6 +660,67 @@ class FolderWriter : public FormatWriter {
   TextFile vehicle_;
 };
 
+// ---- MCAP (Foxglove) -----------------------------------------------------------------------
+
+// data.mcap: every sensor as a Foxglove topic (mcap_streams.h); images PNG as in the other formats.
+class McapFormatWriter : public FormatWriter {
+ public:
+  using FormatWriter::FormatWriter;
+  void Begin() override {
+    writer_.emplace(ctx_.root / "data.mcap");
+    topics_.emplace(*writer_);
+    mcap::SensorStreamOptions o;
+    o.png_compression = ctx_.options->png_compression;
+    for (const Camera& c : ctx_.cameras) o.cameras.push_back(c.info.name);
+    streams_.emplace(*topics_, o);
+  }
+
+  void Frame(const sim::SensorFrame& f, std::vector<std::string>* files) override {
+    streams_->Frame(f, *ctx_.info);
+    for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
+      if (ctx_.Delivered(f, k)) (*files)[k] = "data.mcap";
+    }
+  }
+
+  void End() override {
+    writer_->Close();
+    messages_ = writer_->messages();
+    bytes_ = writer_->bytes_written();
+  }
+
+  std::string Readme() const override {
+    std::string s = fmt::format(
+        "## MCAP file\n\n"
+        "- `data.mcap`: {} messages, {} bytes; zstd chunks, indexed (a reader seeks from the footer).\n"
+        "  JSON messages under Foxglove's well-known schemas: open it in Foxglove with no set-up.\n"
+        "  Times are simulated nanoseconds (log time = publish time = the frame's time). Frames:\n"
+        "  `world`, `base_link` (the vehicle body), `<camera>_optical` (x right, y down, z forward),\n"
+        "  `laser`, `sonar`.\n\n"
+        "| topic | schema | what |\n|---|---|---|\n",
+        messages_, bytes_);
+    for (const Camera& c : ctx_.cameras) {
+      s += fmt::format("| /{}/image | foxglove.CompressedImage | PNG, when the frame arrived |\n", c.info.name);
+      if (c.info.depth) s += fmt::format("| /{}/depth | foxglove.RawImage | 16UC1 millimetres, 0 = no return |\n", c.info.name);
+    }
+    for (const auto& r : ctx_.info->ranges) {
+      s += fmt::format("| /{} | foxglove.LaserScan | ranges m, intensity 1 = return, 0 = none |\n", r.name);
+    }
+    s += "| /imu | ratsim.Imu | per IMU sample, measured and exact |\n"
+         "| /odometry | ratsim.Odometry | per frame, reported and exact |\n"
+         "| /tf | foxglove.FrameTransforms | world->base_link (truth), base_link->sensor mounts |\n"
+         "| /truth/pose | foxglove.PoseInFrame | the vehicle in world |\n"
+         "| /events | foxglove.Log | lights, scheduled events, camera faults, silent sensors |\n\n"
+         "`timeline.csv` names `data.mcap` as the file of every image it holds.\n\n";
+    return s;
+  }
+
+ private:
+  std::optional<McapWriter> writer_;
+  std::optional<mcap::McapTopics> topics_;
+  std::optional<mcap::McapSensorStreams> streams_;
+  std::uint64_t messages_ = 0, bytes_ = 0;
+};
+
 // ---- the files every format shares ----------------------------------------------------------
 
 class CommonFiles {
@@ -892,6 +954,7 @@ std::string LongName(DatasetFormat f) {
     case DatasetFormat::kEuroc: return "EuRoC / ASL";
     case DatasetFormat::kKitti: return "KITTI odometry";
     case DatasetFormat::kFolder: return "plain folders";
+    case DatasetFormat::kMcap: return "MCAP (Foxglove)";
   }
   return "";
 }
@@ -910,7 +973,8 @@ DatasetFormat ParseDatasetFormat(const std::string& name) {
   if (name == "euroc") return DatasetFormat::kEuroc;
   if (name == "kitti") return DatasetFormat::kKitti;
   if (name == "folder") return DatasetFormat::kFolder;
-  throw InputError("--format " + name + ": unknown; formats are tum, euroc, kitti, folder");
+  if (name == "mcap") return DatasetFormat::kMcap;
+  throw InputError("--format " + name + ": unknown; formats are tum, euroc, kitti, folder, mcap");
 }
 
 const char* DatasetFormatName(DatasetFormat f) {
@@ -919,6 +983,7 @@ const char* DatasetFormatName(DatasetFormat f) {
     case DatasetFormat::kEuroc: return "euroc";
     case DatasetFormat::kKitti: return "kitti";
     case DatasetFormat::kFolder: return "folder";
+    case DatasetFormat::kMcap: return "mcap";
   }
   return "unknown";
 }
@@ -994,7 +1059,7 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
   if (o.format == DatasetFormat::kTumRgbd && ctx.cameras.size() != 1) {
     throw InputError(fmt::format("--format tum holds one camera, {} given", ctx.cameras.size()));
   }
-  if (o.format != DatasetFormat::kFolder && ctx.cameras.empty()) {
+  if (o.format != DatasetFormat::kFolder && o.format != DatasetFormat::kMcap && ctx.cameras.empty()) {
     throw InputError(fmt::format("--format {}: the stream has no camera", DatasetFormatName(o.format)));
   }
 
@@ -1031,6 +1096,7 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
     case DatasetFormat::kEuroc: writer = std::make_unique<EurocWriter>(ctx); break;
     case DatasetFormat::kKitti: writer = std::make_unique<KittiWriter>(ctx); break;
     case DatasetFormat::kFolder: writer = std::make_unique<FolderWriter>(ctx, folder_names); break;
+    case DatasetFormat::kMcap: writer = std::make_unique<McapFormatWriter>(ctx); break;
   }
   CommonFiles common(ctx, range_files);
   writer->Begin();

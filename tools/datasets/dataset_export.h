@@ -6,6 +6,7 @@
 //   euroc   EuRoC/ASL: mav0/cam<k>/, mav0/imu0/, mav0/state_groundtruth_estimate0/, body.yaml
 //   kitti   KITTI odometry: image_<k>/, poses.txt, times.txt, calib.txt
 //   folder  PNGs per camera, one CSV per stream
+//   mcap    data.mcap: every sensor as a Foxglove topic (mcap_streams.h), PNG images
 // Every format also gets odometry.csv (the columns `ratsim replay --odometry` reads), timeline.csv
 // (per frame: faults, lights, events, odometry), <laser|sonar>.csv, imu.csv and README.md.
 #pragma once
@@ -27,9 +28,9 @@
 
 namespace ratsim {
 
-enum class DatasetFormat { kTumRgbd, kEuroc, kKitti, kFolder };
+enum class DatasetFormat { kTumRgbd, kEuroc, kKitti, kFolder, kMcap };
 
-// "tum", "euroc", "kitti", "folder"; throws InputError naming the known formats otherwise.
+// "tum", "euroc", "kitti", "folder", "mcap"; throws InputError naming the known formats otherwise.
 DatasetFormat ParseDatasetFormat(const std::string& name);
 const char* DatasetFormatName(DatasetFormat format);
 

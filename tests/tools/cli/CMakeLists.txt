@@ -2,6 +2,7 @@ ratsim_unit_test(cli_test
                  SOURCES inputs_test.cpp run_folder_test.cpp replay_test.cpp map_plot_test.cpp
                          render_test.cpp run_test.cpp command_line_test.cpp dataset_export_test.cpp
                          dataset_import_test.cpp record_sweep_test.cpp image_header_test.cpp
+                         mcap_writer_test.cpp
                  LIBS ratsim_cli)
 # The command-line tests run the real executable.
 target_compile_definitions(cli_test PRIVATE RATSIM_EXE="$<TARGET_FILE:ratsim>")
