@@ -243,6 +243,9 @@ void AddRun(CLI::App& app, const Context& c, Commands* commands) {
   run->add_flag("--check", a->check, "exit 1 when a bound of the scenario fails");
   run->add_flag("--quiet", rno.quiet, "no progress bar");
   run->add_flag("--profile", rno.profile, "write profile.csv: wall time and resident memory per frame");
+  run->add_flag("--mcap", rno.mcap,
+                "write run.mcap for Foxglove: the sensor topics, and per frame the template decision, "
+                "the experience map and the pose estimate (docs/datasets.md)");
   run->add_flag("--force", a->force, kForceHelp);
   commands->emplace_back(run, [a, c] { return Run(*a, c); });
 }
@@ -331,10 +334,10 @@ void AddExport(CLI::App& app, const Context& c, Commands* commands) {
   auto a = std::make_shared<Args>();
   ratsim::ExportCommandOptions& exo = a->exo;
   auto* exp = app.add_subcommand(
-      "export", "Write a dataset (TUM RGB-D, EuRoC, KITTI odometry, folders) from a recording or a scenario");
+      "export", "Write a dataset (TUM RGB-D, EuRoC, KITTI odometry, folders, MCAP) from a recording or a scenario");
   exp->add_option("source", a->source,
                   "recording folder (ratsim record) or scenario file (simulated live); default: the built-in park flight");
-  exp->add_option("--format", exo.format, "tum, euroc, kitti or folder")->default_val("tum");
+  exp->add_option("--format", exo.format, "tum, euroc, kitti, folder or mcap (data.mcap for Foxglove)")->default_val("tum");
   exp->add_option("--out", a->out, "dataset folder to write (replaced if it holds an earlier export)")->required();
   exp->add_option("--camera", exo.cameras, "camera(s) to export, the first the primary (default: the format's choice)");
   exp->add_flag("--quiet", exo.quiet, "no progress bar");

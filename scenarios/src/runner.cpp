@@ -235,6 +235,7 @@ RunResult RunScenario(const Scenario& s, SystemUnderTest& system, const RunnerOp
       source = std::make_unique<LogSource>(phase.log);
     }
     for (RunObserver* o : all) o->PhaseStarted(phase, expected);
+    for (RunObserver* o : all) o->StreamOpened(phase, source->info());
     loop.RunPhase(phase, *source);
   }
   if (result.records.empty()) throw std::runtime_error("no camera frame arrived");

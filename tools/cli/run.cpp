@@ -9,6 +9,7 @@
 
 #include "common/errors.h"
 #include "cli/fusion_recorder.h"
+#include "cli/mcap_recorder.h"
 #include "cli/place_recorder.h"
 #include "common/progress.h"
 #include "cli/run_recorder.h"
@@ -279,6 +280,8 @@ json RunLive(const RunOptions& o, const RunFolder& folder, scenarios::SystemUnde
   } else {
     observers.push_back(&place_observer.emplace(folder, s));
   }
+  std::optional<McapRecorder> mcap;
+  if (o.mcap) observers.push_back(&mcap.emplace(folder / "run.mcap", s, ratslam_system));
   scenarios::RunnerOptions options;
   options.recording = o.replay;
   options.asset_dir = folder / "world";
@@ -294,6 +297,7 @@ json RunLive(const RunOptions& o, const RunFolder& folder, scenarios::SystemUnde
   if (r.metrics.fusion) {
     out["text"] = out["text"].get<std::string>() + FusionText(scenarios::ToJson(*r.metrics.fusion), s.evaluation.er_distance_m);
   }
+  if (mcap) out["text"] = out["text"].get<std::string>() + mcap->Summary();
   out["bounds_pass"] = r.bounds_pass;
   if (!s.bounds.empty()) out["text"] = out["text"].get<std::string>() + WriteBounds(folder, s, r);
   if (r.interrupted) out["text"] = "interrupted: " + out["text"].get<std::string>();

@@ -35,6 +35,7 @@ struct RunOptions {
   // Set from outside (Ctrl-C) to stop after the current frame; what was done is written.
   const std::atomic<bool>* stop = nullptr;
   bool profile = false;  // profile.csv: wall time and resident memory per frame
+  bool mcap = false;     // run.mcap: sensors and the system's outputs (cli/mcap_recorder.h)
   std::string system = "ratslam";  // built-in system under test: "ratslam" or "seqslam"
 };
 

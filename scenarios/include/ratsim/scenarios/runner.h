@@ -116,6 +116,8 @@ class RunObserver {
   virtual ~RunObserver() = default;
   // expected_frames: of this phase, for progress (0: unknown).
   virtual void PhaseStarted(const Phase& /*phase*/, std::int64_t /*expected_frames*/) {}
+  // The phase's stream is open: its sensors, before its first frame.
+  virtual void StreamOpened(const Phase& /*phase*/, const sim::StreamInfo& /*info*/) {}
   // Every frame of the stream, taken or not, before the system sees it.
   virtual void FrameArrived(const Phase& /*phase*/, const sim::SensorFrame& /*frame*/) {}
   // Every frame taken, after the system's decision.

@@ -1,0 +1,198 @@
+#include "cli/mcap_recorder.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace ratsim {
+namespace {
+
+using mcap::Num;
+using mcap::Time;
+
+// Map publishing: the whole map (relaxation moves every node), at most this often.
+constexpr std::uint64_t kMapPeriodNs = 1000000000;
+constexpr double kNodeSizeM = 0.3;
+
+mcap::SensorStreamOptions RunStreamOptions() {
+  mcap::SensorStreamOptions o;
+  // JPEG: a 640x480 frame encodes in a few ms where PNG takes ~15; a run is watched, not measured.
+  o.image = mcap::SensorStreamOptions::Image::kJpeg;
+  return o;
+}
+
+dataset::Rigid Planar(double x_m, double y_m, double z_m, double yaw_rad) {
+  dataset::Rigid T;
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  T.R = {{{c, -s, 0}, {s, c, 0}, {0, 0, 1}}};
+  T.t = {x_m, y_m, z_m};
+  return T;
+}
+
+std::string Color(double r, double g, double b) {
+  return fmt::format(R"({{"r":{},"g":{},"b":{},"a":1}})", r, g, b);
+}
+
+std::string Point(double x, double y) { return fmt::format(R"({{"x":{},"y":{},"z":0}})", Num(x), Num(y)); }
+
+std::string Line(const std::string& points, const std::string& color) {
+  return fmt::format(R"({{"type":2,"pose":{},"thickness":0.05,"scale_invariant":false,"points":[{}],)"
+                     R"("color":{},"colors":[],"indices":[]}})",
+                     mcap::Pose(dataset::Rigid{}), points, color);
+}
+
+std::string Entity(std::uint64_t ns, const std::string& id, const std::string& body) {
+  return fmt::format(R"({{"timestamp":{},"frame_id":"map","id":"{}","lifetime":{{"sec":0,"nsec":0}},)"
+                     R"("frame_locked":false,"metadata":[],{}}})",
+                     Time(ns), id, body);
+}
+
+}  // namespace
+
+McapRecorder::McapRecorder(const std::filesystem::path& file, const scenarios::Scenario& scenario,
+                           const scenarios::RatSlamSystem* ratslam)
+    : loop_link_min_frames_(scenario.evaluation.loop_link_min_frames),
+      ratslam_(ratslam),
+      writer_(file),
+      topics_(writer_),
+      sensors_(topics_, RunStreamOptions()) {}
+
+void McapRecorder::StreamOpened(const scenarios::Phase&, const sim::StreamInfo& info) {
+  info_ = &info;
+  frame_period_ns_ = info.frame_rate_hz > 0 ? mcap::Nanoseconds(1 / info.frame_rate_hz) : 100000000;
+  sensors_.ResetMounts();
+  phase_start_ = true;
+}
+
+void McapRecorder::FrameArrived(const scenarios::Phase&, const sim::SensorFrame& frame) {
+  // A later phase restarts its clock: its times are moved to follow the previous phase's.
+  if (phase_start_ && any_frame_ && Ns(frame.time_s) <= last_ns_) {
+    offset_ns_ = last_ns_ + frame_period_ns_ - mcap::Nanoseconds(std::max(0.0, frame.time_s));
+    sensors_.set_time_offset_ns(offset_ns_);
+  }
+  phase_start_ = false;
+  if (!map_placed_) {
+    // RatSLAM's map starts at its origin, heading 0, where the vehicle starts.
+    const sim::TruthState& v = frame.vehicle;
+    sensors_.AddTransform("world", "map", Planar(v.x_m, v.y_m, v.z_m, v.yaw_rad));
+    map_placed_ = true;
+  }
+  sensors_.Frame(frame, *info_);
+  any_frame_ = true;
+  last_ns_ = std::max(last_ns_, sensors_.last_time_ns());
+}
+
+void McapRecorder::FrameDecided(const scenarios::FrameContext& c) {
+  const std::uint64_t ns = Ns(c.frame.time_s);
+  Decision(c, ns);
+  MapOutputs(c, ns);
+}
+
+void McapRecorder::Decision(const scenarios::FrameContext& c, std::uint64_t ns) {
+  const scenarios::PlaceDecision& d = c.decision;
+  int template_id = d.place_id, experience = -1, templates = -1, experiences = -1, links = -1;
+  bool learnt = d.new_place, created = false;
+  double score = NAN, threshold = NAN;
+  if (ratslam_) {
+    const ratslam::FrameResult& r = ratslam_->last_result();
+    template_id = r.view.id;
+    learnt = r.view.learnt;
+    score = r.view.score;
+    threshold = r.view.threshold;
+    experience = r.experience_id;
+    created = r.experience_created;
+    templates = r.templates, experiences = r.experiences, links = r.links;
+  }
+  const bool recalled = !d.undecided && template_id >= 0 && !learnt;
+  topics_.Write("/ratslam/decision", "ratsim.PlaceDecision", ns,
+                fmt::format(R"({{"timestamp":{},"frame":{},"stream_index":{},"place_id":{},"new_place":{},)"
+                            R"("undecided":{},"template_id":{},"template_learnt":{},"recalled":{},)"
+                            R"("template_score":{},"template_threshold":{},"experience_id":{},)"
+                            R"("experience_created":{},"templates":{},"experiences":{},"links":{}}})",
+                            Time(ns), c.observation.frame, c.frame.index, d.place_id, d.new_place, d.undecided,
+                            template_id, learnt, recalled, Num(score), Num(threshold), experience, created,
+                            templates, experiences, links));
+}
+
+void McapRecorder::MapOutputs(const scenarios::FrameContext& c, std::uint64_t ns) {
+  std::optional<scenarios::PoseEstimate> pose = c.decision.pose;
+  if (ratslam_) {
+    const ratslam::FrameResult& r = ratslam_->last_result();
+    pose = scenarios::PoseEstimate{r.map_x_m, r.map_y_m, r.map_th_rad};
+    if (r.experience_created && r.experience_id >= 0) {
+      created_frame_.resize(std::max<std::size_t>(created_frame_.size(), r.experience_id + 1), -1);
+      created_frame_[r.experience_id] = c.observation.frame;
+    }
+    LoopClosures(ns);
+    map_dirty_ = map_dirty_ || r.experience_created || ratslam_->pipeline().experience_map().links().size() != links_seen_;
+  }
+  if (pose) {
+    topics_.Write("/ratslam/pose", "foxglove.PoseInFrame", ns,
+                  fmt::format(R"({{"timestamp":{},"frame_id":"map","pose":{}}})", Time(ns),
+                              mcap::Pose(Planar(pose->x_m, pose->y_m, 0, pose->yaw_rad))));
+  }
+  if (map_dirty_ && (!map_published_ || ns >= map_published_ns_ + kMapPeriodNs)) PublishMap(ns);
+}
+
+// Links new since the last frame: one joining experiences created far apart is a loop closure
+// (the evaluation's rule, loop_link_min_frames).
+void McapRecorder::LoopClosures(std::uint64_t ns) {
+  const auto& links = ratslam_->pipeline().experience_map().links();
+  for (; loop_link_.size() < links.size();) {
+    const ratslam::Link& l = links[loop_link_.size()];
+    const auto created = [&](int id) { return id >= 0 && id < int(created_frame_.size()) ? created_frame_[id] : -1; };
+    const std::int64_t a = created(l.from), b = created(l.to);
+    const bool loop = a >= 0 && b >= 0 && std::llabs(a - b) >= loop_link_min_frames_;
+    loop_link_.push_back(loop);
+    if (!loop) continue;
+    topics_.Write("/ratslam/events", "foxglove.Log", ns,
+                  mcap::LogJson(ns, mcap::LogLevel::kInfo,
+                                fmt::format("loop closure: experience {} -> {} (created at frames {} and {})", l.from,
+                                            l.to, a, b),
+                                "ratsim.ratslam"));
+  }
+}
+
+// The whole map as two entities: experiences (spheres; red where a loop closes) and links.
+void McapRecorder::PublishMap(std::uint64_t ns) {
+  const ratslam::ExperienceMap& map = ratslam_->pipeline().experience_map();
+  std::vector<bool> on_loop(map.experiences().size(), false);
+  std::string odometric, loops;
+  for (std::size_t i = 0; i < map.links().size(); ++i) {
+    const ratslam::Link& l = map.links()[i];
+    const auto& a = map.experience(l.from);
+    const auto& b = map.experience(l.to);
+    std::string& out = i < loop_link_.size() && loop_link_[i] ? loops : odometric;
+    out += (out.empty() ? "" : ",") + Point(a.x_m, a.y_m) + "," + Point(b.x_m, b.y_m);
+    if (&out == &loops) on_loop[l.from] = on_loop[l.to] = true;
+  }
+  std::string spheres;
+  for (std::size_t i = 0; i < map.experiences().size(); ++i) {
+    const auto& e = map.experiences()[i];
+    spheres += fmt::format(R"({}{{"pose":{},"size":{{"x":{},"y":{},"z":{}}},"color":{}}})", spheres.empty() ? "" : ",",
+                           mcap::Pose(Planar(e.x_m, e.y_m, 0, e.th_rad)), kNodeSizeM, kNodeSizeM, kNodeSizeM,
+                           on_loop[i] ? Color(0.9, 0.1, 0.1) : Color(0.1, 0.4, 0.9));
+  }
+  const std::string lines = Line(odometric, Color(0.6, 0.6, 0.6)) + "," + Line(loops, Color(0.9, 0.1, 0.1));
+  topics_.Write("/ratslam/experience_map", "foxglove.SceneUpdate", ns,
+                fmt::format(R"({{"deletions":[],"entities":[{},{}]}})",
+                            Entity(ns, "experiences", fmt::format(R"("spheres":[{}],"cubes":[],"lines":[])", spheres)),
+                            Entity(ns, "links", fmt::format(R"("spheres":[],"cubes":[],"lines":[{}])", lines))));
+  links_seen_ = map.links().size();
+  map_dirty_ = false;
+  map_published_ = true;
+  map_published_ns_ = ns;
+}
+
+void McapRecorder::AddMetrics(const scenarios::RunResult&, nlohmann::json*) {
+  if (ratslam_ && (map_dirty_ || !map_published_) && any_frame_) PublishMap(last_ns_);
+  writer_.Close();
+}
+
+std::string McapRecorder::Summary() const {
+  return fmt::format("mcap: {} ({} messages, {:.1f} MB; open in Foxglove)\n", writer_.path().filename().string(),
+                     writer_.messages(), writer_.bytes_written() / 1e6);
+}
+
+}  // namespace ratsim
