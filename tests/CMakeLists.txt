@@ -4,6 +4,7 @@ add_subdirectory(sim)
 add_subdirectory(worlds)
 add_subdirectory(scenarios)
 add_subdirectory(browser)
+add_subdirectory(mcap)
 
 # Under ThreadSanitizer (RATSIM_TSAN): the tests whose work runs on threads of ours, i.e. the
 # simulation's render workers (render_threads defaults to 2) and the local sweep and batch pools.

@@ -315,7 +315,7 @@ std::vector<bool> McapSensorStreams::Frame(const sim::SensorFrame& f, const sim:
   Ranges(f, ns);
   Inertial(f, ns);
   Transforms(f, ns);
-  Events(f, ns);
+  Events(f, info, ns);
   last_ns_ = std::max(last_ns_, ns);
   return sent;
 }
@@ -378,10 +378,14 @@ void McapSensorStreams::Transforms(const sim::SensorFrame& f, std::uint64_t ns) 
 }
 
 // What changed in the frame's light, events, faults and silent sensors, as log lines.
-void McapSensorStreams::Events(const sim::SensorFrame& f, std::uint64_t ns) {
+void McapSensorStreams::Events(const sim::SensorFrame& f, const sim::StreamInfo& info, std::uint64_t ns) {
   const auto log = [&](LogLevel level, const std::string& message) {
     topics_.Write("/events", "foxglove.Log", ns, LogJson(ns, level, message, "ratsim.sim"));
   };
+  if (!lights_on_) {
+    // A first line, so the topic is there whatever happens later.
+    log(LogLevel::kInfo, fmt::format("stream: world {}, vehicle {}, seed {}", info.world, info.vehicle, info.seed));
+  }
   if (lights_on_.value_or(true) != f.lights_on) log(LogLevel::kInfo, f.lights_on ? "lights on" : "lights off");
   lights_on_ = f.lights_on;
   const std::set<std::string> now(f.active_events.begin(), f.active_events.end());

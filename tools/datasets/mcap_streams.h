@@ -72,8 +72,8 @@ struct SensorStreamOptions {
 //   /odometry         ratsim.Odometry, when the frame carries odometry
 //   /tf               foxglove.FrameTransforms: world->base_link (truth), base_link->sensors
 //   /truth/pose       foxglove.PoseInFrame, the vehicle in world
-//   /events           foxglove.Log: lights off/on, events starting/ending, camera faults,
-//                     sensors falling silent / back
+//   /events           foxglove.Log: the stream (first frame), lights off/on, events starting /
+//                     ending, camera faults, sensors falling silent / back
 class McapSensorStreams {
  public:
   McapSensorStreams(McapTopics& topics, SensorStreamOptions options);
@@ -95,7 +95,7 @@ class McapSensorStreams {
   void Ranges(const sim::SensorFrame& f, std::uint64_t ns);
   void Inertial(const sim::SensorFrame& f, std::uint64_t ns);
   void Transforms(const sim::SensorFrame& f, std::uint64_t ns);
-  void Events(const sim::SensorFrame& f, std::uint64_t ns);
+  void Events(const sim::SensorFrame& f, const sim::StreamInfo& info, std::uint64_t ns);
 
   McapTopics& topics_;
   SensorStreamOptions options_;

@@ -1,0 +1,73 @@
+# MCAP interop test (label `interop`): writes a live lab run and a park flight with --mcap and an
+# export --format mcap of export_lab.yaml, then reads each file with validate_mcap.mjs (the
+# reference @mcap/core reader, indexed and streaming) against the folder's own frame counts, and
+# runs its self-test: broken copies of the lab run must fail.
+#   cmake -DRATSIM=exe -DSRC=tests/mcap -DOUT=dir -DNODE=node -DNPM=npm -P run_mcap_test.cmake
+# -DMISSING=why: CMake found no node or npm; fail saying so rather than skip.
+if(MISSING)
+  message(FATAL_ERROR "${MISSING}")
+endif()
+cmake_policy(VERSION 3.22)
+foreach(var RATSIM SRC OUT NODE NPM)
+  if(NOT ${var})
+    message(FATAL_ERROR "run_mcap_test.cmake needs -D${var}=...")
+  endif()
+endforeach()
+get_filename_component(ROOT "${SRC}/../.." ABSOLUTE)
+string(TIMESTAMP t0 "%s")
+
+# (a) @mcap/core and fzstd from the lock file, installed once per lock. The script is copied
+# beside node_modules: an ES module resolves its imports from its own folder, not NODE_PATH.
+set(npm_dir ${OUT}/npm)
+file(MAKE_DIRECTORY ${npm_dir})
+foreach(f package.json package-lock.json validate_mcap.mjs)
+  file(COPY_FILE ${SRC}/${f} ${npm_dir}/${f} ONLY_IF_DIFFERENT)
+endforeach()
+file(SHA256 ${SRC}/package-lock.json lock_sha)
+set(stamp ${npm_dir}/node_modules/.ratsim-lock.sha256)
+set(installed "")
+if(EXISTS ${stamp} AND EXISTS ${npm_dir}/node_modules/@mcap/core/package.json)
+  file(READ ${stamp} installed)
+endif()
+if(NOT installed STREQUAL lock_sha)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env npm_config_update_notifier=false ${NPM} ci --no-audit --no-fund
+                  WORKING_DIRECTORY ${npm_dir} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "npm ci in ${npm_dir} exited with ${rc}:\n${out}${err}")
+  endif()
+  file(WRITE ${stamp} "${lock_sha}")
+  message("installed @mcap/core and fzstd into ${npm_dir}/node_modules")
+else()
+  message("@mcap/core and fzstd already installed in ${npm_dir}/node_modules (same lock)")
+endif()
+
+# (b) The three folders, anew: a file left from an earlier run must not be the one checked.
+foreach(name lab park export)
+  file(REMOVE_RECURSE ${OUT}/${name})
+endforeach()
+function(ratsim_step what)
+  execute_process(COMMAND ${RATSIM} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "ratsim ${what} exited with ${rc}:\n${out}${err}")
+  endif()
+endfunction()
+ratsim_step("run lab" run ${ROOT}/scenarios/ci/lab_short.yaml --duration 20 --mcap --out ${OUT}/lab --quiet)
+ratsim_step("run park" run ${ROOT}/scenarios/ci/aerial_park_short.yaml --duration 20 --mcap --out ${OUT}/park --quiet)
+ratsim_step(export export ${SRC}/export_lab.yaml --format mcap --out ${OUT}/export --quiet)
+string(TIMESTAMP t1 "%s")
+math(EXPR write_s "${t1} - ${t0}")
+message("MCAP files written in ${write_s} s")
+
+# (c) The reader's checks, then its self-test.
+execute_process(COMMAND ${NODE} ${npm_dir}/validate_mcap.mjs --run ${OUT}/lab ${OUT}/park --export ${OUT}/export
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "validate_mcap.mjs exited with ${rc}")
+endif()
+execute_process(COMMAND ${NODE} ${npm_dir}/validate_mcap.mjs --self-test ${OUT}/lab RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "validate_mcap.mjs --self-test exited with ${rc}: the checks miss a broken file")
+endif()
+string(TIMESTAMP t2 "%s")
+math(EXPR total_s "${t2} - ${t0}")
+message("MCAP interop test took ${total_s} s")
