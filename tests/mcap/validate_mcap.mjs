@@ -128,6 +128,14 @@ function imageSize(bytes, format, topic) {
   fail(`${topic}: JPEG without a frame header`);
 }
 
+// The camera's size over the channel's metadata "step" (a run sends half resolution).
+function scaled(cameras, cam, channel, topic, round) {
+  const size = cameras[cam] ?? fail(`${topic}: camera ${cam} not in the folder's files`);
+  const step = Number(channel.metadata.get("step") ?? "1");
+  if (!(step >= 1)) fail(`${topic}: channel metadata step '${channel.metadata.get("step")}'`);
+  return size.map((v) => round(v / step));
+}
+
 function checkMessages(topics, cameras) {
   for (const [topic, t] of topics) {
     const schema = t.channel.schemaName ?? t.schema;
@@ -136,10 +144,12 @@ function checkMessages(topics, cameras) {
       if (topic.endsWith("/image")) {
         const cam = topic.split("/")[1];
         const [w, h] = imageSize(Buffer.from(j.data, "base64"), j.format, topic);
-        const want = cameras[cam] ?? fail(`${topic}: camera ${cam} not in the folder's files`);
-        if (w !== want[0] || h !== want[1]) fail(`${topic}: image ${w}x${h}, the camera is ${want[0]}x${want[1]}`);
+        const want = scaled(cameras, cam, t.channel, topic, Math.round);
+        if (w !== want[0] || h !== want[1]) fail(`${topic}: image ${w}x${h}, the camera gives ${want[0]}x${want[1]}`);
       } else if (topic.endsWith("/depth")) {
         const bytes = Buffer.from(j.data, "base64");
+        const want = scaled(cameras, topic.split("/")[1], t.channel, topic, Math.ceil);
+        if (j.width !== want[0] || j.height !== want[1]) fail(`${topic}: depth ${j.width}x${j.height}, want ${want}`);
         if (j.encoding !== "16UC1" || bytes.length !== j.step * j.height || j.step !== 2 * j.width) {
           fail(`${topic}: depth ${j.encoding} ${j.width}x${j.height} step ${j.step} with ${bytes.length} bytes`);
         }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -17,8 +18,11 @@ constexpr double kNodeSizeM = 0.3;
 
 mcap::SensorStreamOptions RunStreamOptions() {
   mcap::SensorStreamOptions o;
-  // JPEG: a 640x480 frame encodes in a few ms where PNG takes ~15; a run is watched, not measured.
+  // JPEG: a 640x480 frame encodes in ~2 ms where PNG takes ~15; a run is watched, not measured.
   o.image = mcap::SensorStreamOptions::Image::kJpeg;
+  // Half resolution, JPEG 80: full-size images and depth cost a 640x480 run ~20 % of its time.
+  o.jpeg_quality = 80;
+  o.image_step = o.depth_step = 2;
   return o;
 }
 
@@ -50,6 +54,56 @@ std::string Entity(std::uint64_t ns, const std::string& id, const std::string& b
 
 }  // namespace
 
+OrderedWorker::OrderedWorker(std::size_t depth) : depth_(depth), thread_([this] { Loop(); }) {}
+
+OrderedWorker::~OrderedWorker() {
+  try {
+    Finish();
+  } catch (...) {
+    // The run failed already, or Finish() reported it.
+  }
+}
+
+void OrderedWorker::Post(std::function<void()> task) {
+  std::unique_lock<std::mutex> lock(m_);
+  full_.wait(lock, [&] { return q_.size() < depth_ || error_; });
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  q_.push_back(std::move(task));
+  ready_.notify_one();
+}
+
+void OrderedWorker::Finish() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    done_ = true;
+    ready_.notify_one();
+  }
+  if (thread_.joinable()) thread_.join();
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+void OrderedWorker::Loop() {
+  for (;;) {
+    std::function<void()> task;
+    {
+      std::unique_lock<std::mutex> lock(m_);
+      ready_.wait(lock, [&] { return !q_.empty() || done_; });
+      if (q_.empty()) return;
+      task = std::move(q_.front());
+      q_.pop_front();
+      full_.notify_one();
+    }
+    try {
+      task();
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(m_);
+      if (!error_) error_ = std::current_exception();
+      q_.clear();  // what follows would write after the failure
+      full_.notify_one();
+    }
+  }
+}
+
 McapRecorder::McapRecorder(const std::filesystem::path& file, const scenarios::Scenario& scenario,
                            const scenarios::RatSlamSystem* ratslam)
     : loop_link_min_frames_(scenario.evaluation.loop_link_min_frames),
@@ -59,9 +113,10 @@ McapRecorder::McapRecorder(const std::filesystem::path& file, const scenarios::S
       sensors_(topics_, RunStreamOptions()) {}
 
 void McapRecorder::StreamOpened(const scenarios::Phase&, const sim::StreamInfo& info) {
-  info_ = &info;
+  // A copy: the worker may still write this phase's frames after its source is gone.
+  info_ = std::make_shared<const sim::StreamInfo>(info);
   frame_period_ns_ = info.frame_rate_hz > 0 ? mcap::Nanoseconds(1 / info.frame_rate_hz) : 100000000;
-  sensors_.ResetMounts();
+  worker_.Post([this] { sensors_.ResetMounts(); });
   phase_start_ = true;
 }
 
@@ -69,18 +124,25 @@ void McapRecorder::FrameArrived(const scenarios::Phase&, const sim::SensorFrame&
   // A later phase restarts its clock: its times are moved to follow the previous phase's.
   if (phase_start_ && any_frame_ && Ns(frame.time_s) <= last_ns_) {
     offset_ns_ = last_ns_ + frame_period_ns_ - mcap::Nanoseconds(std::max(0.0, frame.time_s));
-    sensors_.set_time_offset_ns(offset_ns_);
+    worker_.Post([this, ns = offset_ns_] { sensors_.set_time_offset_ns(ns); });
   }
   phase_start_ = false;
   if (!map_placed_) {
     // RatSLAM's map starts at its origin, heading 0, where the vehicle starts.
     const sim::TruthState& v = frame.vehicle;
-    sensors_.AddTransform("world", "map", Planar(v.x_m, v.y_m, v.z_m, v.yaw_rad));
+    worker_.Post([this, T = Planar(v.x_m, v.y_m, v.z_m, v.yaw_rad)] { sensors_.AddTransform("world", "map", T); });
     map_placed_ = true;
   }
-  sensors_.Frame(frame, *info_);
+  // Encoding and compression run on the worker; the frame is copied, pixels included (~2 MB at
+  // 640x480 RGB-D), since the simulator owns its buffers.
+  auto copy = std::make_shared<sim::SensorFrame>(frame);
+  for (sim::CameraSample& c : copy->cameras) {
+    c.bgr = c.bgr.clone();
+    c.depth_m = c.depth_m.clone();
+  }
+  worker_.Post([this, copy, info = info_] { sensors_.Frame(*copy, *info); });
   any_frame_ = true;
-  last_ns_ = std::max(last_ns_, sensors_.last_time_ns());
+  last_ns_ = std::max(last_ns_, Ns(frame.time_s));  // IMU samples are no later than their frame
 }
 
 void McapRecorder::FrameDecided(const scenarios::FrameContext& c) {
@@ -105,7 +167,7 @@ void McapRecorder::Decision(const scenarios::FrameContext& c, std::uint64_t ns) 
     templates = r.templates, experiences = r.experiences, links = r.links;
   }
   const bool recalled = !d.undecided && template_id >= 0 && !learnt;
-  topics_.Write("/ratslam/decision", "ratsim.PlaceDecision", ns,
+  Write("/ratslam/decision", "ratsim.PlaceDecision", ns,
                 fmt::format(R"({{"timestamp":{},"frame":{},"stream_index":{},"place_id":{},"new_place":{},)"
                             R"("undecided":{},"template_id":{},"template_learnt":{},"recalled":{},)"
                             R"("template_score":{},"template_threshold":{},"experience_id":{},)"
@@ -128,7 +190,7 @@ void McapRecorder::MapOutputs(const scenarios::FrameContext& c, std::uint64_t ns
     map_dirty_ = map_dirty_ || r.experience_created || ratslam_->pipeline().experience_map().links().size() != links_seen_;
   }
   if (pose) {
-    topics_.Write("/ratslam/pose", "foxglove.PoseInFrame", ns,
+    Write("/ratslam/pose", "foxglove.PoseInFrame", ns,
                   fmt::format(R"({{"timestamp":{},"frame_id":"map","pose":{}}})", Time(ns),
                               mcap::Pose(Planar(pose->x_m, pose->y_m, 0, pose->yaw_rad))));
   }
@@ -146,7 +208,7 @@ void McapRecorder::LoopClosures(std::uint64_t ns) {
     const bool loop = a >= 0 && b >= 0 && std::llabs(a - b) >= loop_link_min_frames_;
     loop_link_.push_back(loop);
     if (!loop) continue;
-    topics_.Write("/ratslam/events", "foxglove.Log", ns,
+    Write("/ratslam/events", "foxglove.Log", ns,
                   mcap::LogJson(ns, mcap::LogLevel::kInfo,
                                 fmt::format("loop closure: experience {} -> {} (created at frames {} and {})", l.from,
                                             l.to, a, b),
@@ -175,7 +237,7 @@ void McapRecorder::PublishMap(std::uint64_t ns) {
                            on_loop[i] ? Color(0.9, 0.1, 0.1) : Color(0.1, 0.4, 0.9));
   }
   const std::string lines = Line(odometric, Color(0.6, 0.6, 0.6)) + "," + Line(loops, Color(0.9, 0.1, 0.1));
-  topics_.Write("/ratslam/experience_map", "foxglove.SceneUpdate", ns,
+  Write("/ratslam/experience_map", "foxglove.SceneUpdate", ns,
                 fmt::format(R"({{"deletions":[],"entities":[{},{}]}})",
                             Entity(ns, "experiences", fmt::format(R"("spheres":[{}],"cubes":[],"lines":[])", spheres)),
                             Entity(ns, "links", fmt::format(R"("spheres":[],"cubes":[],"lines":[{}])", lines))));
@@ -185,8 +247,13 @@ void McapRecorder::PublishMap(std::uint64_t ns) {
   map_published_ns_ = ns;
 }
 
+void McapRecorder::Write(const char* topic, const char* schema, std::uint64_t ns, std::string json) {
+  worker_.Post([this, topic, schema, ns, json = std::move(json)] { topics_.Write(topic, schema, ns, json); });
+}
+
 void McapRecorder::AddMetrics(const scenarios::RunResult&, nlohmann::json*) {
   if (ratslam_ && (map_dirty_ || !map_published_) && any_frame_) PublishMap(last_ns_);
+  worker_.Finish();
   writer_.Close();
 }
 

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "common/errors.h"
 
@@ -171,12 +172,13 @@ std::string LogJson(std::uint64_t ns, LogLevel level, const std::string& message
                      static_cast<int>(level), Quote(message), Quote(name));
 }
 
-void McapTopics::Write(const std::string& topic, const std::string& schema, std::uint64_t ns, std::string_view json) {
+void McapTopics::Write(const std::string& topic, const std::string& schema, std::uint64_t ns, std::string_view json,
+                       const std::map<std::string, std::string>& metadata) {
   auto channel = channels_.find(topic);
   if (channel == channels_.end()) {
     auto s = schemas_.find(schema);
     if (s == schemas_.end()) s = schemas_.emplace(schema, writer_.AddSchema(schema, "jsonschema", Schema(schema))).first;
-    channel = channels_.emplace(topic, writer_.AddChannel(s->second, topic, "json")).first;
+    channel = channels_.emplace(topic, writer_.AddChannel(s->second, topic, "json", metadata)).first;
   }
   writer_.Write(channel->second, ns, ns, json);
 }
@@ -209,18 +211,29 @@ std::string Encode(const cv::Mat& image, const SensorStreamOptions& o, std::int6
 }
 
 // Metric depth -> 16-bit millimetres (ROS REP 118, what Foxglove takes 16UC1 depth to be); 0
-// where nothing returned or beyond 65.535 m. Little-endian rows, step = 2 * width.
-std::string DepthMillimetres(const cv::Mat& depth_m) {
-  std::string out(depth_m.total() * 2, '\0');
-  std::size_t o = 0;
-  for (int r = 0; r < depth_m.rows; ++r) {
-    const float* in = depth_m.ptr<float>(r);
-    for (int c = 0; c < depth_m.cols; ++c, o += 2) {
-      const double d = in[c];
-      const double mm = d > 0 && std::isfinite(d) ? std::round(d * 1000) : 0;
-      const auto v = static_cast<std::uint16_t>(mm >= 1 && mm <= 65535 ? mm : 0);
-      out[o] = static_cast<char>(v & 0xff);
-      out[o + 1] = static_cast<char>(v >> 8);
+// where nothing returned or beyond 65.535 m. Every step-th pixel of every step-th row (a run
+// sends half resolution: the full image would cost it a quarter of its time). Little-endian.
+cv::Mat DepthMillimetres(const cv::Mat& depth_m, int step) {
+  cv::Mat out((depth_m.rows + step - 1) / step, (depth_m.cols + step - 1) / step, CV_16UC1);
+  for (int r = 0; r < out.rows; ++r) {
+    const float* in = depth_m.ptr<float>(r * step);
+    std::uint16_t* o = out.ptr<std::uint16_t>(r);
+    for (int c = 0; c < out.cols; ++c) {
+      const float mm = in[c * step] * 1000.0f + 0.5f;  // rounds: positive; NaN fails both tests
+      o[c] = mm >= 1.0f && mm < 65535.5f ? static_cast<std::uint16_t>(mm) : 0;
+    }
+  }
+  return out;
+}
+
+std::string LittleEndianBytes(const cv::Mat& u16) {
+  std::string out(u16.total() * 2, '\0');
+  for (int r = 0; r < u16.rows; ++r) {
+    const std::uint16_t* in = u16.ptr<std::uint16_t>(r);
+    char* o = out.data() + static_cast<std::size_t>(r) * u16.cols * 2;
+    for (int c = 0; c < u16.cols; ++c) {
+      o[2 * c] = static_cast<char>(in[c] & 0xff);
+      o[2 * c + 1] = static_cast<char>(in[c] >> 8);
     }
   }
   return out;
@@ -329,15 +342,20 @@ void McapSensorStreams::Images(const sim::SensorFrame& f, const sim::StreamInfo&
     sent->push_back(delivered);
     if (!delivered) continue;
     const std::string frame_id = Quote(OpticalFrame(c.name));
+    const int image_step = std::max(1, options_.image_step), depth_step = std::max(1, options_.depth_step);
+    cv::Mat image = c.bgr;
+    if (image_step > 1) cv::resize(c.bgr, image, cv::Size(), 1.0 / image_step, 1.0 / image_step, cv::INTER_AREA);
     topics_.Write("/" + c.name + "/image", "foxglove.CompressedImage", ns,
                   fmt::format(R"({{"timestamp":{},"frame_id":{},"data":"{}","format":"{}"}})", Time(ns), frame_id,
-                              Base64(Encode(c.bgr, options_, f.index, c.name)), png ? "png" : "jpeg"));
+                              Base64(Encode(image, options_, f.index, c.name)), png ? "png" : "jpeg"),
+                  {{"step", std::to_string(image_step)}});
     if (!info.cameras[i].depth || c.depth_m.empty()) continue;
+    const cv::Mat mm = DepthMillimetres(c.depth_m, depth_step);
     topics_.Write("/" + c.name + "/depth", "foxglove.RawImage", ns,
                   fmt::format(R"({{"timestamp":{},"frame_id":{},"width":{},"height":{},"encoding":"16UC1",)"
                               R"("step":{},"data":"{}"}})",
-                              Time(ns), frame_id, c.depth_m.cols, c.depth_m.rows, 2 * c.depth_m.cols,
-                              Base64(DepthMillimetres(c.depth_m))));
+                              Time(ns), frame_id, mm.cols, mm.rows, 2 * mm.cols, Base64(LittleEndianBytes(mm))),
+                  {{"step", std::to_string(depth_step)}});
   }
 }
 

@@ -48,7 +48,9 @@ std::string LogJson(std::uint64_t ns, LogLevel level, const std::string& message
 class McapTopics {
  public:
   explicit McapTopics(McapWriter& writer) : writer_(writer) {}
-  void Write(const std::string& topic, const std::string& schema, std::uint64_t ns, std::string_view json);
+  // metadata: the channel's, when this call creates it.
+  void Write(const std::string& topic, const std::string& schema, std::uint64_t ns, std::string_view json,
+             const std::map<std::string, std::string>& metadata = {});
   McapWriter& writer() { return writer_; }
 
  private:
@@ -60,13 +62,17 @@ struct SensorStreamOptions {
   enum class Image { kPng, kJpeg } image = Image::kPng;
   int png_compression = 1;
   int jpeg_quality = 90;
+  // Images at 1 / image_step of the camera's size (area-averaged), depth images every
+  // depth_step-th pixel of every depth_step-th row; each channel's metadata "step" says which.
+  int image_step = 1, depth_step = 1;
   std::vector<std::string> cameras;  // empty: every camera of the stream
   std::uint64_t time_offset_ns = 0;  // added to every time (later phases of a run)
 };
 
 // Topics, per frame of a stream (frame ids: world, base_link, <camera>_optical, <range sensor>):
 //   /<camera>/image   foxglove.CompressedImage (png or jpeg), when the camera delivered
-//   /<camera>/depth   foxglove.RawImage 16UC1, millimetres (0: no return), depth cameras
+//   /<camera>/depth   foxglove.RawImage 16UC1, millimetres (0: no return), depth cameras;
+//                     depth_step > 1 subsamples it
 //   /<range sensor>   foxglove.LaserScan (laser, sonar), when not silent
 //   /imu              ratsim.Imu, one message per IMU sample at its own time
 //   /odometry         ratsim.Odometry, when the frame carries odometry
