@@ -185,8 +185,12 @@ TEST(McapStreams, ExportWritesEveryTopic) {
       if (m.op != 0x05) continue;
       const std::string topic = topic_of.at(Le(chunk, m.content, 2));
       const auto j = nlohmann::json::parse(chunk.substr(m.content + 22, m.length - 22));
-      if (topic == "/tf") EXPECT_EQ(j["transforms"][0]["child_frame_id"], "base_link");
-      if (topic == "/rgbd/image") EXPECT_EQ(j["format"], "png");
+      if (topic == "/tf") {
+        EXPECT_EQ(j["transforms"][0]["child_frame_id"], "base_link");
+      }
+      if (topic == "/rgbd/image") {
+        EXPECT_EQ(j["format"], "png");
+      }
       ++per_topic[topic];
     }
   }
