@@ -255,6 +255,9 @@ void AddRun(CLI::App& app, const Context& c, Commands* commands) {
   run->add_flag("--check", a->check, "exit 1 when a bound of the scenario fails");
   run->add_flag("--quiet", rno.quiet, "no progress bar");
   run->add_flag("--profile", rno.profile, "write profile.csv: wall time and resident memory per frame");
+  run->add_flag("--mcap", rno.mcap,
+                "write run.mcap for Foxglove: the sensor topics, and per frame the template decision, "
+                "the experience map and the pose estimate (docs/datasets.md)");
   run->add_flag("--force", a->force, kForceHelp);
   commands->emplace_back(run, [a, c] { return Run(*a, c); });
 }
@@ -343,10 +346,11 @@ void AddExport(CLI::App& app, const Context& c, Commands* commands) {
   auto a = std::make_shared<Args>();
   ratsim::ExportCommandOptions& exo = a->exo;
   auto* exp = app.add_subcommand(
-      "export", "Write a dataset (TUM RGB-D, EuRoC, KITTI odometry, folders, ROS 1 bag) from a recording or a scenario");
+      "export", "Write a dataset (TUM RGB-D, EuRoC, KITTI odometry, folders, ROS 1 bag, MCAP) from a recording or a scenario");
   exp->add_option("source", a->source,
                   "recording folder (ratsim record) or scenario file (simulated live); default: the built-in park flight");
-  exp->add_option("--format", exo.format, "tum, euroc, kitti, folder, rosbag (DIR/data.bag) or rpg (from a run folder)")
+  exp->add_option("--format", exo.format,
+                  "tum, euroc, kitti, folder, rosbag (DIR/data.bag), mcap (data.mcap for Foxglove) or rpg (from a run folder)")
       ->default_val("tum");
   exp->footer("--format rpg takes a run folder (ratsim run or replay) as the source and writes "
               "rpg_trajectory_evaluation's stamped_groundtruth.txt, stamped_traj_estimate.txt (the final "

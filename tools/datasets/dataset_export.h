@@ -7,6 +7,7 @@
 //   kitti   KITTI odometry: image_<k>/, poses.txt, times.txt, calib.txt
 //   folder  PNGs per camera, one CSV per stream
 //   rosbag  ROS 1 bag data.bag: images, camera info, scans, IMU, odometry, truth, tf (rosbag_export.h)
+//   mcap    data.mcap: every sensor as a Foxglove topic (mcap_streams.h), PNG images
 // Every format also gets odometry.csv (the columns `ratsim replay --odometry` reads), timeline.csv
 // (per frame: faults, lights, events, odometry), <laser|sonar>.csv, imu.csv and README.md.
 #pragma once
@@ -28,9 +29,9 @@
 
 namespace ratsim {
 
-enum class DatasetFormat { kTumRgbd, kEuroc, kKitti, kFolder, kRosbag };
+enum class DatasetFormat { kTumRgbd, kEuroc, kKitti, kFolder, kRosbag, kMcap };
 
-// "tum", "euroc", "kitti", "folder", "rosbag"; throws InputError naming the known formats otherwise.
+// "tum", "euroc", "kitti", "folder", "rosbag", "mcap"; throws InputError naming the known formats otherwise.
 DatasetFormat ParseDatasetFormat(const std::string& name);
 const char* DatasetFormatName(DatasetFormat format);
 
