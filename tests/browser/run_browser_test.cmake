@@ -21,33 +21,10 @@ endif()
 get_filename_component(ROOT "${SRC}/../.." ABSOLUTE)
 string(TIMESTAMP t0 "%s")
 
-# (a) playwright-core from the lock file, installed once per lock. The script is copied beside
-# node_modules: an ES module resolves its imports from its own folder, not from NODE_PATH.
+# (a) playwright-core from the lock file, into the build folder.
+include(${SRC}/../npm_ci.cmake)
 set(npm_dir ${OUT}/npm)
-file(MAKE_DIRECTORY ${npm_dir})
-foreach(f package.json package-lock.json report_browser_test.mjs)
-  file(COPY_FILE ${SRC}/${f} ${npm_dir}/${f} ONLY_IF_DIFFERENT)
-endforeach()
-file(SHA256 ${SRC}/package-lock.json lock_sha)
-set(stamp ${npm_dir}/node_modules/.ratsim-lock.sha256)
-set(installed "")
-if(EXISTS ${stamp} AND EXISTS ${npm_dir}/node_modules/playwright-core/package.json)
-  file(READ ${stamp} installed)
-endif()
-if(NOT installed STREQUAL lock_sha)
-  # Chromium is Debian's (-DCHROMIUM); playwright must never download a browser of its own.
-  execute_process(COMMAND ${CMAKE_COMMAND} -E env PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1
-                          npm_config_update_notifier=false
-                          ${NPM} ci --no-audit --no-fund
-                  WORKING_DIRECTORY ${npm_dir} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "npm ci in ${npm_dir} exited with ${rc}:\n${out}${err}")
-  endif()
-  file(WRITE ${stamp} "${lock_sha}")
-  message("installed playwright-core into ${npm_dir}/node_modules")
-else()
-  message("playwright-core already installed in ${npm_dir}/node_modules (same lock)")
-endif()
+ratsim_npm_ci(${SRC} ${npm_dir} ${NPM} report_browser_test.mjs)
 
 # (b) The run folders, anew: a report left from an earlier run must not be the one checked.
 foreach(name ci_run demo sweep screenshots)

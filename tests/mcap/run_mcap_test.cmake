@@ -16,30 +16,10 @@ endforeach()
 get_filename_component(ROOT "${SRC}/../.." ABSOLUTE)
 string(TIMESTAMP t0 "%s")
 
-# (a) @mcap/core and fzstd from the lock file, installed once per lock. The script is copied
-# beside node_modules: an ES module resolves its imports from its own folder, not NODE_PATH.
+# (a) @mcap/core and fzstd from the lock file, into the build folder.
+include(${SRC}/../npm_ci.cmake)
 set(npm_dir ${OUT}/npm)
-file(MAKE_DIRECTORY ${npm_dir})
-foreach(f package.json package-lock.json validate_mcap.mjs)
-  file(COPY_FILE ${SRC}/${f} ${npm_dir}/${f} ONLY_IF_DIFFERENT)
-endforeach()
-file(SHA256 ${SRC}/package-lock.json lock_sha)
-set(stamp ${npm_dir}/node_modules/.ratsim-lock.sha256)
-set(installed "")
-if(EXISTS ${stamp} AND EXISTS ${npm_dir}/node_modules/@mcap/core/package.json)
-  file(READ ${stamp} installed)
-endif()
-if(NOT installed STREQUAL lock_sha)
-  execute_process(COMMAND ${CMAKE_COMMAND} -E env npm_config_update_notifier=false ${NPM} ci --no-audit --no-fund
-                  WORKING_DIRECTORY ${npm_dir} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "npm ci in ${npm_dir} exited with ${rc}:\n${out}${err}")
-  endif()
-  file(WRITE ${stamp} "${lock_sha}")
-  message("installed @mcap/core and fzstd into ${npm_dir}/node_modules")
-else()
-  message("@mcap/core and fzstd already installed in ${npm_dir}/node_modules (same lock)")
-endif()
+ratsim_npm_ci(${SRC} ${npm_dir} ${NPM} validate_mcap.mjs)
 
 # (b) The three folders, anew: a file left from an earlier run must not be the one checked.
 foreach(name lab park export)

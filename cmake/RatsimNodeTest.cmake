@@ -1,0 +1,37 @@
+# ratsim_node_test(NAME SCRIPT script NODE_MIN version LABELS labels TIMEOUT s HINT text
+#                  [PROGRAMS prog...])
+# A test run by a CMake -P script that installs npm packages from a lock (npm_ci.cmake) and runs
+# a Node.js checker. The script gets -DRATSIM, -DSRC (this folder), -DOUT (runs/ in the build
+# folder) and -D<PROG>=path for node, npm and each of PROGRAMS. A missing tool, or a node older
+# than NODE_MIN, still registers the test, failing with -DMISSING=why: a machine without them
+# cannot pass by skipping.
+function(ratsim_node_test name)
+  cmake_parse_arguments(T "" "SCRIPT;NODE_MIN;LABELS;TIMEOUT;HINT" "PROGRAMS" ${ARGN})
+  set(args -DRATSIM=$<TARGET_FILE:ratsim> -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs)
+  set(missing "")
+  foreach(tool node npm ${T_PROGRAMS})
+    string(TOUPPER ${tool} var)
+    find_program(${var} ${tool})
+    if(${var})
+      list(APPEND args -D${var}=${${var}})
+    else()
+      list(APPEND missing ${tool})
+    endif()
+  endforeach()
+  if(NODE)
+    execute_process(COMMAND ${NODE} --version OUTPUT_VARIABLE version OUTPUT_STRIP_TRAILING_WHITESPACE)
+    string(REGEX REPLACE "^v" "" version "${version}")
+    if(version VERSION_LESS T_NODE_MIN)
+      list(APPEND missing "node >= ${T_NODE_MIN} (${NODE} is ${version})")
+    endif()
+  endif()
+  if(missing)
+    string(REPLACE ";" ", " missing "${missing}")
+    set(why "${name} needs ${missing}: ${T_HINT}")
+    message(WARNING "${why}")
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} "-DMISSING=${why}" -P ${T_SCRIPT})
+  else()
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${args} -P ${T_SCRIPT})
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+endfunction()
