@@ -1,6 +1,6 @@
 # ratsim_node_test(NAME SCRIPT script NODE_MIN version LABELS labels TIMEOUT s HINT text
 #                  [PROGRAMS prog...])
-# A test run by a CMake -P script that installs npm packages from a lock (npm_ci.cmake) and runs
+# A test run by a CMake -P script that installs npm packages from a lock (tests/node_test.cmake) and runs
 # a Node.js checker. The script gets -DRATSIM, -DSRC (this folder), -DOUT (runs/ in the build
 # folder) and -D<PROG>=path for node, npm and each of PROGRAMS. A missing tool, or a node older
 # than NODE_MIN, still registers the test, failing with -DMISSING=why: a machine without them

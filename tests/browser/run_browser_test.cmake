@@ -6,23 +6,14 @@
 #   cmake -DRATSIM=exe -DSRC=tests/browser -DOUT=dir -DNODE=node -DNPM=npm [-DCHROMIUM=exe]
 #         -P run_browser_test.cmake
 # -DMISSING=why: CMake found no browser or node; fail saying so rather than skip.
-if(MISSING)
-  message(FATAL_ERROR "${MISSING}")
-endif()
-cmake_policy(VERSION 3.22)
-foreach(var RATSIM SRC OUT NODE NPM)
-  if(NOT ${var})
-    message(FATAL_ERROR "run_browser_test.cmake needs -D${var}=...")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/../node_test.cmake)
+ratsim_node_script_start(run_browser_test.cmake RATSIM SRC OUT NODE NPM)
 if(NOT CHROMIUM)
   set(CHROMIUM /usr/bin/chromium)
 endif()
-get_filename_component(ROOT "${SRC}/../.." ABSOLUTE)
 string(TIMESTAMP t0 "%s")
 
 # (a) playwright-core from the lock file, into the build folder.
-include(${SRC}/../npm_ci.cmake)
 set(npm_dir ${OUT}/npm)
 ratsim_npm_ci(${SRC} ${npm_dir} ${NPM} report_browser_test.mjs)
 
@@ -30,12 +21,6 @@ ratsim_npm_ci(${SRC} ${npm_dir} ${NPM} report_browser_test.mjs)
 foreach(name ci_run demo sweep screenshots)
   file(REMOVE_RECURSE ${OUT}/${name})
 endforeach()
-function(ratsim_step what)
-  execute_process(COMMAND ${RATSIM} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "ratsim ${what} exited with ${rc}:\n${out}${err}")
-  endif()
-endfunction()
 # 20 s of lab_short: no loop closure yet, so the page also shows an n/a metric; the demo has one.
 ratsim_step(run run ${ROOT}/scenarios/ci/lab_short.yaml --duration 20 --out ${OUT}/ci_run --quiet)
 ratsim_step(replay replay --demo --out ${OUT}/demo --quiet)

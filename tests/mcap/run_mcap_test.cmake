@@ -4,20 +4,11 @@
 # runs its self-test: broken copies of the lab run must fail.
 #   cmake -DRATSIM=exe -DSRC=tests/mcap -DOUT=dir -DNODE=node -DNPM=npm -P run_mcap_test.cmake
 # -DMISSING=why: CMake found no node or npm; fail saying so rather than skip.
-if(MISSING)
-  message(FATAL_ERROR "${MISSING}")
-endif()
-cmake_policy(VERSION 3.22)
-foreach(var RATSIM SRC OUT NODE NPM)
-  if(NOT ${var})
-    message(FATAL_ERROR "run_mcap_test.cmake needs -D${var}=...")
-  endif()
-endforeach()
-get_filename_component(ROOT "${SRC}/../.." ABSOLUTE)
+include(${CMAKE_CURRENT_LIST_DIR}/../node_test.cmake)
+ratsim_node_script_start(run_mcap_test.cmake RATSIM SRC OUT NODE NPM)
 string(TIMESTAMP t0 "%s")
 
 # (a) @mcap/core and fzstd from the lock file, into the build folder.
-include(${SRC}/../npm_ci.cmake)
 set(npm_dir ${OUT}/npm)
 ratsim_npm_ci(${SRC} ${npm_dir} ${NPM} validate_mcap.mjs)
 
@@ -25,12 +16,6 @@ ratsim_npm_ci(${SRC} ${npm_dir} ${NPM} validate_mcap.mjs)
 foreach(name lab park export)
   file(REMOVE_RECURSE ${OUT}/${name})
 endforeach()
-function(ratsim_step what)
-  execute_process(COMMAND ${RATSIM} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "ratsim ${what} exited with ${rc}:\n${out}${err}")
-  endif()
-endfunction()
 ratsim_step("run lab" run ${ROOT}/scenarios/ci/lab_short.yaml --duration 20 --mcap --out ${OUT}/lab --quiet)
 ratsim_step("run park" run ${ROOT}/scenarios/ci/aerial_park_short.yaml --duration 20 --mcap --out ${OUT}/park --quiet)
 ratsim_step(export export ${SRC}/export_lab.yaml --format mcap --out ${OUT}/export --quiet)

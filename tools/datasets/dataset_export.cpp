@@ -117,15 +117,7 @@ cv::Mat DepthImage(const cv::Mat& depth_m) {
   return out;
 }
 
-// A sensor mount rounded to 1e-12 (m, or unit-matrix entries): the products of truth poses leave
-// 1e-16 residues on exact mounts (2.2e-16 for a zero, 0.05000000000000004 for 0.05).
-Rigid CleanMount(Rigid T) {
-  const auto clean = [](double v) { return std::round(v * 1e12) / 1e12 + 0.0; };
-  for (auto& row : T.R)
-    for (double& v : row) v = clean(v);
-  for (double& v : T.t) v = clean(v);
-  return T;
-}
+using dataset::CleanMount;
 
 bool IsFisheye(const sim::CameraInfo& c) { return c.model == "equidistant"; }
 

@@ -190,14 +190,7 @@ namespace {
 
 using dataset::Rigid;
 
-// Mounts rounded to 1e-12: the products of truth poses leave 1e-16 residues on exact mounts.
-Rigid CleanMount(Rigid T) {
-  const auto clean = [](double v) { return std::round(v * 1e12) / 1e12 + 0.0; };
-  for (auto& row : T.R)
-    for (double& v : row) v = clean(v);
-  for (double& v : T.t) v = clean(v);
-  return T;
-}
+using dataset::CleanMount;
 
 std::string OpticalFrame(const std::string& camera) { return camera + "_optical"; }
 
