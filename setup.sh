@@ -16,6 +16,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev libyaml-cpp-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   parallel  # GNU parallel: runs the job lists of `ratsim sweep --emit gnu-parallel`
+  slurm-wlm munge  # the slurm.sweep test starts a private single-node Slurm (tests/slurm/)
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module (python/) and its tests
   chromium  # headless browser of the report test (ctest -L browser); its driver comes from npm
   # ROS 1 bags: `export --format rosbag` and replay of bags (librosbag-dev brings rosbag_storage)

@@ -6,6 +6,7 @@ add_subdirectory(scenarios)
 add_subdirectory(browser)
 add_subdirectory(rosbag)
 add_subdirectory(mcap)
+add_subdirectory(slurm)
 
 # Under ThreadSanitizer (RATSIM_TSAN): the tests whose work runs on threads of ours, i.e. the
 # simulation's render workers (render_threads defaults to 2) and the local sweep and batch pools.

@@ -196,9 +196,14 @@ json RunBatch(const BatchOptions& o, const fs::path& out) {
 
   const std::vector<Job> jobs = WriteJobScenarios(o.manifest, m, out);
   if (!o.emit.empty()) {
+    // Absolute paths: the jobs run from wherever the runner starts them.
+    const fs::path dir = fs::absolute(out);
     std::vector<std::string> commands;
-    for (const auto& j : jobs) commands.push_back(ExportCommand(out, m.format, j));
-    return {{"datasets", jobs.size()}, {"text", EmitJobs(out, "batch", commands, o.emit, "")}};
+    for (Job j : jobs) {
+      j.scenario_file = fs::absolute(j.scenario_file);
+      commands.push_back(ExportCommand(dir, m.format, j));
+    }
+    return {{"datasets", jobs.size()}, {"text", EmitJobs(dir, "batch", commands, o.emit, "")}};
   }
   ExportLocally(o, jobs, m.format, out);
   return {{"datasets", jobs.size()},

@@ -24,11 +24,14 @@ fs::path SelfExecutable() {
   return ec ? fs::path("ratsim") : p;
 }
 
-std::string EmitJobs(const fs::path& dir, const std::string& name, const std::vector<std::string>& commands,
+std::string EmitJobs(const fs::path& folder, const std::string& name, const std::vector<std::string>& commands,
                      const std::string& emit, const std::string& then) {
   if (emit != "gnu-parallel" && emit != "slurm") {
     throw InputError("--emit: '" + emit + "' is not gnu-parallel or slurm");
   }
+  if (commands.empty()) throw InputError("--emit: no jobs to write");
+  // Absolute: a runner starts the jobs from its own working directory (Slurm: where sbatch ran).
+  const fs::path dir = fs::absolute(folder);
   std::string jobs;
   for (const auto& c : commands) jobs += c + "\n";
   const fs::path list = dir / "jobs.txt";
@@ -40,18 +43,28 @@ std::string EmitJobs(const fs::path& dir, const std::string& name, const std::ve
                        ShellQuote(list.string()), after);
   }
   const fs::path script = dir / (name + ".slurm");
+  // sbatch splits #SBATCH lines at blanks outside double quotes (it reads no shell quoting).
+  if (dir.string().find_first_of("\"\n") != std::string::npos) {
+    throw InputError("--emit slurm: the folder " + dir.string() + " has a double quote or newline in its path");
+  }
   WriteTextFile(script, fmt::format("#!/bin/bash\n"
                                     "# One array task per line of {0}; submit with: sbatch {1}\n"
                                     "#SBATCH --job-name=ratsim-{2}\n"
                                     "#SBATCH --array=0-{3}\n"
                                     "#SBATCH --cpus-per-task=1\n"
-                                    "#SBATCH --output={4}/slurm-%a.log\n"
+                                    "#SBATCH --chdir=\"{4}\"\n"
+                                    "#SBATCH --output=\"{4}/slurm-%a.log\"\n"
                                     "set -euo pipefail\n"
-                                    "sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" {5} | bash\n"
+                                    "job=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" {5})\n"
+                                    "if [ -z \"$job\" ]; then\n"
+                                    "  echo \"no line $((SLURM_ARRAY_TASK_ID + 1)) in jobs.txt\" >&2\n"
+                                    "  exit 1\n"
+                                    "fi\n"
+                                    "exec bash -c \"$job\"\n"
                                     "{6}",
-                                    list.string(), script.string(), name, commands.size() - 1, dir.string(),
+                                    list.string(), ShellQuote(script.string()), name, commands.size() - 1, dir.string(),
                                     ShellQuote(list.string()), then.empty() ? "" : "# When every task is done: " + then + "\n"));
-  return fmt::format("{} jobs: submit with `sbatch {}`{}\n", commands.size(), script.string(),
+  return fmt::format("{} jobs: submit with `sbatch {}`{}\n", commands.size(), ShellQuote(script.string()),
                      then.empty() ? "" : ", then run `" + then + "`");
 }
 

@@ -228,12 +228,13 @@ json RunSweep(const SweepOptions& o, const fs::path& out) {
   PrepareSweepFolder(o, out);
   const fs::path recording = ProvideRecording(o, out);
   WritePlan(o, trials, out);
-  const std::string merge = ShellQuote(SelfExecutable().string()) + " sweep --merge " + ShellQuote(out.string());
-
   if (!o.emit.empty()) {
+    // Absolute paths: the jobs run from wherever the runner starts them.
+    const fs::path dir = fs::absolute(out);
+    const std::string merge = ShellQuote(SelfExecutable().string()) + " sweep --merge " + ShellQuote(dir.string());
     std::vector<std::string> commands;
-    for (const auto& t : trials) commands.push_back(TrialCommand(out, t, o.fixed_overrides));
-    return {{"text", EmitJobs(out, "sweep", commands, o.emit, merge)}};
+    for (const auto& t : trials) commands.push_back(TrialCommand(dir, t, o.fixed_overrides));
+    return {{"text", EmitJobs(dir, "sweep", commands, o.emit, merge)}};
   }
   RunTrialsLocally(o, trials, recording, out);
   if (o.stop && o.stop->load()) throw std::runtime_error("interrupted; finished trials are in " + (out / "trials").string());

@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 
 #include "cli/batch.h"
 #include "common/errors.h"
 #include "cli/export.h"
+#include "cli/jobs.h"
 #include "cli/record.h"
 #include "cli/run.h"
 #include "cli/sweep.h"
@@ -26,6 +28,21 @@ fs::path WriteScenario(const fs::path& dir) {
                       "events:\n  - {kind: lights_off, start: 1.5, end: 2.0}\n";
   return f;
 }
+
+// A scope run in another working directory (for relative --out paths), restored at its end.
+class InFolder {
+ public:
+  explicit InFolder(const fs::path& dir) : previous_(fs::current_path()) { fs::current_path(dir); }
+  ~InFolder() { fs::current_path(previous_); }
+  InFolder(const InFolder&) = delete;
+  InFolder& operator=(const InFolder&) = delete;
+
+ private:
+  fs::path previous_;
+};
+
+// True when the shell command exits 0.
+bool ShellSucceeds(const std::string& command) { return std::system(command.c_str()) == 0; }
 
 TEST(Record, ReplayGivesTheLiveRunsResultsByteForByte) {
   ScratchDir d;
@@ -105,6 +122,22 @@ TEST(Sweep, LocalTrialsAndEmittedJobsMergeToTheSameTable) {
   EXPECT_EQ(std::count(jobs.begin(), jobs.end(), '\n'), 2);
   EXPECT_NE(ReadFile(d / "emitted" / "sweep.slurm").find("#SBATCH --array=0-1"), std::string::npos);
   EXPECT_EQ(MergeSweep(d / "emitted", 0.99)["missing"].get<int>(), 2);
+  // Emitted into a relative folder, the jobs and the merge still name absolute paths: Slurm and
+  // GNU parallel start them from their own working directory.
+  {
+    InFolder in(d.path());
+    const auto text = RunSweep(o, "relative")["text"].get<std::string>();
+    EXPECT_NE(text.find("sweep --merge " + ShellQuote((d / "relative").string())), std::string::npos) << text;
+  }
+  const std::string relative_jobs = ReadFile(d / "relative" / "jobs.txt");
+  EXPECT_NE(relative_jobs.find("--replay " + ShellQuote((d / "relative" / "recording").string()) + " "),
+            std::string::npos)
+      << relative_jobs;
+  EXPECT_NE(relative_jobs.find("--out " + ShellQuote((d / "relative" / "trials" / "001").string()) + "\n"),
+            std::string::npos)
+      << relative_jobs;
+  EXPECT_NE(ReadFile(d / "relative" / "sweep.slurm").find("#SBATCH --chdir=\"" + (d / "relative").string() + "\"\n"),
+            std::string::npos);
   // A re-sweep of a folder's own recording keeps the recording; another sweep folder may not
   // hold the recording it reads.
   o.emit = "gnu-parallel";
@@ -150,6 +183,45 @@ TEST(Export, WritesADatasetFromARecordingAndNamesBadSources) {
   EXPECT_THROW(RunExport(e), InputError);
 }
 
+// The array script as a real Slurm runs it (tests/slurm/ submits one to a real cluster): task N
+// runs line N + 1 of jobs.txt, found by its absolute path from any working directory; an index
+// past the list fails instead of running nothing.
+TEST(Jobs, SlurmArrayTaskRunsItsOwnLineFromAnyFolder) {
+  ScratchDir d;
+  fs::create_directories(d / "sweep");
+  fs::create_directories(d / "elsewhere");
+  const std::string a = ShellQuote((d / "a.txt").string()), b = ShellQuote((d / "b.txt").string());
+  std::string text;
+  {
+    InFolder in(d.path());
+    text = EmitJobs("sweep", "sweep", {"echo first > " + a, "echo second > " + b}, "slurm", "echo merged");
+  }
+  const fs::path script = d / "sweep" / "sweep.slurm";
+  EXPECT_NE(text.find("submit with `sbatch " + ShellQuote(script.string()) + "`, then run `echo merged`"), std::string::npos)
+      << text;
+  const std::string s = ReadFile(script);
+  for (const std::string line : {"#SBATCH --array=0-1", "#SBATCH --chdir=\"" + (d / "sweep").string() + "\"",
+                                 "#SBATCH --output=\"" + (d / "sweep").string() + "/slurm-%a.log\"",
+                                 "# When every task is done: echo merged"}) {
+    EXPECT_NE(s.find("\n" + line + "\n"), std::string::npos) << line << " in\n" << s;
+  }
+  // Task `index` as sbatch starts it, from another folder ("" : outside an array).
+  auto task = [&](const std::string& index) {
+    return ShellSucceeds("cd " + ShellQuote((d / "elsewhere").string()) + " && env -u SLURM_ARRAY_TASK_ID " +
+                         (index.empty() ? "" : "SLURM_ARRAY_TASK_ID=" + index) + " bash " +
+                         ShellQuote(script.string()) + " 2> /dev/null");
+  };
+  EXPECT_TRUE(task("1"));
+  EXPECT_EQ(ReadFile(d / "b.txt"), "second\n");
+  EXPECT_FALSE(fs::exists(d / "a.txt"));
+  EXPECT_FALSE(task("2"));
+  EXPECT_FALSE(task(""));
+  EXPECT_THROW(EmitJobs(d / "sweep", "sweep", {}, "slurm", ""), InputError);
+  EXPECT_THROW(EmitJobs(d / "sweep", "sweep", {"true"}, "pbs", ""), InputError);
+  fs::create_directories(d / "a\"b");
+  EXPECT_THROW(EmitJobs(d / "a\"b", "sweep", {"true"}, "slurm", ""), InputError);
+}
+
 TEST(Batch, ScenariosTimesSeedsTimesVariantsBecomeDatasets) {
   ScratchDir d;
   WriteScenario(d.path());
@@ -166,6 +238,18 @@ TEST(Batch, ScenariosTimesSeedsTimesVariantsBecomeDatasets) {
   EXPECT_EQ(emitted["datasets"].get<int>(), 4);
   const std::string jobs = ReadFile(d / "jobs" / "jobs.txt");
   EXPECT_EQ(std::count(jobs.begin(), jobs.end(), '\n'), 4);
+  // Emitted into a relative folder, each export names its scenario and dataset absolutely.
+  {
+    InFolder in(d.path());
+    RunBatch(o, "relative");
+  }
+  const std::string relative_jobs = ReadFile(d / "relative" / "jobs.txt");
+  const fs::path scenario = d / "relative" / "scenarios" / "lab_tiny_s1_clean.yaml";
+  const fs::path dataset = d / "relative" / "datasets" / "lab_tiny_s1_clean";
+  EXPECT_NE(relative_jobs.find(" export " + ShellQuote(scenario.string()) + " --format folder --quiet --out " +
+                               ShellQuote(dataset.string()) + "\n"),
+            std::string::npos)
+      << relative_jobs;
   // The derived scenario keeps the base's events and gains the variant's, with its seed.
   const std::string derived = ReadFile(d / "jobs" / "scenarios" / "lab_tiny_s2_drops.yaml");
   EXPECT_NE(derived.find("random_seed: 2"), std::string::npos);
