@@ -69,7 +69,7 @@ stop_cluster() {
 
 fail() {
   echo "slurm.sweep: $*" >&2
-  for log in "$dir"/log/*.log; do
+  for log in "$dir"/log/*.log "$dir"/array/slurm-*.log; do
     [ -f "$log" ] && { echo "--- tail of $log" >&2; tail -n 20 "$log" >&2; }
   done
   exit 1

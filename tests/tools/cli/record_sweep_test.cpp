@@ -197,14 +197,15 @@ TEST(Jobs, SlurmArrayTaskRunsItsOwnLineFromAnyFolder) {
     text = EmitJobs("sweep", "sweep", {"echo first > " + a, "echo second > " + b}, "slurm", "echo merged");
   }
   const fs::path script = d / "sweep" / "sweep.slurm";
-  EXPECT_NE(text.find("submit with `sbatch " + ShellQuote(script.string()) + "`, then run `echo merged`"), std::string::npos)
+  EXPECT_NE(text.find("submit with `sbatch " + ShellQuote(script.string()) + "`, then run `echo merged`"),
+            std::string::npos)
       << text;
   const std::string s = ReadFile(script);
-  for (const std::string line : {"#SBATCH --array=0-1", "#SBATCH --chdir=\"" + (d / "sweep").string() + "\"",
-                                 "#SBATCH --output=\"" + (d / "sweep").string() + "/slurm-%a.log\"",
-                                 "# When every task is done: echo merged"}) {
-    EXPECT_NE(s.find("\n" + line + "\n"), std::string::npos) << line << " in\n" << s;
-  }
+  const std::string folder = (d / "sweep").string();
+  const std::vector<std::string> lines = {"#SBATCH --array=0-1", "#SBATCH --chdir=\"" + folder + "\"",
+                                          "#SBATCH --output=\"" + folder + "/slurm-%a.log\"",
+                                          "# When every task is done: echo merged"};
+  for (const auto& line : lines) EXPECT_NE(s.find("\n" + line + "\n"), std::string::npos) << line << " in\n" << s;
   // Task `index` as sbatch starts it, from another folder ("" : outside an array).
   auto task = [&](const std::string& index) {
     return ShellSucceeds("cd " + ShellQuote((d / "elsewhere").string()) + " && env -u SLURM_ARRAY_TASK_ID " +
