@@ -41,30 +41,63 @@ dir=$(cd "$3" && pwd)
 marker="RATSIM_SLURM_CLUSTER=$dir"
 conf=$dir/slurm.conf
 
-# PIDs of the processes whose environment holds the marker (daemons, slurmstepd, job tasks).
-marked_pids() {
-  grep -lzxF "$marker" /proc/[0-9]*/environ 2> /dev/null | sed -n 's|^/proc/\([0-9]*\)/environ$|\1|p' |
-    grep -vx "$$" || true
+# PIDs of this cluster's processes: those whose environment holds the marker (the daemons, the
+# job tasks) and those holding a file of DIR/log open (slurmstepd, which starts with an empty
+# environment, writes to slurmd's log).
+cluster_pids() {
+  {
+    grep -lzxF "$marker" /proc/[0-9]*/environ 2> /dev/null | sed -n 's|^/proc/\([0-9]*\)/environ$|\1|p'
+    find /proc/[0-9]*/fd -maxdepth 1 -lname "$dir/log/*" 2> /dev/null | cut -d/ -f3
+  } | sort -u | grep -vx "$$" || true
 }
 
-# Ends this cluster's jobs and daemons: SIGTERM, then SIGKILL after 10 s.
-stop_cluster() {
-  if [ -f "$conf" ] && [ -n "$(marked_pids)" ]; then
-    SLURM_CONF=$conf timeout 10 scancel --quiet --user="$(id -un)" > /dev/null 2>&1 || true
-  fi
+# Those of cluster_pids whose command is (is NAME) or is not (not NAME) NAME.
+cluster_pids_whose() {
+  local pid comm
+  for pid in $(cluster_pids); do
+    comm=$(cat "/proc/$pid/comm" 2> /dev/null) || continue
+    if [ "$1" = is ]; then
+      [ "$comm" = "$2" ] && echo "$pid"
+    else
+      [ "$comm" != "$2" ] && echo "$pid"
+    fi
+  done
+  return 0
+}
+
+# SIGTERM to the PIDs the command "$@" lists, SIGKILL to those it still lists 10 s later.
+end_processes() {
   local pids
-  pids=$(marked_pids)
+  pids=$("$@")
   [ -z "$pids" ] && return 0
   # shellcheck disable=SC2086
   kill -TERM $pids 2> /dev/null || true
   for _ in $(seq 100); do
-    pids=$(marked_pids)
+    pids=$("$@")
     [ -z "$pids" ] && return 0
     sleep 0.1
   done
   echo "slurm.sweep: killing what did not stop: $pids" >&2
   # shellcheck disable=SC2086
   kill -KILL $pids 2> /dev/null || true
+}
+
+# Ends this cluster. The jobs first, while the daemons still run (a slurmstepd whose slurmctld is
+# gone waits for it forever), then everything but munged, then munged, which the others need to
+# authenticate to the end.
+stop_cluster() {
+  [ -n "$(cluster_pids)" ] || return 0
+  if [ -f "$conf" ]; then
+    SLURM_CONF=$conf timeout 10 scancel --quiet --user="$(id -un)" > /dev/null 2>&1 || true
+    local queue
+    for _ in $(seq 100); do
+      queue=$(SLURM_CONF=$conf timeout 5 squeue -h 2> /dev/null) || break
+      [ -z "$queue" ] && [ -z "$(cluster_pids_whose is slurmstepd)" ] && break
+      sleep 0.2
+    done
+  fi
+  end_processes cluster_pids_whose not munged
+  end_processes cluster_pids
 }
 
 fail() {
