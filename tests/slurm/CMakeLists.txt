@@ -22,6 +22,6 @@ add_test(NAME slurm.sweep
          COMMAND ${RATSIM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_on_slurm.sh $<TARGET_FILE:ratsim>
                  ${PROJECT_SOURCE_DIR}/tests/scenarios/data/round_trip_lab.yaml
                  ${CMAKE_CURRENT_BINARY_DIR}/cluster 12)
-# TIMEOUT well above the script's own limits (60 s for the node, 150 s for the array), so its
-# cleanup runs; a run killed anyway is cleaned up by the next.
+# TIMEOUT above the script's own deadline (300 s; it takes ~30 s), so its cleanup runs; what a
+# run killed anyway leaves is ended by the next run.
 set_tests_properties(slurm.sweep PROPERTIES LABELS slurm TIMEOUT 400)

@@ -124,6 +124,11 @@ trap 'exit 129' HUP
 trap 'exit 141' PIPE
 
 stop_cluster  # what an earlier, killed run left behind
+# The test's own deadline, below ctest's TIMEOUT (400 s), so that a hung step still ends in the
+# cleanup rather than in ctest's SIGKILL. Marked: the cleanup ends the timer too.
+# shellcheck disable=SC2016  # expanded by the inner bash
+env "$marker" bash -c 'sleep "$1" && echo "slurm.sweep: over $1 s, stopping" >&2 && kill -TERM "$2"' \
+  _ "${RATSIM_SLURM_TEST_DEADLINE_S:-300}" "$$" &
 rm -rf "$dir"/munge "$dir"/state "$dir"/spool "$dir"/log "$dir"/recording "$dir"/local "$dir"/array \
        "$dir"/submit "$conf"
 mkdir -p "$dir"/munge "$dir"/state "$dir"/spool "$dir"/log "$dir"/submit
