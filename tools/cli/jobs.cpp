@@ -32,6 +32,10 @@ std::string EmitJobs(const fs::path& folder, const std::string& name, const std:
   if (commands.empty()) throw InputError("--emit: no jobs to write");
   // Absolute: a runner starts the jobs from its own working directory (Slurm: where sbatch ran).
   const fs::path dir = fs::absolute(folder);
+  // The script's #SBATCH lines double-quote the folder (below); checked before anything is written.
+  if (emit == "slurm" && dir.string().find_first_of("\"\n") != std::string::npos) {
+    throw InputError("--emit slurm: the folder " + dir.string() + " has a double quote or newline in its path");
+  }
   std::string jobs;
   for (const auto& c : commands) jobs += c + "\n";
   const fs::path list = dir / "jobs.txt";
@@ -44,9 +48,6 @@ std::string EmitJobs(const fs::path& folder, const std::string& name, const std:
   }
   const fs::path script = dir / (name + ".slurm");
   // sbatch splits #SBATCH lines at blanks outside double quotes (it reads no shell quoting).
-  if (dir.string().find_first_of("\"\n") != std::string::npos) {
-    throw InputError("--emit slurm: the folder " + dir.string() + " has a double quote or newline in its path");
-  }
   WriteTextFile(script, fmt::format("#!/bin/bash\n"
                                     "# One array task per line of {0}; submit with: sbatch {1}\n"
                                     "#SBATCH --job-name=ratsim-{2}\n"

@@ -221,6 +221,7 @@ TEST(Jobs, SlurmArrayTaskRunsItsOwnLineFromAnyFolder) {
   EXPECT_THROW(EmitJobs(d / "sweep", "sweep", {"true"}, "pbs", ""), InputError);
   fs::create_directories(d / "a\"b");
   EXPECT_THROW(EmitJobs(d / "a\"b", "sweep", {"true"}, "slurm", ""), InputError);
+  EXPECT_FALSE(fs::exists(d / "a\"b" / "jobs.txt"));
 }
 
 TEST(Batch, ScenariosTimesSeedsTimesVariantsBecomeDatasets) {
