@@ -52,6 +52,7 @@ foreach(format live tum euroc kitti folder rosbag)
            COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
                    -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/round_trip_lab.yaml
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/round_trip -DFORMAT=${format}
+                   -DGOLDEN_DIR=${CMAKE_CURRENT_SOURCE_DIR}/golden -DSRC=${PROJECT_SOURCE_DIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/round_trip.cmake)
   if(format STREQUAL "live")
     set_tests_properties(roundtrip.live PROPERTIES FIXTURES_SETUP round_trip_live)

@@ -7,8 +7,24 @@
 # `--odometry DATASET/odometry.csv` (the replay input is the folder; for rosbag the README names
 # DATASET/data.bag, so both ways in are run). Each replay's metrics, map, trajectories and per-frame classes
 # must equal those of the matching live run, byte for byte.
+# With GOLDEN_DIR (and SRC) the fixture also records the scenario, and the recording and every
+# export must match their digests there (record_round_trip_lab.sha256, export_FORMAT.sha256), so a
+# refactoring that changes a byte of a recording or an export fails; WRITE_GOLDEN=1 writes them.
+cmake_minimum_required(VERSION 3.22)  # policies of this era in -P scripts (IN_LIST)
+include(${CMAKE_CURRENT_LIST_DIR}/digests.cmake)
+
+# Recordings and exports name the scenario as given (frames.rlog's header, the README): from the
+# source folder, by a relative path, so their digests do not depend on where the clone is.
+set(scenario_arg ${SCENARIO})
+set(workdir ${CMAKE_CURRENT_BINARY_DIR})
+if(GOLDEN_DIR)
+  file(RELATIVE_PATH scenario_arg ${SRC} ${SCENARIO})
+  set(workdir ${SRC})
+endif()
+
 function(ratsim)
-  execute_process(COMMAND ${RATSIM} ${ARGN} --quiet RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+  execute_process(COMMAND ${RATSIM} ${ARGN} --quiet WORKING_DIRECTORY ${workdir}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
   message("${o}${e}")
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "ratsim ${ARGN} exited with ${rc}")
@@ -44,12 +60,20 @@ if(FORMAT STREQUAL "live")
   if(tp LESS 100 OR links LESS 2)
     message(FATAL_ERROR "round trip scenario recalls too little to test anything (${tp} true positives, ${links} links)")
   endif()
+  if(GOLDEN_DIR)
+    file(REMOVE_RECURSE ${OUT}/recording)
+    ratsim(record ${scenario_arg} --out ${OUT}/recording)
+    ratsim_check_digests(${OUT}/recording ${GOLDEN_DIR}/record_round_trip_lab.sha256 ${SRC} "${WRITE_GOLDEN}" PER_FOLDER)
+  endif()
   return()
 endif()
 
 set(data ${OUT}/${FORMAT})
 file(REMOVE_RECURSE ${data} ${data}_replay_visual ${data}_replay_wheel)
-ratsim(export ${SCENARIO} --format ${FORMAT} --out ${data})
+ratsim(export ${scenario_arg} --format ${FORMAT} --out ${data})
+if(GOLDEN_DIR)
+  ratsim_check_digests(${data} ${GOLDEN_DIR}/export_${FORMAT}.sha256 ${SRC} "${WRITE_GOLDEN}" PER_FOLDER)
+endif()
 expect_same_bytes(${OUT}/live_visual/params.json ${data}/slam_params.json)
 
 # The export's README states the command that replays it as the live run: run exactly that.

@@ -8,6 +8,7 @@
 #   source and run folder paths in summary.json, summary.txt and scenario.yaml written as <src>
 #   and <out>. So a refactoring that changes any byte of any output fails here. WRITE_GOLDEN=1
 #   writes the file instead (tests/scenarios/golden/README.md: when and how to regenerate).
+cmake_minimum_required(VERSION 3.22)  # policies of this era in -P scripts (IN_LIST)
 function(run_once out)
   execute_process(COMMAND ${RATSIM} run ${SCENARIO} --check --quiet --out ${out}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
@@ -49,36 +50,6 @@ if(TWICE)
 endif()
 
 if(GOLDEN)
-  file(GLOB_RECURSE files RELATIVE ${OUT} ${OUT}/*)
-  list(SORT files)
-  set(digests "")
-  foreach(f ${files})
-    # The page and its sample thumbnails only present what the other files hold (JPEG bytes may
-    # differ between libjpeg builds).
-    if(f STREQUAL "timing.json" OR f STREQUAL "report.html" OR f MATCHES "^samples/")
-      continue()
-    endif()
-    if(f STREQUAL "summary.json" OR f STREQUAL "summary.txt" OR f STREQUAL "scenario.yaml")
-      file(READ ${OUT}/${f} text)
-      # The run folder first: it may lie inside the source folder (a build folder in the clone).
-      string(REPLACE "${OUT}" "<out>" text "${text}")
-      string(REPLACE "${SRC}" "<src>" text "${text}")
-      string(SHA256 d "${text}")
-    else()
-      file(SHA256 ${OUT}/${f} d)
-    endif()
-    string(APPEND digests "${d}  ${f}\n")
-  endforeach()
-  if(WRITE_GOLDEN)
-    file(WRITE ${GOLDEN} "${digests}")
-    message("wrote ${GOLDEN}")
-  else()
-    file(READ ${GOLDEN} expected)
-    if(NOT digests STREQUAL expected)
-      file(WRITE ${OUT}.digests "${digests}")
-      message(FATAL_ERROR "outputs of ${SCENARIO} differ from ${GOLDEN}: compare with ${OUT}.digests "
-                          "(diff the two; regenerate only for an intended change, see tests/scenarios/golden/README.md)")
-    endif()
-    message("every output matches ${GOLDEN}")
-  endif()
+  include(${CMAKE_CURRENT_LIST_DIR}/digests.cmake)
+  ratsim_check_digests(${OUT} ${GOLDEN} ${SRC} "${WRITE_GOLDEN}")
 endif()
