@@ -1,10 +1,10 @@
-// Per-frame cost of the multi-sensor fusion (seed 002) against run length, for the paper's
+// Per-frame cost of the multi-sensor fusion (the fusion paper) against run length, for the paper's
 // fixed-rate sensor-template learning and for novelty-only learning (its sec. 6.2).
 //
-// The robot drives laps of a loop of kPlaces places (a fixed-size environment) with the seed 002
-// sensors (Kinect depth 108, laser 181, sonar 8, camera 108 values). Readings are seeded smooth
-// random vectors along the loop with fresh seeded noise on every lap, so each lap revisits the
-// same places. Experiences come from a perfect map (one per frame, at its place).
+// The robot drives laps of a loop of kPlaces places (a fixed-size environment) with the fusion
+// paper's sensors (Kinect depth 108, laser 181, sonar 8, camera 108 values). Readings are seeded
+// smooth random vectors along the loop with fresh seeded noise on every lap, so each lap revisits
+// the same places. Experiences come from a perfect map (one per frame, at its place).
 // Setup runs Fusion::Process over `frames` frames (built once per case and copied, not timed);
 // the timed call is Process + LinkLearnt on the frames that follow. With fixed-rate learning
 // every timed frame also adds a template per sensor, as a continuing run would, so the number

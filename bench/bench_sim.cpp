@@ -1,5 +1,5 @@
 // Simulation throughput: physics + rendering + ray sensors per world, with each world's vehicle
-// and sensor set at the seeds' resolutions (tools/cli/world_setups.cpp), and rendering and rays
+// and sensor set at the papers' resolutions (tools/cli/world_setups.cpp), and rendering and rays
 // alone. Frames per second are reported as the `frames_per_s` counter; real-time factors are
 // frames_per_s / the sensor rate (12 Hz aerial, 15 Hz car, 10 Hz robot). The renderer backend is
 // the process default (RATSIM_RENDER_BACKEND=egl for EGL); labels name it.
@@ -119,8 +119,8 @@ const std::vector<ratsim::sim::CameraView>& RouteViews(const std::string& world)
   return views;
 }
 
-// One pinhole at the seed-000 resolution from the world's vehicle camera, cycling through the
-// route views: rendering only.
+// One pinhole at the resolution of Milford et al. 2011 from the world's vehicle camera, cycling
+// through the route views: rendering only.
 void BM_RenderPinhole240x200(benchmark::State& state) {
   const std::string world = kWorlds[state.range(0)];
   if (!Known(world, state)) return;

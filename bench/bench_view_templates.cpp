@@ -31,8 +31,8 @@ constexpr int kCell = 12;
 constexpr uint32_t kSeed = 20240601;
 
 ViewTemplateParams Settings(int preset) {
-  // 0: seed 000 (32x32, s = 24, sigma = 4: 81 shifts of 576 pixels);
-  // 1: seed 001 (32x32, s = 30, sigma = 1: 9 shifts of 900 pixels).
+  // 0: Milford et al. 2011 (32x32, s = 24, sigma = 4: 81 shifts of 576 pixels);
+  // 1: Milford & Wyeth 2010 (32x32, s = 30, sigma = 1: 9 shifts of 900 pixels).
   return preset == 0 ? ratslam::AerialPreset().templates : ratslam::RoadPreset().templates;
 }
 

@@ -1,7 +1,7 @@
-# Seed 000, dataset 2: the same park at another time of day (a low western sun, dimmer and from
-# the other side) over a poor radio link (interference 2.2: ~30 % of frames unusable, dropped or
-# degraded), flown after dataset 1 into the same map and scored on its own frames only.
-description: "Seed 000 dataset 2: other time of day, ~30 % unusable frames, after dataset 1"
+# Milford et al. 2011, dataset 2: the same park at another time of day (a low western sun, dimmer
+# and from the other side) over a poor radio link (interference 2.2: ~30 % of frames unusable,
+# dropped or degraded), flown after dataset 1 into the same map and scored on its own frames only.
+description: "Milford et al. 2011, dataset 2: other time of day, ~30 % unusable frames, after dataset 1"
 random_seed: 2
 world: {name: park, seed: 0}
 run: {laps: 3}

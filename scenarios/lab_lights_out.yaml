@@ -1,9 +1,9 @@
-# Seed 002, experiment 1: five laps of the lab with the Kinect-like RGB-D camera, the laser, the
-# sonar ring and wheel odometry; the lights are on for laps 0-1 and off for laps 2-4. Multi-sensor
-# fusion with dynamic weights (docs/fusion.md): the camera's weight should fall in the dark while
-# the depth, laser and sonar keep recognising the lit laps' places. fusion.csv holds the weights
-# (plots/fusion_weights.png, the paper's Fig. 9).
-description: "Seed 002 lights out: 5 lab laps, lights off for laps 2-4, fusion"
+# The fusion paper, experiment 1: five laps of the lab with the Kinect-like RGB-D camera, the laser,
+# the sonar ring and wheel odometry; the lights are on for laps 0-1 and off for laps 2-4.
+# Multi-sensor fusion with dynamic weights (docs/fusion.md): the camera's weight should fall in the
+# dark while the depth, laser and sonar keep recognising the lit laps' places. fusion.csv holds the
+# weights (plots/fusion_weights.png, the paper's Fig. 9).
+description: "The fusion paper lights out: 5 lab laps, lights off for laps 2-4, fusion"
 random_seed: 1
 world: {name: lab, seed: 0}
 run: {laps: 5}

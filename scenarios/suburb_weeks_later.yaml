@@ -1,6 +1,7 @@
-# Seed 001, dataset 2: the same tour weeks later: the parked cars are elsewhere and the sun is
-# lower and from another side. Driven after day 1 into the same map, scored on its own frames.
-description: "Seed 001 weeks later: moved cars, other light, after day 1"
+# Milford & Wyeth 2010, dataset 2: the same tour weeks later: the parked cars are elsewhere and the
+# sun is lower and from another side. Driven after day 1 into the same map, scored on its own
+# frames.
+description: "Milford & Wyeth 2010 weeks later: moved cars, other light, after day 1"
 random_seed: 2
 world: {name: suburb, seed: 0, variant: weeks_later}
 route: {name: tour}

@@ -164,7 +164,8 @@ void AddReplay(CLI::App& app, const Context& c, Commands* commands) {
   replay->add_option("--groundtruth-topic", ro.groundtruth_topic,
                      "ROS bag: ground truth topic (nav_msgs/Odometry, geometry_msgs/PoseStamped or "
                      "TransformStamped; nearest within 0.02 s)");
-  replay->add_option("--preset", ro.preset, "parameter preset: aerial (seed 000) or road (seed 001)")
+  replay->add_option("--preset", ro.preset,
+                     "parameter preset: aerial (Milford et al. 2011) or road (Milford & Wyeth 2010)")
       ->default_val("aerial");
   replay->add_option("--params", a->params_files, "JSON parameter file(s), applied after the preset");
   replay->add_option("--set", ro.overrides, "override one parameter: group.field=value (repeatable)");
@@ -307,7 +308,7 @@ void AddSweep(CLI::App& app, const Context& c, Commands* commands) {
   auto a = std::make_shared<Args>();
   ratsim::SweepOptions& swo = a->swo;
   auto* sweep = app.add_subcommand(
-      "sweep", "Run a grid of slam parameters over one recording of a scenario, with the seeds' figures");
+      "sweep", "Run a grid of slam parameters over one recording of a scenario, with the papers' figures");
   sweep->add_option("scenario", a->scenario, "scenario file (default: the built-in park flight)");
   sweep->add_option("--out", a->out, "sweep folder to write");
   sweep->add_option("--param", a->params,

@@ -37,7 +37,7 @@ def load_scenario(path=None, *, recording=None, world=None, seed=None, duration_
                   camera=None, wheel_odometry=False, params=None):
     """A scenario, resolved exactly as ``ratsim run`` resolves it.
 
-    path: a scenario file (YAML, docs/scenarios.md); None: the built-in default (seed 000's
+    path: a scenario file (YAML, docs/scenarios.md); None: the built-in default (Milford et al. 2011's
     quadrotor over the park), or with ``world`` that world's defaults ("park", "suburb", "lab",
     "campus"; only without a path). recording: a `ratsim record` folder instead: its
     scenario.yaml, and ratsim.run() replays its frames (``--replay``; no seed or duration).

@@ -1,4 +1,4 @@
-# CI: seed 002's day/night campus experiment cut to one lit and one dark lap of the 212 m
+# CI: the fusion paper's day/night campus experiment cut to one lit and one dark lap of the 212 m
 # indoor-outdoor loop, the robot at 1 m/s and 5 Hz frames (the full scenario: 0.5 m/s, 10 Hz,
 # two laps of each), the Kinect at 320x240 (fusion reads it at 12x9 and odometry is the wheels'),
 # to keep CI short. Fusion with dynamic weights; lab_lights_out's S.

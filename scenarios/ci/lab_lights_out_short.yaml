@@ -1,6 +1,6 @@
-# CI: seed 002's lights-out experiment cut to three lab laps, the lights off for lap 2, fusion on
-# (docs/fusion.md). Checks that the dark lap recalls the lit laps' super templates and that the
-# camera's weight falls in the dark while the range sensors keep theirs.
+# CI: the fusion paper's lights-out experiment cut to three lab laps, the lights off for lap 2,
+# fusion on (docs/fusion.md). Checks that the dark lap recalls the lit laps' super templates and
+# that the camera's weight falls in the dark while the range sensors keep theirs.
 description: "CI: 3 lab laps, lights off for lap 2, multi-sensor fusion"
 random_seed: 1
 world: {name: lab, seed: 0}

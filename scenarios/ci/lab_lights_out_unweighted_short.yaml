@@ -1,6 +1,6 @@
 # CI: the lights-out run of lab_lights_out_short.yaml with fusion's dynamic weighting off (every
-# sensor weight 1, seed 002's comparison, Fig. 10/12): the black camera then keeps every dark
-# frame's super template away from the lit laps', so the dark lap learns its own (recall of lit
+# sensor weight 1, the fusion paper's comparison, Fig. 10/12): the black camera then keeps every
+# dark frame's super template away from the lit laps', so the dark lap learns its own (recall of lit
 # templates near 0, the paper's result) and runs on experiences of its own: two maps, not one.
 description: "CI: 3 lab laps, lights off for lap 2, fusion without dynamic weights"
 random_seed: 1

@@ -6,8 +6,8 @@ world: {name: suburb, seed: 0, variant: day1}
 route: {name: loop}
 run: {laps: 2}
 slam:
-  # Seed 001 swept T_D 0.03-0.07; in the simulated suburb 0.045 merges places 10-25 m apart
-  # (precision 0.90 on the CI loop), 0.03 keeps them apart (1.00, recall 0.99).
+  # Milford & Wyeth 2010 swept T_D 0.03-0.07; in the simulated suburb 0.045 merges places 10-25 m
+  # apart (precision 0.90 on the CI loop), 0.03 keeps them apart (1.00, recall 0.99).
   params:
     templates: {default_threshold: 0.03}
 bounds:

@@ -136,8 +136,8 @@ std::function<bool(int, int)> RevisitEligible(const std::vector<FrameRecord>& fr
 // First learning frame per template (index into frames), filled in order.
 using LearntAt = std::unordered_map<int, int>;
 
-// The 001/000 classification with a given tolerance. recall_error (optional) gets the distance of
-// each classified recall.
+// The classification of Milford & Wyeth 2010 / Milford et al. 2011 with a given tolerance.
+// recall_error (optional) gets the distance of each classified recall.
 Confusion Classify(const std::vector<FrameRecord>& frames, const EvaluationConfig& config,
                    Tolerance tol, std::vector<FrameClass>* classes, std::vector<double>* recall_error) {
   Confusion c;

@@ -651,7 +651,7 @@ Scenario WorldDefaults(const std::string& world, const std::string& route) {
   s.settle_s = setup.settle_s;
   s.slam.params = ratslam::PresetByName(world == "suburb" ? "road" : "aerial");
   // Visual odometry calibrated to each world's camera (docs/scenarios.md, "Visual odometry"):
-  // the seeds' gains belong to their cameras. Yaw gains from the field of view per odometry
+  // the papers' gains belong to their cameras. Yaw gains from the field of view per odometry
   // pixel, speed gains from VO distance against true distance on the CI scenarios.
   ratslam::VisualOdometryParams& vo = s.slam.params.odometry;
   if (world == "park") {
@@ -733,7 +733,7 @@ Scenario WorldScenario(const std::string& world) {
 Scenario DefaultScenario() {
   Scenario s = WorldDefaults("park", "");
   s.name = "default";
-  s.description = "Built-in default: seed 000's quadrotor with two 170-degree cameras flying "
+  s.description = "Built-in default: Milford et al. 2011's quadrotor with two 170-degree cameras flying "
                   "loops over the park for three minutes.";
   s.duration_s = 180;
   s.world_seed = 0;

@@ -50,8 +50,8 @@ WorldSetup DefaultWorldSetup(const std::string& world, const std::string& route)
   c.variation = s.route.variation;
   c.speed_m_per_s = s.route.speed_m_per_s;
   if (world == "park") {
-    // Seed 000: forward and backward ~170 deg cameras at 240x200, ~12 fps and variable, frames
-    // over a 5.8 GHz link to a base station.
+    // Milford et al. 2011: forward and backward ~170 deg cameras at 240x200, ~12 fps and variable,
+    // frames over a 5.8 GHz link to a base station.
     c.vehicle = sim::VehicleKind::kQuadrotor;
     c.frame_rate_hz = 12;
     c.frame_interval_jitter = 0.2;
@@ -68,7 +68,7 @@ WorldSetup DefaultWorldSetup(const std::string& world, const std::string& route)
     c.radio = sim::RadioLinkConfig{};
     s.settle_s = 8;
   } else if (world == "suburb") {
-    // Seed 001: a windshield webcam, 62 x 46 degrees, 15 fps, reduced to 320x240.
+    // Milford & Wyeth 2010: a windshield webcam, 62 x 46 degrees, 15 fps, reduced to 320x240.
     c.vehicle = sim::VehicleKind::kCar;
     c.frame_rate_hz = 15;
     sim::CameraSpec cam;
@@ -78,7 +78,7 @@ WorldSetup DefaultWorldSetup(const std::string& world, const std::string& route)
     cam.fovy_deg = 46;
     c.cameras.push_back(cam);
   } else {
-    // Seed 002: Kinect-like RGB-D (57 x 43 degrees, 0.5-4.5 m), SICK-like laser, 8 sonars,
+    // The fusion paper: Kinect-like RGB-D (57 x 43 degrees, 0.5-4.5 m), SICK-like laser, 8 sonars,
     // wheel odometry, 10 Hz.
     c.vehicle = sim::VehicleKind::kDiffDrive;
     c.frame_rate_hz = 10;

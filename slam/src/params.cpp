@@ -10,7 +10,7 @@
 namespace ratslam {
 
 PipelineParams AerialPreset() {
-  PipelineParams p;  // the struct defaults are seed 000's Table I
+  PipelineParams p;  // the struct defaults are Milford et al. 2011's Table I
   p.preset = "aerial";
   return p;
 }
@@ -18,7 +18,7 @@ PipelineParams AerialPreset() {
 PipelineParams RoadPreset() {
   PipelineParams p;
   p.preset = "road";
-  // Seed 001 Table 1.
+  // Milford & Wyeth 2010, Table 1.
   p.odometry.image_width_px = 320;
   p.odometry.image_height_px = 240;
   p.odometry.yaw_gain_deg_per_px = 0.19;
@@ -26,7 +26,7 @@ PipelineParams RoadPreset() {
   p.templates.subframe_px = 30;
   p.templates.offset_range_px = 1;
   p.templates.expectation_range = 20;
-  p.templates.default_threshold = 0.045;  // the operating point of seed 001's headline result
+  p.templates.default_threshold = 0.045;  // the operating point of Milford & Wyeth 2010's headline result
   // OpenRatSLAM's St Lucia (suburban road) settings for the back end.
   p.pose_cells.dim_xy = 30;
   p.pose_cells.cell_size_m = 2.0;
@@ -36,7 +36,7 @@ PipelineParams RoadPreset() {
   return p;
 }
 
-std::vector<SensorSpec> Seed002Sensors() {
+std::vector<SensorSpec> PioneerLabSensors() {
   // Table 1: sthresh kinect 0.07, laser 0.07, sonar 0.15, camera 0.15.
   return {{"kinect", 108, 0.07, 4.5},
           {"laser", 181, 0.07, 8.0},

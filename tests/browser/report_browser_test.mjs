@@ -206,8 +206,8 @@ function flatten(j, prefix, rows) {
 // ---- What the page should show, from the folder's files (mirrors report.cpp) ----
 
 const METRIC_SECTIONS = [
-  ['precision_recall', 'Precision-recall (seed 001, section 6)'],
-  ['error_recall', 'Error-recall and template area (seed 000)'],
+  ['precision_recall', 'Precision-recall (Milford & Wyeth 2010, section 6)'],
+  ['error_recall', 'Error-recall and template area (Milford et al. 2011)'],
   ['loop_closure', 'Loop closure'],
   ['map', 'Map accuracy'],
   ['config', 'Evaluation settings'],
@@ -233,10 +233,10 @@ function runTables(files) {
       h2: null,
       source: 'metrics.json',
       rows: [
-        row('precision (seed 001 rule)', pct, ['precision_recall', 'precision']),
-        row('recall (seed 001 rule)', pct, ['precision_recall', 'recall']),
+        row('precision (Milford & Wyeth 2010 rule)', pct, ['precision_recall', 'precision']),
+        row('recall (Milford & Wyeth 2010 rule)', pct, ['precision_recall', 'recall']),
         [
-          'precision / recall (seed 000 rule)',
+          'precision / recall (Milford et al. 2011 rule)',
           `${pct(er('precision'))} / ${pct(er('recall'))}`,
           `${raw(er('precision'))} / ${raw(er('recall'))}`,
           'error_recall.precision / recall',

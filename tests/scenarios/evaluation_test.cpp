@@ -317,7 +317,7 @@ TEST(LoopClosureRecall, CountsOnlyTemplatesOfAnEarlierPass) {
     EXPECT_EQ(lc.revisit_frames, 200);
     EXPECT_EQ(lc.recalled_earlier, 100);
     EXPECT_DOUBLE_EQ(lc.recall, 0.5);
-    // The seeds' rule counts the fresh same-lap recalls as TPs, the fresh templates as FNs.
+    // The papers' rule counts the fresh same-lap recalls as TPs, the fresh templates as FNs.
     const auto pr = EvaluatePrecisionRecall(frames, c);
     EXPECT_EQ(pr.counts.tp, 150);
     EXPECT_EQ(pr.counts.fn, 50);

@@ -40,8 +40,8 @@ TEST(RadioLink, MeasuredDropRateMatchesItsSetting) {
 }
 
 TEST(RadioLink, InterferenceKnobReachesDatasetTwo) {
-  // Seed 000's dataset 2: about 30 % unusable (dropped or degraded) frames on a flight whose
-  // line of sight is blocked (under trees, behind buildings) in spells, a third of the time.
+  // Milford et al. 2011's dataset 2: about 30 % unusable (dropped or degraded) frames on a flight
+  // whose line of sight is blocked (under trees, behind buildings) in spells, a third of the time.
   auto unusable_share = [](double interference) {
     RadioLinkConfig c;
     c.interference = interference;

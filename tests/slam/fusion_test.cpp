@@ -167,7 +167,7 @@ std::string ProcessError(Fusion& f, const SensorReadings& r) {
   return "";
 }
 
-TEST(Fusion, DefaultsAreSeed002Table1) {
+TEST(Fusion, DefaultsAreFusionPaperTable1) {
   const FusionParams p;
   EXPECT_FALSE(p.enabled);
   EXPECT_TRUE(p.dynamic_weights);
@@ -779,7 +779,7 @@ TEST(FusionReadings, InvalidDepthReadsAsMaximumRange) {
   EXPECT_EQ(DepthReading(depth64, 4.5), v);
   EXPECT_THROW(DepthReading(depth, 0), std::invalid_argument);
   EXPECT_THROW(DepthReading(cv::Mat(9, 12, CV_8U), 4.5), std::invalid_argument);
-  const SensorSpec kinect = Seed002Sensors()[0];
+  const SensorSpec kinect = PioneerLabSensors()[0];
   const std::vector<float> n = NormalisedReading(v, kinect);
   EXPECT_EQ(n[0], 1.f);
   EXPECT_FLOAT_EQ(n[50], std::lround(255 * 2.0 / 4.5) / 255.f);

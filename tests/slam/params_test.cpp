@@ -20,7 +20,7 @@ std::string ValidationError(const PipelineParams& p) {
   return "";
 }
 
-TEST(Params, AerialPresetIsSeed000Table) {
+TEST(Params, AerialPresetIsAerialPaperTable) {
   const PipelineParams p = AerialPreset();
   EXPECT_EQ(p.preset, "aerial");
   EXPECT_EQ(p.odometry.image_width_px, 240);
@@ -36,12 +36,12 @@ TEST(Params, AerialPresetIsSeed000Table) {
   EXPECT_DOUBLE_EQ(p.templates.expectation_increment, 0.1);
   EXPECT_DOUBLE_EQ(p.templates.threshold_decay, 0.02);
   EXPECT_DOUBLE_EQ(p.templates.max_threshold_factor, 2.0);
-  EXPECT_GE(p.templates.default_threshold, 0.03);  // inside seed 000's sweep
+  EXPECT_GE(p.templates.default_threshold, 0.03);  // inside Milford et al. 2011's sweep
   EXPECT_LE(p.templates.default_threshold, 0.15);
   EXPECT_NO_THROW(Validate(p));
 }
 
-TEST(Params, RoadPresetIsSeed001Table) {
+TEST(Params, RoadPresetIsRoadPaperTable) {
   const PipelineParams p = RoadPreset();
   EXPECT_EQ(p.preset, "road");
   EXPECT_EQ(p.odometry.image_width_px, 320);
@@ -65,7 +65,7 @@ TEST(Params, PresetsDifferOnlyWhereTheSeedsDo) {
   EXPECT_NE(a.templates.offset_range_px, r.templates.offset_range_px);
   EXPECT_NE(a.templates.expectation_range, r.templates.expectation_range);
   EXPECT_NE(a.odometry.image_width_px, r.odometry.image_width_px);
-  // Shared by both seeds' tables.
+  // Shared by both papers' tables.
   EXPECT_EQ(a.templates.template_size_px, r.templates.template_size_px);
   EXPECT_EQ(a.odometry.patch_size_px, r.odometry.patch_size_px);
   EXPECT_EQ(a.odometry.offset_range_px, r.odometry.offset_range_px);

@@ -72,7 +72,7 @@ scenarios::EvaluationConfig ChooseEvaluation(const ReplayOptions& o, const Image
     evaluation = *seq.evaluation();
     *source = (seq.root() / "evaluation.json").string();
   } else {
-    // Seed 000's rule by default (5 m, heading ignored); --tolerance sets the distance.
+    // Milford et al. 2011's rule by default (5 m, heading ignored); --tolerance sets the distance.
     const double tolerance_m = o.tolerance_m.value_or(5.0);
     evaluation.er_distance_m = evaluation.pr_distance_m = tolerance_m;
     // Without laps a place counts as revisited when the truth path has gone at least four

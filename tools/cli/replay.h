@@ -29,8 +29,8 @@ struct ReplayOptions {
   long long max_frames = -1;  // stop after this many frames (-1: all)
   bool save_state = true;     // write map_state.bin
   bool quiet = false;
-  // Recall error above this is a false positive (seed 000); none: 5 m, or a ratsim export's
-  // evaluation.json.
+  // Recall error above this is a false positive (Milford et al. 2011); none: 5 m, or a ratsim
+  // export's evaluation.json.
   std::optional<double> tolerance_m;
   std::string command_line;   // recorded in the summary
   std::string input_label;    // how the summary names the input (default: the input path)

@@ -145,7 +145,7 @@ void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
   }
 }
 
-// Per-frame classes of the seeds' rules, known only once the whole run is seen.
+// Per-frame classes of the papers' rules, known only once the whole run is seen.
 void RunRecorder::WriteFrameClasses(const scenarios::EvaluationResult& m) const {
   std::string text = "frame,pr_class,er_class,scored\n";
   for (size_t i = 0; i < records_.size(); ++i) {
@@ -228,7 +228,7 @@ void RunRecorder::AddCounts(const ratslam::Pipeline& pipeline, const Similarity2
   s["evaluation"] = e;
 }
 
-// The seeds' evaluation against the ground truth (docs/evaluation.md): metrics.json and
+// The papers' evaluation against the ground truth (docs/evaluation.md): metrics.json and
 // frame_classes.csv.
 scenarios::EvaluationResult RunRecorder::WriteMetrics(const ratslam::ExperienceMap& map) {
   const scenarios::EvaluationResult metrics =

@@ -27,7 +27,7 @@ struct PlanarTruth {
 class RunRecorder {
  public:
   // extra_columns are appended to frames.csv (values given per frame to Add). With ground truth,
-  // Finish() also writes metrics.json: the seeds' evaluation (scenarios/evaluation.h) with
+  // Finish() also writes metrics.json: the papers' evaluation (scenarios/evaluation.h) with
   // `evaluation`, whose er_distance_m is the recall tolerance of frames.csv and the summary.
   RunRecorder(const RunFolder& folder, const scenarios::EvaluationConfig& evaluation,
               std::vector<std::string> extra_columns = {});

@@ -7,7 +7,7 @@
 // replays it with its overrides into OUT/trials/NNN (a normal run folder), locally on --jobs
 // threads, or as one command per trial for GNU parallel or a Slurm job array (--emit), merged
 // afterwards with `ratsim sweep --merge OUT`. The merge writes trials.csv, sweep.json (per group:
-// PR AUC, best recall at the precision floor) and the seeds' figures.
+// PR AUC, best recall at the precision floor) and the papers' figures.
 #pragma once
 
 #include <atomic>

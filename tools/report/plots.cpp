@@ -508,7 +508,7 @@ Class ClassFromText(const std::string& s) {
   return Class::kSkipped;
 }
 
-// The exact seed 000 classes: the evaluation rerun on the frames with metrics.json's config,
+// The exact Milford et al. 2011 classes: the evaluation rerun on the frames with metrics.json's config,
 // accepted only when its counts reproduce metrics.json's.
 bool RecomputeClasses(RunData& run) {
   const json& m = run.metrics;
@@ -1210,7 +1210,7 @@ cv::Mat RecallErrorFigure(const RunData& run) {
 
 // 4. The frames' classes on the ground-truth path, one panel per class (revisits overlap, so one
 // map would hide the first pass under the second); FP frames joined to where their template was
-// learnt (seed 001 Fig. 8).
+// learnt (Milford & Wyeth 2010, Fig. 8).
 cv::Mat ClassMapFigure(const RunData& run) {
   const int side = 600, title_h = 40;
   cv::Mat img = Canvas(2 * side, 2 * side + title_h);
@@ -1265,7 +1265,7 @@ cv::Mat ClassMapFigure(const RunData& run) {
 
 namespace {
 
-// 5. Fusion (seed 002 Fig. 9): each sensor's weight and recognition rate per frame from
+// 5. Fusion (the fusion paper, Fig. 9): each sensor's weight and recognition rate per frame from
 // fusion.csv, dark frames shaded, laps marked.
 cv::Mat FusionWeightsFigure(const RunData& run, const fs::path& csv) {
   std::map<std::string, size_t> col;
@@ -1366,7 +1366,7 @@ cv::Mat FusionWeightsFigure(const RunData& run, const fs::path& csv) {
   return img;
 }
 
-// 6. Super template graph (seed 002 Fig. 10/11): the super template each frame learnt or
+// 6. Super template graph (the fusion paper, Fig. 10/11): the super template each frame learnt or
 // recalled, over frames, coloured by what the recall means: a template learnt in the light near
 // where the vehicle is (recognised), one learnt in the light elsewhere, one learnt in the dark.
 cv::Mat FusionSuperTemplatesFigure(const RunData& run, const fs::path& csv) {
@@ -1668,13 +1668,13 @@ std::vector<fs::path> WriteSweepPlots(const fs::path& trials_csv, const fs::path
     WritePng(img, out_dir / name);
     out.push_back(out_dir / name);
   };
-  write(SweepFigure(trials, "precision-recall over the TD sweep (seed 001 Fig. 7, 11)",
+  write(SweepFigure(trials, "precision-recall over the TD sweep (Milford & Wyeth 2010, Fig. 7, 11)",
                     "precision (%)", 100, &Trial::precision),
         "sweep_precision_recall.png");
-  write(SweepFigure(trials, "mean recall error over recall (seed 000 Fig. 6)",
+  write(SweepFigure(trials, "mean recall error over recall (Milford et al. 2011, Fig. 6)",
                     "mean recall error (m)", 1, &Trial::mean_error_m),
         "sweep_error_recall.png");
-  write(SweepFigure(trials, "template radius over recall (seed 000 Fig. 7)",
+  write(SweepFigure(trials, "template radius over recall (Milford et al. 2011, Fig. 7)",
                     "mean template radius (m)", 1, &Trial::template_radius_m),
         "sweep_radius_recall.png");
   return out;

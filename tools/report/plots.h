@@ -104,8 +104,8 @@ void CanvasTitle(cv::Mat& canvas, const std::string& text, int y_px = 24);
 
 // ---- A run folder, read back ----
 
-// Frame classes of the seed 000 error-recall rule (scenarios/evaluation.h), plus the coarse
-// classes used when the exact ones cannot be had.
+// Frame classes of the Milford et al. 2011 error-recall rule (scenarios/evaluation.h), plus the
+// coarse classes used when the exact ones cannot be had.
 enum class Class : int8_t {
   kSkipped = 0,
   kTp,
@@ -195,9 +195,9 @@ struct Trial {
 };
 // Throws InputError naming the file and line when it is missing or malformed.
 std::vector<Trial> ReadTrials(const std::filesystem::path& trials_csv);
-// sweep_precision_recall.png (seed 001 Fig. 7/11), sweep_error_recall.png (seed 000 Fig. 6) and
-// sweep_radius_recall.png (seed 000 Fig. 7): one curve per group in order of increasing td.
-// Returns the paths.
+// sweep_precision_recall.png (Milford & Wyeth 2010, Fig. 7/11), sweep_error_recall.png (Milford et
+// al. 2011, Fig. 6) and sweep_radius_recall.png (Milford et al. 2011, Fig. 7): one curve per group
+// in order of increasing td. Returns the paths.
 std::vector<std::filesystem::path> WriteSweepPlots(const std::filesystem::path& trials_csv,
                                                    const std::filesystem::path& out_dir);
 

@@ -194,9 +194,9 @@ std::string FigureCaption(const std::string& name, const plots::RunData& run) {
            "tolerance, red when not.";
   }
   if (name == "templates.png") {
-    return "Top: the template each frame recalled or learnt, coloured by frame class (seed 000 "
+    return "Top: the template each frame recalled or learnt, coloured by frame class (Milford et al. 2011, "
            "Fig. 9, "
-           "seed 001 Fig. 9). Middle: difference D to the best template and that template's "
+           "Milford & Wyeth 2010, Fig. 9). Middle: difference D to the best template and that template's "
            "threshold T; a frame learns a new template when D >= T. Bottom (live runs): laps, "
            "lights, "
            "camera faults and corrupted frames.";
@@ -206,16 +206,16 @@ std::string FigureCaption(const std::string& name, const plots::RunData& run) {
            "recall tolerance; right: the share of recalls within a given error.";
   }
   if (name == "template_graph.png") {
-    return "Frame classes on the ground-truth path, one panel per class (seed 001 Fig. 8); false "
+    return "Frame classes on the ground-truth path, one panel per class (Milford & Wyeth 2010, Fig. 8); false "
            "positives are joined to where the template they recalled was learnt.";
   }
   if (name == "fusion_weights.png") {
-    return "Multi-sensor fusion (seed 002 Fig. 9): each sensor's weight w and recognition rate r "
+    return "Multi-sensor fusion (the fusion paper, Fig. 9): each sensor's weight w and recognition rate r "
            "per frame from fusion.csv; frames with the lights off are shaded. A sensor that stops "
            "agreeing with the others on where the robot is loses weight in the super template match.";
   }
   if (name == "fusion_super_templates.png") {
-    return "Super templates per frame (seed 002 Fig. 10/11): green, a recall of a template learnt with "
+    return "Super templates per frame (the fusion paper, Fig. 10/11): green, a recall of a template learnt with "
            "the lights on near where the robot is; red, of a lit template learnt elsewhere; blue, of "
            "one learnt in the dark. With weighting the dark laps recall the lit laps' templates; "
            "without it they learn templates of their own.";
@@ -324,8 +324,8 @@ std::string MetricsTables(const json& metrics) {
   if (!metrics.is_object())
     return "<p class=\"note\">No metrics.json (a run without ground truth).</p>\n";
   static const std::vector<std::pair<std::string, std::string>> kSections = {
-      {"precision_recall", "Precision-recall (seed 001, section 6)"},
-      {"error_recall", "Error-recall and template area (seed 000)"},
+      {"precision_recall", "Precision-recall (Milford & Wyeth 2010, section 6)"},
+      {"error_recall", "Error-recall and template area (Milford et al. 2011)"},
       {"loop_closure", "Loop closure"},
       {"map", "Map accuracy"},
       {"config", "Evaluation settings"}};
@@ -443,10 +443,10 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
   const json& m = run.metrics;
   std::vector<std::pair<std::string, std::string>> key;
   if (m.is_object()) {
-    key.emplace_back("precision (seed 001 rule)", Pct(At(m, {"precision_recall", "precision"})));
-    key.emplace_back("recall (seed 001 rule)", Pct(At(m, {"precision_recall", "recall"})));
+    key.emplace_back("precision (Milford & Wyeth 2010 rule)", Pct(At(m, {"precision_recall", "precision"})));
+    key.emplace_back("recall (Milford & Wyeth 2010 rule)", Pct(At(m, {"precision_recall", "recall"})));
     key.emplace_back(
-        "precision / recall (seed 000 rule)",
+        "precision / recall (Milford et al. 2011 rule)",
         Pct(At(m, {"error_recall", "precision"})) + " / " + Pct(At(m, {"error_recall", "recall"})));
     key.emplace_back("mean recall error", Metres(At(m, {"error_recall", "mean_error_m"})));
     key.emplace_back("mean template radius",

@@ -1,5 +1,5 @@
-// park (seed 000's setting): ~90 x 60 m of gently rolling grass (129^2 heightfield) with gravel
-// paths, flower beds, a pond and a playground painted into one non-repeating ground texture;
+// park (Milford et al. 2011's setting): ~90 x 60 m of gently rolling grass (129^2 heightfield) with
+// gravel paths, flower beds, a pond and a playground painted into one non-repeating ground texture;
 // groves of low-poly trees of varied crown brightness and scrub merged into one mesh; lamps,
 // benches, a monument and a pavilion in another; buildings with window facades around the
 // edges (one mesh per facade style); a radio mast with site "base_station".
@@ -484,8 +484,8 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   }
   x += "  </asset>\n  <worldbody>\n";
   x += SunLight(60, 225);
-  // Physics and rays: the whole terrain, in the undrawn collision group 4. Drawn: the strips (mj_ray
-  // tests every height field whatever its group; they are the same surface).
+  // Physics and rays: the whole terrain, in the undrawn collision group 4. Drawn: the strips
+  // (mj_ray tests every height field whatever its group; they are the same surface).
   x += "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" group=\"4\"/>\n";
   for (int k = 0; k < kTerrainStrips; ++k) {
     const std::string n = "terrain_" + std::to_string(k);

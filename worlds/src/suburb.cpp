@@ -1,4 +1,4 @@
-// suburb (seed 001's setting): a 6 x 4 grid of blocks (~780 x 400 m, 6.7 km of streets, 35
+// suburb (Milford & Wyeth 2010): a 6 x 4 grid of blocks (~780 x 400 m, 6.7 km of streets, 35
 // intersections) whose road layout does not depend on the seed; the seed places houses (six
 // facade styles, gable roofs of four tones), front fences and hedges, garden and street trees,
 // sheds and parked cars. Parked cars have their own seed stream: variant "weeks_later" moves

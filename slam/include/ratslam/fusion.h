@@ -1,7 +1,7 @@
-// Featureless multi-sensor fusion with dynamic sensor weighting (seed 002), sensor-agnostic: any
-// number of sensors, each a fixed-length vector of readings described by a SensorSpec. Nothing
-// here knows what a camera or a laser is; the helpers at the end only shape such data into
-// reading vectors. Equations, choices and their reasons: docs/fusion.md.
+// Featureless multi-sensor fusion with dynamic sensor weighting (the fusion paper),
+// sensor-agnostic: any number of sensors, each a fixed-length vector of readings described by a
+// SensorSpec. Nothing here knows what a camera or a laser is; the helpers at the end only shape
+// such data into reading vectors. Equations, choices and their reasons: docs/fusion.md.
 //
 // Each frame:
 //  1. every reading is divided by its sensor's max_reading, clamped to [0, 1] and quantised to

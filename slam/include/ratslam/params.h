@@ -1,7 +1,8 @@
-// Parameter structs of the RatSLAM stack. Defaults come from the seeds' tables (seed 000 = aerial,
-// seed 001 = road) and, where the papers defer to earlier RatSLAM work, from OpenRatSLAM's
-// published defaults. Each struct lists its fields once in Visit(): that single list drives
-// loading, saving and printing (see ratslam/io/params_json.h), so a new field touches one place.
+// Parameter structs of the RatSLAM stack. Defaults come from the papers' tables (aerial: Milford
+// et al. 2011; road: Milford & Wyeth 2010; docs/papers.md) and, where the papers defer to earlier
+// RatSLAM work, from OpenRatSLAM's published defaults. Each struct lists its fields once in Visit(): that single
+// list drives loading, saving and printing (see ratslam/io/params_json.h), so a new field touches
+// one place.
 #pragma once
 
 #include <string>
@@ -9,7 +10,8 @@
 
 namespace ratslam {
 
-// Visual odometry by two-patch tracking (seed 000 eq. 1-4, seed 001 sec. 4.1).
+// Visual odometry by two-patch tracking (Milford et al. 2011, eq. 1-4; Milford & Wyeth 2010,
+// sec. 4.1).
 struct VisualOdometryParams {
   int image_width_px = 240;   // frames are resized to this before patch tracking
   int image_height_px = 200;
@@ -39,13 +41,13 @@ struct VisualOdometryParams {
   }
 };
 
-// Visual templates, local view cells and visual expectation (seed 000 eq. 5-8).
+// Visual templates, local view cells and visual expectation (Milford et al. 2011, eq. 5-8).
 struct ViewTemplateParams {
   int template_size_px = 32;       // templates are template_size_px^2
   int subframe_px = 24;            // s
   int offset_range_px = 4;         // sigma
   double blur_radius_px = 5;       // Gaussian blur radius, applied at the odometry resolution
-  double default_threshold = 0.06; // T_D (seed 000 sweeps 0.03 - 0.15)
+  double default_threshold = 0.06; // T_D (Milford et al. 2011 sweeps 0.03 - 0.15)
   double max_threshold_factor = 2; // T_M = factor * T_D
   bool expectation = true;
   int expectation_range = 5;       // mu
@@ -133,9 +135,9 @@ struct ExperienceMapParams {
   }
 };
 
-// One sensor of the multi-sensor fusion (seed 002): any sensor that delivers a fixed-length vector
-// of readings. Readings are divided by max_reading and clamped to [0, 1] before matching, so a
-// camera pixel (max 255) and a laser range (max 8 m) become comparable.
+// One sensor of the multi-sensor fusion (the fusion paper): any sensor that delivers a fixed-length
+// vector of readings. Readings are divided by max_reading and clamped to [0, 1] before matching, so
+// a camera pixel (max 255) and a laser range (max 8 m) become comparable.
 struct SensorSpec {
   std::string name;          // key of its readings in FrameInput::sensors: letters, digits, _ -
   int length = 0;            // values per reading
@@ -158,12 +160,13 @@ std::string FormatSensors(const std::vector<SensorSpec>& sensors);
 // Throws std::invalid_argument naming the malformed entry.
 std::vector<SensorSpec> ParseSensors(const std::string& text);
 
-// The robot of seed 002 as the simulator's lab robot carries it: Kinect depth 12x9 (0.5-4.5 m),
-// SICK-like laser (181 beams, 8 m), 8 front sonars (5 m), Kinect RGB 12x9 grey; Table 1 sthresh.
-std::vector<SensorSpec> Seed002Sensors();
+// The Pioneer robot of the fusion paper as the simulator's lab robot carries it: Kinect depth 12x9
+// (0.5-4.5 m), SICK-like laser (181 beams, 8 m), 8 front sonars (5 m), Kinect RGB 12x9 grey; the
+// paper's Table 1 sthresh.
+std::vector<SensorSpec> PioneerLabSensors();
 
-// Multi-sensor fusion with dynamic sensor weighting (seed 002; docs/fusion.md). When enabled,
-// weighted super templates replace the visual templates as the local view cells.
+// Multi-sensor fusion with dynamic sensor weighting (the fusion paper; docs/fusion.md). When
+// enabled, weighted super templates replace the visual templates as the local view cells.
 struct FusionParams {
   bool enabled = false;
   bool dynamic_weights = true;    // false: every sensor weight stays 1 (the paper's comparison)
@@ -185,7 +188,7 @@ struct FusionParams {
   // Below this best mean coherence no sensor has a consensus to be trusted over the others, and
   // weights drift to 1 as when most sensors see the unfamiliar.
   double min_coherence = 0.01;
-  std::vector<SensorSpec> sensors = Seed002Sensors();
+  std::vector<SensorSpec> sensors = PioneerLabSensors();
 
   template <class V>
   void Visit(V&& v) {
@@ -226,9 +229,9 @@ struct PipelineParams {
   }
 };
 
-// Seed 000 (quadrotor, 240x200, 5 loops).
+// Milford et al. 2011 (quadrotor, 240x200, 5 loops).
 PipelineParams AerialPreset();
-// Seed 001 (car windshield camera, 320x240) with OpenRatSLAM's St Lucia back end settings.
+// Milford & Wyeth 2010 (car windshield camera, 320x240), OpenRatSLAM's St Lucia back end.
 PipelineParams RoadPreset();
 // By name: "aerial" or "road". Throws std::invalid_argument naming the preset otherwise.
 PipelineParams PresetByName(const std::string& name);

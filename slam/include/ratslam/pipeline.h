@@ -1,6 +1,6 @@
 // The RatSLAM stack, one frame at a time: visual templates (local view cells) with expectation,
 // visual or external odometry, pose cells and the experience map. With fusion.enabled the local
-// view cells are the fused super templates of seed 002 instead (ratslam/fusion.h).
+// view cells are the fused super templates of the fusion paper instead (ratslam/fusion.h).
 //
 // Results depend only on the sequence of inputs, never on wall-clock time or on how fast frames
 // arrive: each Process() call runs every stage to completion, and odometry is per frame, not a

@@ -1,4 +1,4 @@
-// Visual templates and local view cells with visual expectation (seed 000 eq. 5-8).
+// Visual templates and local view cells with visual expectation (Milford et al. 2011, eq. 5-8).
 //
 // A frame becomes a template_size^2 grayscale image normalised to 50 % mean intensity. Its
 // difference to template j is D_j = min over shifts (dx, dy) in [-sigma, sigma]^2 of the mean

@@ -1,4 +1,4 @@
-// Lightweight visual odometry by tracking two fixed patches (seed 000 eq. 1-4).
+// Lightweight visual odometry by tracking two fixed patches (Milford et al. 2011, eq. 1-4).
 //
 // Patch A (yaw) and B (speed) of the current frame, normalised to 50 % mean, are compared with
 // the previous frame over offsets in [-rho, rho]^2 by mean absolute difference. The winning

@@ -62,9 +62,9 @@ TEST(RunFusionReadings, ReadingGridFollowsTheImageAspect) {
   EXPECT_THROW(scenarios::ReadingGrid(0, 640, 480, "x"), scenarios::ScenarioError);
 }
 
-TEST(RunFusionReadings, Seed002SensorsFromTheLabRobot) {
+TEST(RunFusionReadings, PioneerLabSensorsFromTheLabRobot) {
   LabFrame lab;
-  const ratslam::FusionParams p;  // Seed002Sensors(): kinect depth, laser, sonar, camera image
+  const ratslam::FusionParams p;  // PioneerLabSensors(): kinect depth, laser, sonar, camera image
   const ratslam::SensorReadings r = Readings(lab, p);
   ASSERT_EQ(r.size(), 4u);
   ASSERT_EQ(r.at("kinect").size(), 108u);
@@ -112,7 +112,7 @@ ratslam::FrameResult Result(int64_t frame, int super_id, bool learnt, double cam
   r.timestamp_s = 0.1 * double(frame);
   r.fusion.sensors.resize(4);
   for (auto& m : r.fusion.sensors) m.weight = 1;
-  r.fusion.sensors[3].weight = camera_weight;  // Seed002Sensors order: kinect laser sonar camera
+  r.fusion.sensors[3].weight = camera_weight;  // PioneerLabSensors order: kinect laser sonar camera
   r.fusion.super_id = super_id;
   r.fusion.super_learnt = learnt;
   return r;

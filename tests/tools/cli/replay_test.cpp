@@ -51,7 +51,7 @@ TEST(Replay, WritesRunFolderAndRecallsOnRepeat) {
                         "map_state.bin", "metrics.json", "groundtruth.txt"}) {
     EXPECT_TRUE(fs::exists(d / "run" / f)) << f;
   }
-  // The seeds' evaluation: the second pass recalls the first (loop closures), precisely.
+  // The papers' evaluation: the second pass recalls the first (loop closures), precisely.
   const auto metrics = nlohmann::json::parse(ReadFile(d / "run" / "metrics.json"));
   EXPECT_GT(metrics["precision_recall"]["precision"].get<double>(), 0.9);
   EXPECT_GT(metrics["loop_closure"]["recall"].get<double>(), 0.5);

@@ -1,7 +1,7 @@
 // Scoring a place-recognition / SLAM run against ground truth (docs/evaluation.md).
 //
 // Inputs are plain per-frame records and the final experience map, so simulated and recorded
-// runs are scored alike. Definitions follow the seed papers: precision-recall with a distance and
+// runs are scored alike. Definitions follow the papers: precision-recall with a distance and
 // heading tolerance (001, section 6), error-recall and template area (000, Fig. 6-9), plus
 // loop-closure recall and map accuracy.
 #pragma once
@@ -34,9 +34,9 @@ struct FrameRecord {
   bool learnt = false;             // the frame created template_id
   int pass = -1;                   // traversal index (lap); < 0: unknown
   int experience_id = -1;
-  // Unscored frames (an earlier run learnt into the same map, e.g. seed 001's day-1 drive before
-  // the weeks-later one) count as history, where templates were learnt and places visited, but
-  // are not classified themselves.
+  // Unscored frames (an earlier run learnt into the same map, e.g. Milford & Wyeth 2010's day-1
+  // drive before the weeks-later one) count as history, where templates were learnt and places
+  // visited, but are not classified themselves.
   bool scored = true;
 };
 
@@ -60,11 +60,12 @@ MapRecord ToMapRecord(const ratslam::ExperienceMap& map, const std::vector<int64
 std::vector<int64_t> ExperienceCreationFrames(const std::vector<ratslam::FrameResult>& results);
 
 struct EvaluationConfig {
-  // Seed 001 precision-recall: s = max(d / r, |dtheta| / theta); TP when s < 1. A heading
-  // tolerance >= 180 deg ignores heading.
+  // Milford & Wyeth 2010 precision-recall: s = max(d / r, |dtheta| / theta); TP when s < 1. A
+  // heading tolerance >= 180 deg ignores heading.
   double pr_distance_m = 25;
   double pr_heading_rad = 30.0 * 3.14159265358979323846 / 180.0;
-  // Seed 000 error-recall: a recall farther than this from where the template was learnt is FP.
+  // Milford et al. 2011 error-recall: a recall farther than this from where the template was learnt
+  // is FP.
   double er_distance_m = 5;
   double er_heading_rad = 3.14159265358979323846;  // used only for its revisit test; 180: ignored
   // Revisit rule: an earlier frame counts as a previous visit of the same place when it is on an
@@ -97,12 +98,12 @@ struct Confusion {
   double recall() const;     // TP / (TP + FN); NaN without either
 };
 
-struct PrecisionRecallResult {  // seed 001
+struct PrecisionRecallResult {  // Milford & Wyeth 2010
   Confusion counts;
   std::vector<FrameClass> frames;  // per input frame, same order
 };
 
-struct ErrorRecallResult {  // seed 000
+struct ErrorRecallResult {  // Milford et al. 2011
   Confusion counts;
   std::vector<FrameClass> frames;
   std::vector<double> recall_error_m;  // per input frame; NaN where not a classified recall

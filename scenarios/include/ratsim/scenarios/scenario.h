@@ -5,7 +5,7 @@
 //   Scenario s = LoadScenario("scenarios/aerial_park_5loops.yaml");   // throws ScenarioError
 //   sim::SimulationConfig c = s.simulation;  AttachWorld(s.world, ..., &c);  Simulation sim(c);
 //
-// Fields a file leaves out keep the world's defaults (world_setup.h: the seeds' vehicles and
+// Fields a file leaves out keep the world's defaults (world_setup.h: the papers' vehicles and
 // sensors); EffectiveYaml() writes the scenario back with every value written out, and loading
 // that text gives the same scenario.
 #pragma once
@@ -63,14 +63,15 @@ struct Scenario {
   EvaluationConfig evaluation;
   std::vector<Bound> bounds;
 
-  // A scenario run first into the same slam state and not scored (seed 000 dataset 2 after
-  // dataset 1; seed 001's weeks-later drive after day 1). Resolved relative to this file.
+  // A scenario run first into the same slam state and not scored (Milford et al. 2011, dataset 2
+  // after dataset 1; Milford & Wyeth 2010's weeks-later drive after day 1). Resolved relative to
+  // this file.
   std::filesystem::path after;
 };
 
-// The built-in default: seed 000's quadrotor over the park, a few minutes of flight.
+// The built-in default: Milford et al. 2011's quadrotor over the park, a few minutes of flight.
 Scenario DefaultScenario();
-// A world's defaults (its seed's vehicle and sensors) for three minutes once under way.
+// A world's defaults (its paper's vehicle and sensors) for three minutes once under way.
 Scenario WorldScenario(const std::string& world);
 
 // Parses a scenario file / text. Unknown keys, wrong types and out-of-range values throw

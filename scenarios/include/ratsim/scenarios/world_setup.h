@@ -1,6 +1,7 @@
-// Each world with the vehicle and sensors of the seed it stands for: the quadrotor with two
-// ~170-degree cameras over the park (000), the car's windshield camera in the suburb (001), the
-// Pioneer-like robot with RGB-D, laser and sonar in the lab and on the campus (002). Scenario
+// Each world with the vehicle and sensors of the paper it stands for: the quadrotor with two
+// ~170-degree cameras over the park (Milford et al. 2011), the car's windshield camera in the
+// suburb (Milford & Wyeth 2010), the Pioneer-like robot with RGB-D, laser and sonar in the lab
+// and on the campus (the fusion paper). Scenario
 // files start from these and override what they name.
 #pragma once
 
@@ -26,7 +27,7 @@ struct WorldSetup {
   double settle_s = 1;  // time before the vehicle is under way (the quadrotor takes off)
 };
 
-// The seed's vehicle, sensors, rates and route for `world` (route "": the world's default).
+// The paper's vehicle, sensors, rates and route for `world` (route "": the world's default).
 // Throws ScenarioError for an unknown world or route.
 WorldSetup DefaultWorldSetup(const std::string& world, const std::string& route = "");
 

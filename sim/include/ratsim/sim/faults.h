@@ -32,7 +32,7 @@ struct FrameFaultRates {
 void ApplyFrameFault(FrameFault fault, const cv::Mat& previous, cv::Mat* bgr, std::mt19937_64& rng);
 
 // A two-state (good / bad) Gilbert-Elliott radio link: frames are lost in bursts, as on the
-// seeds' 5.8 GHz video links. The chance of entering the bad state rises when the line of sight
+// papers' 5.8 GHz video links. The chance of entering the bad state rises when the line of sight
 // from the vehicle to the base station is blocked (trees, buildings).
 struct RadioLinkConfig {
   std::array<double, 3> base_station_m = {0, 0, 2};
@@ -44,7 +44,7 @@ struct RadioLinkConfig {
   double degrade_good = 0.01;     // a frame that arrives is degraded (FrameFaultRates mix)
   double degrade_bad = 0.5;
   // Scales every entry/drop/degrade probability (clamped to 1): 1 = the settings above; larger
-  // values reach seed 000's "dataset 2" (~30 % unusable frames).
+  // values reach Milford et al. 2011's "dataset 2" (~30 % unusable frames).
   double interference = 1.0;
   GeomGroups blocking_groups = DefaultHitGroups();
   // Hits this close to the base station are its own mast and antennas (a ray to an antenna on a
@@ -53,7 +53,8 @@ struct RadioLinkConfig {
 };
 
 // RadioLinkConfig::interference at which a flight with its line of sight blocked a third of the
-// time loses or degrades about 30 % of its frames (seed 000's dataset 2; measured in faults_test).
+// time loses or degrades about 30 % of its frames (Milford et al. 2011's dataset 2; measured in
+// faults_test).
 constexpr double kDatasetTwoInterference = 2.2;
 
 class RadioLink {

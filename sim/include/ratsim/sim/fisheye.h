@@ -1,6 +1,6 @@
-// Wide-angle (fisheye) cameras: a pinhole cannot see 170 degrees (seed 000's quadrotor cameras),
-// so the rig renders up to five 90-degree pinhole faces of a cube around the camera and remaps
-// them to an equidistant fisheye image, r = f * theta, with OpenCV. Of each face only the
+// Wide-angle (fisheye) cameras: a pinhole cannot see 170 degrees (Milford et al. 2011's quadrotor
+// cameras), so the rig renders up to five 90-degree pinhole faces of a cube around the camera and
+// remaps them to an equidistant fisheye image, r = f * theta, with OpenCV. Of each face only the
 // rectangle the output's pixels sample is rendered (an off-axis view of the same pixel grid), and
 // faces no output pixel looks through are not rendered at all.
 #pragma once

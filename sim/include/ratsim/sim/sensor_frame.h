@@ -21,7 +21,7 @@ enum class FrameFault : std::uint8_t {
   kTearing,      // rows below a line come from the previous frame, shifted sideways
   kFrozen,       // the previous frame again
   kColourShift,  // channel gains off (a bad analogue link or white balance)
-  kSnow,         // the whole frame interference noise (seed 000 Fig. 2f)
+  kSnow,         // the whole frame interference noise (Milford et al. 2011, Fig. 2f)
 };
 const char* FrameFaultName(FrameFault f);
 

@@ -1,4 +1,4 @@
-// The laboratory world (seed 002's first experiment): a 16 x 11 m lab with rows of identical
+// The laboratory world (the fusion paper, experiment 1): a 16 x 11 m lab with rows of identical
 // desks and chairs, bookshelves, lockers, cabinets, a lab bench, posters of distinct grey levels,
 // a whiteboard, blinds, a doorway into a short corridor, six switchable ceiling lights with
 // emissive panels, a green exit sign and a dim emergency light. Static scenery is merged into
