@@ -145,23 +145,47 @@ RoutePath SampleRoute(const sim::Route& route) {
   return r;
 }
 
-// Top view: a camera straight down over the route's centre, high enough to see all of it, with
-// the route, its start, the vehicle and the base station (if any) drawn on it.
-cv::Mat TopView(const RenderOptions& o, const sim::Route& route, const sim::SensorFrame& f,
-                sim::Renderer& renderer, const sim::World& world) {
+}  // namespace
+
+sim::CameraView TopViewCamera(const sim::Route& route, const sim::World& world) {
   const RoutePath path = SampleRoute(route);
   const double span = std::max(path.x1 - path.x0, path.y1 - path.y0) * 1.25 + 4;
-  const double fovy = 50;
-  const double height = 0.5 * span / std::tan(0.5 * fovy * M_PI / 180);
+  double fovy = 50;
+  double height = 0.5 * span / std::tan(0.5 * fovy * M_PI / 180);
+  // Nothing beyond the far clipping plane is drawn: at 50 degrees the suburb's tour (~700 m
+  // across) would put the camera ~940 m above a ground that is clipped at 800 m. Stay below the
+  // plane (the clip is on depth, so a flat ground is at the camera's height in every pixel) and
+  // widen the view instead.
+  const double max_height = kTopViewMaxFarShare * sim::FarClip_m(world);
+  if (height > max_height) {
+    height = max_height;
+    fovy = 2 * std::atan(0.5 * span / height) * 180 / M_PI;
+  }
   sim::CameraView top;
   top.pos_m = {0.5 * (path.x0 + path.x1), 0.5 * (path.y0 + path.y1), height};
   top.forward = {0, 0, -1};
   top.up = {0, 1, 0};
   top.fovy_deg = fovy;
+  return top;
+}
+
+namespace {
+
+// Top view: a camera straight down over the route's centre, high enough to see all of it, with
+// the route, its start, the vehicle and the base station (if any) drawn on it.
+cv::Mat TopView(const RenderOptions& o, const sim::Route& route, const sim::SensorFrame& f,
+                sim::Renderer& renderer, const sim::World& world) {
+  const RoutePath path = SampleRoute(route);
+  const sim::CameraView top = TopViewCamera(route, world);
+  const double fovy = top.fovy_deg, height = top.pos_m[2];
   sim::RenderOptions tro;
   tro.depth = false;
   // Worlds keep ceilings and roofs in geom group 2, so a view from above sees inside.
   tro.geomgroup = {true, true, false, false, false, false};
+  // The skybox is a sphere round the camera, some 0.7 x the far clip away (HorizonRange_m): from
+  // higher up it hides the ground (the suburb's view from 640 m showed only sky). Looking down
+  // there is no sky to see.
+  tro.skybox = false;
   tro.shadows = o.shadows;
   const int n = o.top_view_px;
   cv::Mat view = renderer.Render(world, top, n, n, tro).bgr;

@@ -8,6 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common/run_folder.h"
+#include "ratsim/sim/renderer.h"
+#include "ratsim/sim/route.h"
+#include "ratsim/sim/world.h"
 
 namespace ratsim {
 
@@ -24,5 +27,13 @@ struct RenderOptions {
 // Writes into folder: world.xml (loadable MJCF), assets/, CAMERA.png, CAMERA_depth.png,
 // laser.png (robot worlds), top_view.png, render.json. Returns render.json's content.
 nlohmann::json RunRender(const RenderOptions& options, const RunFolder& folder);
+
+// The top view's camera is at most this share of the world's far clipping plane above the ground.
+constexpr double kTopViewMaxFarShare = 0.8;
+
+// top_view.png's camera: straight down over the centre of the route's bounding box, seeing all of
+// it with a margin; 50 degrees high, wider when that would put the ground beyond the far clipping
+// plane (which the world sets for its own cameras).
+sim::CameraView TopViewCamera(const sim::Route& route, const sim::World& world);
 
 }  // namespace ratsim

@@ -2,10 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "common/errors.h"
+#include "ratsim/sim/renderer.h"
+#include "ratsim/sim/route.h"
 #include "ratsim/sim/world.h"
 #include "test_util.h"
 
@@ -14,6 +21,35 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::ScratchDir;
+
+// Share of the picture's central half (the town, for the suburb) that differs from its most
+// common colour (quantised to 16 levels per channel) by more than 24 levels in a channel. A view
+// of the town has roads, roofs and lawns; the empty sky with the route drawn on it scored 0.05-0.07
+// (measured at 600 px and reduced to 200 px), the town 0.35-0.42.
+double TexturedShare(const cv::Mat& bgr) {
+  const cv::Mat centre = bgr(cv::Rect(bgr.cols / 4, bgr.rows / 4, bgr.cols / 2, bgr.rows / 2));
+  auto key = [](const cv::Vec3b& p) { return (p[0] / 16) * 256 + (p[1] / 16) * 16 + p[2] / 16; };
+  std::map<int, int> counts;
+  for (int r = 0; r < centre.rows; ++r) {
+    for (int c = 0; c < centre.cols; ++c) ++counts[key(centre.at<cv::Vec3b>(r, c))];
+  }
+  int mode = 0, best = -1;
+  for (const auto& [k, n] : counts) {
+    if (n > best) best = n, mode = k;
+  }
+  const int m[3] = {(mode / 256) * 16 + 8, ((mode / 16) % 16) * 16 + 8, (mode % 16) * 16 + 8};
+  int textured = 0;
+  for (int r = 0; r < centre.rows; ++r) {
+    for (int c = 0; c < centre.cols; ++c) {
+      const cv::Vec3b p = centre.at<cv::Vec3b>(r, c);
+      int diff = 0;
+      for (int ch = 0; ch < 3; ++ch) diff = std::max(diff, std::abs(int(p[ch]) - m[ch]));
+      if (diff > 24) ++textured;
+    }
+  }
+  return double(textured) / double(centre.total());
+}
+constexpr double kMinTexturedShare = 0.2;
 
 nlohmann::json Render(const std::string& world, const fs::path& out) {
   RenderOptions o;
@@ -52,6 +88,49 @@ TEST(Render, ParkHasTwoFisheyeCamerasAboveTheGround) {
   }
   // Under way: the quadrotor has taken off.
   EXPECT_GT(j["vehicle"][2].get<double>(), 1.0);
+}
+
+// The suburb's tour is ~700 m across: seen at 50 degrees the camera sat beyond the world's far
+// clipping plane, and the skybox (a sphere ~550 m round the camera) hid the ground anyway, so
+// top_view.png showed the route on an empty sky for every seed.
+TEST(Render, SuburbTopViewShowsTheWorldNotJustSky) {
+  for (const std::uint64_t seed : {0, 1}) {
+    ScratchDir d;
+    RenderOptions o;
+    o.world = "suburb";
+    o.seed = seed;
+    o.top_view_px = 200;
+    RunFolder folder(d / "suburb");
+    RunRender(o, folder);
+    folder.Commit();
+    const cv::Mat top = cv::imread((d / "suburb" / "top_view.png").string());
+    ASSERT_EQ(top.size(), cv::Size(200, 200)) << "seed " << seed;
+    EXPECT_GT(TexturedShare(top), kMinTexturedShare) << "seed " << seed;
+  }
+}
+
+TEST(Render, TopViewCameraStaysBelowTheFarClippingPlane) {
+  // Hand-made worlds with a far plane 40 x 10 = 400 m away.
+  const std::string mjcf =
+      "<mujoco><statistic extent=\"10\"/><visual><map zfar=\"40\"/></visual>"
+      "<worldbody><geom type=\"plane\" size=\"500 500 1\"/></worldbody></mujoco>";
+  const sim::World world = sim::World::FromString(mjcf);
+  ASSERT_NEAR(sim::FarClip_m(world), 400, 1e-9);
+  // A 20 m square: 29 m across with the margin, seen at 50 degrees from ~31 m.
+  const sim::Route small({{0, 0, 0}, {20, 0, 0}, {20, 20, 0}, {0, 20, 0}}, {});
+  const sim::CameraView near = TopViewCamera(small, world);
+  EXPECT_DOUBLE_EQ(near.fovy_deg, 50);
+  EXPECT_NEAR(near.pos_m[0], 10, 0.3);
+  EXPECT_NEAR(near.pos_m[1], 10, 0.3);
+  EXPECT_NEAR(near.pos_m[2], 0.5 * (20 * 1.25 + 4) / std::tan(25 * M_PI / 180), 0.5);
+  // 500 m square: 629 m across would need 674 m at 50 degrees; the camera stops at 0.8 x 400 m
+  // and widens its view to still take in the whole span.
+  const sim::Route large({{0, 0, 0}, {500, 0, 0}, {500, 500, 0}, {0, 500, 0}}, {});
+  const sim::CameraView far = TopViewCamera(large, world);
+  EXPECT_NEAR(far.pos_m[2], kTopViewMaxFarShare * 400, 1e-9);
+  const double seen_m = 2 * far.pos_m[2] * std::tan(0.5 * far.fovy_deg * M_PI / 180);
+  EXPECT_NEAR(seen_m, 500 * 1.25 + 4, 0.5);
+  EXPECT_GT(far.fovy_deg, 50);
 }
 
 TEST(Render, UnknownWorldIsAnInputError) {
