@@ -40,7 +40,7 @@ set_tests_properties(determinism.lab_noise_frames PROPERTIES LABELS "scenario;de
 add_test(NAME scenario.expectation_sweep_aerial_park_short
          COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
                  -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/ci/aerial_park_short.yaml
-                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/expectation_sweep -DFLOOR=0.95
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/expectation_sweep -DFLOOR=0.95 -DMARGIN=0.04
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_expectation.cmake)
 set_tests_properties(scenario.expectation_sweep_aerial_park_short PROPERTIES LABELS scenario TIMEOUT 1800)
 # Round trips: live runs once (fixture), then each format exported and replayed (docs/datasets.md).
