@@ -22,16 +22,26 @@ namespace {
 namespace fs = std::filesystem;
 using testing::ScratchDir;
 
-// Share of the picture's central half (the town, for the suburb) that differs from its most
-// common colour (quantised to 16 levels per channel) by more than 24 levels in a channel. A view
-// of the town has roads, roofs and lawns; the empty sky with the route drawn on it scored 0.05-0.07
-// (measured at 600 px and reduced to 200 px), the town 0.35-0.42.
+// The route as the top view draws it (yellow, BGR 0 215 255) and its anti-aliased blends with a
+// light background: not part of the world.
+bool RouteOverlay(const cv::Vec3b& p) { return p[2] >= 200 && p[1] >= 170 && p[0] <= 200; }
+
+// Share of the picture's central half (the town, for the suburb), route overlay left out, that
+// differs from its most common colour (quantised to 16 levels per channel) by more than 24 levels
+// in a channel. A view of the town has roads, roofs and lawns (0.314 at 400 px, seeds 0 and 1);
+// the empty sky the top view showed before the fix scores 0.001.
 double TexturedShare(const cv::Mat& bgr) {
   const cv::Mat centre = bgr(cv::Rect(bgr.cols / 4, bgr.rows / 4, bgr.cols / 2, bgr.rows / 2));
   auto key = [](const cv::Vec3b& p) { return (p[0] / 16) * 256 + (p[1] / 16) * 16 + p[2] / 16; };
   std::map<int, int> counts;
+  int considered = 0;
   for (int r = 0; r < centre.rows; ++r) {
-    for (int c = 0; c < centre.cols; ++c) ++counts[key(centre.at<cv::Vec3b>(r, c))];
+    for (int c = 0; c < centre.cols; ++c) {
+      const cv::Vec3b p = centre.at<cv::Vec3b>(r, c);
+      if (RouteOverlay(p)) continue;
+      ++counts[key(p)];
+      ++considered;
+    }
   }
   int mode = 0, best = -1;
   for (const auto& [k, n] : counts) {
@@ -42,12 +52,13 @@ double TexturedShare(const cv::Mat& bgr) {
   for (int r = 0; r < centre.rows; ++r) {
     for (int c = 0; c < centre.cols; ++c) {
       const cv::Vec3b p = centre.at<cv::Vec3b>(r, c);
+      if (RouteOverlay(p)) continue;
       int diff = 0;
       for (int ch = 0; ch < 3; ++ch) diff = std::max(diff, std::abs(int(p[ch]) - m[ch]));
       if (diff > 24) ++textured;
     }
   }
-  return double(textured) / double(centre.total());
+  return considered > 0 ? double(textured) / double(considered) : 0;
 }
 constexpr double kMinTexturedShare = 0.2;
 
@@ -99,13 +110,14 @@ TEST(Render, SuburbTopViewShowsTheWorldNotJustSky) {
     RenderOptions o;
     o.world = "suburb";
     o.seed = seed;
-    o.top_view_px = 200;
+    o.top_view_px = 400;
     RunFolder folder(d / "suburb");
     RunRender(o, folder);
     folder.Commit();
     const cv::Mat top = cv::imread((d / "suburb" / "top_view.png").string());
-    ASSERT_EQ(top.size(), cv::Size(200, 200)) << "seed " << seed;
-    EXPECT_GT(TexturedShare(top), kMinTexturedShare) << "seed " << seed;
+    ASSERT_EQ(top.size(), cv::Size(400, 400)) << "seed " << seed;
+    const double share = TexturedShare(top);
+    EXPECT_GT(share, kMinTexturedShare) << "seed " << seed;
   }
 }
 
