@@ -59,7 +59,7 @@ TEST(Params, RoadPresetIsRoadPaperTable) {
   EXPECT_NO_THROW(Validate(p));
 }
 
-TEST(Params, PresetsDifferOnlyWhereTheSeedsDo) {
+TEST(Params, PresetsDifferOnlyWhereThePapersDo) {
   const PipelineParams a = AerialPreset(), r = RoadPreset();
   EXPECT_NE(a.templates.subframe_px, r.templates.subframe_px);
   EXPECT_NE(a.templates.offset_range_px, r.templates.offset_range_px);
