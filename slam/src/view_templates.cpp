@@ -51,16 +51,11 @@ ViewTemplates::ViewTemplates(const ViewTemplateParams& params)
 
 PreparedFrame ViewTemplates::Prepare(const cv::Mat& gray) const {
   CV_Assert(!gray.empty() && gray.type() == CV_8U);
-  cv::Mat blurred;
+  // GaussianBlurReflect and ResizeArea give cv::GaussianBlur's and cv::resize's bytes, faster.
   const int k = 2 * static_cast<int>(std::lround(params_.blur_radius_px)) + 1;
-  if (k > 1) {
-    cv::GaussianBlur(gray, blurred, cv::Size(k, k), 0, 0, cv::BORDER_REFLECT);
-  } else {
-    blurred = gray;
-  }
-  cv::Mat small;
+  const cv::Mat blurred = k > 1 ? GaussianBlurReflect(gray, k) : gray;
   const int size = params_.template_size_px;
-  cv::resize(blurred, small, cv::Size(size, size), 0, 0, cv::INTER_AREA);
+  const cv::Mat small = ResizeArea(blurred, cv::Size(size, size));
   const double contrast = Contrast(small);
   PreparedFrame frame = BuildFrame(NormaliseMean(small), contrast, params_);
   const double input_contrast = Contrast(gray);

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "ratslam/image.h"
 #include "ratslam/sad.h"
 
 namespace ratslam {
@@ -67,6 +68,26 @@ TEST(ViewTemplates, PrepareNormalisesAndLaysOutShiftedBlocks) {
   const size_t last = size_t(80) * PaddedBlockBytes(24 * 24);
   EXPECT_EQ(f.shifted[last + 5 * 24 + 7], f.image.at<uint8_t>(c + 4 + 5, c + 4 + 7));
   EXPECT_EQ(vt.Prepare(cv::Mat(200, 240, CV_8U, cv::Scalar(90))).contrast, 0.0);
+}
+
+TEST(ViewTemplates, PrepareGivesOpenCvsTemplateAtBothPresets) {
+  // Prepare blurs and reduces with GaussianBlurReflect and ResizeArea; the template must be the
+  // bytes of cv::GaussianBlur + cv::resize (what the stored maps and results were made with).
+  for (const PipelineParams& preset : {AerialPreset(), RoadPreset()}) {
+    const ViewTemplates vt(preset.templates);
+    const int w = preset.odometry.image_width_px, h = preset.odometry.image_height_px;
+    for (unsigned seed = 0; seed < 8; ++seed) {
+      const cv::Mat frame = seed % 2 ? Texture(seed, w, h, 6) : Noise(seed, w, h);
+      const int k = 2 * static_cast<int>(std::lround(preset.templates.blur_radius_px)) + 1;
+      cv::Mat blurred, small;
+      cv::GaussianBlur(frame, blurred, cv::Size(k, k), 0, 0, cv::BORDER_REFLECT);
+      const int size = preset.templates.template_size_px;
+      cv::resize(blurred, small, cv::Size(size, size), 0, 0, cv::INTER_AREA);
+      const PreparedFrame f = vt.Prepare(frame);
+      EXPECT_EQ(cv::countNonZero(f.image != NormaliseMean(small)), 0) << preset.preset << " " << seed;
+      EXPECT_EQ(f.contrast, Contrast(small)) << preset.preset << " " << seed;
+    }
+  }
 }
 
 TEST(ViewTemplates, IdenticalImageMatchesWithZeroScore) {
