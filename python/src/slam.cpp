@@ -141,6 +141,7 @@ class RatSlam {
       in.timestamp_s = static_cast<double>(pipeline_.frames());
     }
     if (!odometry.is_none()) in.odometry = ToOdometry(odometry);
+    in.measure_visual_odometry = true;  // the result reports vo
     if (!timestamp_s.is_none()) in.timestamp_s = timestamp_s.cast<double>();
     ratslam::FrameResult r;
     try {

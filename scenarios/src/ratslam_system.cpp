@@ -123,6 +123,7 @@ PlaceDecision RatSlamSystem::Process(const Observation& o) {
   if (wheel_) {
     const sim::OdometrySample od = o.odometry.value_or(sim::OdometrySample{});
     in.odometry = ratslam::Odometry{od.translation_m, od.rotation_rad};
+    in.measure_visual_odometry = true;  // frames.csv and the MCAP topics report vo
   }
   if (pipeline_.params().fusion.enabled) in.sensors = FusionReadings(o, pipeline_.params().fusion);
   last_ = pipeline_.Process(in);

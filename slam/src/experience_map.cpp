@@ -1,6 +1,7 @@
 #include "ratslam/experience_map.h"
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace ratslam {
@@ -64,6 +65,7 @@ int ExperienceMap::Create(const PoseCellPose& pose_cells, int template_id) {
   e.pose_cells = pose_cells;
   e.template_id = template_id;
   experiences_.push_back(e);
+  settled_ = false;
   const int id = size() - 1;
   if (current_ >= 0) AddLink(current_, id);
   current_ = id;
@@ -100,14 +102,30 @@ void ExperienceMap::AddLink(int from, int to) {
   l.heading_rad = l.distance_m > 0 ? WrapPi(std::atan2(dy_m_, dx_m_) - f.th_rad) : 0.0;
   l.facing_rad = WrapPi(heading_rad_ - f.th_rad);
   links_.push_back(l);
+  settled_ = false;
   const int id = static_cast<int>(links_.size()) - 1;
   experiences_[from].links.push_back(id);
   experiences_[to].links.push_back(id);
 }
 
+namespace {
+// Bitwise: +0.0 -> -0.0 is a change (0.0 == -0.0 would miss it).
+uint64_t Bits(double v) {
+  uint64_t u;
+  std::memcpy(&u, &v, sizeof u);
+  return u;
+}
+}  // namespace
+
 void ExperienceMap::Relax(int loops) {
   const double c = params_.correction;
   for (int loop = 0; loop < loops; ++loop) {
+    if (settled_) {
+      relax_passes_skipped_ += loops - loop;
+      return;
+    }
+    ++relax_passes_;
+    uint64_t moved = 0;  // OR of old ^ new bits of every pose value this pass
     for (const Link& l : links_) {
       Experience& a = experiences_[l.from];
       Experience& b = experiences_[l.to];
@@ -115,14 +133,24 @@ void ExperienceMap::Relax(int loops) {
       const double px = a.x_m + l.distance_m * std::cos(a.th_rad + l.heading_rad);
       const double py = a.y_m + l.distance_m * std::sin(a.th_rad + l.heading_rad);
       const double ex = (b.x_m - px) * c, ey = (b.y_m - py) * c;
-      a.x_m += ex;
-      a.y_m += ey;
-      b.x_m -= ex;
-      b.y_m -= ey;
+      const double ax = a.x_m + ex, ay = a.y_m + ey;
+      moved |= (Bits(ax) ^ Bits(a.x_m)) | (Bits(ay) ^ Bits(a.y_m));
+      a.x_m = ax;
+      a.y_m = ay;
+      const double bx = b.x_m - ex, by = b.y_m - ey;
+      moved |= (Bits(bx) ^ Bits(b.x_m)) | (Bits(by) ^ Bits(b.y_m));
+      b.x_m = bx;
+      b.y_m = by;
       const double eth = WrapPi(b.th_rad - (a.th_rad + l.facing_rad)) * c;
-      a.th_rad = WrapPi(a.th_rad + eth);
-      b.th_rad = WrapPi(b.th_rad - eth);
+      const double ath = WrapPi(a.th_rad + eth);
+      moved |= Bits(ath) ^ Bits(a.th_rad);
+      a.th_rad = ath;
+      const double bth = WrapPi(b.th_rad - eth);
+      moved |= Bits(bth) ^ Bits(b.th_rad);
+      b.th_rad = bth;
     }
+    // The pass is a function of the poses alone: unchanged poses repeat it exactly.
+    settled_ = moved == 0;
   }
 }
 
@@ -151,6 +179,7 @@ void ExperienceMap::Save(BinaryWriter& w) const {
 
 void ExperienceMap::Load(BinaryReader& r) {
   r.ExpectTag("EM01");
+  settled_ = false;
   experiences_.assign(r.Count(64), Experience{});
   for (Experience& e : experiences_) {
     r.Read(e.x_m); r.Read(e.y_m); r.Read(e.th_rad);

@@ -58,9 +58,13 @@ FrameResult Pipeline::Process(const FrameInput& input) {
   // 2. Self-motion. A corrupted frame is not shown to visual odometry, so the next good frame
   // is compared with the last good one.
   if (!r.corrupted && !gray.empty()) {
-    const VisualOdometryResult vo = vo_.Process(gray);
-    r.vo_valid = vo.valid;
-    r.vo = vo.odometry;
+    if (input.odometry && !input.measure_visual_odometry) {
+      vo_.Observe(gray);  // unused: remember the frame only
+    } else {
+      const VisualOdometryResult vo = vo_.Process(gray);
+      r.vo_valid = vo.valid;
+      r.vo = vo.odometry;
+    }
   }
   r.external_odometry = input.odometry.has_value();
   r.odometry = r.external_odometry ? *input.odometry : r.vo;

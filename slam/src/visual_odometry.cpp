@@ -99,11 +99,21 @@ void VisualOdometry::Track(const cv::Mat& current, double cx, double cy, int* dx
   }
 }
 
-VisualOdometryResult VisualOdometry::Process(const cv::Mat& gray) {
-  if (gray.type() != CV_8U || gray.cols != params_.image_width_px ||
-      gray.rows != params_.image_height_px) {
+namespace {
+void CheckOdometryImage(const cv::Mat& gray, const VisualOdometryParams& p) {
+  if (gray.type() != CV_8U || gray.cols != p.image_width_px || gray.rows != p.image_height_px) {
     throw std::invalid_argument("visual odometry needs an 8-bit gray image of the odometry size");
   }
+}
+}  // namespace
+
+void VisualOdometry::Observe(const cv::Mat& gray) {
+  CheckOdometryImage(gray, params_);
+  previous_ = gray.clone();
+}
+
+VisualOdometryResult VisualOdometry::Process(const cv::Mat& gray) {
+  CheckOdometryImage(gray, params_);
   VisualOdometryResult res;
   if (!previous_.empty()) {
     Track(gray, params_.patch_a_center_x, params_.patch_a_center_y, &res.patch_a_dx_px,

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -235,6 +236,66 @@ TEST(ExperienceMap, ZeroCorrectionLeavesTheMap) {
   ExperienceMap map(p);
   const SquareRun run = DriveSquare(&map, 0.004, 50);
   EXPECT_DOUBLE_EQ(run.loop_error_after, run.loop_error_before);
+}
+
+// The relaxation as it was written before the fixed-point stop: every pass over every link.
+void ReferenceRelax(std::vector<Experience>* e, const std::vector<Link>& links, double c, int loops) {
+  for (int loop = 0; loop < loops; ++loop) {
+    for (const Link& l : links) {
+      Experience& a = (*e)[l.from];
+      Experience& b = (*e)[l.to];
+      const double px = a.x_m + l.distance_m * std::cos(a.th_rad + l.heading_rad);
+      const double py = a.y_m + l.distance_m * std::sin(a.th_rad + l.heading_rad);
+      const double ex = (b.x_m - px) * c, ey = (b.y_m - py) * c;
+      a.x_m += ex;
+      a.y_m += ey;
+      b.x_m -= ex;
+      b.y_m -= ey;
+      const double eth = WrapPi(b.th_rad - (a.th_rad + l.facing_rad)) * c;
+      a.th_rad = WrapPi(a.th_rad + eth);
+      b.th_rad = WrapPi(b.th_rad - eth);
+    }
+  }
+}
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(ExperienceMap, FixedPointStopKeepsEveryBitAndSkipsSettledPasses) {
+  // A square walked with a heading bias, then closed: per frame Relax(10), compared bit for bit
+  // with every pass run. An open chain settles (a pass moves nothing) within a few passes of each
+  // new experience, and Relax then runs no pass until the next experience or link; a closed loop
+  // keeps moving its poses by an ulp or so, so every pass runs.
+  ExperienceMapParams params;
+  ExperienceMap map(params);
+  std::vector<Experience> reference;
+  map.Create({}, 0);
+  int frames = 0;
+  auto frame = [&] {
+    reference = map.experiences();  // the poses the reference starts from
+    ReferenceRelax(&reference, map.links(), params.correction, params.loops);
+    map.Relax(params.loops);
+    ++frames;
+    for (int i = 0; i < map.size(); ++i) {
+      ASSERT_TRUE(SameBits(map.experience(i).x_m, reference[i].x_m)) << "frame " << frames << " exp " << i;
+      ASSERT_TRUE(SameBits(map.experience(i).y_m, reference[i].y_m)) << "frame " << frames << " exp " << i;
+      ASSERT_TRUE(SameBits(map.experience(i).th_rad, reference[i].th_rad)) << "frame " << frames << " exp " << i;
+    }
+  };
+  for (int i = 1; i < 16; ++i) {
+    map.Integrate(1.0, i % 4 == 0 ? M_PI / 2 + 0.05 : 0.01);
+    map.Create({}, i);
+    const int64_t skipped = map.relax_passes_skipped();
+    frame();
+    EXPECT_GT(map.relax_passes_skipped(), skipped) << "the open chain did not settle, frame " << frames;
+    const int64_t run = map.relax_passes();
+    frame();  // nothing added since it settled: no pass
+    EXPECT_EQ(map.relax_passes(), run);
+  }
+  map.Integrate(1.0, M_PI / 2);
+  map.MoveTo(0);  // loop closure
+  const int64_t skipped = map.relax_passes_skipped();
+  for (int k = 0; k < 30; ++k) frame();
+  EXPECT_EQ(map.relax_passes_skipped(), skipped) << "the closed square is still converging";
 }
 
 TEST(ExperienceMap, SaveLoadRoundTrip) {

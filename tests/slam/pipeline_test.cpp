@@ -316,13 +316,17 @@ TEST(Pipeline, ExternalOdometryReplacesVisualOdometry) {
     const FrameResult v = visual.Process(Input(lap[i], 0));
     EXPECT_FALSE(v.external_odometry);
     // Given exactly what VO measured, the rest of the stack is unchanged.
-    const FrameResult r = replayed.Process(Input(lap[i], 0, v.vo));
+    FrameInput given = Input(lap[i], 0, v.vo);
+    given.measure_visual_odometry = true;
+    const FrameResult r = replayed.Process(given);
     EXPECT_TRUE(r.external_odometry);
     FrameResult r_as_visual = r;
     r_as_visual.external_odometry = false;
     ExpectSameResult(r_as_visual, v);
-    // Given zero motion, VO is still measured and reported, but does not drive anything.
-    const FrameResult s = still.Process(Input(lap[i], 0, Odometry{0, 0}));
+    // Given zero motion, VO is still measured and reported when asked, but drives nothing.
+    FrameInput zero = Input(lap[i], 0, Odometry{0, 0});
+    zero.measure_visual_odometry = true;
+    const FrameResult s = still.Process(zero);
     EXPECT_TRUE(Same(s.vo.rotation_rad, v.vo.rotation_rad));
     EXPECT_EQ(s.odometry.translation_m, 0.0);
     EXPECT_EQ(s.odometry.rotation_rad, 0.0);
@@ -334,6 +338,31 @@ TEST(Pipeline, ExternalOdometryReplacesVisualOdometry) {
   EXPECT_EQ(th, 0.0);
   visual.experience_map().CurrentPose(&x, &y, &th);
   EXPECT_GT(std::abs(th), 0.05) << "the circle path turns, VO must see it";
+}
+
+TEST(Pipeline, GivenOdometrySkipsVisualOdometryAndChangesNothingElse) {
+  // The same frames with and without measure_visual_odometry: only vo and vo_valid of the frames
+  // with odometry differ, and the saved state (which holds VO's previous frame) is the same.
+  Pipeline measured(AerialPreset()), skipped(AerialPreset());
+  int with_odometry = 0;
+  for (const FrameInput& frame : MixedSequence()) {
+    FrameInput in = frame;
+    in.measure_visual_odometry = true;
+    const FrameResult a = measured.Process(in);
+    in.measure_visual_odometry = false;
+    FrameResult b = skipped.Process(in);
+    if (in.odometry) {
+      ++with_odometry;
+      EXPECT_FALSE(b.vo_valid);
+      EXPECT_EQ(b.vo.translation_m, 0.0);
+      EXPECT_EQ(b.vo.rotation_rad, 0.0);
+      b.vo_valid = a.vo_valid;
+      b.vo = a.vo;
+    }
+    ExpectSameResult(b, a);
+  }
+  EXPECT_GT(with_odometry, 0);
+  EXPECT_EQ(SaveBytes(skipped), SaveBytes(measured));
 }
 
 TEST(Pipeline, ExternalOdometryDrivesTheMapOnAStaticView) {

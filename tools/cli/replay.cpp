@@ -143,6 +143,7 @@ LoopResult ProcessFrames(const ReplayOptions& o, ImageSequence& seq,
       }
       in.timestamp_s = odometry[n].timestamp_s;
       in.odometry = odometry[n].odometry;
+      in.measure_visual_odometry = true;  // frames.csv reports vo
     }
     ratslam::FrameResult r;
     try {

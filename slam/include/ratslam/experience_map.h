@@ -3,6 +3,7 @@
 // poses agree with the link measurements.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "ratslam/params.h"
@@ -38,7 +39,13 @@ class ExperienceMap {
   // already linked, and makes it current.
   void MoveTo(int id);
   // Graph relaxation: `loops` passes over every link, each moving both ends toward agreement.
+  // A pass that moves no pose by a single bit is a fixed point: every later pass would repeat it
+  // exactly, so Relax stops there, and does nothing at all until an experience or link is added.
+  // The poses are those of all `loops` passes, bit for bit.
   void Relax(int loops);
+  // Passes Relax has run, and passes it skipped at a fixed point (since construction or Load).
+  int64_t relax_passes() const { return relax_passes_; }
+  int64_t relax_passes_skipped() const { return relax_passes_skipped_; }
 
   int current() const { return current_; }
   int size() const { return static_cast<int>(experiences_.size()); }
@@ -62,6 +69,8 @@ class ExperienceMap {
   std::vector<Experience> experiences_;
   std::vector<Link> links_;
   int current_ = -1;
+  bool settled_ = false;  // the last pass moved nothing and nothing was added since
+  int64_t relax_passes_ = 0, relax_passes_skipped_ = 0;
   // Map-frame displacement and heading since the current experience.
   double dx_m_ = 0, dy_m_ = 0, heading_rad_ = 0;
 };

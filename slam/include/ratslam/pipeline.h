@@ -30,6 +30,11 @@ struct FrameInput {
   // empty when odometry is given.
   cv::Mat image;
   std::optional<Odometry> odometry;  // replaces visual odometry when given (motion since last frame)
+  // With odometry given, visual odometry drives nothing: by default it is not run (vo stays zero
+  // and vo_valid false; the frame is still kept as VO's previous frame, so a later frame without
+  // odometry, and the saved state, are as if it had run). true: run it anyway and report vo, for
+  // callers that log it next to the odometry that was used.
+  bool measure_visual_odometry = false;
   // With fusion: a reading of every sensor in fusion.sensors, by name (ignored without fusion).
   SensorReadings sensors;
 };
@@ -39,7 +44,8 @@ struct FrameResult {
   double timestamp_s = 0;
   bool corrupted = false;
   double frame_difference = std::numeric_limits<double>::quiet_NaN();
-  // Visual odometry estimate (zero and invalid on the first frame and on corrupted frames).
+  // Visual odometry estimate (zero and invalid on the first frame, on corrupted frames and when
+  // odometry was given without measure_visual_odometry).
   bool vo_valid = false;
   Odometry vo;
   Odometry odometry;        // what drove pose cells and map: external if given, else vo

@@ -39,6 +39,9 @@ class VisualOdometry {
 
   // gray: CV_8U at the odometry resolution. Compares with the previous frame given here.
   VisualOdometryResult Process(const cv::Mat& gray);
+  // Takes gray as the previous frame without measuring motion: the state Process(gray) leaves,
+  // without its work (for frames whose motion comes from elsewhere).
+  void Observe(const cv::Mat& gray);
   // Forget the previous frame (e.g. after a corrupted frame, so no motion is read across it).
   void Reset() { previous_ = cv::Mat(); }
   const VisualOdometryParams& params() const { return params_; }
