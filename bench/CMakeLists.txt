@@ -9,6 +9,7 @@ add_executable(ratsim_bench
   bench_visual_odometry.cpp
   bench_fusion.cpp
   bench_prepare.cpp
+  bench_core.cpp
 )
 target_link_libraries(ratsim_bench PRIVATE ratsim::ratslam benchmark::benchmark
                                            benchmark::benchmark_main)

@@ -91,6 +91,14 @@ void PoseCellNetwork::Convolve(const std::vector<double>& src, const std::vector
   live_y.assign(static_cast<size_t>(nt) * ny, 0);
   std::vector<double>& row = row_buffer_;
   row.resize(nx + taps - 1);
+  std::vector<int>& row_lo = row_lo_;
+  std::vector<int>& row_hi = row_hi_;
+  row_lo.resize(static_cast<size_t>(nt) * ny);
+  row_hi.resize(static_cast<size_t>(nt) * ny);
+  std::vector<int>& plane_lo = plane_lo_;
+  std::vector<int>& plane_hi = plane_hi_;
+  plane_lo.assign(nt, ny);
+  plane_hi.assign(nt, -1);
 
   // x: rows are contiguous. A row of src that is all zero gives a zero row.
   for (int t = 0; t < nt; ++t) {
@@ -105,14 +113,19 @@ void PoseCellNetwork::Convolve(const std::vector<double>& src, const std::vector
       }
       live_x[t * ny + y] = 1;
       for (int i = 0; i < nx + taps - 1; ++i) row[i] = in[wrap_xy[i]];
+      int lo = nx, hi = -1;
       for (int x = 0; x < nx; ++x) {
         double acc = 0;
         for (int k = 0; k < taps; ++k) acc += kernel[k] * row[x + k];
         out[x] = acc;
+        if (acc != 0) lo = std::min(lo, x), hi = x;
       }
+      row_lo[t * ny + y] = lo;
+      row_hi[t * ny + y] = hi;
     }
   }
-  // y: whole rows at a time, so the inner loop runs over contiguous x.
+  // y: whole rows at a time, so the inner loop runs over contiguous x, and only over the span
+  // of the input row that may be nonzero (outside it every product is +0.0).
   for (int t = 0; t < nt; ++t) {
     for (int y = 0; y < ny; ++y) {
       double* out = &tmp[Index(0, y, t)];
@@ -121,9 +134,12 @@ void PoseCellNetwork::Convolve(const std::vector<double>& src, const std::vector
         const int yy = wrap_xy[y + k];
         if (!live_x[t * ny + yy]) continue;
         live_y[t * ny + y] = 1;
+        plane_lo[t] = std::min(plane_lo[t], y);
+        plane_hi[t] = y;
         const double* in = &(*dst)[Index(0, yy, t)];
         const double w = kernel[k];
-        for (int x = 0; x < nx; ++x) out[x] += w * in[x];
+        const int hi = row_hi[t * ny + yy];
+        for (int x = row_lo[t * ny + yy]; x <= hi; ++x) out[x] += w * in[x];
       }
     }
   }
@@ -142,7 +158,9 @@ void PoseCellNetwork::Convolve(const std::vector<double>& src, const std::vector
       if (!live_plane[tt]) continue;
       const double* in = &tmp[tt * plane];
       const double w = kernel[k];
-      for (size_t i = 0; i < plane; ++i) out[i] += w * in[i];
+      // Only the rows of the input plane that may be nonzero.
+      const size_t end = static_cast<size_t>(plane_hi[tt] + 1) * nx;
+      for (size_t i = static_cast<size_t>(plane_lo[tt]) * nx; i < end; ++i) out[i] += w * in[i];
     }
   }
 }

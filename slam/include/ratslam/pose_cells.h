@@ -64,6 +64,9 @@ class PoseCellNetwork {
   std::vector<int> wrap_xy_, wrap_th_;
   std::vector<double> row_buffer_;
   std::vector<char> live_rows_a_, live_rows_b_, live_planes_;
+  // Convolve: per x-pass row the first and last x that may be nonzero; per y-pass plane the
+  // first and last row that may be nonzero.
+  std::vector<int> row_lo_, row_hi_, plane_lo_, plane_hi_;
 };
 
 }  // namespace ratslam
