@@ -1,9 +1,11 @@
 #include "ratslam/image.h"
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -242,6 +244,22 @@ std::vector<AreaSpan> AreaSpans(int src_size, int dst_size) {
 }
 
 
+// Both axes' AreaSpans for a source and destination size, computed once per thread: a frame
+// stream reduces every frame from the same size.
+struct AreaTable {
+  std::vector<AreaSpan> xs, ys;
+};
+
+const AreaTable& CachedAreaTable(cv::Size src, cv::Size dst) {
+  thread_local std::map<std::array<int, 4>, AreaTable> cache;
+  const std::array<int, 4> key{src.width, src.height, dst.width, dst.height};
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  if (cache.size() >= 16) cache.clear();
+  AreaTable t{AreaSpans(src.width, dst.width), AreaSpans(src.height, dst.height)};
+  return cache.emplace(key, std::move(t)).first->second;
+}
+
 // Rows of the area resize's row pass: row[y * width + dx] = sum_i src(y, first + i) * weight_i,
 // added left to right from 0 as OpenCV does.
 void AreaRowsScalar(const cv::Mat& src, const std::vector<AreaSpan>& xs, float* out) {
@@ -348,8 +366,9 @@ cv::Mat ResizeArea(const cv::Mat& gray, cv::Size size) {
     cv::resize(gray, out, size, 0, 0, cv::INTER_AREA);
     return out;
   }
-  const std::vector<AreaSpan> xs = AreaSpans(gray.cols, size.width);
-  const std::vector<AreaSpan> ys = AreaSpans(gray.rows, size.height);
+  const AreaTable& table = CachedAreaTable(gray.size(), size);
+  const std::vector<AreaSpan>& xs = table.xs;
+  const std::vector<AreaSpan>& ys = table.ys;
   // Row pass for every source row, then the column pass in OpenCV's order: each output row adds
   // its weighted row sums top to bottom.
   std::vector<float> rows(static_cast<size_t>(gray.rows) * size.width);

@@ -107,10 +107,7 @@ void PoseCellNetwork::Convolve(const std::vector<double>& src, const std::vector
       double* out = &(*dst)[Index(0, y, t)];
       bool any = false;
       for (int x = 0; x < nx; ++x) any |= in[x] != 0;
-      if (!any) {
-        std::fill(out, out + nx, 0.0);
-        continue;
-      }
+      if (!any) continue;  // not live: the y pass never reads it
       live_x[t * ny + y] = 1;
       for (int i = 0; i < nx + taps - 1; ++i) row[i] = in[wrap_xy[i]];
       int lo = nx, hi = -1;
@@ -129,10 +126,10 @@ void PoseCellNetwork::Convolve(const std::vector<double>& src, const std::vector
   for (int t = 0; t < nt; ++t) {
     for (int y = 0; y < ny; ++y) {
       double* out = &tmp[Index(0, y, t)];
-      std::fill(out, out + nx, 0.0);
       for (int k = 0; k < taps; ++k) {
         const int yy = wrap_xy[y + k];
         if (!live_x[t * ny + yy]) continue;
+        if (!live_y[t * ny + y]) std::fill(out, out + nx, 0.0);  // rows not live are never read
         live_y[t * ny + y] = 1;
         plane_lo[t] = std::min(plane_lo[t], y);
         plane_hi[t] = y;
@@ -158,9 +155,12 @@ void PoseCellNetwork::Convolve(const std::vector<double>& src, const std::vector
       if (!live_plane[tt]) continue;
       const double* in = &tmp[tt * plane];
       const double w = kernel[k];
-      // Only the rows of the input plane that may be nonzero.
-      const size_t end = static_cast<size_t>(plane_hi[tt] + 1) * nx;
-      for (size_t i = static_cast<size_t>(plane_lo[tt]) * nx; i < end; ++i) out[i] += w * in[i];
+      // Only the live rows of the input plane (the others are zero and were not written).
+      for (int y = plane_lo[tt]; y <= plane_hi[tt]; ++y) {
+        if (!live_y[tt * ny + y]) continue;
+        const size_t begin = static_cast<size_t>(y) * nx;
+        for (size_t i = begin; i < begin + nx; ++i) out[i] += w * in[i];
+      }
     }
   }
 }
