@@ -10,6 +10,7 @@ add_executable(ratsim_bench
   bench_fusion.cpp
   bench_prepare.cpp
   bench_core.cpp
+  bench_template_search.cpp
 )
 target_link_libraries(ratsim_bench PRIVATE ratsim::ratslam benchmark::benchmark
                                            benchmark::benchmark_main)

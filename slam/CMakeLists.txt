@@ -10,6 +10,7 @@ add_library(ratslam
   src/sad.cpp
   src/seqslam.cpp
   src/serialization.cpp
+  src/template_search.cpp
   src/view_templates.cpp
   src/visual_odometry.cpp
 )

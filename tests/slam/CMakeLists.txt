@@ -1,5 +1,5 @@
 # Unit tests of the ratslam library, one executable per module, mirroring slam/src.
-foreach(module image pose_cells view_templates visual_odometry experience_map pipeline sad params seqslam)
+foreach(module image template_search pose_cells view_templates visual_odometry experience_map pipeline sad params seqslam)
   ratsim_unit_test(${module}_test SOURCES ${module}_test.cpp LIBS ratsim::ratslam)
 endforeach()
 ratsim_unit_test(params_json_test SOURCES io/params_json_test.cpp LIBS ratsim::ratslam_io)
