@@ -15,6 +15,7 @@ namespace ratslam {
 namespace {
 
 constexpr int kCells = 4;        // 2 x 2
+constexpr int kFineCells = 16;   // 4 x 4
 constexpr int kShiftLanes = 16;  // u16 lanes of one AVX2 vector
 
 // Sums of the 2 x 2 cells of the s x s window with corner (x0, y0): cell (cx, cy) covers columns
@@ -34,7 +35,44 @@ void CellSums(const cv::Mat& image, int x0, int y0, int s, uint16_t* out) {
   }
 }
 
+// Sums of the g x g cells of the s x s window with corner (x0, y0): cell i covers [i * q, (i + 1) * q)
+// with q = s / g, the last cell to s. g = 2: at most 255 * 16^2 < 2^16 for s <= 32; g = 4:
+// 255 * 11^2 for s <= 32.
+void GridSums(const cv::Mat& image, int x0, int y0, int s, int g, uint16_t* out) {
+  const int q = s / g;
+  for (int cy = 0; cy < g; ++cy) {
+    for (int cx = 0; cx < g; ++cx) {
+      uint32_t sum = 0;
+      for (int y = y0 + cy * q; y < y0 + (cy == g - 1 ? s : (cy + 1) * q); ++y) {
+        const uint8_t* row = image.ptr<uint8_t>(y);
+        for (int x = x0 + cx * q; x < x0 + (cx == g - 1 ? s : (cx + 1) * q); ++x) sum += row[x];
+      }
+      out[cy * g + cx] = static_cast<uint16_t>(sum);
+    }
+  }
+}
+
 #ifdef RATSLAM_X86
+// The 4 x 4 bound of one template: as LowerBoundsAvx2 with 16 cells.
+__attribute__((target("avx2"))) uint32_t FineBoundAvx2(const uint16_t* frame_cells, int vectors,
+                                                       const uint16_t* cells) {
+  constexpr int kMaxVectors = 8;
+  __m256i acc[kMaxVectors];
+  for (int v = 0; v < kMaxVectors; ++v) acc[v] = _mm256_setzero_si256();
+  for (int c = 0; c < kFineCells; ++c) {
+    const __m256i t = _mm256_set1_epi16(static_cast<int16_t>(cells[c]));
+    const uint16_t* row = frame_cells + c * vectors * kShiftLanes;
+    for (int v = 0; v < vectors; ++v) {
+      const __m256i f = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + v * kShiftLanes));
+      acc[v] = _mm256_adds_epu16(acc[v], _mm256_or_si256(_mm256_subs_epu16(f, t), _mm256_subs_epu16(t, f)));
+    }
+  }
+  __m256i m = acc[0];
+  for (int v = 1; v < vectors; ++v) m = _mm256_min_epu16(m, acc[v]);
+  const __m128i m2 = _mm_min_epu16(_mm256_castsi256_si128(m), _mm256_extracti128_si256(m, 1));
+  return static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(m2)) & 0xFFFF);
+}
+
 // Lower bounds of the SAD of every template against the frame: per template, the smallest over
 // shifts of sum_c |F[c][shift] - C_j[c]|, with saturating 16-bit sums (a saturated sum is still
 // <= the true one, so still a lower bound). frame_cells: kCells rows of `vectors` x 16 lanes,
@@ -52,7 +90,7 @@ __attribute__((target("avx2"))) void LowerBoundsAvx2(const uint16_t* frame_cells
   }
   for (int j = 0; j < n; ++j) {
     __m256i acc[kMaxVectors];
-    for (int v = 0; v < vectors; ++v) acc[v] = _mm256_setzero_si256();
+    for (int v = 0; v < kMaxVectors; ++v) acc[v] = _mm256_setzero_si256();
     for (int c = 0; c < kCells; ++c) {
       const __m256i t = _mm256_set1_epi16(static_cast<int16_t>(template_cells[j * kCells + c]));
       for (int v = 0; v < vectors; ++v) {
@@ -93,6 +131,8 @@ void TemplateSearch::Sync(const ViewTemplates& vt) {
     }
     cells_.resize(cells_.size() + kCells);
     CellSums(image, c, c, s, cells_.data() + cells_.size() - kCells);
+    fine_cells_.resize(fine_cells_.size() + kFineCells);
+    GridSums(image, c, c, s, 4, fine_cells_.data() + fine_cells_.size() - kFineCells);
   }
 }
 
@@ -108,6 +148,7 @@ TemplateMatch TemplateSearch::Match(const ViewTemplates& vt, const PreparedFrame
   std::vector<uint32_t> lower(n_templates, 0);
   const int vectors = (shifts_ + kShiftLanes - 1) / kShiftLanes;
   bool bounded = false;
+  std::vector<uint16_t> fine(static_cast<size_t>(kFineCells) * vectors * kShiftLanes, 0);
 #ifdef RATSLAM_X86
   if (s <= 32 && vectors <= 8 && __builtin_cpu_supports("avx2")) {
     std::vector<uint16_t> frame_cells(static_cast<size_t>(kCells) * vectors * kShiftLanes, 0xFFFF);
@@ -123,6 +164,17 @@ TemplateMatch TemplateSearch::Match(const ViewTemplates& vt, const PreparedFrame
       std::fill(row + shifts_, row + vectors * kShiftLanes, row[shift_order_.front()]);
     }
     LowerBoundsAvx2(frame_cells.data(), vectors, cells_.data(), n_templates, lower.data());
+    // The 4 x 4 cells, the same way (only used when s >= 4).
+    for (int k = 0; k < shifts_; ++k) {
+      const int dy = k / n - sigma, dx = k % n - sigma;
+      uint16_t sums[kFineCells];
+      GridSums(frame.image, c + dx, c + dy, s, 4, sums);
+      for (int cell = 0; cell < kFineCells; ++cell) fine[cell * vectors * kShiftLanes + k] = sums[cell];
+    }
+    for (int cell = 0; cell < kFineCells; ++cell) {
+      uint16_t* row = fine.data() + cell * vectors * kShiftLanes;
+      std::fill(row + shifts_, row + vectors * kShiftLanes, row[shift_order_.front()]);
+    }
     bounded = true;
   }
 #endif
@@ -138,6 +190,12 @@ TemplateMatch TemplateSearch::Match(const ViewTemplates& vt, const PreparedFrame
     const uint32_t bound =
         limit >= 4.0e9 ? UINT32_MAX : static_cast<uint32_t>(std::ceil(limit)) + 1;
     if (lower[j] >= bound) return;  // its SAD is >= bound: it cannot beat or tie the best
+#ifdef RATSLAM_X86
+    if (bounded && s >= 4 &&
+        FineBoundAvx2(fine.data(), vectors, fine_cells_.data() + static_cast<size_t>(j) * kFineCells) >= bound) {
+      return;
+    }
+#endif
     ++last_exact_;
     int shift = shift_order_.front();
     const uint32_t sad = MinSadBounded(frame.shifted.data(), shift_order_.data(), shifts_,
@@ -155,18 +213,25 @@ TemplateMatch TemplateSearch::Match(const ViewTemplates& vt, const PreparedFrame
       m.threshold = thresholds[j];
     }
   };
-  int seed = -1;
+  // First the templates with the smallest bounds, smallest first: the match is usually among
+  // them, and once it is found the bound cuts nearly all the rest. Then the others in id order.
+  std::vector<char> seen;
   if (bounded && n_templates > 0) {
-    // Smallest bound relative to the template's threshold: the likeliest best ratio.
-    double best = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < n_templates; ++j) {
-      const double r = lower[j] / thresholds[j];
-      if (r < best) best = r, seed = j;
+    constexpr int kSeeds = 128;
+    std::vector<int> order(n_templates);
+    for (int j = 0; j < n_templates; ++j) order[j] = j;
+    const int seeds = std::min(kSeeds, n_templates);
+    auto by_bound = [&](int a, int b) { return lower[a] < lower[b] || (lower[a] == lower[b] && a < b); };
+    std::nth_element(order.begin(), order.begin() + (seeds - 1), order.end(), by_bound);
+    std::sort(order.begin(), order.begin() + seeds, by_bound);
+    seen.assign(n_templates, 0);
+    for (int i = 0; i < seeds; ++i) {
+      visit(order[i]);
+      seen[order[i]] = 1;
     }
-    visit(seed);
   }
   for (int j = 0; j < n_templates; ++j) {
-    if (j != seed) visit(j);
+    if (seen.empty() || !seen[j]) visit(j);
   }
   if (m.best_id >= 0) {
     m.shift_x_px = best_shift % n - sigma;

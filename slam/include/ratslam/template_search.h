@@ -6,6 +6,7 @@
 // sub frame split into 2 x 2 cells, SAD >= sum over cells of |cell sum of the frame's shifted window
 // - cell sum of the template| (triangle inequality per cell), minimised over the shifts. Four
 // numbers per template and 81 x 4 per frame make this bound about 20 times cheaper than the SAD.
+// Templates it does not cut get the same bound from 4 x 4 cells, tighter and 4 times dearer.
 // The template with the smallest bound is matched first (it is usually the match, which makes the
 // bound tight), then every template whose bound is below what it would need to beat the best
 // ratio so far gets the exact SAD; the others cannot win. Ties go to the smaller template id, as
@@ -41,7 +42,8 @@ class TemplateSearch {
   int shifts_ = 0;
   std::vector<int> shift_order_;      // as ViewTemplates: zero shift first
   std::vector<uint8_t> centres_;      // each template's padded central sub frame
-  std::vector<uint16_t> cells_;       // each template's 4 cell sums
+  std::vector<uint16_t> cells_;       // each template's 2 x 2 cell sums
+  std::vector<uint16_t> fine_cells_;  // each template's 4 x 4 cell sums
   mutable int last_exact_ = 0;
 };
 
