@@ -8,6 +8,9 @@ add_executable(ratsim_bench
   bench_pipeline.cpp
   bench_visual_odometry.cpp
   bench_fusion.cpp
+  bench_prepare.cpp
+  bench_core.cpp
+  bench_template_search.cpp
 )
 target_link_libraries(ratsim_bench PRIVATE ratsim::ratslam benchmark::benchmark
                                            benchmark::benchmark_main)
