@@ -28,9 +28,11 @@ add_test(NAME ratsim_bench COMMAND ratsim_bench --benchmark_min_time=0.01)
 set_tests_properties(ratsim_bench PROPERTIES LABELS benchmark)
 
 # Simulation throughput per world (physics, rendering, rays). Separate program: it needs the
-# simulator and the worlds, the slam benchmarks do not.
+# simulator and the worlds, the slam benchmarks do not. It links only what it times: sim, the
+# worlds, and scenarios for DefaultWorldSetup (the world and sensors a scenario run uses).
 add_executable(ratsim_sim_bench bench_sim.cpp)
-target_link_libraries(ratsim_sim_bench PRIVATE ratsim_cli benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(ratsim_sim_bench PRIVATE ratsim::sim ratsim::worlds ratsim::scenarios
+                                               benchmark::benchmark benchmark::benchmark_main)
 ratsim_target_options(ratsim_sim_bench)
 set_target_properties(ratsim_sim_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_test(NAME ratsim_sim_bench COMMAND ratsim_sim_bench --benchmark_min_time=0.01)

@@ -68,6 +68,7 @@ target_link_libraries(ratsim_cli PUBLIC ratsim_tools_common ratsim_report ratsim
 ratsim_target_options(ratsim_cli)
 
 add_subdirectory(sample)
+add_subdirectory(measure)
 
 add_executable(ratsim main.cpp)
 target_link_libraries(ratsim PRIVATE ratsim_cli ratsim_sample CLI11::CLI11)

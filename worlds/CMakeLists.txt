@@ -18,12 +18,5 @@ target_include_directories(ratsim_worlds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURREN
 target_link_libraries(ratsim_worlds PUBLIC ratsim::sim opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
 ratsim_target_options(ratsim_worlds)
 
-# Timed measurement of the outdoor worlds (render rate, place recognition); not a test.
-add_executable(outdoor_world_measure src/outdoor_measure.cpp)
-target_link_libraries(outdoor_world_measure PRIVATE ratsim_worlds ratsim::ratslam opencv_imgcodecs)
-ratsim_target_options(outdoor_world_measure)
-
-# Timed measurement of the indoor worlds (renders, render rate, place recognition); not a test.
-add_executable(indoor_world_measure src/indoor_measure_main.cpp)
-target_link_libraries(indoor_world_measure PRIVATE ratsim_worlds ratsim::ratslam opencv_imgcodecs)
-ratsim_target_options(indoor_world_measure)
+# The worlds depend on sim only. Their measurement programs (render rate, place recognition with
+# the slam core) live in tools/measure.

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "outdoor_assets.h"
+#include "ratsim/worlds/outdoor_sun.h"
 
 namespace ratsim::worlds::outdoor {
 
@@ -59,7 +60,6 @@ void AddBush(MeshBuilder& mesh, double x, double y, double z, double radius_m, d
 // counter-clockwise) give the default direction.
 std::string SkyAndQuality(double extent_m, double znear, double zfar, double shadowclip);
 std::string SunLight(double elevation_deg, double azimuth_deg);
-// Direction the sun shines along (towards the ground).
-void SunDirection(double elevation_deg, double azimuth_deg, double dir[3]);
+// SunDirection (the direction it shines along) is public: ratsim/worlds/outdoor_sun.h.
 
 }  // namespace ratsim::worlds::outdoor

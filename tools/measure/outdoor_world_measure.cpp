@@ -18,12 +18,12 @@
 #include <string>
 #include <vector>
 
-#include "outdoor_scenery.h"
 #include "ratslam/image.h"
 #include "ratslam/params.h"
 #include "ratslam/view_templates.h"
 #include "ratsim/sim/renderer.h"
 #include "ratsim/sim/route.h"
+#include "ratsim/worlds/outdoor_sun.h"
 #include "ratsim/worlds/world_catalog.h"
 
 namespace {
