@@ -61,6 +61,7 @@ find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 include(FindRatsimMujoco)
 
+add_subdirectory(text)
 add_subdirectory(slam)
 add_subdirectory(sim)
 add_subdirectory(worlds)

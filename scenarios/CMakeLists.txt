@@ -17,5 +17,5 @@ add_library(ratsim::scenarios ALIAS ratsim_scenarios)
 target_include_directories(ratsim_scenarios PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(ratsim_scenarios PUBLIC ratsim::ratslam ratslam_io ratsim::sim ratsim::worlds
                                               nlohmann_json::nlohmann_json fmt::fmt
-                                       PRIVATE yaml-cpp)
+                                       PRIVATE ratsim::text yaml-cpp)
 ratsim_target_options(ratsim_scenarios)

@@ -1,3 +1,4 @@
+add_subdirectory(text)
 add_subdirectory(slam)
 add_subdirectory(tools)
 add_subdirectory(sim)

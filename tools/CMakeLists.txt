@@ -12,7 +12,7 @@ add_library(ratsim_tools_common
   common/run_folder.cpp
 )
 target_include_directories(ratsim_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ratsim_tools_common PUBLIC opencv_core opencv_imgcodecs opencv_videoio fmt::fmt
+target_link_libraries(ratsim_tools_common PUBLIC ratsim::text opencv_core opencv_imgcodecs opencv_videoio fmt::fmt
                                                  nlohmann_json::nlohmann_json)
 ratsim_target_options(ratsim_tools_common)
 

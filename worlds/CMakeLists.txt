@@ -15,7 +15,7 @@ add_library(ratsim_worlds
 add_library(ratsim::worlds ALIAS ratsim_worlds)
 target_include_directories(ratsim_worlds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ratsim_worlds PUBLIC ratsim::sim opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
+target_link_libraries(ratsim_worlds PUBLIC ratsim::sim opencv_core PRIVATE ratsim::text opencv_imgproc opencv_imgcodecs)
 ratsim_target_options(ratsim_worlds)
 
 # The worlds depend on sim only. Their measurement programs (render rate, place recognition with

@@ -175,11 +175,11 @@ Confusion Classify(const std::vector<FrameRecord>& frames, const EvaluationConfi
   return c;
 }
 
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json JsonNumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json ToJson(const Confusion& c) {
   return {{"tp", c.tp}, {"fp", c.fp}, {"tn", c.tn}, {"fn", c.fn}, {"skipped", c.skipped},
-          {"precision", Num(c.precision())}, {"recall", Num(c.recall())}};
+          {"precision", JsonNumberOrNull(c.precision())}, {"recall", JsonNumberOrNull(c.recall())}};
 }
 
 nlohmann::json Classes(const std::vector<FrameClass>& classes) {
@@ -495,16 +495,16 @@ nlohmann::json ToJson(const EvaluationResult& r, bool per_frame) {
   j["precision_recall"] = ToJson(r.precision_recall.counts);
   const auto& er = r.error_recall;
   j["error_recall"] = ToJson(er.counts);
-  j["error_recall"]["mean_error_m"] = Num(er.mean_error_m);
-  j["error_recall"]["mean_error_tp_m"] = Num(er.mean_error_tp_m);
-  j["error_recall"]["max_error_m"] = Num(er.max_error_m);
-  j["error_recall"]["mean_template_radius_m"] = Num(er.mean_template_radius_m);
+  j["error_recall"]["mean_error_m"] = JsonNumberOrNull(er.mean_error_m);
+  j["error_recall"]["mean_error_tp_m"] = JsonNumberOrNull(er.mean_error_tp_m);
+  j["error_recall"]["max_error_m"] = JsonNumberOrNull(er.max_error_m);
+  j["error_recall"]["mean_template_radius_m"] = JsonNumberOrNull(er.mean_template_radius_m);
   j["error_recall"]["templates_recalled_twice"] = er.templates_recalled_twice;
   j["error_recall"]["templates"] = er.templates;
   const auto& lc = r.loop_closure;
   j["loop_closure"] = {{"revisit_frames", lc.revisit_frames},
                        {"recalled_earlier", lc.recalled_earlier},
-                       {"recall", Num(lc.recall)},
+                       {"recall", JsonNumberOrNull(lc.recall)},
                        {"used_passes", lc.used_passes}};
   if (r.map) {
     const auto& m = *r.map;
@@ -514,24 +514,24 @@ nlohmann::json ToJson(const EvaluationResult& r, bool per_frame) {
                 {"scale", m.alignment.scale},
                 {"rotation_deg", m.alignment.angle_rad * 180 / kPi},
                 {"translation_m", {m.alignment.tx, m.alignment.ty}},
-                {"rms_error_m", Num(m.rms_error_m)},
-                {"max_error_m", Num(m.max_error_m)},
+                {"rms_error_m", JsonNumberOrNull(m.rms_error_m)},
+                {"max_error_m", JsonNumberOrNull(m.max_error_m)},
                 {"link_tolerance_m", m.link_tolerance_m},
                 {"odometric_links", m.odometric_links},
                 {"odometric_links_correct", m.odometric_links_correct},
                 {"loop_links", m.loop_links},
                 {"loop_links_correct", m.loop_links_correct},
                 {"links_unknown", m.links_unknown},
-                {"odometric_correct_share", Num(m.odometric_correct_share)},
-                {"loop_correct_share", Num(m.loop_correct_share)},
-                {"link_correct_share", Num(m.link_correct_share)}};
+                {"odometric_correct_share", JsonNumberOrNull(m.odometric_correct_share)},
+                {"loop_correct_share", JsonNumberOrNull(m.loop_correct_share)},
+                {"link_correct_share", JsonNumberOrNull(m.link_correct_share)}};
   }
   if (per_frame) {
     // One character per frame: P = TP, p = FP, N = TN, n = FN, . = skipped.
     j["precision_recall"]["frames"] = Classes(r.precision_recall.frames);
     j["error_recall"]["frames"] = Classes(er.frames);
     nlohmann::json errs = nlohmann::json::array();
-    for (double e : er.recall_error_m) errs.push_back(Num(e));
+    for (double e : er.recall_error_m) errs.push_back(JsonNumberOrNull(e));
     j["error_recall"]["recall_error_m"] = std::move(errs);
   }
   return j;

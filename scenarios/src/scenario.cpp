@@ -14,6 +14,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "ratslam/io/params_json.h"
+#include "ratsim/text/number_text.h"
 
 namespace ratsim::scenarios {
 namespace {
@@ -33,12 +34,6 @@ constexpr Limits kUnit{0, 1};
 std::string Where(const std::string& file, const YAML::Mark& m) {
   if (m.line < 0) return file;
   return fmt::format("{}:{}:{}", file, m.line + 1, m.column + 1);
-}
-
-// Shortest text that reads back to the same double.
-std::string Num(double v) {
-  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  return fmt::format("{}", v);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -226,13 +221,13 @@ class Reader {
           Fail(n, field, "must be a whole number, not '" + text + "'");
         }
         if (v < limits.lo || v > limits.hi) {
-          Fail(n, field, fmt::format("{} is out of range [{}, {}]", text, Num(limits.lo), Num(limits.hi)));
+          Fail(n, field, fmt::format("{} is out of range [{}, {}]", text, YamlNumber(limits.lo), YamlNumber(limits.hi)));
         }
         return whole;
       }
       if (v < limits.lo || v > limits.hi) {
         Fail(n, field,
-             fmt::format("{} is out of range [{}, {}]", text, Num(limits.lo), Num(limits.hi)));
+             fmt::format("{} is out of range [{}, {}]", text, YamlNumber(limits.lo), YamlNumber(limits.hi)));
       }
       return static_cast<T>(v);
     }
@@ -256,7 +251,7 @@ class Writer {
     if constexpr (std::is_same_v<T, bool>) {
       out_ << (value ? "true" : "false");
     } else if constexpr (std::is_floating_point_v<T>) {
-      out_ << Num(value);
+      out_ << YamlNumber(value);
     } else if constexpr (std::is_integral_v<T>) {
       out_ << std::to_string(value);
     } else {
@@ -272,7 +267,7 @@ class Writer {
   }
   void Vector3(const char* key, std::array<double, 3>& v, Limits = {}) {
     out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (double x : v) out_ << Num(x);
+    for (double x : v) out_ << YamlNumber(x);
     out_ << YAML::EndSeq;
   }
   template <class F>
@@ -302,7 +297,7 @@ class Writer {
   void Waypoints(const char* key, std::vector<sim::Waypoint>& w) {
     out_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;
     for (const auto& p : w) {
-      out_ << YAML::Flow << YAML::BeginSeq << Num(p.x_m) << Num(p.y_m) << Num(p.z_m) << YAML::EndSeq;
+      out_ << YAML::Flow << YAML::BeginSeq << YamlNumber(p.x_m) << YamlNumber(p.y_m) << YamlNumber(p.z_m) << YAML::EndSeq;
     }
     out_ << YAML::EndSeq;
   }
@@ -448,7 +443,7 @@ void EmitJson(YAML::Emitter& out, const json& j) {
   } else if (j.is_number_integer()) {
     out << std::to_string(j.get<long long>());
   } else if (j.is_number()) {
-    out << Num(j.get<double>());
+    out << YamlNumber(j.get<double>());
   } else if (j.is_string()) {
     out << YAML::DoubleQuoted << j.get<std::string>();
   } else {
@@ -841,8 +836,8 @@ std::string EffectiveYaml(const Scenario& scenario) {
   out << YAML::Key << "bounds" << YAML::Value << YAML::BeginMap;
   for (const auto& b : s.bounds) {
     out << YAML::Key << b.metric << YAML::Value << YAML::Flow << YAML::BeginMap;
-    if (b.min > -1e300) out << YAML::Key << "min" << YAML::Value << Num(b.min);
-    if (b.max < 1e300) out << YAML::Key << "max" << YAML::Value << Num(b.max);
+    if (b.min > -1e300) out << YAML::Key << "min" << YAML::Value << YamlNumber(b.min);
+    if (b.max < 1e300) out << YAML::Key << "max" << YAML::Value << YamlNumber(b.max);
     out << YAML::EndMap;
   }
   out << YAML::EndMap;

@@ -9,7 +9,6 @@
 namespace ratsim {
 namespace {
 
-using mcap::Num;
 using mcap::Time;
 
 // Map publishing: the whole map (relaxation moves every node), at most this often.
@@ -38,7 +37,7 @@ std::string Color(double r, double g, double b) {
   return fmt::format(R"({{"r":{},"g":{},"b":{},"a":1}})", r, g, b);
 }
 
-std::string Point(double x, double y) { return fmt::format(R"({{"x":{},"y":{},"z":0}})", Num(x), Num(y)); }
+std::string Point(double x, double y) { return fmt::format(R"({{"x":{},"y":{},"z":0}})", JsonNumberText(x), JsonNumberText(y)); }
 
 std::string Line(const std::string& points, const std::string& color) {
   return fmt::format(R"({{"type":2,"pose":{},"thickness":0.05,"scale_invariant":false,"points":[{}],)"
@@ -173,7 +172,7 @@ void McapRecorder::Decision(const scenarios::FrameContext& c, std::uint64_t ns) 
                             R"("template_score":{},"template_threshold":{},"experience_id":{},)"
                             R"("experience_created":{},"templates":{},"experiences":{},"links":{}}})",
                             Time(ns), c.observation.frame, c.frame.index, d.place_id, d.new_place, d.undecided,
-                            template_id, learnt, recalled, Num(score), Num(threshold), experience, created,
+                            template_id, learnt, recalled, JsonNumberText(score), JsonNumberText(threshold), experience, created,
                             templates, experiences, links));
 }
 

@@ -8,7 +8,8 @@
 
 #include <fmt/format.h>
 
-#include "common/exact_number.h"
+#include "common/tum_line.h"
+#include "ratsim/text/number_text.h"
 #include "report/map_plot.h"
 #include "ratslam/sad.h"
 
@@ -17,7 +18,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string Num(double v) { return ExactNum(v); }
 
 const char* kFramesHeader =
     "frame,timestamp_s,image,corrupted,frame_difference,vo_valid,vo_translation_m,"
@@ -31,14 +31,14 @@ std::string FrameRow(const ratslam::FrameResult& r, const std::string& image,
   return fmt::format(
       "{},{},{},{:d},{},{:d},{},{},{},{},{:d},{},{:d},{},{},{},{},{},{},{},{},{},{:d},{},{},{},{},{},{},"
       "{},{},{},{}",
-      r.frame, Num(r.timestamp_s), image, r.corrupted, Num(r.frame_difference), r.vo_valid,
-      Num(r.vo.translation_m), Num(r.vo.rotation_rad), Num(r.odometry.translation_m),
-      Num(r.odometry.rotation_rad), r.external_odometry, r.view.id, r.view.learnt,
-      Num(r.view.score), Num(r.view.threshold), r.view.best_id, r.view.shift_x_px,
-      r.view.shift_y_px, Num(r.pose_cells.x), Num(r.pose_cells.y), Num(r.pose_cells.th),
-      r.experience_id, r.experience_created, Num(r.map_x_m), Num(r.map_y_m), Num(r.map_th_rad),
-      r.templates, r.experiences, r.links, gt ? Num(gt->x_m) : "", gt ? Num(gt->y_m) : "",
-      gt ? Num(gt->yaw_rad) : "", std::isnan(recall_error) ? "" : Num(recall_error));
+      r.frame, ExactNumber(r.timestamp_s), image, r.corrupted, ExactNumber(r.frame_difference), r.vo_valid,
+      ExactNumber(r.vo.translation_m), ExactNumber(r.vo.rotation_rad), ExactNumber(r.odometry.translation_m),
+      ExactNumber(r.odometry.rotation_rad), r.external_odometry, r.view.id, r.view.learnt,
+      ExactNumber(r.view.score), ExactNumber(r.view.threshold), r.view.best_id, r.view.shift_x_px,
+      r.view.shift_y_px, ExactNumber(r.pose_cells.x), ExactNumber(r.pose_cells.y), ExactNumber(r.pose_cells.th),
+      r.experience_id, r.experience_created, ExactNumber(r.map_x_m), ExactNumber(r.map_y_m), ExactNumber(r.map_th_rad),
+      r.templates, r.experiences, r.links, gt ? ExactNumber(gt->x_m) : "", gt ? ExactNumber(gt->y_m) : "",
+      gt ? ExactNumber(gt->yaw_rad) : "", std::isnan(recall_error) ? "" : ExactNumber(recall_error));
 }
 
 json MapJson(const ratslam::ExperienceMap& map) {

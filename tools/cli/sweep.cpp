@@ -11,6 +11,7 @@
 #include "cli/jobs.h"
 #include "common/progress.h"
 #include "cli/record.h"
+#include "ratsim/text/number_text.h"
 #include "report/plots.h"
 #include "report/report.h"
 #include "cli/run.h"
@@ -25,7 +26,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // Shortest text that reads back to the same double.
-std::string Num(double v) { return fmt::format("{}", v); }
 
 double ParseNumber(const std::string& text, const std::string& spec) {
   size_t used = 0;
@@ -41,7 +41,7 @@ double ParseNumber(const std::string& text, const std::string& spec) {
   return v;
 }
 
-std::string Csv(double v) { return std::isnan(v) ? "" : Num(v); }
+std::string Csv(double v) { return std::isnan(v) ? "" : ExactNumber(v); }
 
 // The command that runs one trial (what the local runner does in-process).
 std::string TrialCommand(const fs::path& out, const SweepTrial& t, const std::vector<std::string>& fixed) {

@@ -122,11 +122,6 @@ std::string Schema(const std::string& name) {
   return s.dump();
 }
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "null";
-  return fmt::format("{}", v == 0 ? 0.0 : v);
-}
-
 std::string Quote(std::string_view s) { return json(std::string(s)).dump(); }
 
 std::string Base64(std::string_view bytes) {
@@ -156,10 +151,10 @@ std::string Time(std::uint64_t ns) {
   return fmt::format(R"({{"sec":{},"nsec":{}}})", ns / 1000000000u, ns % 1000000000u);
 }
 std::string Vec3(double x, double y, double z) {
-  return fmt::format(R"({{"x":{},"y":{},"z":{}}})", Num(x), Num(y), Num(z));
+  return fmt::format(R"({{"x":{},"y":{},"z":{}}})", JsonNumberText(x), JsonNumberText(y), JsonNumberText(z));
 }
 std::string Quaternion(const dataset::Quat& q) {
-  return fmt::format(R"({{"x":{},"y":{},"z":{},"w":{}}})", Num(q.x), Num(q.y), Num(q.z), Num(q.w));
+  return fmt::format(R"({{"x":{},"y":{},"z":{},"w":{}}})", JsonNumberText(q.x), JsonNumberText(q.y), JsonNumberText(q.z), JsonNumberText(q.w));
 }
 std::string Pose(const dataset::Rigid& T) {
   return fmt::format(R"({{"position":{},"orientation":{}}})", Vec3(T.t[0], T.t[1], T.t[2]),
@@ -264,7 +259,7 @@ std::string LaserScanJson(const sim::RangeSample& r, std::uint64_t ns) {
   const std::size_t n = r.ranges_m.empty() ? 0 : slot.back() + 1;
   std::vector<std::string> ranges(n, "0"), intensities(n, "0");
   for (std::size_t b = 0; b < r.ranges_m.size(); ++b) {
-    ranges[slot[b]] = Num(r.ranges_m[b]);
+    ranges[slot[b]] = JsonNumberText(r.ranges_m[b]);
     intensities[slot[b]] = r.no_return[b] ? "0" : "1";
   }
   const auto join = [](const std::vector<std::string>& v) {
@@ -276,7 +271,7 @@ std::string LaserScanJson(const sim::RangeSample& r, std::uint64_t ns) {
   const double end = r.angles_rad.empty() ? 0 : r.angles_rad.back();
   return fmt::format(R"({{"timestamp":{},"frame_id":{},"pose":{},"start_angle":{},"end_angle":{},)"
                      R"("ranges":[{}],"intensities":[{}]}})",
-                     Time(ns), Quote(r.name), Pose(Rigid{}), Num(start), Num(end), join(ranges), join(intensities));
+                     Time(ns), Quote(r.name), Pose(Rigid{}), JsonNumberText(start), JsonNumberText(end), join(ranges), join(intensities));
 }
 
 std::string Transform(std::uint64_t ns, const std::string& parent, const std::string& child, const Rigid& T) {
@@ -312,7 +307,7 @@ void McapSensorStreams::Mounts(const sim::SensorFrame& f, const sim::StreamInfo&
 std::vector<bool> McapSensorStreams::Frame(const sim::SensorFrame& f, const sim::StreamInfo& info) {
   if (!(f.time_s >= 0) || !std::isfinite(f.time_s)) {
     throw InputError(fmt::format("stream: frame {}: time {} s: MCAP times are unsigned nanoseconds", f.index,
-                                 Num(f.time_s)));
+                                 JsonNumberText(f.time_s)));
   }
   if (!mounted_) Mounts(f, info);
   const std::uint64_t ns = Nanoseconds(f.time_s) + options_.time_offset_ns;
@@ -374,8 +369,8 @@ void McapSensorStreams::Inertial(const sim::SensorFrame& f, std::uint64_t ns) {
   topics_.Write("/odometry", "ratsim.Odometry", ns,
                 fmt::format(R"({{"timestamp":{},"frame_id":"base_link","translation_m":{},"rotation_rad":{},)"
                             R"("true_translation_m":{},"true_rotation_rad":{}}})",
-                            Time(ns), Num(f.odometry->translation_m), Num(f.odometry->rotation_rad),
-                            Num(exact.translation_m), Num(exact.rotation_rad)));
+                            Time(ns), JsonNumberText(f.odometry->translation_m), JsonNumberText(f.odometry->rotation_rad),
+                            JsonNumberText(exact.translation_m), JsonNumberText(exact.rotation_rad)));
 }
 
 void McapSensorStreams::Transforms(const sim::SensorFrame& f, std::uint64_t ns) {

@@ -22,11 +22,12 @@
 #include "datasets/dataset_geometry.h"
 #include "datasets/mcap_writer.h"
 #include "ratsim/sim/frame_source.h"
+#include "ratsim/text/number_text.h"
 
 namespace ratsim::mcap {
 
 // ---- JSON pieces, written by hand: a 640x480 frame is a megabyte of base64 per message ----
-std::string Num(double v);            // shortest exact form; NaN and infinities as null
+// Numbers: JsonNumberText (ratsim/text/number_text.h), NaN and infinities as null.
 std::string Quote(std::string_view s);  // a JSON string literal
 std::string Base64(std::string_view bytes);
 std::string Time(std::uint64_t ns);   // {"sec":..,"nsec":..}

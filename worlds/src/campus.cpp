@@ -86,7 +86,7 @@ class CampusBuilder {
   void Collide(const Vec3& c, const Vec3& h, double yaw) {
     collision_ += "    <geom type=\"box\" group=\"" + std::to_string(kCollisionGeomGroup) +
                   "\" rgba=\"0 0 0 0.004\" pos=\"" + Fmt3(c) + "\" size=\"" + Fmt3(h) +
-                  "\" euler=\"0 0 " + Fmt(yaw) + "\"/>\n";
+                  "\" euler=\"0 0 " + FixedDecimals(yaw, 4) + "\"/>\n";
   }
   // A wall box; `skip` faces (corridor sides) are left out and painted by Sections instead.
   void WallBox(double x0, double x1, double y0, double y1, const Tiles& t, int skip_a = -1, int skip_b = -1) {
@@ -719,8 +719,8 @@ std::string CampusMjcf(std::uint64_t seed, const std::filesystem::path& asset_di
   PaintSpeckle(grass, 40, 0.6, grass_rng);
   cv::GaussianBlur(grass, grass, cv::Size(3, 3), 0.8);
   const std::string tag = "campus_" + std::to_string(seed);
-  const std::string atlas_path = WritePng(asset_dir, tag + "_atlas.png", atlas.image());
-  const std::string grass_path = WritePng(asset_dir, tag + "_grass.png", grass);
+  const std::string atlas_path = WriteTexturePng(asset_dir, tag + "_atlas.png", atlas.image());
+  const std::string grass_path = WriteTexturePng(asset_dir, tag + "_grass.png", grass);
   CampusBuilder b(seed, &atlas);
   return b.Build(atlas_path, grass_path, tiles);
 }

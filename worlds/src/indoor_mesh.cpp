@@ -200,19 +200,14 @@ std::string MeshBuilder::MeshElement(const std::string& name) const {
 }
 
 // --- Formatting --------------------------------------------------------------------------------
-std::string Fmt(double v, int decimals) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
 std::string Fmt3(const Vec3& v, int decimals) {
-  return Fmt(v[0], decimals) + " " + Fmt(v[1], decimals) + " " + Fmt(v[2], decimals);
+  return FixedDecimals(v[0], decimals) + " " + FixedDecimals(v[1], decimals) + " " + FixedDecimals(v[2], decimals);
 }
 std::string FmtRgba(double r, double g, double b, double a) {
-  return Fmt(r, 3) + " " + Fmt(g, 3) + " " + Fmt(b, 3) + " " + Fmt(a, 3);
+  return FixedDecimals(r, 3) + " " + FixedDecimals(g, 3) + " " + FixedDecimals(b, 3) + " " + FixedDecimals(a, 3);
 }
 
-std::string WritePng(const std::filesystem::path& dir, const std::string& file, const cv::Mat& bgr) {
+std::string WriteTexturePng(const std::filesystem::path& dir, const std::string& file, const cv::Mat& bgr) {
   std::filesystem::create_directories(dir);
   const std::filesystem::path path = std::filesystem::absolute(dir / file);
   if (!cv::imwrite(path.string(), bgr, {cv::IMWRITE_PNG_COMPRESSION, 1}))

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "ratsim/text/number_text.h"
+
 namespace ratsim::worlds::indoor {
 
 using Vec3 = std::array<double, 3>;
@@ -106,13 +108,14 @@ class MeshBuilder {
   std::vector<int> faces_;
 };
 
-// "x y z" with fixed precision.
-std::string Fmt(double v, int decimals = 4);
+// "x y z" and "r g b a" in MJCF, each number with fixed decimals (FixedDecimals,
+// ratsim/text/number_text.h).
 std::string Fmt3(const Vec3& v, int decimals = 4);
 std::string FmtRgba(double r, double g, double b, double a = 1);
 
-// Writes a PNG (fast compression) and returns its absolute path. Creates the directory.
-std::string WritePng(const std::filesystem::path& dir, const std::string& file, const cv::Mat& bgr);
+// Writes a generated texture as a PNG (zlib level 1) into `dir` (created if missing) and returns
+// its absolute path, for the MJCF that references it.
+std::string WriteTexturePng(const std::filesystem::path& dir, const std::string& file, const cv::Mat& bgr);
 
 // --- Texture painters (BGR, in place, deterministic for a given Rng state) ----------------------
 // Smooth noise in [-1, 1], `cells` control points across the image.

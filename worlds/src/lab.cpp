@@ -52,7 +52,7 @@ class LabBuilder {
   void Collide(const Vec3& c, const Vec3& h, double yaw) {
     collision_ += "    <geom type=\"box\" group=\"" + std::to_string(kCollisionGeomGroup) +
                   "\" rgba=\"0 0 0 0.004\" pos=\"" + Fmt3(c) + "\" size=\"" + Fmt3(h) +
-                  "\" euler=\"0 0 " + Fmt(yaw) + "\"/>\n";
+                  "\" euler=\"0 0 " + FixedDecimals(yaw, 4) + "\"/>\n";
     ++collision_count_;
   }
   // A box against a wall: along = position of its centre along the wall, front facing the room.
@@ -261,7 +261,7 @@ std::string LabBuilder::Build(const std::string& atlas_path, const std::string& 
   x += "    <texture name=\"lab_atlas\" type=\"2d\" file=\"" + atlas_path + "\"/>\n";
   x += "    <texture name=\"lab_floor\" type=\"2d\" file=\"" + floor_path + "\"/>\n";
   x += "    <material name=\"lab_static\" texture=\"lab_atlas\" specular=\"0.15\" shininess=\"0.1\"/>\n";
-  x += "    <material name=\"lab_panel\" texture=\"lab_atlas\" emission=\"" + Fmt(kPanelEmission, 2) +
+  x += "    <material name=\"lab_panel\" texture=\"lab_atlas\" emission=\"" + FixedDecimals(kPanelEmission, 2) +
        "\" specular=\"0\"/>\n";
   x += "    <material name=\"lab_exit_sign\" texture=\"lab_atlas\" emission=\"0.8\" specular=\"0\"/>\n";
   x += "    <material name=\"lab_floor\" texture=\"lab_floor\" texrepeat=\"1 1\" specular=\"0.2\" shininess=\"0.3\"/>\n";
@@ -425,8 +425,8 @@ std::string LabMjcf(std::uint64_t seed, const std::filesystem::path& asset_dir) 
   Rng floor_rng(Hash(seed, 2));
   const cv::Mat floor = PaintVinylFloor(16.8, 14.0, 96, 0.5, cv::Scalar(150, 165, 170), floor_rng);
   const std::string tag = "lab_" + std::to_string(seed);
-  const std::string atlas_path = WritePng(asset_dir, tag + "_atlas.png", atlas.image());
-  const std::string floor_path = WritePng(asset_dir, tag + "_floor.png", floor);
+  const std::string atlas_path = WriteTexturePng(asset_dir, tag + "_atlas.png", atlas.image());
+  const std::string floor_path = WriteTexturePng(asset_dir, tag + "_floor.png", floor);
   LabBuilder builder(seed, &atlas);
   return builder.Build(atlas_path, floor_path, tiles);
 }

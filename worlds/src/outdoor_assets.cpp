@@ -16,19 +16,9 @@
 
 namespace ratsim::worlds::outdoor {
 
-std::string Num(double v) {
-  if (std::abs(v) < 5e-5) v = 0;  // no "-0"
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4f", v);
-  std::string s(buf);
-  while (!s.empty() && s.back() == '0') s.pop_back();
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
-}
-
-std::string Nums(std::initializer_list<double> v) {
+std::string TrimmedFixed4List(std::initializer_list<double> v) {
   std::string s;
-  for (double x : v) s += (s.empty() ? "" : " ") + Num(x);
+  for (double x : v) s += (s.empty() ? "" : " ") + TrimmedFixed4(x);
   return s;
 }
 
@@ -117,8 +107,8 @@ std::vector<PlaneSpan> PlaneSpans(double half_m, double spacing_m, double period
   const long h = std::lround(units);
   if (tiles < 1 || !(spacing_m > 0) || !(period_m > 0) || std::abs(units - h) > 1e-9 ||
       (same_grid && (h % 2 || h >= kMaxStrips))) {
-    throw std::invalid_argument("PlaneSpans: half size " + Num(half_m) + " is not " +
-                                (same_grid ? "an even multiple of the grid spacing " + Num(spacing_m) +
+    throw std::invalid_argument("PlaneSpans: half size " + TrimmedFixed4(half_m) + " is not " +
+                                (same_grid ? "an even multiple of the grid spacing " + TrimmedFixed4(spacing_m) +
                                                  " below " + std::to_string(kMaxStrips) + " strips"
                                            : "a multiple of half the texture period"));
   }
@@ -148,8 +138,8 @@ std::vector<PlaneSpan> PlaneSpans(double half_m, double spacing_m, double period
     }
   }
   if (cost.back() == inf) {
-    throw std::invalid_argument("PlaneSpans: no split of half size " + Num(half_m) +
-                                " keeps the texture period " + Num(period_m));
+    throw std::invalid_argument("PlaneSpans: no split of half size " + TrimmedFixed4(half_m) +
+                                " keeps the texture period " + TrimmedFixed4(period_m));
   }
   std::vector<PlaneSpan> spans;
   for (long b = n; b > 0; b = from[static_cast<size_t>(b / step)]) {
@@ -374,9 +364,9 @@ std::vector<MeshBuilder> MeshBuilder::SplitXY(double x0, double y0, double x1, d
 std::string MeshBuilder::Asset(const std::string& name) const {
   std::string s = "    <mesh name=\"" + name + "\" vertex=\"";
   s.reserve(vertices_.size() * 8 + faces_.size() * 5 + 64);
-  for (size_t i = 0; i < vertices_.size(); ++i) s += (i ? " " : "") + Num(vertices_[i]);
+  for (size_t i = 0; i < vertices_.size(); ++i) s += (i ? " " : "") + TrimmedFixed4(vertices_[i]);
   s += "\" texcoord=\"";
-  for (size_t i = 0; i < texcoords_.size(); ++i) s += (i ? " " : "") + Num(texcoords_[i]);
+  for (size_t i = 0; i < texcoords_.size(); ++i) s += (i ? " " : "") + TrimmedFixed4(texcoords_[i]);
   s += "\" face=\"";
   for (size_t i = 0; i < faces_.size(); ++i) s += (i ? " " : "") + std::to_string(faces_[i]);
   s += "\"/>\n";

@@ -18,12 +18,13 @@
 #include <vector>
 
 #include "ratsim/sim/seeded_random.h"
+#include "ratsim/text/number_text.h"
 
 namespace ratsim::worlds::outdoor {
 
 // --- numbers and text ------------------------------------------------------------------------
-std::string Num(double v);  // fixed "%.4f" with trailing zeros trimmed
-std::string Nums(std::initializer_list<double> v);  // space separated
+// Numbers in MJCF: TrimmedFixed4 (ratsim/text/number_text.h); a list of them space separated.
+std::string TrimmedFixed4List(std::initializer_list<double> v);
 
 // --- noise -----------------------------------------------------------------------------------
 std::uint64_t Hash(std::uint64_t seed, std::int64_t x, std::int64_t y);

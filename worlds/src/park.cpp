@@ -441,13 +441,13 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
     x += "    <texture name=\"" + n + "\" type=\"2d\" file=\"" + strip_png[static_cast<size_t>(k)] + "\"/>\n";
     // The strip's own columns are the middle kStripPx of the crop.
     x += "    <material name=\"" + n + "\" texture=\"" + n + "\" texrepeat=\"" +
-         Nums({static_cast<double>(kStripPx) / (kStripPx + 2 * kStripBorderPx), 1}) +
+         TrimmedFixed4List({static_cast<double>(kStripPx) / (kStripPx + 2 * kStripBorderPx), 1}) +
          "\" specular=\"0.05\"/>\n";
   }
   x += "    <texture name=\"pavement\" type=\"2d\" file=\"" + pave_png + "\"/>\n";
   x += "    <texture name=\"palette\" type=\"2d\" file=\"" + palette_png + "\"/>\n";
   x += "    <material name=\"pavement\" texture=\"pavement\" texrepeat=\"" +
-       Nums({kPavementRepeat, kPavementRepeat}) + "\" texuniform=\"true\" specular=\"0.05\"/>\n";
+       TrimmedFixed4List({kPavementRepeat, kPavementRepeat}) + "\" texuniform=\"true\" specular=\"0.05\"/>\n";
   x += "    <material name=\"palette\" texture=\"palette\" specular=\"0.05\" shininess=\"0.1\"/>\n";
   for (int i = 0; i < 5; ++i) {
     const std::string n = "facade" + std::to_string(i);
@@ -456,11 +456,11 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
     x += "    <material name=\"" + n + "\" texture=\"" + n + "\" specular=\"0.15\"/>\n";
   }
   x += "    <hfield name=\"terrain\" nrow=\"" + std::to_string(kGrid) + "\" ncol=\"" +
-       std::to_string(kGrid) + "\" size=\"" + Nums({kHalfX, kHalfY, kMaxHeight, 1}) + "\"/>\n";
+       std::to_string(kGrid) + "\" size=\"" + TrimmedFixed4List({kHalfX, kHalfY, kMaxHeight, 1}) + "\"/>\n";
   for (int k = 0; k < kTerrainStrips; ++k) {
     x += "    <hfield name=\"terrain_" + std::to_string(k) + "\" nrow=\"" + std::to_string(kGrid) +
          "\" ncol=\"" + std::to_string((kGrid - 1) / kTerrainStrips + 1) + "\" size=\"" +
-         Nums({kHalfX / kTerrainStrips, kHalfY, kMaxHeight, 1}) + "\"/>\n";
+         TrimmedFixed4List({kHalfX / kTerrainStrips, kHalfY, kMaxHeight, 1}) + "\"/>\n";
   }
   // Scenery meshes in tiles (triangles unchanged), so a renderer can leave out the tiles outside
   // a view: vegetation and props over the park, buildings over the ring of streets around it.
@@ -490,7 +490,7 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   for (int k = 0; k < kTerrainStrips; ++k) {
     const std::string n = "terrain_" + std::to_string(k);
     x += "    <geom name=\"" + n + "\" type=\"hfield\" hfield=\"" + n + "\" pos=\"" +
-         Nums({-kHalfX + (2 * k + 1) * kHalfX / kTerrainStrips, 0, 0}) + "\" material=\"ground_" +
+         TrimmedFixed4List({-kHalfX + (2 * k + 1) * kHalfX / kTerrainStrips, 0, 0}) + "\" material=\"ground_" +
          std::to_string(k) + "\" contype=\"0\" conaffinity=\"0\"/>\n";
   }
   // The streets: a 300 m square of pavement, one plane for physics (group 4) and 5 x 5 drawn ones
@@ -501,8 +501,8 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   for (size_t j = 0; j < streets.size(); ++j) {
     for (size_t i = 0; i < streets.size(); ++i) {
       x += "    <geom name=\"streets_" + std::to_string(j * streets.size() + i) +
-           "\" type=\"plane\" size=\"" + Nums({streets[i].half_m, streets[j].half_m, 1}) +
-           "\" pos=\"" + Nums({streets[i].centre_m, streets[j].centre_m, -0.02}) +
+           "\" type=\"plane\" size=\"" + TrimmedFixed4List({streets[i].half_m, streets[j].half_m, 1}) +
+           "\" pos=\"" + TrimmedFixed4List({streets[i].centre_m, streets[j].centre_m, -0.02}) +
            "\" material=\"pavement\" contype=\"0\" conaffinity=\"0\"/>\n";
     }
   }
@@ -515,7 +515,7 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
            t.material + "\" " + scenery + "/>\n";
     }
   }
-  x += "    <site name=\"base_station\" pos=\"" + Nums({L.mast.x, L.mast.y, mz + mast_h}) +
+  x += "    <site name=\"base_station\" pos=\"" + TrimmedFixed4List({L.mast.x, L.mast.y, mz + mast_h}) +
        "\" size=\"0.3\" rgba=\"1 0 0 1\" group=\"4\"/>\n";
   x += "    <camera name=\"overview\" pos=\"-38 -30 20\" xyaxes=\"0.655 -0.755 0 0.279 0.242 0.929\" fovy=\"60\"/>\n";
   x += "  </worldbody>\n</mujoco>\n";

@@ -375,7 +375,7 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
   x += "    <material name=\"asphalt\" texture=\"asphalt\" specular=\"0.05\"/>\n";
   x += "    <material name=\"paving\" texture=\"paving\" specular=\"0.05\"/>\n";
   x += "    <material name=\"grass\" texture=\"grass\" texrepeat=\"" +
-       Nums({kGrassRepeat, kGrassRepeat}) + "\" texuniform=\"true\" specular=\"0.02\"/>\n";
+       TrimmedFixed4List({kGrassRepeat, kGrassRepeat}) + "\" texuniform=\"true\" specular=\"0.02\"/>\n";
   x += "    <material name=\"palette\" texture=\"palette\" specular=\"0.05\" shininess=\"0.1\"/>\n";
   for (int i = 0; i < styles; ++i) {
     const std::string n = "facade" + std::to_string(i);
@@ -407,7 +407,7 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
   for (size_t j = 0; j < gy.size(); ++j) {
     for (size_t i = 0; i < gx.size(); ++i) {
       x += "    <geom name=\"ground_" + std::to_string(j * gx.size() + i) + "\" type=\"plane\" size=\"" +
-           Nums({gx[i].half_m, gy[j].half_m, 3}) + "\" pos=\"" + Nums({gx[i].centre_m, gy[j].centre_m, 0}) +
+           TrimmedFixed4List({gx[i].half_m, gy[j].half_m, 3}) + "\" pos=\"" + TrimmedFixed4List({gx[i].centre_m, gy[j].centre_m, 0}) +
            "\" material=\"grass\" contype=\"0\" conaffinity=\"0\"/>\n";
     }
   }
@@ -431,7 +431,7 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
     }
   }
   const P2 o = Node(1, 1);
-  x += "    <camera name=\"overview\" pos=\"" + Nums({o.x - 30, o.y - 30, 25}) +
+  x += "    <camera name=\"overview\" pos=\"" + TrimmedFixed4List({o.x - 30, o.y - 30, 25}) +
        "\" xyaxes=\"0.707 -0.707 0 0.45 0.45 0.77\" fovy=\"60\"/>\n";
   x += "  </worldbody>\n</mujoco>\n";
   return x;

@@ -154,8 +154,8 @@ TEST(McapStreams, JsonPieces) {
   EXPECT_EQ(mcap::Base64("fooba"), "Zm9vYmE=");
   EXPECT_EQ(mcap::Base64("foob"), "Zm9vYg==");
   EXPECT_EQ(mcap::Time(12000000005), R"({"sec":12,"nsec":5})");
-  EXPECT_EQ(mcap::Num(NAN), "null");
-  EXPECT_EQ(mcap::Num(-0.0), "0");
+  EXPECT_EQ(JsonNumberText(NAN), "null");
+  EXPECT_EQ(JsonNumberText(-0.0), "0");
   const auto schema = nlohmann::json::parse(mcap::Schema("foxglove.CompressedImage"));
   EXPECT_EQ(schema["title"], "foxglove.CompressedImage");
   EXPECT_EQ(schema["properties"]["data"]["contentEncoding"], "base64");

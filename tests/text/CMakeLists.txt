@@ -1,0 +1,1 @@
+ratsim_unit_test(number_text_test SOURCES number_text_test.cpp LIBS ratsim::text)
