@@ -1,6 +1,8 @@
 # The command line in layers, each a library so tests drive them without a process:
-#   ratsim_tools_common  errors, run folders (atomic, marked), progress bars, image headers
-#   ratsim_report        figures (plots/) and report.html of run and sweep folders
+#   ratsim_tools_common  errors, run folders (atomic, marked), progress bars, image headers,
+#                        PNG files
+#   ratsim_report        run and sweep folders read back (run_data, trials), the chart kit (chart),
+#                        one file per figure (report/figures/), and report.html
 #   ratsim_datasets      dataset formats: TUM RGB-D, EuRoC, KITTI, folders, ROS bags (write and
 #                        read), MCAP (write), image sequences and trajectories
 #   ratsim_cli           the subcommands' jobs: replay, run (over scenarios::RunScenario),
@@ -8,6 +10,7 @@
 # and `ratsim` (main.cpp), which parses arguments and calls them.
 add_library(ratsim_tools_common
   common/image_header.cpp
+  common/png_file.cpp
   common/progress.cpp
   common/run_folder.cpp
 )
@@ -17,9 +20,22 @@ target_link_libraries(ratsim_tools_common PUBLIC ratsim::text opencv_core opencv
 ratsim_target_options(ratsim_tools_common)
 
 add_library(ratsim_report
+  report/chart.cpp
+  report/csv_table.cpp
   report/map_plot.cpp
   report/plots.cpp
   report/report.cpp
+  report/run_data.cpp
+  report/trials.cpp
+  report/figures/class_map.cpp
+  report/figures/figure_parts.cpp
+  report/figures/fusion_super_templates.cpp
+  report/figures/fusion_weights.cpp
+  report/figures/profile.cpp
+  report/figures/recall_error.cpp
+  report/figures/sweep.cpp
+  report/figures/templates.cpp
+  report/figures/trajectory.cpp
 )
 target_link_libraries(ratsim_report PUBLIC ratsim_tools_common ratslam ratsim::scenarios opencv_imgproc)
 ratsim_target_options(ratsim_report)

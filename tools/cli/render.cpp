@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/errors.h"
+#include "common/png_file.h"
 #include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/depth_picture.h"
 
@@ -17,10 +18,6 @@ namespace ratsim {
 namespace {
 
 namespace fs = std::filesystem;
-
-void WritePng(const fs::path& file, const cv::Mat& image) {
-  if (!cv::imwrite(file.string(), image)) throw std::runtime_error(file.string() + ": write failed");
-}
 
 // Range sensors seen from above, robot at the centre facing up: laser beams grey, their hits
 // black, sonar cones' returns red.

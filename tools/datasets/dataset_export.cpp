@@ -14,8 +14,10 @@
 #include "datasets/rosbag_export.h"
 #include "datasets/mcap_streams.h"
 #include "common/errors.h"
+#include "common/png_file.h"
 #include "common/run_folder.h"
 #include "ratslam/io/params_json.h"
+#include "ratsim/text/number_text.h"
 
 namespace ratsim {
 namespace {
@@ -25,12 +27,6 @@ using dataset::Rigid;
 
 // Depth PNGs (TUM's convention, used for every format that writes depth): 16-bit, 5000 = 1 m.
 constexpr double kDepthUnitsPerM = 5000;
-
-// Shortest round-trip representation: exact, and the same bytes on every run. -0 prints as 0.
-std::string Num(double v) {
-  if (std::isnan(v)) return "nan";
-  return fmt::format("{}", v == 0 ? 0.0 : v);
-}
 
 // TUM's timestamp style (and file names): seconds with microseconds.
 std::string Stamp6(double t) { return fmt::format("{:.6f}", t == 0 ? 0.0 : t); }
@@ -89,17 +85,6 @@ class TextFile {
   std::ofstream out_;
 };
 
-void WritePng(const fs::path& file, const cv::Mat& image, int compression) {
-  std::vector<uchar> bytes;
-  if (!cv::imencode(".png", image, bytes, {cv::IMWRITE_PNG_COMPRESSION, compression})) {
-    throw std::runtime_error(file.string() + ": PNG encoding failed");
-  }
-  std::ofstream out(file, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw std::runtime_error(file.string() + ": write failed");
-}
-
 // Metric depth -> 16-bit PNG values; 0 where nothing returned or the depth does not fit
 // (above 65535 / 5000 = 13.1 m).
 cv::Mat DepthImage(const cv::Mat& depth_m) {
@@ -148,7 +133,7 @@ struct Context {
     return cameras[k].info.depth && !f.cameras[cameras[k].index].depth_m.empty();
   }
   void Png(const std::string& relative, const cv::Mat& image) const {
-    WritePng(root / relative, image, options->png_compression);
+    WritePng(root / relative, image, {options->png_compression});
   }
 };
 
@@ -158,7 +143,7 @@ std::string MatrixData(const Rigid& T, const char* indent) {
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) {
       const double v = r == 3 ? (c == 3 ? 1.0 : 0.0) : (c == 3 ? T.t[r] : T.R[r][c]);
-      s += Num(v);
+      s += ExactNumberUnsignedZero(v);
       if (r < 3 || c < 3) s += c == 3 ? std::string(",\n") + indent : std::string(", ");
     }
   }
@@ -184,16 +169,16 @@ std::string CameraYaml(const Context& ctx, const std::vector<std::string>& folde
     s += "  camera_model: pinhole\n";
     s += fmt::format("  distortion_model: {}\n", DistortionModel(c));
     s += "  distortion_coefficients: [0, 0, 0, 0]\n";
-    s += fmt::format("  intrinsics: [{}, {}, {}, {}]\n", Num(c.fx_px), Num(c.fy_px), Num(c.cx_px), Num(c.cy_px));
+    s += fmt::format("  intrinsics: [{}, {}, {}, {}]\n", ExactNumberUnsignedZero(c.fx_px), ExactNumberUnsignedZero(c.fy_px), ExactNumberUnsignedZero(c.cx_px), ExactNumberUnsignedZero(c.cy_px));
     s += fmt::format("  resolution: [{}, {}]\n", c.width_px, c.height_px);
-    s += fmt::format("  fov_deg: {}\n", Num(c.fov_deg));
+    s += fmt::format("  fov_deg: {}\n", ExactNumberUnsignedZero(c.fov_deg));
     s += fmt::format("  depth: {}\n", c.depth ? "true" : "false");
     if (c.depth) {
-      s += fmt::format("  depth_units_per_m: {}\n", Num(kDepthUnitsPerM));
+      s += fmt::format("  depth_units_per_m: {}\n", ExactNumberUnsignedZero(kDepthUnitsPerM));
       s += fmt::format("  depth_meaning: {}\n", IsFisheye(c) ? "range along the pixel ray" : "distance along the optical axis (z)");
-      s += fmt::format("  depth_valid_m: [{}, {}]\n", Num(c.depth_min_m), Num(c.depth_max_m));
+      s += fmt::format("  depth_valid_m: [{}, {}]\n", ExactNumberUnsignedZero(c.depth_min_m), ExactNumberUnsignedZero(c.depth_max_m));
     }
-    s += fmt::format("  rate_hz: {}\n", Num(ctx.info->frame_rate_hz));
+    s += fmt::format("  rate_hz: {}\n", ExactNumberUnsignedZero(ctx.info->frame_rate_hz));
     s += fmt::format("  T_BS: {}\n", MatrixData(ctx.body_from_optical[k], "         "));
   }
   return s;
@@ -224,7 +209,7 @@ class TickCheck {
     const std::int64_t tick = std::llround(f.time_s * per_s_);
     if (have_ && tick <= last_) {
       throw InputError(fmt::format("stream: frame {}: time {} s is not after the previous frame at "
-                                   "the {} resolution of the file names", f.index, Num(f.time_s), what_));
+                                   "the {} resolution of the file names", f.index, ExactNumberUnsignedZero(f.time_s), what_));
     }
     have_ = true;
     last_ = tick;
@@ -267,8 +252,8 @@ class TumWriter : public FormatWriter {
     // The pose of the camera's optical frame, TUM's ground truth.
     const Rigid T = dataset::OpticalPose(c.pose);
     const dataset::Quat q = dataset::ToQuat(T.R);
-    gt_.Write(fmt::format("{} {} {} {} {} {} {} {}\n", t, Num(T.t[0]), Num(T.t[1]), Num(T.t[2]),
-                          Num(q.x), Num(q.y), Num(q.z), Num(q.w)));
+    gt_.Write(fmt::format("{} {} {} {} {} {} {} {}\n", t, ExactNumberUnsignedZero(T.t[0]), ExactNumberUnsignedZero(T.t[1]), ExactNumberUnsignedZero(T.t[2]),
+                          ExactNumberUnsignedZero(q.x), ExactNumberUnsignedZero(q.y), ExactNumberUnsignedZero(q.z), ExactNumberUnsignedZero(q.w)));
     if (!ctx_.Delivered(f, 0)) return;
     const std::string rgb = "rgb/" + t + ".png";
     ctx_.Png(rgb, c.bgr);
@@ -360,9 +345,9 @@ class EurocWriter : public FormatWriter {
     // The body's exact state; the stream does not carry the IMU biases, so bw and ba are 0.
     const sim::TruthState& v = f.vehicle;
     const dataset::Quat q = dataset::ToQuat(dataset::FromTruth(v).R);
-    gt_.Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},0,0,0,0,0,0\n", ns, Num(v.x_m), Num(v.y_m),
-                          Num(v.z_m), Num(q.w), Num(q.x), Num(q.y), Num(q.z), Num(v.vx_m_per_s),
-                          Num(v.vy_m_per_s), Num(v.vz_m_per_s)));
+    gt_.Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},0,0,0,0,0,0\n", ns, ExactNumberUnsignedZero(v.x_m), ExactNumberUnsignedZero(v.y_m),
+                          ExactNumberUnsignedZero(v.z_m), ExactNumberUnsignedZero(q.w), ExactNumberUnsignedZero(q.x), ExactNumberUnsignedZero(q.y), ExactNumberUnsignedZero(q.z), ExactNumberUnsignedZero(v.vx_m_per_s),
+                          ExactNumberUnsignedZero(v.vy_m_per_s), ExactNumberUnsignedZero(v.vz_m_per_s)));
     for (const sim::ImuSample& s : f.imu) {
       if (!imu_.is_open()) {
         CreateDir(ctx_.root / "mav0" / "imu0");
@@ -373,15 +358,15 @@ class EurocWriter : public FormatWriter {
       const std::int64_t t = Nanoseconds(s.time_s);
       if (imu_samples_ > 0 && t <= last_imu_ns_) {
         throw InputError(fmt::format("stream: frame {}: IMU sample at {} s is not after the previous "
-                                     "one at nanosecond resolution", f.index, Num(s.time_s)));
+                                     "one at nanosecond resolution", f.index, ExactNumberUnsignedZero(s.time_s)));
       }
       if (imu_samples_ == 0) first_imu_s_ = s.time_s;
       last_imu_s_ = s.time_s;
       last_imu_ns_ = t;
       ++imu_samples_;
-      imu_.Write(fmt::format("{},{},{},{},{},{},{}\n", t, Num(s.gyro_rad_per_s[0]), Num(s.gyro_rad_per_s[1]),
-                             Num(s.gyro_rad_per_s[2]), Num(s.accel_m_per_s2[0]), Num(s.accel_m_per_s2[1]),
-                             Num(s.accel_m_per_s2[2])));
+      imu_.Write(fmt::format("{},{},{},{},{},{},{}\n", t, ExactNumberUnsignedZero(s.gyro_rad_per_s[0]), ExactNumberUnsignedZero(s.gyro_rad_per_s[1]),
+                             ExactNumberUnsignedZero(s.gyro_rad_per_s[2]), ExactNumberUnsignedZero(s.accel_m_per_s2[0]), ExactNumberUnsignedZero(s.accel_m_per_s2[1]),
+                             ExactNumberUnsignedZero(s.accel_m_per_s2[2])));
     }
   }
 
@@ -400,8 +385,8 @@ class EurocWriter : public FormatWriter {
                       "# Camera specific definitions.\nrate_hz: {}\nresolution: [{}, {}]\n"
                       "camera_model: pinhole\nintrinsics: [{}, {}, {}, {}] #fu, fv, cu, cv\n"
                       "distortion_model: {}\ndistortion_coefficients: [0, 0, 0, 0]\n",
-                      c.name, MatrixData(ctx_.body_from_optical[k], indent), Num(ctx_.info->frame_rate_hz),
-                      c.width_px, c.height_px, Num(c.fx_px), Num(c.fy_px), Num(c.cx_px), Num(c.cy_px),
+                      c.name, MatrixData(ctx_.body_from_optical[k], indent), ExactNumberUnsignedZero(ctx_.info->frame_rate_hz),
+                      c.width_px, c.height_px, ExactNumberUnsignedZero(c.fx_px), ExactNumberUnsignedZero(c.fy_px), ExactNumberUnsignedZero(c.cx_px), ExactNumberUnsignedZero(c.cy_px),
                       DistortionModel(c)));
     }
     if (imu_samples_ > 0) {
@@ -417,8 +402,8 @@ class EurocWriter : public FormatWriter {
                       "gyroscope_random_walk: {}       # [ rad / s^2 / sqrt(Hz) ] ( gyro bias diffusion )\n"
                       "accelerometer_noise_density: {}  # [ m / s^2 / sqrt(Hz) ]  ( accel \"white noise\" )\n"
                       "accelerometer_random_walk: {}    # [ m / s^3 / sqrt(Hz) ]  ( accel bias diffusion )\n",
-                      MatrixData(Rigid{}, indent), Num(rate), Num(n.gyro_noise_density), Num(n.gyro_random_walk),
-                      Num(n.accel_noise_density), Num(n.accel_random_walk)));
+                      MatrixData(Rigid{}, indent), ExactNumberUnsignedZero(rate), ExactNumberUnsignedZero(n.gyro_noise_density), ExactNumberUnsignedZero(n.gyro_random_walk),
+                      ExactNumberUnsignedZero(n.accel_noise_density), ExactNumberUnsignedZero(n.accel_random_walk)));
     }
     WriteTextFile(mav / "state_groundtruth_estimate0" / "sensor.yaml",
                   fmt::format("# The exact simulated state of the body frame.\nsensor_type: "
@@ -550,7 +535,7 @@ class KittiWriter : public FormatWriter {
         "  frame of that camera's first image, KITTI's camera axes (x right, y down, z forward).\n"
         "  The first line is the identity.\n"
         "- `times.txt` / `times_<k>.txt`: per image, seconds since the stream's first frame (" +
-        Num(ctx_.first_time_s) + " s of simulated time).\n"
+        ExactNumberUnsignedZero(ctx_.first_time_s) + " s of simulated time).\n"
         "- `calib.txt`: `P<k>: ` the 3x4 projection K_k [R | t] taking points in camera 0's optical\n"
         "  frame into image k (P0 = K_0 [I | 0]). No `Tr` (there is no Velodyne).\n"
         "- `camera.yaml`: camera models and mounts.\n";
@@ -610,17 +595,17 @@ class FolderWriter : public FormatWriter {
         (*files)[k] = image;
       }
       const sim::TruthState& p = c.pose;
-      csv_[k].Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.index, Num(f.time_s),
-                                sim::FrameFaultName(c.fault), image, depth, Num(p.x_m), Num(p.y_m),
-                                Num(p.z_m), Num(p.qw), Num(p.qx), Num(p.qy), Num(p.qz)));
+      csv_[k].Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.index, ExactNumberUnsignedZero(f.time_s),
+                                sim::FrameFaultName(c.fault), image, depth, ExactNumberUnsignedZero(p.x_m), ExactNumberUnsignedZero(p.y_m),
+                                ExactNumberUnsignedZero(p.z_m), ExactNumberUnsignedZero(p.qw), ExactNumberUnsignedZero(p.qx), ExactNumberUnsignedZero(p.qy), ExactNumberUnsignedZero(p.qz)));
     }
     const sim::TruthState& v = f.vehicle;
     vehicle_.Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", f.index,
-                               Num(f.time_s), f.lap, Num(f.route_distance_m), Num(v.x_m), Num(v.y_m),
-                               Num(v.z_m), Num(v.roll_rad), Num(v.pitch_rad), Num(v.yaw_rad), Num(v.qw),
-                               Num(v.qx), Num(v.qy), Num(v.qz), Num(v.vx_m_per_s), Num(v.vy_m_per_s),
-                               Num(v.vz_m_per_s), Num(v.wx_rad_per_s), Num(v.wy_rad_per_s),
-                               Num(v.wz_rad_per_s)));
+                               ExactNumberUnsignedZero(f.time_s), f.lap, ExactNumberUnsignedZero(f.route_distance_m), ExactNumberUnsignedZero(v.x_m), ExactNumberUnsignedZero(v.y_m),
+                               ExactNumberUnsignedZero(v.z_m), ExactNumberUnsignedZero(v.roll_rad), ExactNumberUnsignedZero(v.pitch_rad), ExactNumberUnsignedZero(v.yaw_rad), ExactNumberUnsignedZero(v.qw),
+                               ExactNumberUnsignedZero(v.qx), ExactNumberUnsignedZero(v.qy), ExactNumberUnsignedZero(v.qz), ExactNumberUnsignedZero(v.vx_m_per_s), ExactNumberUnsignedZero(v.vy_m_per_s),
+                               ExactNumberUnsignedZero(v.vz_m_per_s), ExactNumberUnsignedZero(v.wx_rad_per_s), ExactNumberUnsignedZero(v.wy_rad_per_s),
+                               ExactNumberUnsignedZero(v.wz_rad_per_s)));
   }
 
   void End() override {
@@ -862,21 +847,21 @@ class CommonFiles {
 
   void Frame(const sim::SensorFrame& f, const std::vector<std::string>& files) {
     // Timeline: one row per frame, whatever arrived.
-    std::string row = fmt::format("{},{},{},{},{:d},{}", f.index, Num(f.time_s), f.lap,
-                                  Num(f.route_distance_m), f.lights_on, Num(f.light_gain));
+    std::string row = fmt::format("{},{},{},{},{:d},{}", f.index, ExactNumberUnsignedZero(f.time_s), f.lap,
+                                  ExactNumberUnsignedZero(f.route_distance_m), f.lights_on, ExactNumberUnsignedZero(f.light_gain));
     for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
       row += fmt::format(",{},{}", sim::FrameFaultName(f.cameras[ctx_.cameras[k].index].fault), files[k]);
     }
     std::vector<std::string> silent;
     for (const auto& r : f.ranges) if (r.silent) silent.push_back(r.name);
     const auto odo = [](const std::optional<sim::OdometrySample>& o) {
-      return o ? fmt::format("{},{}", Num(o->translation_m), Num(o->rotation_rad)) : std::string(",");
+      return o ? fmt::format("{},{}", ExactNumberUnsignedZero(o->translation_m), ExactNumberUnsignedZero(o->rotation_rad)) : std::string(",");
     };
     // The body's exact planar pose, what `ratsim run` scores: replay of any format scores it too,
     // where the format's own truth is the camera's or rounded.
     row += fmt::format(",{},{},{},{},{},{},{}\n", CsvField(Join(silent, ";")), CsvField(Join(f.active_events, ";")),
-                       odo(f.odometry), odo(f.true_odometry), Num(f.vehicle.x_m), Num(f.vehicle.y_m),
-                       Num(f.vehicle.yaw_rad));
+                       odo(f.odometry), odo(f.true_odometry), ExactNumberUnsignedZero(f.vehicle.x_m), ExactNumberUnsignedZero(f.vehicle.y_m),
+                       ExactNumberUnsignedZero(f.vehicle.yaw_rad));
     timeline_.Write(row);
 
     // Odometry aligned with the primary camera's images: the motion of frames without an image is
@@ -887,7 +872,7 @@ class CommonFiles {
       pending_rotation_rad_ += f.odometry->rotation_rad;
     }
     if (ctx_.cameras.empty() || !files[0].empty()) {
-      odometry_.Write(fmt::format("{},{},{}\n", Num(f.time_s), Num(pending_translation_m_), Num(pending_rotation_rad_)));
+      odometry_.Write(fmt::format("{},{},{}\n", ExactNumberUnsignedZero(f.time_s), ExactNumberUnsignedZero(pending_translation_m_), ExactNumberUnsignedZero(pending_rotation_rad_)));
       pending_translation_m_ = pending_rotation_rad_ = 0;
     }
 
@@ -900,8 +885,8 @@ class CommonFiles {
       ++scans_;
       std::string rows;
       for (size_t b = 0; b < r.ranges_m.size(); ++b) {
-        rows += fmt::format("{},{},{},{},{},{:d}\n", f.index, Num(f.time_s), b, Num(r.angles_rad[b]),
-                            Num(r.ranges_m[b]), r.no_return[b] != 0);
+        rows += fmt::format("{},{},{},{},{},{:d}\n", f.index, ExactNumberUnsignedZero(f.time_s), b, ExactNumberUnsignedZero(r.angles_rad[b]),
+                            ExactNumberUnsignedZero(r.ranges_m[b]), r.no_return[b] != 0);
       }
       ranges_[i].Write(rows);
     }
@@ -914,9 +899,9 @@ class CommonFiles {
                    "true_gyro_z_rad_per_s,true_accel_x_m_per_s2,true_accel_y_m_per_s2,true_accel_z_m_per_s2\n");
       }
       ++imu_samples_;
-      std::string line = Num(s.time_s);
+      std::string line = ExactNumberUnsignedZero(s.time_s);
       for (const auto* a : {&s.gyro_rad_per_s, &s.accel_m_per_s2, &s.true_gyro_rad_per_s, &s.true_accel_m_per_s2}) {
-        for (double v : *a) line += "," + Num(v);
+        for (double v : *a) line += "," + ExactNumberUnsignedZero(v);
       }
       imu_.Write(line + "\n");
     }
@@ -959,7 +944,7 @@ class CommonFiles {
       s += fmt::format("- `{}`: `frame,timestamp_s,beam,angle_rad,range_m,no_return`, one row per beam\n"
                        "  ({} in the sensor frame, counter-clockwise from +x; range = {} m and no_return = 1\n"
                        "  where nothing returned); a scan the sensor did not deliver (silent) has no rows.\n",
-                       range_files_[i], ctx_.info->ranges[i].name, Num(ctx_.info->ranges[i].max_range_m));
+                       range_files_[i], ctx_.info->ranges[i].name, ExactNumberUnsignedZero(ctx_.info->ranges[i].max_range_m));
     }
     s += imu_samples_ > 0
              ? "- `imu.csv`: per IMU sample the gyro (rad/s) and accelerometer (specific force, m/s^2,\n"
@@ -993,7 +978,7 @@ void CheckPose(const sim::TruthState& s, std::int64_t frame, const std::string& 
   }
   const double n = std::sqrt(s.qw * s.qw + s.qx * s.qx + s.qy * s.qy + s.qz * s.qz);
   if (std::fabs(n - 1) > 1e-6) {
-    throw InputError(fmt::format("stream: frame {}: {} quaternion norm {} is not 1", frame, what, Num(n)));
+    throw InputError(fmt::format("stream: frame {}: {} quaternion norm {} is not 1", frame, what, ExactNumberUnsignedZero(n)));
   }
 }
 
@@ -1005,7 +990,7 @@ void CheckFrame(const sim::SensorFrame& f, const Context& ctx, bool first, doubl
   };
   if (!std::isfinite(f.time_s)) throw err("time is not finite");
   if (!first && !(f.time_s > previous_time_s)) {
-    throw err(fmt::format("time {} s does not increase (previous frame at {} s)", Num(f.time_s), Num(previous_time_s)));
+    throw err(fmt::format("time {} s does not increase (previous frame at {} s)", ExactNumberUnsignedZero(f.time_s), ExactNumberUnsignedZero(previous_time_s)));
   }
   CheckPose(f.vehicle, f.index, "vehicle");
   const sim::StreamInfo& info = *ctx.info;
@@ -1058,7 +1043,7 @@ void CheckFrame(const sim::SensorFrame& f, const Context& ctx, bool first, doubl
     }
     if (!finite) throw err("an IMU sample is not finite");
     if (!std::isnan(*last_imu_s) && !(s.time_s > *last_imu_s)) {
-      throw err(fmt::format("IMU sample at {} s does not increase", Num(s.time_s)));
+      throw err(fmt::format("IMU sample at {} s does not increase", ExactNumberUnsignedZero(s.time_s)));
     }
     *last_imu_s = s.time_s;
   }
@@ -1079,8 +1064,8 @@ std::string LongName(DatasetFormat f) {
 // Where a sensor sits on the body, for the README.
 std::string MountLine(const std::string& what, const Rigid& T) {
   const dataset::Quat q = dataset::ToQuat(T.R);
-  return fmt::format("| {} | {} {} {} | {} {} {} {} |\n", what, Num(T.t[0]), Num(T.t[1]), Num(T.t[2]),
-                     Num(q.w), Num(q.x), Num(q.y), Num(q.z));
+  return fmt::format("| {} | {} {} {} | {} {} {} {} |\n", what, ExactNumberUnsignedZero(T.t[0]), ExactNumberUnsignedZero(T.t[1]), ExactNumberUnsignedZero(T.t[2]),
+                     ExactNumberUnsignedZero(q.w), ExactNumberUnsignedZero(q.x), ExactNumberUnsignedZero(q.y), ExactNumberUnsignedZero(q.z));
 }
 
 }  // namespace
@@ -1169,7 +1154,7 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
     const sim::CameraInfo& c = info.cameras[i];
     if (c.width_px <= 0 || c.height_px <= 0 || !(c.fx_px > 0) || !(c.fy_px > 0)) {
       throw InputError(fmt::format("stream info: camera {}: intrinsics missing ({}x{}, fx {}, fy {})", name,
-                                   c.width_px, c.height_px, Num(c.fx_px), Num(c.fy_px)));
+                                   c.width_px, c.height_px, ExactNumberUnsignedZero(c.fx_px), ExactNumberUnsignedZero(c.fy_px)));
     }
     if (c.model != "pinhole" && c.model != "equidistant") {
       throw InputError("stream info: camera " + name + ": model '" + c.model + "' is neither pinhole nor equidistant");
@@ -1270,7 +1255,7 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
   std::string readme = fmt::format("# ratsim dataset export: {}\n\n", LongName(o.format));
   readme += fmt::format(
       "Stream: world `{}`, vehicle `{}`, seed {}, {} Hz frames{}.\n\n", info.world, info.vehicle, info.seed,
-      Num(info.frame_rate_hz), info.imu_rate_hz > 0 ? fmt::format(", {} Hz IMU", Num(info.imu_rate_hz)) : "");
+      ExactNumberUnsignedZero(info.frame_rate_hz), info.imu_rate_hz > 0 ? fmt::format(", {} Hz IMU", ExactNumberUnsignedZero(info.imu_rate_hz)) : "");
   readme += "Provenance:\n\n";
   std::string prov = info.provenance.empty() ? "(not given)" : info.provenance;
   for (size_t start = 0; start <= prov.size();) {
@@ -1279,8 +1264,8 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
     start = end + 1;
   }
   readme += "\nRegenerate with:\n\n    " + (o.command_line.empty() ? std::string("(not given)") : o.command_line) + "\n\n";
-  readme += fmt::format("Frames: {}, simulated time {} s to {} s{}.\n", ctx.frames, Num(ctx.first_time_s),
-                        Num(ctx.last_time_s), result.interrupted ? " (interrupted before the end of the stream)" : "");
+  readme += fmt::format("Frames: {}, simulated time {} s to {} s{}.\n", ctx.frames, ExactNumberUnsignedZero(ctx.first_time_s),
+                        ExactNumberUnsignedZero(ctx.last_time_s), result.interrupted ? " (interrupted before the end of the stream)" : "");
   readme += fmt::format("Frames with the lights off: {}; with scheduled events in force: {}. Range scans: {} "
                         "written, {} silent. IMU samples: {}.\n\n",
                         common.lights_off_frames(), common.event_frames(), common.scans(), common.silent_scans(),
@@ -1289,8 +1274,8 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
             "|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : ctx.cameras) {
     readme += fmt::format("| {} | {} | {}x{} | {} {} {} {} | {} | {} | {} | {} |\n", c.info.name, c.info.model,
-                          c.info.width_px, c.info.height_px, Num(c.info.fx_px), Num(c.info.fy_px), Num(c.info.cx_px),
-                          Num(c.info.cy_px), Num(c.info.fov_deg), c.info.depth ? "yes" : "no", c.images, c.dropped);
+                          c.info.width_px, c.info.height_px, ExactNumberUnsignedZero(c.info.fx_px), ExactNumberUnsignedZero(c.info.fy_px), ExactNumberUnsignedZero(c.info.cx_px),
+                          ExactNumberUnsignedZero(c.info.cy_px), ExactNumberUnsignedZero(c.info.fov_deg), c.info.depth ? "yes" : "no", c.images, c.dropped);
   }
   readme +=
       "\n## Conventions\n\n"

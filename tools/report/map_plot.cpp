@@ -8,6 +8,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/png_file.h"
+
 namespace ratsim {
 
 void DrawExperienceMap(const ratslam::ExperienceMap& map, const Similarity2& align,
@@ -53,7 +55,7 @@ void DrawExperienceMap(const ratslam::ExperienceMap& map, const Similarity2& ali
       fmt::format("experience map: {} experiences, {} links{}", map.size(), map.links().size(),
                   truth.empty() ? "" : " (grey: ground truth, map aligned to it)");
   cv::putText(img, title, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  if (!cv::imwrite(png.string(), img)) throw std::runtime_error(png.string() + ": write failed");
+  WritePng(png, img);
 }
 
 }  // namespace ratsim

@@ -18,6 +18,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/png_file.h"
 #include "ratslam/params.h"
 #include "ratslam/visual_odometry.h"
 
@@ -718,17 +719,6 @@ void WriteText(const fs::path& path, const std::string& text) {
   if (!out) throw std::runtime_error("sample: cannot write " + path.string());
 }
 
-void WritePng(const fs::path& path, const cv::Mat& image) {
-  std::vector<uint8_t> bytes;
-  if (!cv::imencode(".png", image, bytes, {cv::IMWRITE_PNG_COMPRESSION, 3})) {
-    throw std::runtime_error("sample: cannot encode " + path.string());
-  }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw std::runtime_error("sample: cannot write " + path.string());
-}
-
 std::string Readme(const SampleOptions& o, const SampleSequence& s) {
   const Camera cam(o);
   return fmt::format(
@@ -902,7 +892,7 @@ SampleSequence WriteSample(const SampleOptions& options, const fs::path& out_dir
       for (int i = next++; i < seq.frames && !failed; i = next++) {
         try {
           renderer.Render(poses[i].x_m, poses[i].y_m, poses[i].yaw_rad, &image);
-          WritePng(partial / "images" / fmt::format("{:06d}.png", i), image);
+          WritePng(partial / "images" / fmt::format("{:06d}.png", i), image, {/*compression=*/3});
         } catch (...) {
           std::lock_guard<std::mutex> lock(error_mutex);
           if (!error) error = std::current_exception();
