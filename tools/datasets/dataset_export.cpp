@@ -169,14 +169,17 @@ std::string CameraYaml(const Context& ctx, const std::vector<std::string>& folde
     s += "  camera_model: pinhole\n";
     s += fmt::format("  distortion_model: {}\n", DistortionModel(c));
     s += "  distortion_coefficients: [0, 0, 0, 0]\n";
-    s += fmt::format("  intrinsics: [{}, {}, {}, {}]\n", ExactNumberUnsignedZero(c.fx_px), ExactNumberUnsignedZero(c.fy_px), ExactNumberUnsignedZero(c.cx_px), ExactNumberUnsignedZero(c.cy_px));
+    s += fmt::format("  intrinsics: [{}, {}, {}, {}]\n", ExactNumberUnsignedZero(c.fx_px),
+                     ExactNumberUnsignedZero(c.fy_px), ExactNumberUnsignedZero(c.cx_px),
+                     ExactNumberUnsignedZero(c.cy_px));
     s += fmt::format("  resolution: [{}, {}]\n", c.width_px, c.height_px);
     s += fmt::format("  fov_deg: {}\n", ExactNumberUnsignedZero(c.fov_deg));
     s += fmt::format("  depth: {}\n", c.depth ? "true" : "false");
     if (c.depth) {
       s += fmt::format("  depth_units_per_m: {}\n", ExactNumberUnsignedZero(kDepthUnitsPerM));
       s += fmt::format("  depth_meaning: {}\n", IsFisheye(c) ? "range along the pixel ray" : "distance along the optical axis (z)");
-      s += fmt::format("  depth_valid_m: [{}, {}]\n", ExactNumberUnsignedZero(c.depth_min_m), ExactNumberUnsignedZero(c.depth_max_m));
+      s += fmt::format("  depth_valid_m: [{}, {}]\n", ExactNumberUnsignedZero(c.depth_min_m),
+                       ExactNumberUnsignedZero(c.depth_max_m));
     }
     s += fmt::format("  rate_hz: {}\n", ExactNumberUnsignedZero(ctx.info->frame_rate_hz));
     s += fmt::format("  T_BS: {}\n", MatrixData(ctx.body_from_optical[k], "         "));
@@ -208,8 +211,10 @@ class TickCheck {
   std::int64_t Next(const sim::SensorFrame& f) {
     const std::int64_t tick = std::llround(f.time_s * per_s_);
     if (have_ && tick <= last_) {
-      throw InputError(fmt::format("stream: frame {}: time {} s is not after the previous frame at "
-                                   "the {} resolution of the file names", f.index, ExactNumberUnsignedZero(f.time_s), what_));
+      throw InputError(
+          fmt::format("stream: frame {}: time {} s is not after the previous frame at "
+                      "the {} resolution of the file names",
+                      f.index, ExactNumberUnsignedZero(f.time_s), what_));
     }
     have_ = true;
     last_ = tick;
@@ -252,8 +257,10 @@ class TumWriter : public FormatWriter {
     // The pose of the camera's optical frame, TUM's ground truth.
     const Rigid T = dataset::OpticalPose(c.pose);
     const dataset::Quat q = dataset::ToQuat(T.R);
-    gt_.Write(fmt::format("{} {} {} {} {} {} {} {}\n", t, ExactNumberUnsignedZero(T.t[0]), ExactNumberUnsignedZero(T.t[1]), ExactNumberUnsignedZero(T.t[2]),
-                          ExactNumberUnsignedZero(q.x), ExactNumberUnsignedZero(q.y), ExactNumberUnsignedZero(q.z), ExactNumberUnsignedZero(q.w)));
+    gt_.Write(fmt::format("{} {} {} {} {} {} {} {}\n", t, ExactNumberUnsignedZero(T.t[0]),
+                          ExactNumberUnsignedZero(T.t[1]), ExactNumberUnsignedZero(T.t[2]),
+                          ExactNumberUnsignedZero(q.x), ExactNumberUnsignedZero(q.y),
+                          ExactNumberUnsignedZero(q.z), ExactNumberUnsignedZero(q.w)));
     if (!ctx_.Delivered(f, 0)) return;
     const std::string rgb = "rgb/" + t + ".png";
     ctx_.Png(rgb, c.bgr);
@@ -345,9 +352,12 @@ class EurocWriter : public FormatWriter {
     // The body's exact state; the stream does not carry the IMU biases, so bw and ba are 0.
     const sim::TruthState& v = f.vehicle;
     const dataset::Quat q = dataset::ToQuat(dataset::FromTruth(v).R);
-    gt_.Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},0,0,0,0,0,0\n", ns, ExactNumberUnsignedZero(v.x_m), ExactNumberUnsignedZero(v.y_m),
-                          ExactNumberUnsignedZero(v.z_m), ExactNumberUnsignedZero(q.w), ExactNumberUnsignedZero(q.x), ExactNumberUnsignedZero(q.y), ExactNumberUnsignedZero(q.z), ExactNumberUnsignedZero(v.vx_m_per_s),
-                          ExactNumberUnsignedZero(v.vy_m_per_s), ExactNumberUnsignedZero(v.vz_m_per_s)));
+    gt_.Write(fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},0,0,0,0,0,0\n", ns, ExactNumberUnsignedZero(v.x_m),
+        ExactNumberUnsignedZero(v.y_m), ExactNumberUnsignedZero(v.z_m),
+        ExactNumberUnsignedZero(q.w), ExactNumberUnsignedZero(q.x), ExactNumberUnsignedZero(q.y),
+        ExactNumberUnsignedZero(q.z), ExactNumberUnsignedZero(v.vx_m_per_s),
+        ExactNumberUnsignedZero(v.vy_m_per_s), ExactNumberUnsignedZero(v.vz_m_per_s)));
     for (const sim::ImuSample& s : f.imu) {
       if (!imu_.is_open()) {
         CreateDir(ctx_.root / "mav0" / "imu0");
@@ -357,15 +367,21 @@ class EurocWriter : public FormatWriter {
       }
       const std::int64_t t = Nanoseconds(s.time_s);
       if (imu_samples_ > 0 && t <= last_imu_ns_) {
-        throw InputError(fmt::format("stream: frame {}: IMU sample at {} s is not after the previous "
-                                     "one at nanosecond resolution", f.index, ExactNumberUnsignedZero(s.time_s)));
+        throw InputError(
+            fmt::format("stream: frame {}: IMU sample at {} s is not after the previous "
+                        "one at nanosecond resolution",
+                        f.index, ExactNumberUnsignedZero(s.time_s)));
       }
       if (imu_samples_ == 0) first_imu_s_ = s.time_s;
       last_imu_s_ = s.time_s;
       last_imu_ns_ = t;
       ++imu_samples_;
-      imu_.Write(fmt::format("{},{},{},{},{},{},{}\n", t, ExactNumberUnsignedZero(s.gyro_rad_per_s[0]), ExactNumberUnsignedZero(s.gyro_rad_per_s[1]),
-                             ExactNumberUnsignedZero(s.gyro_rad_per_s[2]), ExactNumberUnsignedZero(s.accel_m_per_s2[0]), ExactNumberUnsignedZero(s.accel_m_per_s2[1]),
+      imu_.Write(fmt::format("{},{},{},{},{},{},{}\n", t,
+                             ExactNumberUnsignedZero(s.gyro_rad_per_s[0]),
+                             ExactNumberUnsignedZero(s.gyro_rad_per_s[1]),
+                             ExactNumberUnsignedZero(s.gyro_rad_per_s[2]),
+                             ExactNumberUnsignedZero(s.accel_m_per_s2[0]),
+                             ExactNumberUnsignedZero(s.accel_m_per_s2[1]),
                              ExactNumberUnsignedZero(s.accel_m_per_s2[2])));
     }
   }
@@ -380,14 +396,18 @@ class EurocWriter : public FormatWriter {
       const sim::CameraInfo& c = ctx_.cameras[k].info;
       WriteTextFile(
           mav / fmt::format("cam{}", k) / "sensor.yaml",
-          fmt::format("# General sensor definitions.\nsensor_type: camera\ncomment: 'ratsim camera {}'\n\n"
-                      "# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: {}\n\n"
-                      "# Camera specific definitions.\nrate_hz: {}\nresolution: [{}, {}]\n"
-                      "camera_model: pinhole\nintrinsics: [{}, {}, {}, {}] #fu, fv, cu, cv\n"
-                      "distortion_model: {}\ndistortion_coefficients: [0, 0, 0, 0]\n",
-                      c.name, MatrixData(ctx_.body_from_optical[k], indent), ExactNumberUnsignedZero(ctx_.info->frame_rate_hz),
-                      c.width_px, c.height_px, ExactNumberUnsignedZero(c.fx_px), ExactNumberUnsignedZero(c.fy_px), ExactNumberUnsignedZero(c.cx_px), ExactNumberUnsignedZero(c.cy_px),
-                      DistortionModel(c)));
+          fmt::format(
+              "# General sensor definitions.\nsensor_type: camera\ncomment: 'ratsim camera {}'\n\n"
+              "# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: "
+              "{}\n\n"
+              "# Camera specific definitions.\nrate_hz: {}\nresolution: [{}, {}]\n"
+              "camera_model: pinhole\nintrinsics: [{}, {}, {}, {}] #fu, fv, cu, cv\n"
+              "distortion_model: {}\ndistortion_coefficients: [0, 0, 0, 0]\n",
+              c.name, MatrixData(ctx_.body_from_optical[k], indent),
+              ExactNumberUnsignedZero(ctx_.info->frame_rate_hz), c.width_px, c.height_px,
+              ExactNumberUnsignedZero(c.fx_px), ExactNumberUnsignedZero(c.fy_px),
+              ExactNumberUnsignedZero(c.cx_px), ExactNumberUnsignedZero(c.cy_px),
+              DistortionModel(c)));
     }
     if (imu_samples_ > 0) {
       const sim::ImuNoiseConfig& n = ctx_.options->imu_noise;
@@ -395,15 +415,23 @@ class EurocWriter : public FormatWriter {
       if (!(rate > 0) && imu_samples_ > 1) rate = (imu_samples_ - 1) / (last_imu_s_ - first_imu_s_);
       WriteTextFile(
           mav / "imu0" / "sensor.yaml",
-          fmt::format("#Default imu sensor yaml file\nsensor_type: imu\ncomment: 'ratsim IMU at the "
-                      "vehicle site imu'\n\n# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n"
-                      "  rows: 4\n  data: {}\nrate_hz: {}\n\n# inertial sensor noise model parameters (static)\n"
-                      "gyroscope_noise_density: {}     # [ rad / s / sqrt(Hz) ]   ( gyro \"white noise\" )\n"
-                      "gyroscope_random_walk: {}       # [ rad / s^2 / sqrt(Hz) ] ( gyro bias diffusion )\n"
-                      "accelerometer_noise_density: {}  # [ m / s^2 / sqrt(Hz) ]  ( accel \"white noise\" )\n"
-                      "accelerometer_random_walk: {}    # [ m / s^3 / sqrt(Hz) ]  ( accel bias diffusion )\n",
-                      MatrixData(Rigid{}, indent), ExactNumberUnsignedZero(rate), ExactNumberUnsignedZero(n.gyro_noise_density), ExactNumberUnsignedZero(n.gyro_random_walk),
-                      ExactNumberUnsignedZero(n.accel_noise_density), ExactNumberUnsignedZero(n.accel_random_walk)));
+          fmt::format(
+              "#Default imu sensor yaml file\nsensor_type: imu\ncomment: 'ratsim IMU at the "
+              "vehicle site imu'\n\n# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n"
+              "  rows: 4\n  data: {}\nrate_hz: {}\n\n# inertial sensor noise model parameters "
+              "(static)\n"
+              "gyroscope_noise_density: {}     # [ rad / s / sqrt(Hz) ]   ( gyro \"white noise\" "
+              ")\n"
+              "gyroscope_random_walk: {}       # [ rad / s^2 / sqrt(Hz) ] ( gyro bias diffusion )\n"
+              "accelerometer_noise_density: {}  # [ m / s^2 / sqrt(Hz) ]  ( accel \"white noise\" "
+              ")\n"
+              "accelerometer_random_walk: {}    # [ m / s^3 / sqrt(Hz) ]  ( accel bias diffusion "
+              ")\n",
+              MatrixData(Rigid{}, indent), ExactNumberUnsignedZero(rate),
+              ExactNumberUnsignedZero(n.gyro_noise_density),
+              ExactNumberUnsignedZero(n.gyro_random_walk),
+              ExactNumberUnsignedZero(n.accel_noise_density),
+              ExactNumberUnsignedZero(n.accel_random_walk)));
     }
     WriteTextFile(mav / "state_groundtruth_estimate0" / "sensor.yaml",
                   fmt::format("# The exact simulated state of the body frame.\nsensor_type: "
@@ -527,7 +555,8 @@ class KittiWriter : public FormatWriter {
   std::string Readme() const override {
     std::string s =
         "## KITTI odometry files\n\n"
-        "- `image_<k>/NNNNNN.png`: colour images (8-bit, 3 channels), numbered consecutively over the\n"
+        "- `image_<k>/NNNNNN.png`: colour images (8-bit, 3 channels), numbered consecutively over "
+        "the\n"
         "  images written (dropped frames leave no gap in the numbering; timeline.csv maps frames\n"
         "  to files).\n"
         "- `poses.txt` (camera 0) and `poses_<k>.txt` (camera k > 0): per image, the 3x4 matrix\n"
@@ -535,8 +564,10 @@ class KittiWriter : public FormatWriter {
         "  frame of that camera's first image, KITTI's camera axes (x right, y down, z forward).\n"
         "  The first line is the identity.\n"
         "- `times.txt` / `times_<k>.txt`: per image, seconds since the stream's first frame (" +
-        ExactNumberUnsignedZero(ctx_.first_time_s) + " s of simulated time).\n"
-        "- `calib.txt`: `P<k>: ` the 3x4 projection K_k [R | t] taking points in camera 0's optical\n"
+        ExactNumberUnsignedZero(ctx_.first_time_s) +
+        " s of simulated time).\n"
+        "- `calib.txt`: `P<k>: ` the 3x4 projection K_k [R | t] taking points in camera 0's "
+        "optical\n"
         "  frame into image k (P0 = K_0 [I | 0]). No `Tr` (there is no Velodyne).\n"
         "- `camera.yaml`: camera models and mounts.\n";
     bool depth = false, fisheye = false;
@@ -595,17 +626,25 @@ class FolderWriter : public FormatWriter {
         (*files)[k] = image;
       }
       const sim::TruthState& p = c.pose;
-      csv_[k].Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.index, ExactNumberUnsignedZero(f.time_s),
-                                sim::FrameFaultName(c.fault), image, depth, ExactNumberUnsignedZero(p.x_m), ExactNumberUnsignedZero(p.y_m),
-                                ExactNumberUnsignedZero(p.z_m), ExactNumberUnsignedZero(p.qw), ExactNumberUnsignedZero(p.qx), ExactNumberUnsignedZero(p.qy), ExactNumberUnsignedZero(p.qz)));
+      csv_[k].Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.index,
+                                ExactNumberUnsignedZero(f.time_s), sim::FrameFaultName(c.fault),
+                                image, depth, ExactNumberUnsignedZero(p.x_m),
+                                ExactNumberUnsignedZero(p.y_m), ExactNumberUnsignedZero(p.z_m),
+                                ExactNumberUnsignedZero(p.qw), ExactNumberUnsignedZero(p.qx),
+                                ExactNumberUnsignedZero(p.qy), ExactNumberUnsignedZero(p.qz)));
     }
     const sim::TruthState& v = f.vehicle;
-    vehicle_.Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", f.index,
-                               ExactNumberUnsignedZero(f.time_s), f.lap, ExactNumberUnsignedZero(f.route_distance_m), ExactNumberUnsignedZero(v.x_m), ExactNumberUnsignedZero(v.y_m),
-                               ExactNumberUnsignedZero(v.z_m), ExactNumberUnsignedZero(v.roll_rad), ExactNumberUnsignedZero(v.pitch_rad), ExactNumberUnsignedZero(v.yaw_rad), ExactNumberUnsignedZero(v.qw),
-                               ExactNumberUnsignedZero(v.qx), ExactNumberUnsignedZero(v.qy), ExactNumberUnsignedZero(v.qz), ExactNumberUnsignedZero(v.vx_m_per_s), ExactNumberUnsignedZero(v.vy_m_per_s),
-                               ExactNumberUnsignedZero(v.vz_m_per_s), ExactNumberUnsignedZero(v.wx_rad_per_s), ExactNumberUnsignedZero(v.wy_rad_per_s),
-                               ExactNumberUnsignedZero(v.wz_rad_per_s)));
+    vehicle_.Write(fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", f.index,
+        ExactNumberUnsignedZero(f.time_s), f.lap, ExactNumberUnsignedZero(f.route_distance_m),
+        ExactNumberUnsignedZero(v.x_m), ExactNumberUnsignedZero(v.y_m),
+        ExactNumberUnsignedZero(v.z_m), ExactNumberUnsignedZero(v.roll_rad),
+        ExactNumberUnsignedZero(v.pitch_rad), ExactNumberUnsignedZero(v.yaw_rad),
+        ExactNumberUnsignedZero(v.qw), ExactNumberUnsignedZero(v.qx), ExactNumberUnsignedZero(v.qy),
+        ExactNumberUnsignedZero(v.qz), ExactNumberUnsignedZero(v.vx_m_per_s),
+        ExactNumberUnsignedZero(v.vy_m_per_s), ExactNumberUnsignedZero(v.vz_m_per_s),
+        ExactNumberUnsignedZero(v.wx_rad_per_s), ExactNumberUnsignedZero(v.wy_rad_per_s),
+        ExactNumberUnsignedZero(v.wz_rad_per_s)));
   }
 
   void End() override {
@@ -847,21 +886,26 @@ class CommonFiles {
 
   void Frame(const sim::SensorFrame& f, const std::vector<std::string>& files) {
     // Timeline: one row per frame, whatever arrived.
-    std::string row = fmt::format("{},{},{},{},{:d},{}", f.index, ExactNumberUnsignedZero(f.time_s), f.lap,
-                                  ExactNumberUnsignedZero(f.route_distance_m), f.lights_on, ExactNumberUnsignedZero(f.light_gain));
+    std::string row = fmt::format("{},{},{},{},{:d},{}", f.index, ExactNumberUnsignedZero(f.time_s),
+                                  f.lap, ExactNumberUnsignedZero(f.route_distance_m), f.lights_on,
+                                  ExactNumberUnsignedZero(f.light_gain));
     for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
       row += fmt::format(",{},{}", sim::FrameFaultName(f.cameras[ctx_.cameras[k].index].fault), files[k]);
     }
     std::vector<std::string> silent;
     for (const auto& r : f.ranges) if (r.silent) silent.push_back(r.name);
     const auto odo = [](const std::optional<sim::OdometrySample>& o) {
-      return o ? fmt::format("{},{}", ExactNumberUnsignedZero(o->translation_m), ExactNumberUnsignedZero(o->rotation_rad)) : std::string(",");
+      return o ? fmt::format("{},{}", ExactNumberUnsignedZero(o->translation_m),
+                             ExactNumberUnsignedZero(o->rotation_rad))
+               : std::string(",");
     };
     // The body's exact planar pose, what `ratsim run` scores: replay of any format scores it too,
     // where the format's own truth is the camera's or rounded.
-    row += fmt::format(",{},{},{},{},{},{},{}\n", CsvField(Join(silent, ";")), CsvField(Join(f.active_events, ";")),
-                       odo(f.odometry), odo(f.true_odometry), ExactNumberUnsignedZero(f.vehicle.x_m), ExactNumberUnsignedZero(f.vehicle.y_m),
-                       ExactNumberUnsignedZero(f.vehicle.yaw_rad));
+    row +=
+        fmt::format(",{},{},{},{},{},{},{}\n", CsvField(Join(silent, ";")),
+                    CsvField(Join(f.active_events, ";")), odo(f.odometry), odo(f.true_odometry),
+                    ExactNumberUnsignedZero(f.vehicle.x_m), ExactNumberUnsignedZero(f.vehicle.y_m),
+                    ExactNumberUnsignedZero(f.vehicle.yaw_rad));
     timeline_.Write(row);
 
     // Odometry aligned with the primary camera's images: the motion of frames without an image is
@@ -872,7 +916,9 @@ class CommonFiles {
       pending_rotation_rad_ += f.odometry->rotation_rad;
     }
     if (ctx_.cameras.empty() || !files[0].empty()) {
-      odometry_.Write(fmt::format("{},{},{}\n", ExactNumberUnsignedZero(f.time_s), ExactNumberUnsignedZero(pending_translation_m_), ExactNumberUnsignedZero(pending_rotation_rad_)));
+      odometry_.Write(fmt::format("{},{},{}\n", ExactNumberUnsignedZero(f.time_s),
+                                  ExactNumberUnsignedZero(pending_translation_m_),
+                                  ExactNumberUnsignedZero(pending_rotation_rad_)));
       pending_translation_m_ = pending_rotation_rad_ = 0;
     }
 
@@ -885,7 +931,8 @@ class CommonFiles {
       ++scans_;
       std::string rows;
       for (size_t b = 0; b < r.ranges_m.size(); ++b) {
-        rows += fmt::format("{},{},{},{},{},{:d}\n", f.index, ExactNumberUnsignedZero(f.time_s), b, ExactNumberUnsignedZero(r.angles_rad[b]),
+        rows += fmt::format("{},{},{},{},{},{:d}\n", f.index, ExactNumberUnsignedZero(f.time_s), b,
+                            ExactNumberUnsignedZero(r.angles_rad[b]),
                             ExactNumberUnsignedZero(r.ranges_m[b]), r.no_return[b] != 0);
       }
       ranges_[i].Write(rows);
@@ -941,10 +988,12 @@ class CommonFiles {
       s += "- No `odometry.csv`: the stream carries no odometry.\n";
     }
     for (size_t i = 0; i < range_files_.size(); ++i) {
-      s += fmt::format("- `{}`: `frame,timestamp_s,beam,angle_rad,range_m,no_return`, one row per beam\n"
-                       "  ({} in the sensor frame, counter-clockwise from +x; range = {} m and no_return = 1\n"
-                       "  where nothing returned); a scan the sensor did not deliver (silent) has no rows.\n",
-                       range_files_[i], ctx_.info->ranges[i].name, ExactNumberUnsignedZero(ctx_.info->ranges[i].max_range_m));
+      s += fmt::format(
+          "- `{}`: `frame,timestamp_s,beam,angle_rad,range_m,no_return`, one row per beam\n"
+          "  ({} in the sensor frame, counter-clockwise from +x; range = {} m and no_return = 1\n"
+          "  where nothing returned); a scan the sensor did not deliver (silent) has no rows.\n",
+          range_files_[i], ctx_.info->ranges[i].name,
+          ExactNumberUnsignedZero(ctx_.info->ranges[i].max_range_m));
     }
     s += imu_samples_ > 0
              ? "- `imu.csv`: per IMU sample the gyro (rad/s) and accelerometer (specific force, m/s^2,\n"
@@ -978,7 +1027,8 @@ void CheckPose(const sim::TruthState& s, std::int64_t frame, const std::string& 
   }
   const double n = std::sqrt(s.qw * s.qw + s.qx * s.qx + s.qy * s.qy + s.qz * s.qz);
   if (std::fabs(n - 1) > 1e-6) {
-    throw InputError(fmt::format("stream: frame {}: {} quaternion norm {} is not 1", frame, what, ExactNumberUnsignedZero(n)));
+    throw InputError(fmt::format("stream: frame {}: {} quaternion norm {} is not 1", frame, what,
+                                 ExactNumberUnsignedZero(n)));
   }
 }
 
@@ -990,7 +1040,9 @@ void CheckFrame(const sim::SensorFrame& f, const Context& ctx, bool first, doubl
   };
   if (!std::isfinite(f.time_s)) throw err("time is not finite");
   if (!first && !(f.time_s > previous_time_s)) {
-    throw err(fmt::format("time {} s does not increase (previous frame at {} s)", ExactNumberUnsignedZero(f.time_s), ExactNumberUnsignedZero(previous_time_s)));
+    throw err(fmt::format("time {} s does not increase (previous frame at {} s)",
+                          ExactNumberUnsignedZero(f.time_s),
+                          ExactNumberUnsignedZero(previous_time_s)));
   }
   CheckPose(f.vehicle, f.index, "vehicle");
   const sim::StreamInfo& info = *ctx.info;
@@ -1043,7 +1095,8 @@ void CheckFrame(const sim::SensorFrame& f, const Context& ctx, bool first, doubl
     }
     if (!finite) throw err("an IMU sample is not finite");
     if (!std::isnan(*last_imu_s) && !(s.time_s > *last_imu_s)) {
-      throw err(fmt::format("IMU sample at {} s does not increase", ExactNumberUnsignedZero(s.time_s)));
+      throw err(
+          fmt::format("IMU sample at {} s does not increase", ExactNumberUnsignedZero(s.time_s)));
     }
     *last_imu_s = s.time_s;
   }
@@ -1064,8 +1117,10 @@ std::string LongName(DatasetFormat f) {
 // Where a sensor sits on the body, for the README.
 std::string MountLine(const std::string& what, const Rigid& T) {
   const dataset::Quat q = dataset::ToQuat(T.R);
-  return fmt::format("| {} | {} {} {} | {} {} {} {} |\n", what, ExactNumberUnsignedZero(T.t[0]), ExactNumberUnsignedZero(T.t[1]), ExactNumberUnsignedZero(T.t[2]),
-                     ExactNumberUnsignedZero(q.w), ExactNumberUnsignedZero(q.x), ExactNumberUnsignedZero(q.y), ExactNumberUnsignedZero(q.z));
+  return fmt::format("| {} | {} {} {} | {} {} {} {} |\n", what, ExactNumberUnsignedZero(T.t[0]),
+                     ExactNumberUnsignedZero(T.t[1]), ExactNumberUnsignedZero(T.t[2]),
+                     ExactNumberUnsignedZero(q.w), ExactNumberUnsignedZero(q.x),
+                     ExactNumberUnsignedZero(q.y), ExactNumberUnsignedZero(q.z));
 }
 
 }  // namespace
@@ -1124,15 +1179,18 @@ std::string ReplayReadme(const scenarios::SlamSetup& slam, const Context& ctx, c
   return s;
 }
 
-ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
-  const sim::StreamInfo& info = source.info();
+namespace {
+
+// The export's steps, in the order ExportDataset takes them.
+
+void CheckOptions(const ExportOptions& o) {
   if (o.png_compression < 0 || o.png_compression > 9) throw InputError("png compression: must be 0..9");
   if (o.out.empty()) throw InputError("--out: no output folder given");
+}
 
-  // 1. Cameras to export.
-  Context ctx;
-  ctx.info = &info;
-  ctx.options = &o;
+// 1. The cameras to export: those asked for (TUM: the first depth camera, else the first camera;
+// the other formats: all), each known to the stream, given once and with usable intrinsics.
+void SelectCameras(const sim::StreamInfo& info, const ExportOptions& o, Context* ctx) {
   const auto known = [&] {
     std::vector<std::string> names;
     for (const auto& c : info.cameras) names.push_back(c.name);
@@ -1153,23 +1211,33 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
     if (!seen.insert(name).second) throw InputError("--camera " + name + ": given twice");
     const sim::CameraInfo& c = info.cameras[i];
     if (c.width_px <= 0 || c.height_px <= 0 || !(c.fx_px > 0) || !(c.fy_px > 0)) {
-      throw InputError(fmt::format("stream info: camera {}: intrinsics missing ({}x{}, fx {}, fy {})", name,
-                                   c.width_px, c.height_px, ExactNumberUnsignedZero(c.fx_px), ExactNumberUnsignedZero(c.fy_px)));
+      throw InputError(fmt::format(
+          "stream info: camera {}: intrinsics missing ({}x{}, fx {}, fy {})", name, c.width_px,
+          c.height_px, ExactNumberUnsignedZero(c.fx_px), ExactNumberUnsignedZero(c.fy_px)));
     }
     if (c.model != "pinhole" && c.model != "equidistant") {
       throw InputError("stream info: camera " + name + ": model '" + c.model + "' is neither pinhole nor equidistant");
     }
-    ctx.cameras.push_back({i, c});
+    ctx->cameras.push_back({i, c});
   }
-  if (o.format == DatasetFormat::kTumRgbd && ctx.cameras.size() != 1) {
-    throw InputError(fmt::format("--format tum holds one camera, {} given", ctx.cameras.size()));
+  if (o.format == DatasetFormat::kTumRgbd && ctx->cameras.size() != 1) {
+    throw InputError(fmt::format("--format tum holds one camera, {} given", ctx->cameras.size()));
   }
-  if (o.format != DatasetFormat::kFolder && o.format != DatasetFormat::kMcap && ctx.cameras.empty()) {
+  if (o.format != DatasetFormat::kFolder && o.format != DatasetFormat::kMcap &&
+      ctx->cameras.empty()) {
     throw InputError(fmt::format("--format {}: the stream has no camera", DatasetFormatName(o.format)));
   }
+}
 
-  // 2. Root file names: the shared files, range sensors and (folder format) camera folders must
-  // not collide.
+// The files in the export's root named after sensors.
+struct RootNames {
+  std::vector<std::string> range_files;     // one CSV per range sensor
+  std::vector<std::string> camera_folders;  // folder format: one folder per camera
+};
+
+// 2. Root file names: the shared files, range sensors and (folder format) camera folders must
+// not collide (compared without case: exports are copied to case-insensitive file systems).
+RootNames ClaimRootNames(const sim::StreamInfo& info, const ExportOptions& o, const Context& ctx) {
   std::set<std::string> used = {"timeline", "odometry", "imu", "vehicle", "camera.yaml", "readme.md", "evaluation"};
   const auto claim = [&](const std::string& name, const std::string& what) {
     std::string lower = name;
@@ -1178,84 +1246,103 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
       throw InputError(fmt::format("stream info: {} '{}' would collide with another file of the export", what, name));
     }
   };
-  std::vector<std::string> range_files;
+  RootNames names;
   for (const auto& r : info.ranges) {
     claim(SafeName(r.name), "range sensor");
-    range_files.push_back(SafeName(r.name) + ".csv");
+    names.range_files.push_back(SafeName(r.name) + ".csv");
   }
-  std::vector<std::string> folder_names;
   if (o.format == DatasetFormat::kFolder) {
     for (const auto& c : ctx.cameras) {
-      folder_names.push_back(SafeName(c.info.name));
-      claim(folder_names.back(), "camera");
-      claim(folder_names.back() + "_depth", "camera");
+      names.camera_folders.push_back(SafeName(c.info.name));
+      claim(names.camera_folders.back(), "camera");
+      claim(names.camera_folders.back() + "_depth", "camera");
     }
   }
+  return names;
+}
 
-  // 3. Stream the frames into a temporary folder.
-  RunFolder folder(o.out, FolderKind::kDataset, o.output);
-  ctx.root = folder.dir();
-  std::unique_ptr<FormatWriter> writer;
-  switch (o.format) {
-    case DatasetFormat::kTumRgbd: writer = std::make_unique<TumWriter>(ctx); break;
-    case DatasetFormat::kEuroc: writer = std::make_unique<EurocWriter>(ctx); break;
-    case DatasetFormat::kKitti: writer = std::make_unique<KittiWriter>(ctx); break;
-    case DatasetFormat::kFolder: writer = std::make_unique<FolderWriter>(ctx, folder_names); break;
-    case DatasetFormat::kRosbag: writer = std::make_unique<RosbagWriter>(ctx); break;
-    case DatasetFormat::kMcap: writer = std::make_unique<McapFormatWriter>(ctx); break;
+std::unique_ptr<FormatWriter> MakeFormatWriter(DatasetFormat format, Context& ctx,
+                                               const RootNames& names) {
+  switch (format) {
+    case DatasetFormat::kTumRgbd:
+      return std::make_unique<TumWriter>(ctx);
+    case DatasetFormat::kEuroc:
+      return std::make_unique<EurocWriter>(ctx);
+    case DatasetFormat::kKitti:
+      return std::make_unique<KittiWriter>(ctx);
+    case DatasetFormat::kFolder:
+      return std::make_unique<FolderWriter>(ctx, names.camera_folders);
+    case DatasetFormat::kRosbag:
+      return std::make_unique<RosbagWriter>(ctx);
+    case DatasetFormat::kMcap:
+      return std::make_unique<McapFormatWriter>(ctx);
   }
-  CommonFiles common(ctx, range_files);
-  writer->Begin();
-  common.Begin();
+  return nullptr;
+}
 
-  ExportResult result;
-  result.out = folder.target();
+// Sensors are rigidly mounted: their place on the body is read once, from the first frame.
+void ReadMounts(const sim::SensorFrame& f, Context* ctx) {
+  const Rigid world_from_body = dataset::FromTruth(f.vehicle);
+  const Rigid body_from_world = dataset::Inverse(world_from_body);
+  for (const auto& c : ctx->cameras) {
+    ctx->body_from_optical.push_back(CleanMount(
+        dataset::Compose(body_from_world, dataset::OpticalPose(f.cameras[c.index].pose))));
+  }
+  for (const auto& r : f.ranges) {
+    ctx->body_from_range.push_back(
+        CleanMount(dataset::Compose(body_from_world, dataset::FromTruth(r.pose))));
+  }
+}
+
+// 3. Streams the frames through the format's writer and the common files, counting each camera's
+// images and dropped frames, until the source ends, max_frames or a stop request.
+void StreamFrames(sim::FrameSource& source, const ExportOptions& o, FormatWriter& writer,
+                  CommonFiles& common, Context* ctx, ExportResult* result) {
+  writer.Begin();
+  common.Begin();
   double last_imu_s = std::nan("");
-  std::vector<std::string> files(ctx.cameras.size());
-  while (o.max_frames < 0 || ctx.frames < o.max_frames) {
+  std::vector<std::string> files(ctx->cameras.size());
+  while (o.max_frames < 0 || ctx->frames < o.max_frames) {
     if (o.stop && o.stop->load()) {
-      result.interrupted = true;
+      result->interrupted = true;
       break;
     }
     std::optional<sim::SensorFrame> f = source.Next();
     if (!f) break;
-    CheckFrame(*f, ctx, ctx.frames == 0, ctx.last_time_s, &last_imu_s);
-    if (ctx.frames == 0) {
-      // Sensors are rigidly mounted: their place on the body is read once.
-      ctx.first_time_s = f->time_s;
-      const Rigid world_from_body = dataset::FromTruth(f->vehicle);
-      const Rigid body_from_world = dataset::Inverse(world_from_body);
-      for (const auto& c : ctx.cameras) {
-        ctx.body_from_optical.push_back(
-            CleanMount(dataset::Compose(body_from_world, dataset::OpticalPose(f->cameras[c.index].pose))));
-      }
-      for (const auto& r : f->ranges) {
-        ctx.body_from_range.push_back(CleanMount(dataset::Compose(body_from_world, dataset::FromTruth(r.pose))));
-      }
+    CheckFrame(*f, *ctx, ctx->frames == 0, ctx->last_time_s, &last_imu_s);
+    if (ctx->frames == 0) {
+      ctx->first_time_s = f->time_s;
+      ReadMounts(*f, ctx);
     }
-    ctx.last_time_s = f->time_s;
+    ctx->last_time_s = f->time_s;
     std::fill(files.begin(), files.end(), std::string());
-    writer->Frame(*f, &files);
+    writer.Frame(*f, &files);
     common.Frame(*f, files);
-    for (size_t k = 0; k < ctx.cameras.size(); ++k) {
+    for (size_t k = 0; k < ctx->cameras.size(); ++k) {
       if (files[k].empty()) {
-        ++ctx.cameras[k].dropped;
+        ++ctx->cameras[k].dropped;
       } else {
-        ++ctx.cameras[k].images;
+        ++ctx->cameras[k].images;
       }
     }
-    ++ctx.frames;
-    if (o.on_frame) o.on_frame(ctx.frames);
+    ++ctx->frames;
+    if (o.on_frame) o.on_frame(ctx->frames);
   }
-  if (ctx.frames == 0) throw InputError("stream: no frames");
-  writer->End();
+  if (ctx->frames == 0) throw InputError("stream: no frames");
+  writer.End();
   common.End();
+}
 
-  // 4. README: what is where, in which units, and how to make it again.
+// The README's opening: the stream, its provenance, the command that makes it again, what was
+// written.
+std::string ReadmeSummary(const sim::StreamInfo& info, const ExportOptions& o, const Context& ctx,
+                          const CommonFiles& common, bool interrupted) {
   std::string readme = fmt::format("# ratsim dataset export: {}\n\n", LongName(o.format));
   readme += fmt::format(
-      "Stream: world `{}`, vehicle `{}`, seed {}, {} Hz frames{}.\n\n", info.world, info.vehicle, info.seed,
-      ExactNumberUnsignedZero(info.frame_rate_hz), info.imu_rate_hz > 0 ? fmt::format(", {} Hz IMU", ExactNumberUnsignedZero(info.imu_rate_hz)) : "");
+      "Stream: world `{}`, vehicle `{}`, seed {}, {} Hz frames{}.\n\n", info.world, info.vehicle,
+      info.seed, ExactNumberUnsignedZero(info.frame_rate_hz),
+      info.imu_rate_hz > 0 ? fmt::format(", {} Hz IMU", ExactNumberUnsignedZero(info.imu_rate_hz))
+                           : "");
   readme += "Provenance:\n\n";
   std::string prov = info.provenance.empty() ? "(not given)" : info.provenance;
   for (size_t start = 0; start <= prov.size();) {
@@ -1264,37 +1351,69 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
     start = end + 1;
   }
   readme += "\nRegenerate with:\n\n    " + (o.command_line.empty() ? std::string("(not given)") : o.command_line) + "\n\n";
-  readme += fmt::format("Frames: {}, simulated time {} s to {} s{}.\n", ctx.frames, ExactNumberUnsignedZero(ctx.first_time_s),
-                        ExactNumberUnsignedZero(ctx.last_time_s), result.interrupted ? " (interrupted before the end of the stream)" : "");
+  readme += fmt::format("Frames: {}, simulated time {} s to {} s{}.\n", ctx.frames,
+                        ExactNumberUnsignedZero(ctx.first_time_s),
+                        ExactNumberUnsignedZero(ctx.last_time_s),
+                        interrupted ? " (interrupted before the end of the stream)" : "");
   readme += fmt::format("Frames with the lights off: {}; with scheduled events in force: {}. Range scans: {} "
                         "written, {} silent. IMU samples: {}.\n\n",
                         common.lights_off_frames(), common.event_frames(), common.scans(), common.silent_scans(),
                         common.imu_samples());
-  readme += "| camera | model | size px | fx fy cx cy px | fov deg | depth | images | dropped |\n"
-            "|---|---|---|---|---|---|---|---|\n";
+  return readme;
+}
+
+// The README's table of the exported cameras: model, size, intrinsics, images written.
+std::string ReadmeCameraTable(const Context& ctx) {
+  std::string s =
+      "| camera | model | size px | fx fy cx cy px | fov deg | depth | images | dropped |\n"
+      "|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : ctx.cameras) {
-    readme += fmt::format("| {} | {} | {}x{} | {} {} {} {} | {} | {} | {} | {} |\n", c.info.name, c.info.model,
-                          c.info.width_px, c.info.height_px, ExactNumberUnsignedZero(c.info.fx_px), ExactNumberUnsignedZero(c.info.fy_px), ExactNumberUnsignedZero(c.info.cx_px),
-                          ExactNumberUnsignedZero(c.info.cy_px), ExactNumberUnsignedZero(c.info.fov_deg), c.info.depth ? "yes" : "no", c.images, c.dropped);
+    s += fmt::format("| {} | {} | {}x{} | {} {} {} {} | {} | {} | {} | {} |\n", c.info.name,
+                     c.info.model, c.info.width_px, c.info.height_px,
+                     ExactNumberUnsignedZero(c.info.fx_px), ExactNumberUnsignedZero(c.info.fy_px),
+                     ExactNumberUnsignedZero(c.info.cx_px), ExactNumberUnsignedZero(c.info.cy_px),
+                     ExactNumberUnsignedZero(c.info.fov_deg), c.info.depth ? "yes" : "no", c.images,
+                     c.dropped);
   }
-  readme +=
-      "\n## Conventions\n\n"
-      "- Units: metres, seconds, radians; timestamps are simulated seconds (EuRoC: nanoseconds).\n"
-      "- World axes: x east, y north, z up. Body (vehicle) axes: x forward, y left, z up.\n"
-      "- Camera poses in ratsim's own files (timeline, folder CSVs) use ratsim's camera axes\n"
-      "  (x = viewing direction, y left, z up); the dataset files use the optical axes (x right,\n"
-      "  y down, z forward) as each format expects. Quaternions are unit, world-from-frame.\n"
-      "- Intrinsics follow OpenCV (pixel centres at integer coordinates). Pinhole cameras have no\n"
-      "  distortion; fisheye cameras are equidistant, r = f * theta about (cx, cy).\n"
-      "- Dropped frames (a lost radio frame, a silent camera) have no image: they are listed in\n"
-      "  timeline.csv with fault `dropped` and an empty file name. Other faults (noise bands,\n"
-      "  tearing, frozen, colour shift, snow) are in the images as delivered.\n\n";
-  readme += "## Sensor mounts (body-from-sensor, first frame)\n\n| sensor | position m | quaternion w x y z |\n|---|---|---|\n";
+  return s;
+}
+
+constexpr const char* kReadmeConventions =
+    "\n## Conventions\n\n"
+    "- Units: metres, seconds, radians; timestamps are simulated seconds (EuRoC: nanoseconds).\n"
+    "- World axes: x east, y north, z up. Body (vehicle) axes: x forward, y left, z up.\n"
+    "- Camera poses in ratsim's own files (timeline, folder CSVs) use ratsim's camera axes\n"
+    "  (x = viewing direction, y left, z up); the dataset files use the optical axes (x right,\n"
+    "  y down, z forward) as each format expects. Quaternions are unit, world-from-frame.\n"
+    "- Intrinsics follow OpenCV (pixel centres at integer coordinates). Pinhole cameras have no\n"
+    "  distortion; fisheye cameras are equidistant, r = f * theta about (cx, cy).\n"
+    "- Dropped frames (a lost radio frame, a silent camera) have no image: they are listed in\n"
+    "  timeline.csv with fault `dropped` and an empty file name. Other faults (noise bands,\n"
+    "  tearing, frozen, colour shift, snow) are in the images as delivered.\n\n";
+
+// The README's table of where each sensor sits on the body (first frame).
+std::string ReadmeMountTable(const sim::StreamInfo& info, const Context& ctx) {
+  std::string s =
+      "## Sensor mounts (body-from-sensor, first frame)\n\n| sensor | position m | quaternion w x "
+      "y z |\n|---|---|---|\n";
   for (size_t k = 0; k < ctx.cameras.size(); ++k) {
-    readme += MountLine(ctx.cameras[k].info.name + " (optical axes)", ctx.body_from_optical[k]);
+    s += MountLine(ctx.cameras[k].info.name + " (optical axes)", ctx.body_from_optical[k]);
   }
-  for (size_t i = 0; i < info.ranges.size(); ++i) readme += MountLine(info.ranges[i].name, ctx.body_from_range[i]);
-  readme += "\n" + writer->Readme() + common.Readme();
+  for (size_t i = 0; i < info.ranges.size(); ++i)
+    s += MountLine(info.ranges[i].name, ctx.body_from_range[i]);
+  return s;
+}
+
+// 4. README: what is where, in which units, and how to make it again; with the evaluation and
+// the SLAM setup, also evaluation.json and slam_params.json for `ratsim replay`.
+void WriteReadme(const sim::StreamInfo& info, const ExportOptions& o, const Context& ctx,
+                 const FormatWriter& writer, const CommonFiles& common, bool interrupted,
+                 const RunFolder& folder) {
+  std::string readme = ReadmeSummary(info, o, ctx, common, interrupted);
+  readme += ReadmeCameraTable(ctx);
+  readme += kReadmeConventions;
+  readme += ReadmeMountTable(info, ctx);
+  readme += "\n" + writer.Readme() + common.Readme();
   if (o.evaluation) {
     // ratsim's own evaluation rule for this stream, so `ratsim replay` of the export scores it as
     // the live run did (with timeline.csv's laps as the passes).
@@ -1304,10 +1423,33 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
         "  replay` of this folder scores its recalls with them and with timeline.csv's laps as the\n"
         "  passes, as `ratsim run` scored the live stream.\n\n";
   }
-  if (o.slam && !writer->ReplayInput().empty()) readme += ReplayReadme(*o.slam, ctx, folder, writer->ReplayInput());
+  if (o.slam && !writer.ReplayInput().empty())
+    readme += ReplayReadme(*o.slam, ctx, folder, writer.ReplayInput());
   WriteTextFile(folder / "README.md", readme);
+}
 
+}  // namespace
+
+ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
+  const sim::StreamInfo& info = source.info();
+  CheckOptions(o);
+  Context ctx;
+  ctx.info = &info;
+  ctx.options = &o;
+  SelectCameras(info, o, &ctx);
+  const RootNames names = ClaimRootNames(info, o, ctx);
+
+  // Written into a temporary folder that becomes the target only when complete.
+  RunFolder folder(o.out, FolderKind::kDataset, o.output);
+  ctx.root = folder.dir();
+  std::unique_ptr<FormatWriter> writer = MakeFormatWriter(o.format, ctx, names);
+  CommonFiles common(ctx, names.range_files);
+  ExportResult result;
+  result.out = folder.target();
+  StreamFrames(source, o, *writer, common, &ctx, &result);
+  WriteReadme(info, o, ctx, *writer, common, result.interrupted, folder);
   folder.Commit();
+
   result.frames = ctx.frames;
   for (const auto& c : ctx.cameras) {
     result.images[c.info.name] = c.images;
