@@ -175,11 +175,14 @@ Confusion Classify(const std::vector<FrameRecord>& frames, const EvaluationConfi
   return c;
 }
 
-nlohmann::json JsonNumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json JsonNumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 nlohmann::json ToJson(const Confusion& c) {
   return {{"tp", c.tp}, {"fp", c.fp}, {"tn", c.tn}, {"fn", c.fn}, {"skipped", c.skipped},
-          {"precision", JsonNumberOrNull(c.precision())}, {"recall", JsonNumberOrNull(c.recall())}};
+          {"precision", JsonNumberOrNull(c.precision())},
+          {"recall", JsonNumberOrNull(c.recall())}};
 }
 
 nlohmann::json Classes(const std::vector<FrameClass>& classes) {

@@ -221,13 +221,16 @@ class Reader {
           Fail(n, field, "must be a whole number, not '" + text + "'");
         }
         if (v < limits.lo || v > limits.hi) {
-          Fail(n, field, fmt::format("{} is out of range [{}, {}]", text, YamlNumber(limits.lo), YamlNumber(limits.hi)));
+          Fail(n, field,
+               fmt::format("{} is out of range [{}, {}]", text, YamlNumber(limits.lo),
+                           YamlNumber(limits.hi)));
         }
         return whole;
       }
       if (v < limits.lo || v > limits.hi) {
         Fail(n, field,
-             fmt::format("{} is out of range [{}, {}]", text, YamlNumber(limits.lo), YamlNumber(limits.hi)));
+             fmt::format("{} is out of range [{}, {}]", text, YamlNumber(limits.lo),
+                         YamlNumber(limits.hi)));
       }
       return static_cast<T>(v);
     }
@@ -297,7 +300,8 @@ class Writer {
   void Waypoints(const char* key, std::vector<sim::Waypoint>& w) {
     out_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;
     for (const auto& p : w) {
-      out_ << YAML::Flow << YAML::BeginSeq << YamlNumber(p.x_m) << YamlNumber(p.y_m) << YamlNumber(p.z_m) << YAML::EndSeq;
+      out_ << YAML::Flow << YAML::BeginSeq << YamlNumber(p.x_m) << YamlNumber(p.y_m)
+           << YamlNumber(p.z_m) << YAML::EndSeq;
     }
     out_ << YAML::EndSeq;
   }

@@ -14,7 +14,6 @@ namespace {
 
 using nlohmann::json;
 
-
 std::vector<std::string> Names(const ratslam::FusionParams& p) {
   std::vector<std::string> out;
   for (const auto& s : p.sensors) out.push_back(s.name);
@@ -36,12 +35,14 @@ FusionRecorder::FusionRecorder(const RunFolder& folder, const ratslam::FusionPar
 void FusionRecorder::Add(const ratslam::FrameResult& r, long lap, bool lights_on) {
   const ratslam::FusionResult& u = r.fusion;
   if (u.sensors.size() != names_.size()) throw std::logic_error("FusionRecorder: sensor count");
-  csv_ << fmt::format("{},{},{},{:d},{:d}", r.frame, ExactNumber(r.timestamp_s), lap, lights_on, u.majority_familiar);
+  csv_ << fmt::format("{},{},{},{:d},{:d}", r.frame, ExactNumber(r.timestamp_s), lap, lights_on,
+                      u.majority_familiar);
   for (const auto& m : u.sensors) {
-    csv_ << fmt::format(",{},{},{:d},{},{}", m.template_id, ExactNumber(m.distance), m.familiar, ExactNumber(m.recognition),
-                        ExactNumber(m.weight));
+    csv_ << fmt::format(",{},{},{:d},{},{}", m.template_id, ExactNumber(m.distance), m.familiar,
+                        ExactNumber(m.recognition), ExactNumber(m.weight));
   }
-  csv_ << fmt::format(",{},{:d},{},{}\n", u.super_id, u.super_learnt, u.super_best_id, ExactNumber(u.super_distance));
+  csv_ << fmt::format(",{},{:d},{},{}\n", u.super_id, u.super_learnt, u.super_best_id,
+                      ExactNumber(u.super_distance));
   ++n_;
 }
 

@@ -37,7 +37,9 @@ std::string Color(double r, double g, double b) {
   return fmt::format(R"({{"r":{},"g":{},"b":{},"a":1}})", r, g, b);
 }
 
-std::string Point(double x, double y) { return fmt::format(R"({{"x":{},"y":{},"z":0}})", JsonNumberText(x), JsonNumberText(y)); }
+std::string Point(double x, double y) {
+  return fmt::format(R"({{"x":{},"y":{},"z":0}})", JsonNumberText(x), JsonNumberText(y));
+}
 
 std::string Line(const std::string& points, const std::string& color) {
   return fmt::format(R"({{"type":2,"pose":{},"thickness":0.05,"scale_invariant":false,"points":[{}],)"
@@ -167,13 +169,13 @@ void McapRecorder::Decision(const scenarios::FrameContext& c, std::uint64_t ns) 
   }
   const bool recalled = !d.undecided && template_id >= 0 && !learnt;
   Write("/ratslam/decision", "ratsim.PlaceDecision", ns,
-                fmt::format(R"({{"timestamp":{},"frame":{},"stream_index":{},"place_id":{},"new_place":{},)"
-                            R"("undecided":{},"template_id":{},"template_learnt":{},"recalled":{},)"
-                            R"("template_score":{},"template_threshold":{},"experience_id":{},)"
-                            R"("experience_created":{},"templates":{},"experiences":{},"links":{}}})",
-                            Time(ns), c.observation.frame, c.frame.index, d.place_id, d.new_place, d.undecided,
-                            template_id, learnt, recalled, JsonNumberText(score), JsonNumberText(threshold), experience, created,
-                            templates, experiences, links));
+        fmt::format(R"({{"timestamp":{},"frame":{},"stream_index":{},"place_id":{},"new_place":{},)"
+                    R"("undecided":{},"template_id":{},"template_learnt":{},"recalled":{},)"
+                    R"("template_score":{},"template_threshold":{},"experience_id":{},)"
+                    R"("experience_created":{},"templates":{},"experiences":{},"links":{}}})",
+                    Time(ns), c.observation.frame, c.frame.index, d.place_id, d.new_place,
+                    d.undecided, template_id, learnt, recalled, JsonNumberText(score),
+                    JsonNumberText(threshold), experience, created, templates, experiences, links));
 }
 
 void McapRecorder::MapOutputs(const scenarios::FrameContext& c, std::uint64_t ns) {

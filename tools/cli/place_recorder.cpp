@@ -12,7 +12,6 @@ namespace {
 
 using nlohmann::json;
 
-
 std::string Fixed(double v, const char* spec) {
   return std::isnan(v) ? std::string("-") : fmt::format(fmt::runtime(spec), v);
 }
@@ -42,10 +41,11 @@ void PlaceRecorder::Add(const scenarios::FrameRecord& r, const scenarios::PlaceD
   if (!d.undecided) (d.new_place ? new_places_ : recalls_) += 1;
   const auto& p = d.pose;
   const auto& t = r.truth;
-  frames_ << fmt::format("{},{},{},{:d},{},{:d},{},{},{},{},{},{}", r.frame, ExactNumber(r.timestamp_s), image, d.undecided,
-                         d.place_id, d.new_place, p ? ExactNumber(p->x_m) : "", p ? ExactNumber(p->y_m) : "",
-                         p ? ExactNumber(p->yaw_rad) : "", t ? ExactNumber(t->x_m) : "", t ? ExactNumber(t->y_m) : "",
-                         t ? ExactNumber(t->yaw_rad) : "");
+  frames_ << fmt::format("{},{},{},{:d},{},{:d},{},{},{},{},{},{}", r.frame,
+                         ExactNumber(r.timestamp_s), image, d.undecided, d.place_id, d.new_place,
+                         p ? ExactNumber(p->x_m) : "", p ? ExactNumber(p->y_m) : "",
+                         p ? ExactNumber(p->yaw_rad) : "", t ? ExactNumber(t->x_m) : "",
+                         t ? ExactNumber(t->y_m) : "", t ? ExactNumber(t->yaw_rad) : "");
   for (const auto& v : extra) frames_ << "," << v;
   frames_ << "\n";
   if (p) trajectory_ << TumLine(r.timestamp_s, p->x_m, p->y_m, p->yaw_rad);

@@ -18,7 +18,6 @@ namespace {
 
 using nlohmann::json;
 
-
 const char* kFramesHeader =
     "frame,timestamp_s,image,corrupted,frame_difference,vo_valid,vo_translation_m,"
     "vo_rotation_rad,odometry_translation_m,odometry_rotation_rad,external_odometry,template_id,"
@@ -29,16 +28,20 @@ const char* kFramesHeader =
 std::string FrameRow(const ratslam::FrameResult& r, const std::string& image,
                      const std::optional<PlanarTruth>& gt, double recall_error) {
   return fmt::format(
-      "{},{},{},{:d},{},{:d},{},{},{},{},{:d},{},{:d},{},{},{},{},{},{},{},{},{},{:d},{},{},{},{},{},{},"
+      "{},{},{},{:d},{},{:d},{},{},{},{},{:d},{},{:d},{},{},{},{},{},{},{},{},{},{:d},{},{},{},{},{"
+      "},{},"
       "{},{},{},{}",
-      r.frame, ExactNumber(r.timestamp_s), image, r.corrupted, ExactNumber(r.frame_difference), r.vo_valid,
-      ExactNumber(r.vo.translation_m), ExactNumber(r.vo.rotation_rad), ExactNumber(r.odometry.translation_m),
-      ExactNumber(r.odometry.rotation_rad), r.external_odometry, r.view.id, r.view.learnt,
-      ExactNumber(r.view.score), ExactNumber(r.view.threshold), r.view.best_id, r.view.shift_x_px,
-      r.view.shift_y_px, ExactNumber(r.pose_cells.x), ExactNumber(r.pose_cells.y), ExactNumber(r.pose_cells.th),
-      r.experience_id, r.experience_created, ExactNumber(r.map_x_m), ExactNumber(r.map_y_m), ExactNumber(r.map_th_rad),
-      r.templates, r.experiences, r.links, gt ? ExactNumber(gt->x_m) : "", gt ? ExactNumber(gt->y_m) : "",
-      gt ? ExactNumber(gt->yaw_rad) : "", std::isnan(recall_error) ? "" : ExactNumber(recall_error));
+      r.frame, ExactNumber(r.timestamp_s), image, r.corrupted, ExactNumber(r.frame_difference),
+      r.vo_valid, ExactNumber(r.vo.translation_m), ExactNumber(r.vo.rotation_rad),
+      ExactNumber(r.odometry.translation_m), ExactNumber(r.odometry.rotation_rad),
+      r.external_odometry, r.view.id, r.view.learnt, ExactNumber(r.view.score),
+      ExactNumber(r.view.threshold), r.view.best_id, r.view.shift_x_px, r.view.shift_y_px,
+      ExactNumber(r.pose_cells.x), ExactNumber(r.pose_cells.y), ExactNumber(r.pose_cells.th),
+      r.experience_id, r.experience_created, ExactNumber(r.map_x_m), ExactNumber(r.map_y_m),
+      ExactNumber(r.map_th_rad), r.templates, r.experiences, r.links,
+      gt ? ExactNumber(gt->x_m) : "", gt ? ExactNumber(gt->y_m) : "",
+      gt ? ExactNumber(gt->yaw_rad) : "",
+      std::isnan(recall_error) ? "" : ExactNumber(recall_error));
 }
 
 json MapJson(const ratslam::ExperienceMap& map) {

@@ -21,7 +21,8 @@ void WritePng(const std::filesystem::path& file, const cv::Mat& image, const Png
   if (!cv::imencode(".png", image, bytes, params))
     throw std::runtime_error(file.string() + ": PNG encoding failed");
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   out.close();
   if (!out) throw std::runtime_error(file.string() + ": write failed");
 }

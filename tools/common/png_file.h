@@ -18,6 +18,7 @@ struct PngOptions {
 
 // Writes `image` (8-bit BGR/grey or 16-bit grey) as a PNG at `file`. Throws std::runtime_error
 // naming the file when it cannot be encoded or written.
-void WritePng(const std::filesystem::path& file, const cv::Mat& image, const PngOptions& options = {});
+void WritePng(const std::filesystem::path& file, const cv::Mat& image,
+              const PngOptions& options = {});
 
 }  // namespace ratsim

@@ -151,10 +151,12 @@ std::string Time(std::uint64_t ns) {
   return fmt::format(R"({{"sec":{},"nsec":{}}})", ns / 1000000000u, ns % 1000000000u);
 }
 std::string Vec3(double x, double y, double z) {
-  return fmt::format(R"({{"x":{},"y":{},"z":{}}})", JsonNumberText(x), JsonNumberText(y), JsonNumberText(z));
+  return fmt::format(R"({{"x":{},"y":{},"z":{}}})", JsonNumberText(x), JsonNumberText(y),
+                     JsonNumberText(z));
 }
 std::string Quaternion(const dataset::Quat& q) {
-  return fmt::format(R"({{"x":{},"y":{},"z":{},"w":{}}})", JsonNumberText(q.x), JsonNumberText(q.y), JsonNumberText(q.z), JsonNumberText(q.w));
+  return fmt::format(R"({{"x":{},"y":{},"z":{},"w":{}}})", JsonNumberText(q.x), JsonNumberText(q.y),
+                     JsonNumberText(q.z), JsonNumberText(q.w));
 }
 std::string Pose(const dataset::Rigid& T) {
   return fmt::format(R"({{"position":{},"orientation":{}}})", Vec3(T.t[0], T.t[1], T.t[2]),
@@ -271,7 +273,8 @@ std::string LaserScanJson(const sim::RangeSample& r, std::uint64_t ns) {
   const double end = r.angles_rad.empty() ? 0 : r.angles_rad.back();
   return fmt::format(R"({{"timestamp":{},"frame_id":{},"pose":{},"start_angle":{},"end_angle":{},)"
                      R"("ranges":[{}],"intensities":[{}]}})",
-                     Time(ns), Quote(r.name), Pose(Rigid{}), JsonNumberText(start), JsonNumberText(end), join(ranges), join(intensities));
+                     Time(ns), Quote(r.name), Pose(Rigid{}), JsonNumberText(start),
+                     JsonNumberText(end), join(ranges), join(intensities));
 }
 
 std::string Transform(std::uint64_t ns, const std::string& parent, const std::string& child, const Rigid& T) {
@@ -306,8 +309,8 @@ void McapSensorStreams::Mounts(const sim::SensorFrame& f, const sim::StreamInfo&
 
 std::vector<bool> McapSensorStreams::Frame(const sim::SensorFrame& f, const sim::StreamInfo& info) {
   if (!(f.time_s >= 0) || !std::isfinite(f.time_s)) {
-    throw InputError(fmt::format("stream: frame {}: time {} s: MCAP times are unsigned nanoseconds", f.index,
-                                 JsonNumberText(f.time_s)));
+    throw InputError(fmt::format("stream: frame {}: time {} s: MCAP times are unsigned nanoseconds",
+                                 f.index, JsonNumberText(f.time_s)));
   }
   if (!mounted_) Mounts(f, info);
   const std::uint64_t ns = Nanoseconds(f.time_s) + options_.time_offset_ns;
@@ -366,11 +369,13 @@ void McapSensorStreams::Inertial(const sim::SensorFrame& f, std::uint64_t ns) {
   }
   if (!f.odometry) return;
   const sim::OdometrySample exact = f.true_odometry.value_or(sim::OdometrySample{NAN, NAN});
-  topics_.Write("/odometry", "ratsim.Odometry", ns,
-                fmt::format(R"({{"timestamp":{},"frame_id":"base_link","translation_m":{},"rotation_rad":{},)"
-                            R"("true_translation_m":{},"true_rotation_rad":{}}})",
-                            Time(ns), JsonNumberText(f.odometry->translation_m), JsonNumberText(f.odometry->rotation_rad),
-                            JsonNumberText(exact.translation_m), JsonNumberText(exact.rotation_rad)));
+  topics_.Write(
+      "/odometry", "ratsim.Odometry", ns,
+      fmt::format(R"({{"timestamp":{},"frame_id":"base_link","translation_m":{},"rotation_rad":{},)"
+                  R"("true_translation_m":{},"true_rotation_rad":{}}})",
+                  Time(ns), JsonNumberText(f.odometry->translation_m),
+                  JsonNumberText(f.odometry->rotation_rad), JsonNumberText(exact.translation_m),
+                  JsonNumberText(exact.rotation_rad)));
 }
 
 void McapSensorStreams::Transforms(const sim::SensorFrame& f, std::uint64_t ns) {

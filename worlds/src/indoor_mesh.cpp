@@ -201,13 +201,16 @@ std::string MeshBuilder::MeshElement(const std::string& name) const {
 
 // --- Formatting --------------------------------------------------------------------------------
 std::string Fmt3(const Vec3& v, int decimals) {
-  return FixedDecimals(v[0], decimals) + " " + FixedDecimals(v[1], decimals) + " " + FixedDecimals(v[2], decimals);
+  return FixedDecimals(v[0], decimals) + " " + FixedDecimals(v[1], decimals) + " " +
+         FixedDecimals(v[2], decimals);
 }
 std::string FmtRgba(double r, double g, double b, double a) {
-  return FixedDecimals(r, 3) + " " + FixedDecimals(g, 3) + " " + FixedDecimals(b, 3) + " " + FixedDecimals(a, 3);
+  return FixedDecimals(r, 3) + " " + FixedDecimals(g, 3) + " " + FixedDecimals(b, 3) + " " +
+         FixedDecimals(a, 3);
 }
 
-std::string WriteTexturePng(const std::filesystem::path& dir, const std::string& file, const cv::Mat& bgr) {
+std::string WriteTexturePng(const std::filesystem::path& dir, const std::string& file,
+                            const cv::Mat& bgr) {
   std::filesystem::create_directories(dir);
   const std::filesystem::path path = std::filesystem::absolute(dir / file);
   if (!cv::imwrite(path.string(), bgr, {cv::IMWRITE_PNG_COMPRESSION, 1}))

@@ -115,7 +115,8 @@ std::string FmtRgba(double r, double g, double b, double a = 1);
 
 // Writes a generated texture as a PNG (zlib level 1) into `dir` (created if missing) and returns
 // its absolute path, for the MJCF that references it.
-std::string WriteTexturePng(const std::filesystem::path& dir, const std::string& file, const cv::Mat& bgr);
+std::string WriteTexturePng(const std::filesystem::path& dir, const std::string& file,
+                            const cv::Mat& bgr);
 
 // --- Texture painters (BGR, in place, deterministic for a given Rng state) ----------------------
 // Smooth noise in [-1, 1], `cells` control points across the image.

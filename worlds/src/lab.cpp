@@ -261,8 +261,8 @@ std::string LabBuilder::Build(const std::string& atlas_path, const std::string& 
   x += "    <texture name=\"lab_atlas\" type=\"2d\" file=\"" + atlas_path + "\"/>\n";
   x += "    <texture name=\"lab_floor\" type=\"2d\" file=\"" + floor_path + "\"/>\n";
   x += "    <material name=\"lab_static\" texture=\"lab_atlas\" specular=\"0.15\" shininess=\"0.1\"/>\n";
-  x += "    <material name=\"lab_panel\" texture=\"lab_atlas\" emission=\"" + FixedDecimals(kPanelEmission, 2) +
-       "\" specular=\"0\"/>\n";
+  x += "    <material name=\"lab_panel\" texture=\"lab_atlas\" emission=\"" +
+       FixedDecimals(kPanelEmission, 2) + "\" specular=\"0\"/>\n";
   x += "    <material name=\"lab_exit_sign\" texture=\"lab_atlas\" emission=\"0.8\" specular=\"0\"/>\n";
   x += "    <material name=\"lab_floor\" texture=\"lab_floor\" texrepeat=\"1 1\" specular=\"0.2\" shininess=\"0.3\"/>\n";
   x += "    " + mesh_.MeshElement("lab_static");

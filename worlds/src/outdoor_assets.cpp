@@ -108,8 +108,9 @@ std::vector<PlaneSpan> PlaneSpans(double half_m, double spacing_m, double period
   if (tiles < 1 || !(spacing_m > 0) || !(period_m > 0) || std::abs(units - h) > 1e-9 ||
       (same_grid && (h % 2 || h >= kMaxStrips))) {
     throw std::invalid_argument("PlaneSpans: half size " + TrimmedFixed4(half_m) + " is not " +
-                                (same_grid ? "an even multiple of the grid spacing " + TrimmedFixed4(spacing_m) +
-                                                 " below " + std::to_string(kMaxStrips) + " strips"
+                                (same_grid ? "an even multiple of the grid spacing " +
+                                                 TrimmedFixed4(spacing_m) + " below " +
+                                                 std::to_string(kMaxStrips) + " strips"
                                            : "a multiple of half the texture period"));
   }
   // Boundaries k (in lattice steps from -half; with the same grid, on multiples of 4 so that every

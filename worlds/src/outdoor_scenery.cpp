@@ -186,12 +186,16 @@ void SunDirection(double elevation_deg, double azimuth_deg, double dir[3]) {
 }
 
 std::string SkyAndQuality(double extent_m, double znear, double zfar, double shadowclip) {
-  return "  <statistic extent=\"" + TrimmedFixed4(extent_m) + "\" center=\"0 0 0\"/>\n"
+  return "  <statistic extent=\"" + TrimmedFixed4(extent_m) +
+         "\" center=\"0 0 0\"/>\n"
          "  <visual>\n"
          "    <quality shadowsize=\"2048\"/>\n"
-         "    <map znear=\"" + TrimmedFixed4(znear) + "\" zfar=\"" + TrimmedFixed4(zfar) + "\" shadowclip=\"" +
-         TrimmedFixed4(shadowclip) + "\"/>\n"
-         "    <headlight ambient=\"0.08 0.08 0.08\" diffuse=\"0.12 0.12 0.12\" specular=\"0 0 0\"/>\n"
+         "    <map znear=\"" +
+         TrimmedFixed4(znear) + "\" zfar=\"" + TrimmedFixed4(zfar) + "\" shadowclip=\"" +
+         TrimmedFixed4(shadowclip) +
+         "\"/>\n"
+         "    <headlight ambient=\"0.08 0.08 0.08\" diffuse=\"0.12 0.12 0.12\" specular=\"0 0 "
+         "0\"/>\n"
          "  </visual>\n";
 }
 
@@ -199,7 +203,8 @@ std::string SunLight(double elevation_deg, double azimuth_deg) {
   double d[3];
   SunDirection(elevation_deg, azimuth_deg, d);
   return "    <light name=\"sun\" directional=\"true\" castshadow=\"true\" pos=\"" +
-         TrimmedFixed4List({-d[0] * 60, -d[1] * 60, -d[2] * 60}) + "\" dir=\"" + TrimmedFixed4List({d[0], d[1], d[2]}) +
+         TrimmedFixed4List({-d[0] * 60, -d[1] * 60, -d[2] * 60}) + "\" dir=\"" +
+         TrimmedFixed4List({d[0], d[1], d[2]}) +
          "\" diffuse=\"0.78 0.76 0.72\" ambient=\"0.36 0.37 0.40\" specular=\"0.08 0.08 0.08\"/>\n";
 }
 

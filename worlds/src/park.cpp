@@ -447,7 +447,8 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   x += "    <texture name=\"pavement\" type=\"2d\" file=\"" + pave_png + "\"/>\n";
   x += "    <texture name=\"palette\" type=\"2d\" file=\"" + palette_png + "\"/>\n";
   x += "    <material name=\"pavement\" texture=\"pavement\" texrepeat=\"" +
-       TrimmedFixed4List({kPavementRepeat, kPavementRepeat}) + "\" texuniform=\"true\" specular=\"0.05\"/>\n";
+       TrimmedFixed4List({kPavementRepeat, kPavementRepeat}) +
+       "\" texuniform=\"true\" specular=\"0.05\"/>\n";
   x += "    <material name=\"palette\" texture=\"palette\" specular=\"0.05\" shininess=\"0.1\"/>\n";
   for (int i = 0; i < 5; ++i) {
     const std::string n = "facade" + std::to_string(i);
@@ -456,7 +457,8 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
     x += "    <material name=\"" + n + "\" texture=\"" + n + "\" specular=\"0.15\"/>\n";
   }
   x += "    <hfield name=\"terrain\" nrow=\"" + std::to_string(kGrid) + "\" ncol=\"" +
-       std::to_string(kGrid) + "\" size=\"" + TrimmedFixed4List({kHalfX, kHalfY, kMaxHeight, 1}) + "\"/>\n";
+       std::to_string(kGrid) + "\" size=\"" + TrimmedFixed4List({kHalfX, kHalfY, kMaxHeight, 1}) +
+       "\"/>\n";
   for (int k = 0; k < kTerrainStrips; ++k) {
     x += "    <hfield name=\"terrain_" + std::to_string(k) + "\" nrow=\"" + std::to_string(kGrid) +
          "\" ncol=\"" + std::to_string((kGrid - 1) / kTerrainStrips + 1) + "\" size=\"" +
@@ -490,8 +492,8 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   for (int k = 0; k < kTerrainStrips; ++k) {
     const std::string n = "terrain_" + std::to_string(k);
     x += "    <geom name=\"" + n + "\" type=\"hfield\" hfield=\"" + n + "\" pos=\"" +
-         TrimmedFixed4List({-kHalfX + (2 * k + 1) * kHalfX / kTerrainStrips, 0, 0}) + "\" material=\"ground_" +
-         std::to_string(k) + "\" contype=\"0\" conaffinity=\"0\"/>\n";
+         TrimmedFixed4List({-kHalfX + (2 * k + 1) * kHalfX / kTerrainStrips, 0, 0}) +
+         "\" material=\"ground_" + std::to_string(k) + "\" contype=\"0\" conaffinity=\"0\"/>\n";
   }
   // The streets: a 300 m square of pavement, one plane for physics (group 4) and 5 x 5 drawn ones
   // with the whole square's grid and texture phase (MuJoCo repeats a texuniform plane texture every
@@ -501,8 +503,9 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   for (size_t j = 0; j < streets.size(); ++j) {
     for (size_t i = 0; i < streets.size(); ++i) {
       x += "    <geom name=\"streets_" + std::to_string(j * streets.size() + i) +
-           "\" type=\"plane\" size=\"" + TrimmedFixed4List({streets[i].half_m, streets[j].half_m, 1}) +
-           "\" pos=\"" + TrimmedFixed4List({streets[i].centre_m, streets[j].centre_m, -0.02}) +
+           "\" type=\"plane\" size=\"" +
+           TrimmedFixed4List({streets[i].half_m, streets[j].half_m, 1}) + "\" pos=\"" +
+           TrimmedFixed4List({streets[i].centre_m, streets[j].centre_m, -0.02}) +
            "\" material=\"pavement\" contype=\"0\" conaffinity=\"0\"/>\n";
     }
   }
@@ -515,7 +518,8 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
            t.material + "\" " + scenery + "/>\n";
     }
   }
-  x += "    <site name=\"base_station\" pos=\"" + TrimmedFixed4List({L.mast.x, L.mast.y, mz + mast_h}) +
+  x += "    <site name=\"base_station\" pos=\"" +
+       TrimmedFixed4List({L.mast.x, L.mast.y, mz + mast_h}) +
        "\" size=\"0.3\" rgba=\"1 0 0 1\" group=\"4\"/>\n";
   x += "    <camera name=\"overview\" pos=\"-38 -30 20\" xyaxes=\"0.655 -0.755 0 0.279 0.242 0.929\" fovy=\"60\"/>\n";
   x += "  </worldbody>\n</mujoco>\n";

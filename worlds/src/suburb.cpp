@@ -375,7 +375,8 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
   x += "    <material name=\"asphalt\" texture=\"asphalt\" specular=\"0.05\"/>\n";
   x += "    <material name=\"paving\" texture=\"paving\" specular=\"0.05\"/>\n";
   x += "    <material name=\"grass\" texture=\"grass\" texrepeat=\"" +
-       TrimmedFixed4List({kGrassRepeat, kGrassRepeat}) + "\" texuniform=\"true\" specular=\"0.02\"/>\n";
+       TrimmedFixed4List({kGrassRepeat, kGrassRepeat}) +
+       "\" texuniform=\"true\" specular=\"0.02\"/>\n";
   x += "    <material name=\"palette\" texture=\"palette\" specular=\"0.05\" shininess=\"0.1\"/>\n";
   for (int i = 0; i < styles; ++i) {
     const std::string n = "facade" + std::to_string(i);
@@ -406,8 +407,9 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
   const std::vector<PlaneSpan> gy = PlaneSpans(500, 0, 2 / kGrassRepeat, 5, false);
   for (size_t j = 0; j < gy.size(); ++j) {
     for (size_t i = 0; i < gx.size(); ++i) {
-      x += "    <geom name=\"ground_" + std::to_string(j * gx.size() + i) + "\" type=\"plane\" size=\"" +
-           TrimmedFixed4List({gx[i].half_m, gy[j].half_m, 3}) + "\" pos=\"" + TrimmedFixed4List({gx[i].centre_m, gy[j].centre_m, 0}) +
+      x += "    <geom name=\"ground_" + std::to_string(j * gx.size() + i) +
+           "\" type=\"plane\" size=\"" + TrimmedFixed4List({gx[i].half_m, gy[j].half_m, 3}) +
+           "\" pos=\"" + TrimmedFixed4List({gx[i].centre_m, gy[j].centre_m, 0}) +
            "\" material=\"grass\" contype=\"0\" conaffinity=\"0\"/>\n";
     }
   }
