@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "ratslam/angles.h"
 #include "ratslam/fusion.h"
 #include "ratslam/params.h"
 
@@ -32,7 +33,7 @@ constexpr int kPlaces = 500;   // 50 m loop at 0.1 m per frame
 constexpr int kKeySpacing = 10;
 constexpr int kNoiseLaps = 4;  // noisy laps pre-generated, cycled
 constexpr int kTimedFrames = 200;
-constexpr double kPi = 3.14159265358979323846;
+using ratslam::kPi;
 
 std::vector<std::vector<float>> LoopReadings(uint32_t seed, int length, float max_reading) {
   std::mt19937 rng(seed);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bench_common.h"
+#include "ratslam/angles.h"
 #include "ratslam/params.h"
 #include "ratslam/pipeline.h"
 
@@ -35,7 +36,7 @@ void BM_PipelineProcess(benchmark::State& state) {
   const int steps = 600;
   const double radius = 600, c = kWorld / 2.0;
   for (int k = 0; k < steps; ++k) {
-    const double a = 2 * M_PI * k / steps;
+    const double a = 2 * ratslam::kPi * k / steps;
     const int x = static_cast<int>(std::lround(c + radius * std::cos(a))) - kWidth / 2;
     const int y = static_cast<int>(std::lround(c + radius * std::sin(a))) - kHeight / 2;
     path.push_back(world(cv::Rect(x, y, kWidth, kHeight)).clone());

@@ -5,7 +5,6 @@
 add_library(ratsim_scenarios
   src/evaluation.cpp
   src/fusion_score.cpp
-  src/geometry.cpp
   src/ratslam_system.cpp
   src/runner.cpp
   src/scenario.cpp

@@ -1,3 +1,12 @@
+# geometry: the one geometry module (frame-named poses, rotations, the angle wrap, pi, planar
+# fits) on Eigen, at the bottom of the graph: sim, worlds, scenarios, tools, tests and bench use it.
+# Its own include root so linking it exposes nothing of sim.
+add_library(ratsim_geometry src/geometry/planar_fit.cpp)
+add_library(ratsim::geometry ALIAS ratsim_geometry)
+target_include_directories(ratsim_geometry PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/geometry_include>)
+target_link_libraries(ratsim_geometry PUBLIC Eigen3::Eigen)
+ratsim_target_options(ratsim_geometry)
+
 # sim: MuJoCo worlds, off-screen rendering (OSMesa or EGL), ray-cast sensors, vehicles, faults.
 add_library(ratsim_sim
   src/world.cpp
@@ -20,7 +29,7 @@ add_library(ratsim_sim
 )
 add_library(ratsim::sim ALIAS ratsim_sim)
 target_include_directories(ratsim_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(ratsim_sim PUBLIC mujoco::mujoco PRIVATE PkgConfig::OSMESA)
+target_link_libraries(ratsim_sim PUBLIC mujoco::mujoco ratsim::geometry PRIVATE PkgConfig::OSMESA)
 # EGL: headers only (libegl-dev). libEGL is never linked, only loaded at run time by the EGL
 # backend: in a process that has it, MuJoCo cannot load GL for OSMesa contexts.
 find_path(RATSIM_EGL_INCLUDE_DIR EGL/egl.h REQUIRED)

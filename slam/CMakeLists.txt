@@ -1,5 +1,6 @@
-# ratslam: the SLAM core. Depends on Eigen, OpenCV core/imgproc and zlib (map-state CRCs) only:
-# no simulator, no parser.
+# ratslam: the SLAM core. Depends on OpenCV core/imgproc and zlib (map-state CRCs) only: no
+# simulator, no parser, nothing of ours (not even ratsim::geometry: its pi and angle wrap are
+# copies in include/ratslam/angles.h, same value and convention).
 add_library(ratslam
   src/experience_map.cpp
   src/fusion.cpp

@@ -9,10 +9,12 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "ratsim/geometry/angles.h"
+
 namespace ratsim::scenarios {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double Ratio(int64_t num, int64_t den) { return den > 0 ? double(num) / double(den) : kNaN; }
@@ -296,7 +298,7 @@ ErrorRecallResult EvaluateErrorRecall(const std::vector<FrameRecord>& frames,
   double radius_sum = 0;
   for (auto& [id, pts] : recalls) {
     if (pts.size() < 2) continue;
-    radius_sum += MinBoundingCircle(std::move(pts)).r;
+    radius_sum += geometry::MinBoundingCircle(std::move(pts)).r;
     ++out.templates_recalled_twice;
   }
   out.mean_template_radius_m =
@@ -362,7 +364,7 @@ MapAccuracyResult EvaluateMap(const std::vector<FrameRecord>& frames, const MapR
     b.push_back({it->second->x_m, it->second->y_m});
   }
   out.aligned_experiences = int64_t(a.size());
-  out.alignment = FitSimilarity(a, b);
+  out.alignment = geometry::FitSimilarity(a, b);
   if (a.size() >= 2) {
     double sq = 0, mx = 0;
     for (size_t i = 0; i < a.size(); ++i) {

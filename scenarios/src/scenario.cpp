@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "ratsim/geometry/angles.h"
 #include "ratslam/io/params_json.h"
 
 namespace ratsim::scenarios {
@@ -20,7 +21,7 @@ namespace {
 
 using nlohmann::json;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 constexpr double kEventForever = 1e300;  // sim::Event's "no end"
 
 struct Limits {

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ratsim/geometry/angles.h"
+#include "ratsim/geometry/rotation.h"
 #include "ratsim/sim/seeded_random.h"
 
 namespace ratsim::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 constexpr double kGravity = 9.81;
 
 double WrapPi(double a) {
@@ -19,7 +21,7 @@ double WrapPi(double a) {
 }
 
 double YawOfQuat(const double* q) {  // MuJoCo order w, x, y, z
-  return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+  return geometry::YawOfQuaternion(geometry::Quaternion(q[0], q[1], q[2], q[3]));
 }
 
 int JointQpos(const World& w, const std::string& joint) {

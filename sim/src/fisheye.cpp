@@ -6,19 +6,20 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "vec3.h"
+#include "ratsim/geometry/angles.h"
+#include "ratsim/geometry/vector.h"
 
 namespace ratsim::sim {
 namespace {
 
-using Vec3 = detail::V3;
-using detail::Cross;
-using detail::Dot;
-using detail::Unit;
+using Vec3 = geometry::Vector3;
+using geometry::Cross;
+using geometry::Dot;
+using geometry::Unit;
 
 }  // namespace
 
-double FisheyeModel::focal_px() const { return 0.5 * width_px / (0.5 * fov_deg * M_PI / 180.0); }
+double FisheyeModel::focal_px() const { return 0.5 * width_px / (0.5 * fov_deg * geometry::kPi / 180.0); }
 
 FisheyeRig::FisheyeRig(const FisheyeModel& model) : model_(model) {
   if (model_.width_px < 8 || model_.height_px < 8 || !(model_.fov_deg > 0) ||
@@ -49,9 +50,10 @@ FisheyeRig::FisheyeRig(const FisheyeModel& model) : model_(model) {
   std::array<cv::Rect, 5> sampled;
   for (int row = 0; row < h; ++row) {
     for (int col = 0; col < w; ++col) {
-      Vec3 d;
+      std::array<double, 3> ray;
       float mx = -1, my = -1, scale = 1;
-      if (PixelRay(col + 0.5, row + 0.5, &d)) {
+      if (PixelRay(col + 0.5, row + 0.5, &ray)) {
+        const Vec3 d = geometry::ToVector3(ray);
         // The face the ray leaves the cube through: largest component along a face normal.
         size_t best = 0;
         for (size_t i = 1; i < faces_.size(); ++i) {
@@ -89,7 +91,7 @@ bool FisheyeRig::PixelRay(double col, double row, std::array<double, 3>* dir) co
   const double dx = col - 0.5 * model_.width_px;
   const double dy = 0.5 * model_.height_px - row;
   const double theta = std::hypot(dx, dy) / model_.focal_px();
-  if (theta > 0.5 * model_.fov_deg * M_PI / 180.0) return false;
+  if (theta > 0.5 * model_.fov_deg * geometry::kPi / 180.0) return false;
   const double phi = std::atan2(dy, dx);
   *dir = {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
   return true;
@@ -110,8 +112,8 @@ int FisheyeRig::faces_rendered() const {
 Frame FisheyeRig::Render(Renderer& renderer, const World& world, const CameraView& view,
                          const RenderOptions& options) const {
   // Camera frame -> world: x = right, y = up, z = forward.
-  const Vec3 fw = Unit(view.forward);
-  const Vec3 r = Unit(Cross(fw, view.up));
+  const Vec3 fw = Unit(geometry::ToVector3(view.forward));
+  const Vec3 r = Unit(Cross(fw, geometry::ToVector3(view.up)));
   const Vec3 up = Cross(r, fw);
   auto to_world = [&](const Vec3& v) {
     return Vec3{v[0] * r[0] + v[1] * up[0] + v[2] * fw[0], v[0] * r[1] + v[1] * up[1] + v[2] * fw[1],
@@ -126,8 +128,8 @@ Frame FisheyeRig::Render(Renderer& renderer, const World& world, const CameraVie
     if (!faces_[i].used) continue;
     CameraView fv;
     fv.pos_m = view.pos_m;
-    fv.forward = to_world(faces_[i].forward);
-    fv.up = to_world(faces_[i].up);
+    fv.forward = geometry::ToArray(to_world(faces_[i].forward));
+    fv.up = geometry::ToArray(to_world(faces_[i].up));
     fv.fovy_deg = 90;
     // The crop of the 90-degree face's pixel grid: one pixel is 2 / n on the unit plane.
     const cv::Rect& crop = faces_[i].crop;

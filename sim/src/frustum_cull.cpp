@@ -4,10 +4,16 @@
 #include <cmath>
 #include <limits>
 
-#include "vec3.h"
+#include "ratsim/geometry/vector.h"
 
 namespace ratsim::sim::detail {
 namespace {
+
+using V3 = geometry::Vector3;
+using geometry::Cross;
+using geometry::Dot;
+using geometry::Norm;
+using geometry::Unit;
 
 V3 Add(const V3& a, const V3& b, double k = 1) {
   return {a[0] + k * b[0], a[1] + k * b[1], a[2] + k * b[2]};
@@ -25,12 +31,12 @@ struct Plane {
 // everything mjr_render draws for it.
 struct Bound {
   bool sphere = false;
-  V3 sphere_centre{};
+  V3 sphere_centre = V3::Zero();
   double radius = 0;
   bool box = false;
-  V3 box_centre{};
-  std::array<V3, 3> axes{};  // unit
-  V3 half{};
+  V3 box_centre = V3::Zero();
+  std::array<V3, 3> axes{V3::Zero(), V3::Zero(), V3::Zero()};  // unit
+  V3 half = V3::Zero();
 
   bool any() const { return sphere || box; }
   V3 centre() const { return box ? box_centre : sphere_centre; }
@@ -102,7 +108,7 @@ Bound BoundOf(const mjModel* m, const GeomBounds& bounds, const mjvGeom& g) {
     const int data = m->geom_dataid[id];
     if (g.type == mjGEOM_MESH || g.type == mjGEOM_HFIELD) {
       const LocalBox& lb = g.type == mjGEOM_MESH ? bounds.Mesh(data) : bounds.HeightField(data);
-      if (lb.known()) set_box(lb.centre, lb.half);
+      if (lb.known()) set_box(geometry::ToVector3(lb.centre), geometry::ToVector3(lb.half));
       return b;
     }
   } else if (g.type == mjGEOM_MESH || g.type == mjGEOM_HFIELD) {
@@ -229,7 +235,7 @@ int CullOutsideFrustum(const mjModel* m, const GeomBounds& bounds, const CullCon
   }
   // Its mirror: geoms whose image lies in the frustum are drawn in the reflection pass.
   bool mirror = false;
-  V3 mirror_point{}, mirror_normal{};
+  V3 mirror_point = V3::Zero(), mirror_normal = V3::Zero();
   if (reflector >= 0 && scn->flags[mjRND_REFLECTION]) {
     mjvGeom r = scn->geoms[reflector];
     if (r.type == mjGEOM_BOX) {

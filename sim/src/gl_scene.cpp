@@ -7,14 +7,14 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "vec3.h"
+#include "ratsim/geometry/vector.h"
 
 namespace ratsim::sim::detail {
 namespace {
 
 constexpr int kMaxImageSide = 8192;
 
-std::array<double, 3> Normalised(const std::array<double, 3>& v) {
+geometry::Vector3 Normalised(const geometry::Vector3& v) {
   const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   if (!(n > 0) || !std::isfinite(n)) throw SimError("camera view: zero or non-finite direction");
   return {v[0] / n, v[1] / n, v[2] / n};
@@ -29,9 +29,10 @@ void SetFreeCamera(const CameraView& view, double near_m, double far_m, int widt
     throw SimError("camera view: fovy_deg must be in (0, 180), got " +
                    std::to_string(view.fovy_deg));
   }
-  const auto fwd = Normalised(view.forward);
-  const auto right = Normalised(Cross(fwd, view.up));  // throws if up is parallel to forward
-  const auto up = Cross(right, fwd);
+  const geometry::Vector3 fwd = Normalised(geometry::ToVector3(view.forward));
+  // Throws if up is parallel to forward.
+  const geometry::Vector3 right = Normalised(geometry::Cross(fwd, geometry::ToVector3(view.up)));
+  const geometry::Vector3 up = geometry::Cross(right, fwd);
   // mjr_render derives the horizontal extent from the viewport's aspect about frustum_center.
   double center = 0, bottom = 0, top = 0;
   if (view.window) {
@@ -53,8 +54,8 @@ void SetFreeCamera(const CameraView& view, double near_m, double far_m, int widt
   for (mjvGLCamera& c : scn->camera) {
     for (int i = 0; i < 3; ++i) {
       c.pos[i] = static_cast<float>(view.pos_m[static_cast<size_t>(i)]);
-      c.forward[i] = static_cast<float>(fwd[static_cast<size_t>(i)]);
-      c.up[i] = static_cast<float>(up[static_cast<size_t>(i)]);
+      c.forward[i] = static_cast<float>(fwd[i]);
+      c.up[i] = static_cast<float>(up[i]);
     }
     c.frustum_center = static_cast<float>(center);
     c.frustum_bottom = static_cast<float>(bottom);

@@ -6,12 +6,13 @@
 #include <random>
 #include <stdexcept>
 
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/seeded_random.h"
 
 namespace ratsim::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 double WrapPi(double a) {
   a = std::fmod(a + kPi, 2 * kPi);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/seeded_random.h"
 #include "render_worker.h"
 
@@ -31,12 +32,6 @@ TruthState ToTruth(const FrameState& s) {
   t.wy_rad_per_s = s.angular_velocity_local_rad_per_s[1];
   t.wz_rad_per_s = s.angular_velocity_local_rad_per_s[2];
   return t;
-}
-
-double WrapAngle(double a) {
-  while (a > M_PI) a -= 2 * M_PI;
-  while (a <= -M_PI) a += 2 * M_PI;
-  return a;
 }
 
 FrameFault FaultByName(const std::string& name) {
@@ -158,7 +153,7 @@ Simulation::Simulation(const SimulationConfig& config) : config_(config) {
   if (config_.sonar) {
     sonar_ = std::make_unique<Sonar>(*world_, SensorMount::Site(*world_, "sonar_ring"), *config_.sonar);
     for (const SonarTransducer& t : sonar_->config().transducers) {
-      sonar_angles_.push_back(t.yaw_deg * M_PI / 180);
+      sonar_angles_.push_back(t.yaw_deg * geometry::kPi / 180);
     }
   }
   if (config_.radio) {
@@ -289,7 +284,7 @@ SensorFrame Simulation::Next() {
     } else if (have_last_truth_) {
       const double dx = f.vehicle.x_m - last_truth_.x_m, dy = f.vehicle.y_m - last_truth_.y_m;
       const double along = dx * std::cos(f.vehicle.yaw_rad) + dy * std::sin(f.vehicle.yaw_rad);
-      truth = {std::copysign(std::hypot(dx, dy), along), WrapAngle(f.vehicle.yaw_rad - last_truth_.yaw_rad)};
+      truth = {std::copysign(std::hypot(dx, dy), along), geometry::WrapAngle(f.vehicle.yaw_rad - last_truth_.yaw_rad)};
     }
     f.true_odometry = truth;
     OdometrySample noisy = truth;
@@ -489,7 +484,7 @@ StreamInfo Simulation::stream_info() const {
     } else {
       // MuJoCo's pinhole: vertical field of view over the height, square pixels.
       c.fov_deg = world_->model()->cam_fovy[camera_ids_[i]];
-      c.fx_px = c.fy_px = 0.5 * spec.height_px / std::tan(0.5 * c.fov_deg * M_PI / 180);
+      c.fx_px = c.fy_px = 0.5 * spec.height_px / std::tan(0.5 * c.fov_deg * geometry::kPi / 180);
     }
     // Both renderers put the optical axis through the middle of the image; pixel centres at
     // integers (OpenCV) put it at (w - 1) / 2.

@@ -1,5 +1,7 @@
 #include "ratsim/sim/vehicles.h"
 
+#include "ratsim/geometry/angles.h"
+#include "ratsim/geometry/rotation.h"
 #include "ratsim/sim/simulation.h"
 
 #include <cmath>
@@ -24,7 +26,7 @@ std::vector<std::string> VehicleCameraNames(VehicleKind kind) {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 // Numbers in MJCF: C locale, enough digits to round-trip the spec.
 struct Xml {
@@ -41,26 +43,10 @@ struct Xml {
   std::string str() const { return os.str(); }
 };
 
-std::array<double, 4> QuatFromEuler(double roll, double pitch, double yaw) {
-  const double cr = std::cos(roll / 2), sr = std::sin(roll / 2);
-  const double cp = std::cos(pitch / 2), sp = std::sin(pitch / 2);
-  const double cy = std::cos(yaw / 2), sy = std::sin(yaw / 2);
-  return {cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
-          cr * cp * sy - sr * sp * cy};
-}
-
-// Row-major R = Rz(yaw) Ry(pitch) Rx(roll).
-std::array<double, 9> RotFromEuler(double roll, double pitch, double yaw) {
-  const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch),
-               cy = std::cos(yaw), sy = std::sin(yaw);
-  return {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-          sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-          -sp,     cp * sr,                cp * cr};
-}
-
-std::string Quat(const std::array<double, 4>& q) {
+// MJCF's quaternion order is w, x, y, z.
+std::string Quat(const geometry::Quaternion& q) {
   Xml x;
-  x << q[0] << ' ' << q[1] << ' ' << q[2] << ' ' << q[3];
+  x << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z();
   return x.str();
 }
 
@@ -70,13 +56,13 @@ std::string Mount(const std::string& name, double x, double y, double z, double 
                   double yaw, bool camera, const char* indent) {
   Xml s;
   s << indent << "<site name=\"" << name << "\" pos=\"" << x << ' ' << y << ' ' << z
-    << "\" quat=\"" << Quat(QuatFromEuler(roll, pitch, yaw))
+    << "\" quat=\"" << Quat(geometry::QuaternionFromEuler(roll, pitch, yaw))
     << "\" size=\"0.01\" group=\"" << kVehicleGeomGroup << "\"/>\n";
   if (camera) {
-    const auto r = RotFromEuler(roll, pitch, yaw);
+    const geometry::Matrix3 r = geometry::RotationFromEuler(roll, pitch, yaw);
     s << indent << "<camera name=\"" << name << "\" pos=\"" << x << ' ' << y << ' ' << z
-      << "\" xyaxes=\"" << -r[1] << ' ' << -r[4] << ' ' << -r[7] << ' ' << r[2] << ' ' << r[5]
-      << ' ' << r[8] << "\" fovy=\"60\"/>\n";
+      << "\" xyaxes=\"" << -r(0, 1) << ' ' << -r(1, 1) << ' ' << -r(2, 1) << ' ' << r(0, 2) << ' '
+      << r(1, 2) << ' ' << r(2, 2) << "\" fovy=\"60\"/>\n";
   }
   return s.str();
 }
@@ -84,7 +70,7 @@ std::string Mount(const std::string& name, double x, double y, double z, double 
 std::string Pos(const Pose& p) {
   Xml x;
   x << "pos=\"" << p.x_m << ' ' << p.y_m << ' ' << p.z_m << "\" quat=\""
-    << Quat(QuatFromEuler(p.roll_rad, p.pitch_rad, p.yaw_rad)) << "\"";
+    << Quat(geometry::QuaternionFromEuler(p.roll_rad, p.pitch_rad, p.yaw_rad)) << "\"";
   return x.str();
 }
 
@@ -112,9 +98,11 @@ Pose PoseFromRotation(const double* xpos, const double* r) {
   p.x_m = xpos[0];
   p.y_m = xpos[1];
   p.z_m = xpos[2];
-  p.yaw_rad = std::atan2(r[3], r[0]);
-  p.pitch_rad = std::asin(std::fmax(-1.0, std::fmin(1.0, -r[6])));
-  p.roll_rad = std::atan2(r[7], r[8]);
+  const geometry::Matrix3 m{{r[0], r[1], r[2]}, {r[3], r[4], r[5]}, {r[6], r[7], r[8]}};
+  const geometry::EulerZyx e = geometry::EulerFromRotation(m);
+  p.roll_rad = e.roll_rad;
+  p.pitch_rad = e.pitch_rad;
+  p.yaw_rad = e.yaw_rad;
   return p;
 }
 

@@ -5,38 +5,6 @@
 
 namespace ratslam {
 
-namespace {
-
-// The general definition: fmod (exact), then at most one correction.
-double WrapPiFmod(double a) {
-  a = std::fmod(a, 2 * M_PI);
-  if (a <= -M_PI) a += 2 * M_PI;
-  if (a > M_PI) a -= 2 * M_PI;
-  return a;
-}
-
-}  // namespace
-
-// Relaxation calls this three times per link with inputs within a few pi of the range, where the
-// fmod call dominates. Branches give the same bits there: fmod is exact, and for |a| in
-// [pi, 4 pi) so is a -/+ 2 pi (Sterbenz), so both paths compute the same values with the same
-// final correction. Everything else (and NaN, which fails every comparison) takes fmod.
-double WrapPi(double a) {
-  constexpr double kTwoPi = 2 * M_PI;
-  if (a > -M_PI && a <= M_PI) return a;
-  if (a > M_PI && a < 2 * kTwoPi) {
-    a -= kTwoPi;
-    if (a > M_PI) a -= kTwoPi;
-    return a;
-  }
-  if (a <= -M_PI && a > -2 * kTwoPi) {
-    if (a == -kTwoPi) return -0.0;  // fmod keeps the sign of a zero result
-    a += kTwoPi;
-    if (a <= -M_PI) a += kTwoPi;
-    return a;
-  }
-  return WrapPiFmod(a);
-}
 
 ExperienceMap::ExperienceMap(const ExperienceMapParams& params) : params_(params) {}
 

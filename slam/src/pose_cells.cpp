@@ -5,6 +5,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "ratslam/angles.h"
+
 namespace ratslam {
 namespace {
 
@@ -33,8 +35,8 @@ std::vector<double> Gaussian(int size, double sigma) {
 // Circular mean of a coordinate on a ring of n cells, weighted by w.
 double CircularMean(double sum_sin, double sum_cos, int n) {
   double a = std::atan2(sum_sin, sum_cos);
-  if (a < 0) a += 2 * M_PI;
-  return WrapReal(a * n / (2 * M_PI), n);
+  if (a < 0) a += 2 * kPi;
+  return WrapReal(a * n / (2 * kPi), n);
 }
 
 }  // namespace
@@ -245,7 +247,7 @@ void PoseCellNetwork::PathIntegrate(double translation_m, double rotation_rad) {
     }
     cells_.swap(buffer_a_);
   }
-  const double r = rotation_rad / (2 * M_PI) * nt;  // in theta cells
+  const double r = rotation_rad / (2 * kPi) * nt;  // in theta cells
   if (r != 0.0) {
     const double fr = std::floor(r);
     const double a = r - fr;
@@ -282,7 +284,7 @@ PoseCellPose PoseCellNetwork::BestPose() const {
         const int x = Wrap(px + dx, nx);
         const double w = cells_[Index(x, y, t)];
         if (w == 0) continue;
-        const double ax = 2 * M_PI * x / nx, ay = 2 * M_PI * y / nx, at = 2 * M_PI * t / nt;
+        const double ax = 2 * kPi * x / nx, ay = 2 * kPi * y / nx, at = 2 * kPi * t / nt;
         sx += w * std::sin(ax); cx += w * std::cos(ax);
         sy += w * std::sin(ay); cy += w * std::cos(ay);
         st += w * std::sin(at); ct += w * std::cos(at);
@@ -305,7 +307,7 @@ double PoseCellNetwork::Distance(const PoseCellPose& a, const PoseCellPose& b) c
 }
 
 double PoseCellNetwork::HeadingRad(double th) const {
-  return WrapReal(th, params_.dim_th) * 2 * M_PI / params_.dim_th;
+  return WrapReal(th, params_.dim_th) * 2 * kPi / params_.dim_th;
 }
 
 void PoseCellNetwork::Save(BinaryWriter& w) const {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "ratslam/angles.h"
 #include "ratslam/sad.h"
 
 #ifdef __SSE2__
@@ -14,7 +15,7 @@
 namespace ratslam {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kDegToRad = kPi / 180.0;
 
 // Copies the r x r window at (x0, y0) of image, normalised to 50 % mean, into the first r * r
 // bytes of a padded block (padding stays 0). Tracking does this 2 x (2 rho + 1)^2 times per

@@ -7,10 +7,16 @@
 
 #include <gtest/gtest.h>
 
+#include "ratsim/geometry/angles.h"
+
 namespace ratsim::scenarios {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::Circle;
+using geometry::FitSimilarity;
+using geometry::kPi;
+using geometry::MinBoundingCircle;
+using geometry::Similarity2;
 
 FrameRecord Frame(int64_t i, double t, double x, double y, double yaw, int tmpl, bool learnt, int pass = -1) {
   FrameRecord f;

@@ -18,3 +18,6 @@ ratsim_unit_test(frame_log_test SOURCES frame_log_test.cpp LIBS ratsim_sim ratsi
 add_executable(frame_log_measure frame_log_measure.cpp)
 target_link_libraries(frame_log_measure PRIVATE ratsim_sim ratsim_worlds ratsim_scenarios)
 ratsim_target_options(frame_log_measure)
+# The geometry module (sim/geometry_include/ratsim/geometry); the slam copy of the wrap beside it.
+ratsim_unit_test(geometry_test SOURCES geometry/angles_test.cpp geometry/pose_test.cpp
+                 LIBS ratsim::geometry ratsim::ratslam)

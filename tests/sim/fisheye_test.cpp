@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "ratsim/geometry/angles.h"
+
 namespace ratsim::sim {
 namespace {
 
@@ -34,13 +36,13 @@ CameraView Forward() {
 TEST(Fisheye, PixelRaysFollowTheEquidistantModel) {
   FisheyeRig rig(FisheyeModel{240, 200, 170, 0});
   const double f = rig.model().focal_px();
-  EXPECT_NEAR(f, 120 / (85 * M_PI / 180), 1e-9);
+  EXPECT_NEAR(f, 120 / (85 * geometry::kPi / 180), 1e-9);
   std::array<double, 3> d;
   ASSERT_TRUE(rig.PixelRay(120, 100, &d));
   EXPECT_NEAR(d[2], 1, 1e-12);
   // 50 degrees to the right of the centre.
-  ASSERT_TRUE(rig.PixelRay(120 + f * 50 * M_PI / 180, 100, &d));
-  EXPECT_NEAR(std::acos(d[2]) * 180 / M_PI, 50, 1e-9);
+  ASSERT_TRUE(rig.PixelRay(120 + f * 50 * geometry::kPi / 180, 100, &d));
+  EXPECT_NEAR(std::acos(d[2]) * 180 / geometry::kPi, 50, 1e-9);
   EXPECT_GT(d[0], 0);
   EXPECT_NEAR(d[1], 0, 1e-12);
   // Up is up.
@@ -80,7 +82,7 @@ TEST(Fisheye, CentreMatchesAPinholeAndOffAxisObjectsLandAtFTheta) {
     }
   }
   ASSERT_GT(red, 5);
-  EXPECT_NEAR(sum_col / red, 120 - rig.model().focal_px() * M_PI / 3, 1.5);
+  EXPECT_NEAR(sum_col / red, 120 - rig.model().focal_px() * geometry::kPi / 3, 1.5);
   // Range along pixel rays agrees with mj_ray in every direction of the image circle.
   int checked = 0;
   for (int row = 5; row < 200; row += 17) {

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <vector>
 
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/simulation.h"
 
 namespace ratsim::sim {
@@ -40,7 +41,6 @@ SimulationConfig Config(VehicleKind vehicle, double imu_rate_hz, std::uint64_t s
   return c;
 }
 
-double Wrap(double a) { return std::remainder(a, 2 * M_PI); }
 
 // Hamilton product and the rotation of v by unit quaternion q (w, x, y, z).
 std::array<double, 4> QuatMul(const std::array<double, 4>& a, const std::array<double, 4>& b) {
@@ -159,7 +159,7 @@ TEST(Imu, GyroIntegratesToTheTrueRotation) {
   for (int i = 0; i < 150; ++i) {
     const SensorFrame g = robot.Next();
     for (const ImuSample& s : g.imu) integrated += s.true_gyro_rad_per_s[2] / 200.0;
-    truth += Wrap(g.vehicle.yaw_rad - last);
+    truth += geometry::WrapAngle(g.vehicle.yaw_rad - last);
     last = g.vehicle.yaw_rad;
   }
   EXPECT_GT(std::abs(truth), 1.2);  // it turned

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/fisheye.h"
 #include "ratsim/sim/osmesa_renderer.h"
 #include "ratsim/sim/renderer.h"
@@ -100,7 +101,7 @@ bool SameBytes(const cv::Mat& a, const cv::Mat& b) {
 }
 
 CameraView Looking(std::array<double, 3> pos, double yaw_deg, double pitch_deg, double fovy_deg) {
-  const double y = yaw_deg * M_PI / 180, p = pitch_deg * M_PI / 180;
+  const double y = yaw_deg * geometry::kPi / 180, p = pitch_deg * geometry::kPi / 180;
   CameraView v;
   v.pos_m = pos;
   v.forward = {std::cos(p) * std::cos(y), std::cos(p) * std::sin(y), std::sin(p)};

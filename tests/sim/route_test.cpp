@@ -5,12 +5,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/seeded_random.h"
 
 namespace ratsim::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 Route Rectangle(double w, double h, double r, double z = 0) {
   return Route({{0, 0, z}, {w, 0, z}, {w, h, z}, {0, h, z}}, {true, r});
@@ -233,7 +234,7 @@ namespace {
 TEST(RoutePlan, DenselySampledCurveStillVaries) {
   std::vector<Waypoint> ring;
   for (int i = 0; i < 48; ++i) {
-    const double a = 2 * M_PI * i / 48;
+    const double a = 2 * kPi * i / 48;
     ring.push_back({30 * std::cos(a), 30 * std::sin(a), 3});
   }
   RouteVariation v;

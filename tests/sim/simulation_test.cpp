@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "ratsim/geometry/angles.h"
+
 namespace ratsim::sim {
 namespace {
 
@@ -264,7 +266,7 @@ TEST(StreamInfo, DescribesSensorsRatesAndProvenance) {
   EXPECT_EQ(k.width_px, 80);
   EXPECT_EQ(k.height_px, 60);
   EXPECT_NEAR(k.fov_deg, 43, 1e-6);
-  EXPECT_NEAR(k.fy_px, 30 / std::tan(21.5 * M_PI / 180), 1e-6);
+  EXPECT_NEAR(k.fy_px, 30 / std::tan(21.5 * geometry::kPi / 180), 1e-6);
   EXPECT_EQ(k.fx_px, k.fy_px);
   EXPECT_EQ(k.cx_px, 39.5);
   EXPECT_EQ(k.cy_px, 29.5);

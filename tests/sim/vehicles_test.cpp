@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/controllers.h"
 #include "ratsim/sim/route.h"
 #include "ratsim/sim/vehicles.h"
@@ -10,7 +11,7 @@
 namespace ratsim::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 Route Rectangle(double w, double h, double r, double z = 0) {
   return Route({{0, 0, z}, {w, 0, z}, {w, h, z}, {0, h, z}}, {true, r});

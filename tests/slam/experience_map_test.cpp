@@ -7,10 +7,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "ratslam/angles.h"
+
 namespace ratslam {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double Dist(double ax, double ay, double bx, double by) { return std::hypot(ax - bx, ay - by); }
 

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "ratslam/angles.h"
 #include "ratslam/io/params_json.h"
 #include "ratslam/pipeline.h"
 
 namespace ratslam {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kPlaces = 200;         // places per lap
 constexpr double kSpacing_m = 0.1;   // between neighbouring places
 constexpr int kKeySpacing = 10;      // places between independent random readings

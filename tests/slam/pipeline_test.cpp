@@ -1,3 +1,4 @@
+#include "ratslam/angles.h"
 #include "ratslam/pipeline.h"
 #include "ratslam/serialization.h"
 
@@ -15,8 +16,6 @@
 
 namespace ratslam {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Smooth seeded texture: uniform noise blurred heavily, stretched to the full range, so crops a
 // few pixels apart overlap and still carry structure at the 32x32 template scale.

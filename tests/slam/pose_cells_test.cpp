@@ -7,10 +7,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "ratslam/angles.h"
+
 namespace ratslam {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 PoseCellParams DefaultParams() { return PoseCellParams{}; }  // 21 x 21 x 36, 1 m cells
 

@@ -7,12 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ratslam/angles.h"
 #include "ratslam/params.h"
 
 namespace ratslam {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Seeded random texture, larger than a frame so windows can be cut at any offset.
 cv::Mat RandomTexture(unsigned seed, int width, int height) {

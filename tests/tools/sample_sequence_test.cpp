@@ -21,6 +21,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ratsim/geometry/angles.h"
 #include "ratslam/image.h"
 #include "ratslam/io/params_json.h"
 #include "ratslam/params.h"
@@ -31,7 +32,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ratsim::geometry::kPi;
 
 fs::path TempDir(const std::string& name) {
   // The process id keeps concurrent runs (several build folders, ctest -j) apart.

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/lights.h"
 #include "ratsim/sim/renderer.h"
 #include "ratsim/sim/route.h"
@@ -92,7 +93,7 @@ TEST_P(IndoorWorld, RouteKeepsRobotFootprintClear) {
       const sim::PathTarget t = plan.At(d);
       for (double z : {0.1, 0.45}) {
         for (int k = 0; k < 8; ++k) {
-          const double a = k * M_PI / 4;
+          const double a = k * geometry::kPi / 4;
           const mjtNum p[3] = {t.sample.x_m, t.sample.y_m, z};
           const mjtNum dir[3] = {std::cos(a), std::sin(a), 0};
           int geom = -1;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/renderer.h"
 #include "ratsim/sim/route.h"
 #include "ratsim/worlds/world_catalog.h"
@@ -95,8 +96,8 @@ TEST_P(OutdoorWorld, CullingLeavesImagesUnchanged) {
   int culled = 0;
   for (double d : {5.0, 0.4 * route.length_m()}) {
     const sim::RouteSample s = route.At(d);
-    for (const auto& [yaw, pitch] : {std::pair{0.0, -0.1}, {M_PI / 2, 0.0}, {M_PI, 0.2},
-                                     {-M_PI / 2, 0.0}, {0.0, -1.5}, {0.3, 1.5}}) {
+    for (const auto& [yaw, pitch] : {std::pair{0.0, -0.1}, {geometry::kPi / 2, 0.0}, {geometry::kPi, 0.2},
+                                     {-geometry::kPi / 2, 0.0}, {0.0, -1.5}, {0.3, 1.5}}) {
       sim::CameraView v;
       v.pos_m = {s.x_m, s.y_m, name == "park" ? s.z_m : r.camera_height_m};
       const double h = s.heading_rad + yaw;
@@ -164,7 +165,7 @@ TEST(Park, LoopFlightStaysAboveTerrainAndClear) {
       const double ahead = Ray(w, p, v, &g);
       EXPECT_TRUE(ahead < 0 || ahead > len + 0.4) << "hit geom " << g << " at d=" << d;
       for (int k = 0; k < 4; ++k) {
-        const double a = k * M_PI / 2 + t.sample.heading_rad;
+        const double a = k * geometry::kPi / 2 + t.sample.heading_rad;
         const double s[3] = {std::cos(a), std::sin(a), 0};
         const double side = Ray(w, p, s, &g);
         EXPECT_TRUE(side < 0 || side > 0.4) << "geom " << g << " within 0.4 m at d=" << d;

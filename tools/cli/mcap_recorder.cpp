@@ -26,13 +26,6 @@ mcap::SensorStreamOptions RunStreamOptions() {
   return o;
 }
 
-dataset::Rigid Planar(double x_m, double y_m, double z_m, double yaw_rad) {
-  dataset::Rigid T;
-  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
-  T.R = {{{c, -s, 0}, {s, c, 0}, {0, 0, 1}}};
-  T.t = {x_m, y_m, z_m};
-  return T;
-}
 
 std::string Color(double r, double g, double b) {
   return fmt::format(R"({{"r":{},"g":{},"b":{},"a":1}})", r, g, b);
@@ -43,7 +36,7 @@ std::string Point(double x, double y) { return fmt::format(R"({{"x":{},"y":{},"z
 std::string Line(const std::string& points, const std::string& color) {
   return fmt::format(R"({{"type":2,"pose":{},"thickness":0.05,"scale_invariant":false,"points":[{}],)"
                      R"("color":{},"colors":[],"indices":[]}})",
-                     mcap::Pose(dataset::Rigid{}), points, color);
+                     mcap::Pose(geometry::Pose3{}), points, color);
 }
 
 std::string Entity(std::uint64_t ns, const std::string& id, const std::string& body) {
@@ -130,7 +123,7 @@ void McapRecorder::FrameArrived(const scenarios::Phase&, const sim::SensorFrame&
   if (!map_placed_) {
     // RatSLAM's map starts at its origin, heading 0, where the vehicle starts.
     const sim::TruthState& v = frame.vehicle;
-    worker_.Post([this, T = Planar(v.x_m, v.y_m, v.z_m, v.yaw_rad)] { sensors_.AddTransform("world", "map", T); });
+    worker_.Post([this, T = geometry::PlanarPose3(v.x_m, v.y_m, v.z_m, v.yaw_rad)] { sensors_.AddTransform("world", "map", T); });
     map_placed_ = true;
   }
   // Encoding and compression run on the worker; the frame is copied, pixels included (~2 MB at
@@ -192,7 +185,7 @@ void McapRecorder::MapOutputs(const scenarios::FrameContext& c, std::uint64_t ns
   if (pose) {
     Write("/ratslam/pose", "foxglove.PoseInFrame", ns,
                   fmt::format(R"({{"timestamp":{},"frame_id":"map","pose":{}}})", Time(ns),
-                              mcap::Pose(Planar(pose->x_m, pose->y_m, 0, pose->yaw_rad))));
+                              mcap::Pose(geometry::PlanarPose3(pose->x_m, pose->y_m, 0, pose->yaw_rad))));
   }
   if (map_dirty_ && (!map_published_ || ns >= map_published_ns_ + kMapPeriodNs)) PublishMap(ns);
 }
@@ -233,7 +226,7 @@ void McapRecorder::PublishMap(std::uint64_t ns) {
   for (std::size_t i = 0; i < map.experiences().size(); ++i) {
     const auto& e = map.experiences()[i];
     spheres += fmt::format(R"({}{{"pose":{},"size":{{"x":{},"y":{},"z":{}}},"color":{}}})", spheres.empty() ? "" : ",",
-                           mcap::Pose(Planar(e.x_m, e.y_m, 0, e.th_rad)), kNodeSizeM, kNodeSizeM, kNodeSizeM,
+                           mcap::Pose(geometry::PlanarPose3(e.x_m, e.y_m, 0, e.th_rad)), kNodeSizeM, kNodeSizeM, kNodeSizeM,
                            on_loop[i] ? Color(0.9, 0.1, 0.1) : Color(0.1, 0.4, 0.9));
   }
   const std::string lines = Line(odometric, Color(0.6, 0.6, 0.6)) + "," + Line(loops, Color(0.9, 0.1, 0.1));

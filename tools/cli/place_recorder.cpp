@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "common/exact_number.h"
+#include "ratsim/geometry/angles.h"
 
 namespace ratsim {
 namespace {
@@ -82,7 +83,7 @@ json PlaceRecorder::Finish(const scenarios::Metrics& m, json s, double elapsed_s
     text += fmt::format("precision {}  recall {} ({:g} m / {:g} deg); loop-closure recall {}; frames decided {} "
                         "of {} (metrics.json)\n",
                         Fixed(pr.precision(), "{:.3f}"), Fixed(pr.recall(), "{:.3f}"), evaluation_.pr_distance_m,
-                        evaluation_.pr_heading_rad * 180 / M_PI, Fixed(m.evaluation->loop_closure.recall, "{:.3f}"),
+                        evaluation_.pr_heading_rad * 180 / geometry::kPi, Fixed(m.evaluation->loop_closure.recall, "{:.3f}"),
                         c.decided, c.frames);
   }
   const double fps = elapsed_s > 0 ? static_cast<double>(n) / elapsed_s : 0.0;

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/errors.h"
+#include "ratsim/geometry/angles.h"
 #include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/depth_picture.h"
 
@@ -152,7 +153,7 @@ cv::Mat TopView(const RenderOptions& o, const sim::Route& route, const sim::Sens
   const RoutePath path = SampleRoute(route);
   const double span = std::max(path.x1 - path.x0, path.y1 - path.y0) * 1.25 + 4;
   const double fovy = 50;
-  const double height = 0.5 * span / std::tan(0.5 * fovy * M_PI / 180);
+  const double height = 0.5 * span / std::tan(0.5 * fovy * geometry::kPi / 180);
   sim::CameraView top;
   top.pos_m = {0.5 * (path.x0 + path.x1), 0.5 * (path.y0 + path.y1), height};
   top.forward = {0, 0, -1};
@@ -165,7 +166,7 @@ cv::Mat TopView(const RenderOptions& o, const sim::Route& route, const sim::Sens
   tro.shadows = o.shadows;
   const int n = o.top_view_px;
   cv::Mat view = renderer.Render(world, top, n, n, tro).bgr;
-  const double px = 2 * std::tan(0.5 * fovy * M_PI / 180) / n;  // per metre of height
+  const double px = 2 * std::tan(0.5 * fovy * geometry::kPi / 180) / n;  // per metre of height
   auto to_px = [&](double x, double y) {
     return cv::Point(static_cast<int>(std::lround(0.5 * n + (x - top.pos_m[0]) / height / px)),
                      static_cast<int>(std::lround(0.5 * n - (y - top.pos_m[1]) / height / px)));

@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 
 #include "common/exact_number.h"
+#include "ratsim/geometry/angles.h"
+#include "ratsim/geometry/pose.h"
 #include "report/map_plot.h"
 #include "ratslam/sad.h"
 
@@ -175,9 +177,10 @@ void RunRecorder::WriteFinalTrajectory(const ratslam::ExperienceMap& map) const 
       continue;
     }
     const ratslam::Experience& e = map.experience(a.experience);
-    const double c = std::cos(e.th_rad), s = std::sin(e.th_rad);
-    text += TumLine(a.timestamp_s, e.x_m + c * a.x_m - s * a.y_m, e.y_m + s * a.x_m + c * a.y_m,
-                    ratslam::WrapPi(e.th_rad + a.th_rad));
+    // map_from_frame = map_from_experience * experience_from_frame (the anchor).
+    const geometry::Pose2 m = geometry::Compose(geometry::Pose2{e.x_m, e.y_m, e.th_rad},
+                                                geometry::Pose2{a.x_m, a.y_m, a.th_rad});
+    text += TumLine(a.timestamp_s, m.x_m, m.y_m, m.yaw_rad);
   }
   WriteTextFile(folder_ / "trajectory_final.txt", text);
 }
@@ -281,7 +284,7 @@ std::string RunRecorder::SummaryText(const ratslam::ExperienceMap& map,
         "precision {:.3f}  recall {:.3f} (seed 001 rule, {:g} m / {:g} deg); loop-closure recall "
         "{:.3f}; map error {:.2f} m RMS after alignment (metrics.json)\n",
         pr.precision(), pr.recall(), evaluation_.pr_distance_m,
-        evaluation_.pr_heading_rad * 180 / M_PI, metrics->loop_closure.recall,
+        evaluation_.pr_heading_rad * 180 / geometry::kPi, metrics->loop_closure.recall,
         metrics->map ? metrics->map->rms_error_m : std::nan(""));
   }
   return text;

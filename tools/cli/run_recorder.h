@@ -56,9 +56,9 @@ class RunRecorder {
   // The steps of Finish(), in order.
   void CloseStreams();
   void WriteFinalTrajectory(const ratslam::ExperienceMap& map) const;
-  scenarios::Similarity2 WriteExperienceMap(const ratslam::ExperienceMap& map) const;
+  geometry::Similarity2 WriteExperienceMap(const ratslam::ExperienceMap& map) const;
   void SaveState(const ratslam::Pipeline& pipeline) const;
-  void AddCounts(const ratslam::Pipeline& pipeline, const scenarios::Similarity2& align,
+  void AddCounts(const ratslam::Pipeline& pipeline, const geometry::Similarity2& align,
                  nlohmann::json* summary) const;
   scenarios::EvaluationResult WriteMetrics(const ratslam::ExperienceMap& map);
   void WriteFrameClasses(const scenarios::EvaluationResult& metrics) const;

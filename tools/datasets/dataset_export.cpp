@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "datasets/dataset_geometry.h"
+#include "datasets/optical_frames.h"
 #include "datasets/rosbag_export.h"
 #include "datasets/mcap_streams.h"
 #include "common/errors.h"
@@ -21,7 +21,7 @@ namespace ratsim {
 namespace {
 
 namespace fs = std::filesystem;
-using dataset::Rigid;
+using geometry::Pose3;
 
 // Depth PNGs (TUM's convention, used for every format that writes depth): 16-bit, 5000 = 1 m.
 constexpr double kDepthUnitsPerM = 5000;
@@ -135,8 +135,8 @@ struct Context {
   const ExportOptions* options = nullptr;
   fs::path root;
   std::vector<Camera> cameras;
-  std::vector<Rigid> body_from_optical;  // per exported camera, optical axes
-  std::vector<Rigid> body_from_range;    // per range sensor, its own axes
+  std::vector<Pose3> body_from_optical;  // per exported camera, optical axes
+  std::vector<Pose3> body_from_range;    // per range sensor, its own axes
   double first_time_s = 0, last_time_s = 0;
   std::int64_t frames = 0;
 
@@ -153,11 +153,11 @@ struct Context {
 };
 
 // 4x4 row-major matrix text of a rigid transform, EuRoC's T_BS layout.
-std::string MatrixData(const Rigid& T, const char* indent) {
+std::string MatrixData(const Pose3& T, const char* indent) {
   std::string s = "[";
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) {
-      const double v = r == 3 ? (c == 3 ? 1.0 : 0.0) : (c == 3 ? T.t[r] : T.R[r][c]);
+      const double v = r == 3 ? (c == 3 ? 1.0 : 0.0) : (c == 3 ? T.t[r] : T.R(r, c));
       s += Num(v);
       if (r < 3 || c < 3) s += c == 3 ? std::string(",\n") + indent : std::string(", ");
     }
@@ -265,10 +265,10 @@ class TumWriter : public FormatWriter {
     const std::string t = Stamp6(f.time_s);
     const sim::CameraSample& c = f.cameras[ctx_.cameras[0].index];
     // The pose of the camera's optical frame, TUM's ground truth.
-    const Rigid T = dataset::OpticalPose(c.pose);
-    const dataset::Quat q = dataset::ToQuat(T.R);
+    const Pose3 T = dataset::OpticalPose(c.pose);
+    const geometry::Quaternion q = geometry::QuaternionFromRotation(T.R);
     gt_.Write(fmt::format("{} {} {} {} {} {} {} {}\n", t, Num(T.t[0]), Num(T.t[1]), Num(T.t[2]),
-                          Num(q.x), Num(q.y), Num(q.z), Num(q.w)));
+                          Num(q.x()), Num(q.y()), Num(q.z()), Num(q.w())));
     if (!ctx_.Delivered(f, 0)) return;
     const std::string rgb = "rgb/" + t + ".png";
     ctx_.Png(rgb, c.bgr);
@@ -359,9 +359,9 @@ class EurocWriter : public FormatWriter {
     }
     // The body's exact state; the stream does not carry the IMU biases, so bw and ba are 0.
     const sim::TruthState& v = f.vehicle;
-    const dataset::Quat q = dataset::ToQuat(dataset::FromTruth(v).R);
+    const geometry::Quaternion q = geometry::QuaternionFromRotation(dataset::FromTruth(v).R);
     gt_.Write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},0,0,0,0,0,0\n", ns, Num(v.x_m), Num(v.y_m),
-                          Num(v.z_m), Num(q.w), Num(q.x), Num(q.y), Num(q.z), Num(v.vx_m_per_s),
+                          Num(v.z_m), Num(q.w()), Num(q.x()), Num(q.y()), Num(q.z()), Num(v.vx_m_per_s),
                           Num(v.vy_m_per_s), Num(v.vz_m_per_s)));
     for (const sim::ImuSample& s : f.imu) {
       if (!imu_.is_open()) {
@@ -417,7 +417,7 @@ class EurocWriter : public FormatWriter {
                       "gyroscope_random_walk: {}       # [ rad / s^2 / sqrt(Hz) ] ( gyro bias diffusion )\n"
                       "accelerometer_noise_density: {}  # [ m / s^2 / sqrt(Hz) ]  ( accel \"white noise\" )\n"
                       "accelerometer_random_walk: {}    # [ m / s^3 / sqrt(Hz) ]  ( accel bias diffusion )\n",
-                      MatrixData(Rigid{}, indent), Num(rate), Num(n.gyro_noise_density), Num(n.gyro_random_walk),
+                      MatrixData(Pose3{}, indent), Num(rate), Num(n.gyro_noise_density), Num(n.gyro_random_walk),
                       Num(n.accel_noise_density), Num(n.accel_random_walk)));
     }
     WriteTextFile(mav / "state_groundtruth_estimate0" / "sensor.yaml",
@@ -425,7 +425,7 @@ class EurocWriter : public FormatWriter {
                               "visual-inertial\ncomment: 'ratsim ground truth: exact body pose and "
                               "velocity; biases not carried by the stream (0)'\n\nT_BS:\n  cols: 4\n"
                               "  rows: 4\n  data: {}\n",
-                              MatrixData(Rigid{}, indent)));
+                              MatrixData(Pose3{}, indent)));
     WriteTextFile(mav / "body.yaml",
                   "# The body frame is the vehicle's: x forward, y left, z up, at the vehicle's\n"
                   "# origin. The IMU (site imu) has the body's axes and origin.\n"
@@ -494,12 +494,12 @@ class KittiWriter : public FormatWriter {
       if (ctx_.HasDepth(f, k)) ctx_.Png(fmt::format("depth_{}/{}", k, name), DepthImage(c.depth_m));
       (*files)[k] = rel;
       // Pose of this image's optical frame in the first image's optical frame (KITTI's axes).
-      const Rigid T = dataset::OpticalPose(c.pose);
-      Rigid rel_pose;  // identity, exactly, for the first image
+      const Pose3 T = dataset::OpticalPose(c.pose);
+      Pose3 rel_pose;  // identity, exactly, for the first image
       if (count_[k] == 0) {
         first_[k] = T;
       } else {
-        rel_pose = dataset::Compose(dataset::Inverse(first_[k]), T);
+        rel_pose = geometry::Compose(geometry::Inverse(first_[k]), T);
       }
       std::vector<std::string> v;
       for (int r = 0; r < 3; ++r) {
@@ -520,8 +520,8 @@ class KittiWriter : public FormatWriter {
     std::vector<std::string> folders;
     for (size_t k = 0; k < ctx_.cameras.size(); ++k) {
       const sim::CameraInfo& c = ctx_.cameras[k].info;
-      const Rigid k_from_0 =
-          CleanMount(dataset::Compose(dataset::Inverse(ctx_.body_from_optical[k]), ctx_.body_from_optical[0]));
+      const Pose3 k_from_0 =
+          CleanMount(geometry::Compose(geometry::Inverse(ctx_.body_from_optical[k]), ctx_.body_from_optical[0]));
       const double K[3][3] = {{c.fx_px, 0, c.cx_px}, {0, c.fy_px, c.cy_px}, {0, 0, 1}};
       std::vector<std::string> v;
       for (int r = 0; r < 3; ++r) {
@@ -572,7 +572,7 @@ class KittiWriter : public FormatWriter {
 
  private:
   std::vector<TextFile> poses_, times_;
-  std::vector<Rigid> first_;
+  std::vector<Pose3> first_;
   std::vector<std::int64_t> count_;
 };
 
@@ -1077,10 +1077,10 @@ std::string LongName(DatasetFormat f) {
 }
 
 // Where a sensor sits on the body, for the README.
-std::string MountLine(const std::string& what, const Rigid& T) {
-  const dataset::Quat q = dataset::ToQuat(T.R);
+std::string MountLine(const std::string& what, const Pose3& T) {
+  const geometry::Quaternion q = geometry::QuaternionFromRotation(T.R);
   return fmt::format("| {} | {} {} {} | {} {} {} {} |\n", what, Num(T.t[0]), Num(T.t[1]), Num(T.t[2]),
-                     Num(q.w), Num(q.x), Num(q.y), Num(q.z));
+                     Num(q.w()), Num(q.x()), Num(q.y()), Num(q.z()));
 }
 
 }  // namespace
@@ -1238,14 +1238,14 @@ ExportResult ExportDataset(sim::FrameSource& source, const ExportOptions& o) {
     if (ctx.frames == 0) {
       // Sensors are rigidly mounted: their place on the body is read once.
       ctx.first_time_s = f->time_s;
-      const Rigid world_from_body = dataset::FromTruth(f->vehicle);
-      const Rigid body_from_world = dataset::Inverse(world_from_body);
+      const Pose3 world_from_body = dataset::FromTruth(f->vehicle);
+      const Pose3 body_from_world = geometry::Inverse(world_from_body);
       for (const auto& c : ctx.cameras) {
         ctx.body_from_optical.push_back(
-            CleanMount(dataset::Compose(body_from_world, dataset::OpticalPose(f->cameras[c.index].pose))));
+            CleanMount(geometry::Compose(body_from_world, dataset::OpticalPose(f->cameras[c.index].pose))));
       }
       for (const auto& r : f->ranges) {
-        ctx.body_from_range.push_back(CleanMount(dataset::Compose(body_from_world, dataset::FromTruth(r.pose))));
+        ctx.body_from_range.push_back(CleanMount(geometry::Compose(body_from_world, dataset::FromTruth(r.pose))));
       }
     }
     ctx.last_time_s = f->time_s;

@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "datasets/dataset_geometry.h"
+#include "datasets/optical_frames.h"
 #include "common/errors.h"
 #include "ratslam/io/params_json.h"
 
@@ -242,11 +242,11 @@ DatasetListing ReadTumRgbdFolder(const fs::path& folder) {
   if (fs::exists(gt, ec)) {
     out.groundtruth = ReadTumTrajectory(gt);
     out.groundtruth_file = gt;
-    const dataset::Mat3 optical_from_camera = dataset::Transpose(dataset::CameraFromOptical());
+    const geometry::Matrix3 optical_from_camera = dataset::CameraFromOptical().transpose();
     for (PoseStamped& p : out.groundtruth) {
-      const dataset::Mat3 R = dataset::Mul(dataset::FromQuat({p.qw, p.qx, p.qy, p.qz}), optical_from_camera);
-      const dataset::Quat q = dataset::ToQuat(R);
-      p.qw = q.w, p.qx = q.x, p.qy = q.y, p.qz = q.z;
+      const geometry::Matrix3 R = geometry::Multiply(geometry::RotationFromQuaternion(geometry::Quaternion(p.qw, p.qx, p.qy, p.qz)), optical_from_camera);
+      const geometry::Quaternion q = geometry::QuaternionFromRotation(R);
+      p.qw = q.w(), p.qx = q.x(), p.qy = q.y(), p.qz = q.z();
     }
   }
   ReadRatsimExtras(folder, &out);
@@ -381,8 +381,8 @@ DatasetListing ReadKittiFolder(const fs::path& folder) {
   }
   std::ifstream g(gt);
   if (!g) throw InputError(gt.string() + ": cannot open");
-  const dataset::Mat3 C = dataset::CameraFromOptical();
-  const dataset::Mat3 Ct = dataset::Transpose(C);
+  const geometry::Matrix3 C = dataset::CameraFromOptical();
+  const geometry::Matrix3 Ct = C.transpose();
   line_no = 0;
   while (std::getline(g, line)) {
     ++line_no;
@@ -402,23 +402,23 @@ DatasetListing ReadKittiFolder(const fs::path& folder) {
                                      tokens[i]));
       }
     }
-    const dataset::Mat3 R = {{{v[0], v[1], v[2]}, {v[4], v[5], v[6]}, {v[8], v[9], v[10]}}};
-    const dataset::Mat3 RRt = dataset::Mul(R, dataset::Transpose(R));
+    const geometry::Matrix3 R{{v[0], v[1], v[2]}, {v[4], v[5], v[6]}, {v[8], v[9], v[10]}};
+    const geometry::Matrix3 RRt = geometry::Multiply(R, R.transpose());
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) {
-        if (std::fabs(RRt[r][c] - (r == c ? 1.0 : 0.0)) > 1e-3) {
+        if (std::fabs(RRt(r, c) - (r == c ? 1.0 : 0.0)) > 1e-3) {
           throw InputError(fmt::format("{}: line {}: the 3x3 part is not a rotation", gt.string(), line_no));
         }
       }
     }
-    const dataset::Vec3 p = dataset::Apply(C, {v[3], v[7], v[11]});
-    const dataset::Quat q = dataset::ToQuat(dataset::Mul(dataset::Mul(C, R), Ct));
+    const geometry::Vector3 p = geometry::Multiply(C, geometry::Vector3{v[3], v[7], v[11]});
+    const geometry::Quaternion q = geometry::QuaternionFromRotation(geometry::Multiply(geometry::Multiply(C, R), Ct));
     const size_t k = out.groundtruth.size();
     if (k >= out.timestamps_s.size()) {
       throw InputError(fmt::format("{}: line {}: more poses than the {} images", gt.string(), line_no,
                                    out.timestamps_s.size()));
     }
-    out.groundtruth.push_back({out.timestamps_s[k], p[0], p[1], p[2], q.x, q.y, q.z, q.w});
+    out.groundtruth.push_back({out.timestamps_s[k], p[0], p[1], p[2], q.x(), q.y(), q.z(), q.w()});
   }
   if (out.groundtruth.size() != out.images.size()) {
     throw InputError(fmt::format("{}: {} poses but image_0/ holds {} images", gt.string(), out.groundtruth.size(),

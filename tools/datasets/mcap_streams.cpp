@@ -158,12 +158,12 @@ std::string Time(std::uint64_t ns) {
 std::string Vec3(double x, double y, double z) {
   return fmt::format(R"({{"x":{},"y":{},"z":{}}})", Num(x), Num(y), Num(z));
 }
-std::string Quaternion(const dataset::Quat& q) {
-  return fmt::format(R"({{"x":{},"y":{},"z":{},"w":{}}})", Num(q.x), Num(q.y), Num(q.z), Num(q.w));
+std::string Quaternion(const geometry::Quaternion& q) {
+  return fmt::format(R"({{"x":{},"y":{},"z":{},"w":{}}})", Num(q.x()), Num(q.y()), Num(q.z()), Num(q.w()));
 }
-std::string Pose(const dataset::Rigid& T) {
+std::string Pose(const geometry::Pose3& T) {
   return fmt::format(R"({{"position":{},"orientation":{}}})", Vec3(T.t[0], T.t[1], T.t[2]),
-                     Quaternion(dataset::ToQuat(T.R)));
+                     Quaternion(geometry::QuaternionFromRotation(T.R)));
 }
 std::uint64_t Nanoseconds(double t_s) { return static_cast<std::uint64_t>(std::llround(t_s * 1e9)); }
 
@@ -188,7 +188,7 @@ void McapTopics::Write(const std::string& topic, const std::string& schema, std:
 namespace ratsim::mcap {
 namespace {
 
-using dataset::Rigid;
+using geometry::Pose3;
 
 using dataset::CleanMount;
 
@@ -276,13 +276,13 @@ std::string LaserScanJson(const sim::RangeSample& r, std::uint64_t ns) {
   const double end = r.angles_rad.empty() ? 0 : r.angles_rad.back();
   return fmt::format(R"({{"timestamp":{},"frame_id":{},"pose":{},"start_angle":{},"end_angle":{},)"
                      R"("ranges":[{}],"intensities":[{}]}})",
-                     Time(ns), Quote(r.name), Pose(Rigid{}), Num(start), Num(end), join(ranges), join(intensities));
+                     Time(ns), Quote(r.name), Pose(Pose3{}), Num(start), Num(end), join(ranges), join(intensities));
 }
 
-std::string Transform(std::uint64_t ns, const std::string& parent, const std::string& child, const Rigid& T) {
+std::string Transform(std::uint64_t ns, const std::string& parent, const std::string& child, const Pose3& T) {
   return fmt::format(R"({{"timestamp":{},"parent_frame_id":{},"child_frame_id":{},"translation":{},"rotation":{}}})",
                      Time(ns), Quote(parent), Quote(child), Vec3(T.t[0], T.t[1], T.t[2]),
-                     Quaternion(dataset::ToQuat(T.R)));
+                     Quaternion(geometry::QuaternionFromRotation(T.R)));
 }
 
 std::string Xyz(const std::array<double, 3>& v) { return Vec3(v[0], v[1], v[2]); }
@@ -294,17 +294,17 @@ McapSensorStreams::McapSensorStreams(McapTopics& topics, SensorStreamOptions opt
 
 // Sensors are rigidly mounted: their place on the body is read from the first frame.
 void McapSensorStreams::Mounts(const sim::SensorFrame& f, const sim::StreamInfo& info) {
-  const Rigid body_from_world = dataset::Inverse(dataset::FromTruth(f.vehicle));
+  const Pose3 body_from_world = geometry::Inverse(dataset::FromTruth(f.vehicle));
   cameras_.clear();
   for (std::size_t i = 0; i < f.cameras.size() && i < info.cameras.size(); ++i) {
     const auto& wanted = options_.cameras;
     if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), info.cameras[i].name) == wanted.end()) continue;
     cameras_.push_back(i);
     mounts_.emplace_back(OpticalFrame(info.cameras[i].name),
-                         CleanMount(dataset::Compose(body_from_world, dataset::OpticalPose(f.cameras[i].pose))));
+                         CleanMount(geometry::Compose(body_from_world, dataset::OpticalPose(f.cameras[i].pose))));
   }
   for (const sim::RangeSample& r : f.ranges) {
-    mounts_.emplace_back(r.name, CleanMount(dataset::Compose(body_from_world, dataset::FromTruth(r.pose))));
+    mounts_.emplace_back(r.name, CleanMount(geometry::Compose(body_from_world, dataset::FromTruth(r.pose))));
   }
   mounted_ = true;
 }
@@ -379,7 +379,7 @@ void McapSensorStreams::Inertial(const sim::SensorFrame& f, std::uint64_t ns) {
 }
 
 void McapSensorStreams::Transforms(const sim::SensorFrame& f, std::uint64_t ns) {
-  const Rigid world_from_body = dataset::FromTruth(f.vehicle);
+  const Pose3 world_from_body = dataset::FromTruth(f.vehicle);
   std::string list = Transform(ns, "world", "base_link", world_from_body);
   for (const auto& [child, T] : mounts_) list += "," + Transform(ns, "base_link", child, T);
   for (const auto& [parent, child, T] : extra_) list += "," + Transform(ns, parent, child, T);

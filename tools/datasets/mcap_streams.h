@@ -19,7 +19,7 @@
 #include <tuple>
 #include <vector>
 
-#include "datasets/dataset_geometry.h"
+#include "datasets/optical_frames.h"
 #include "datasets/mcap_writer.h"
 #include "ratsim/sim/frame_source.h"
 
@@ -31,8 +31,8 @@ std::string Quote(std::string_view s);  // a JSON string literal
 std::string Base64(std::string_view bytes);
 std::string Time(std::uint64_t ns);   // {"sec":..,"nsec":..}
 std::string Vec3(double x, double y, double z);
-std::string Quaternion(const dataset::Quat& q);
-std::string Pose(const dataset::Rigid& T);
+std::string Quaternion(const geometry::Quaternion& q);
+std::string Pose(const geometry::Pose3& T);
 std::uint64_t Nanoseconds(double t_s);  // rounded; a negative time is an error of the caller
 
 // The JSON schema of a schema name this module writes (foxglove.CompressedImage, ...,
@@ -90,7 +90,7 @@ class McapSensorStreams {
   // Sensor mounts are read again from the next frame (a new phase may carry other sensors).
   void ResetMounts() { mounted_ = false, mounts_.clear(); }
   // A fixed transform sent with every frame's /tf from now on (e.g. world -> map).
-  void AddTransform(const std::string& parent, const std::string& child, const dataset::Rigid& parent_from_child) {
+  void AddTransform(const std::string& parent, const std::string& child, const geometry::Pose3& parent_from_child) {
     extra_.emplace_back(parent, child, parent_from_child);
   }
   std::uint64_t last_time_ns() const { return last_ns_; }  // the latest time written
@@ -107,8 +107,8 @@ class McapSensorStreams {
   SensorStreamOptions options_;
   bool mounted_ = false;
   std::vector<std::size_t> cameras_;  // selected, indices into the frame's cameras
-  std::vector<std::pair<std::string, dataset::Rigid>> mounts_;  // child frame, body_from_child
-  std::vector<std::tuple<std::string, std::string, dataset::Rigid>> extra_;
+  std::vector<std::pair<std::string, geometry::Pose3>> mounts_;  // child frame, body_from_child
+  std::vector<std::tuple<std::string, std::string, geometry::Pose3>> extra_;
   std::optional<bool> lights_on_;
   std::set<std::string> events_, silent_;
   std::uint64_t last_ns_ = 0;

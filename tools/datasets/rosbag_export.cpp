@@ -41,9 +41,9 @@ std_msgs::Header Header(double time_s, const std::string& frame) {
   return h;
 }
 
-geometry_msgs::Quaternion Quaternion(const dataset::Quat& q) {
+geometry_msgs::Quaternion Quaternion(const geometry::Quaternion& q) {
   geometry_msgs::Quaternion m;
-  m.w = q.w, m.x = q.x, m.y = q.y, m.z = q.z;
+  m.w = q.w(), m.x = q.x(), m.y = q.y(), m.z = q.z();
   return m;
 }
 
@@ -204,11 +204,11 @@ void BagWriter::Truth(const std::string& topic, double time_s, const std::string
   nav_msgs::Odometry m;
   m.header = Header(time_s, frame);
   m.child_frame_id = child;
-  const dataset::Rigid T = dataset::FromTruth(s);
+  const geometry::Pose3 T = dataset::FromTruth(s);
   m.pose.pose.position.x = s.x_m, m.pose.pose.position.y = s.y_m, m.pose.pose.position.z = s.z_m;
-  m.pose.pose.orientation = Quaternion(dataset::ToQuat(T.R));
+  m.pose.pose.orientation = Quaternion(geometry::QuaternionFromRotation(T.R));
   // nav_msgs/Odometry's twist is in the child frame: the world velocity turned into body axes.
-  const dataset::Vec3 v = dataset::Apply(dataset::Transpose(T.R), {s.vx_m_per_s, s.vy_m_per_s, s.vz_m_per_s});
+  const geometry::Vector3 v = geometry::Multiply(T.R.transpose(), geometry::Vector3{s.vx_m_per_s, s.vy_m_per_s, s.vz_m_per_s});
   m.twist.twist.linear.x = v[0], m.twist.twist.linear.y = v[1], m.twist.twist.linear.z = v[2];
   m.twist.twist.angular.x = s.wx_rad_per_s, m.twist.twist.angular.y = s.wy_rad_per_s;
   m.twist.twist.angular.z = s.wz_rad_per_s;
@@ -225,7 +225,7 @@ void BagWriter::Transforms(const std::string& topic, double time_s, const std::v
     s.transform.translation.x = t.parent_from_child.t[0];
     s.transform.translation.y = t.parent_from_child.t[1];
     s.transform.translation.z = t.parent_from_child.t[2];
-    s.transform.rotation = Quaternion(dataset::ToQuat(t.parent_from_child.R));
+    s.transform.rotation = Quaternion(geometry::QuaternionFromRotation(t.parent_from_child.R));
     m.transforms.push_back(s);
   }
   if (!latched) {

@@ -11,7 +11,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "datasets/dataset_geometry.h"
+#include "datasets/optical_frames.h"
 #include "ratsim/sim/frame_source.h"
 
 namespace ratsim {
@@ -24,7 +24,7 @@ constexpr const char* kNoRosbagSupport = "built without ROS bag support (install
 // A parent-to-child transform for /tf and /tf_static: the child's pose in the parent frame.
 struct BagTransform {
   std::string parent, child;
-  dataset::Rigid parent_from_child;
+  geometry::Pose3 parent_from_child;
 };
 
 // One bag, written message by message. Times are simulated seconds, stored as ros::Time rounded

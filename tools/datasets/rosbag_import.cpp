@@ -12,6 +12,7 @@
 
 #include "common/errors.h"
 #include "datasets/rosbag_export.h"
+#include "ratsim/geometry/rotation.h"
 
 #ifdef RATSIM_HAVE_ROSBAG
 #include <geometry_msgs/PoseStamped.h>
@@ -48,10 +49,6 @@ double Seconds(const ros::Time& stamp, const ros::Time& record) {
 }
 
 double Wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
-
-double Yaw(double qw, double qx, double qy, double qz) {
-  return std::atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz));
-}
 
 // The 8-bit BGR image of a raw message, or the reason it has none.
 std::string ToBgr(const sensor_msgs::Image& m, cv::Mat* out) {
@@ -237,7 +234,7 @@ void RosbagImages::Impl::ReadOdometry(const std::string& t) {
     const auto o = m.instantiate<nav_msgs::Odometry>();
     if (!o) throw Error(t, m.getDataType() + ", not nav_msgs/Odometry");
     const auto& q = o->pose.pose.orientation;
-    const double yaw = Yaw(q.w, q.x, q.y, q.z);
+    const double yaw = geometry::YawOfQuaternion(geometry::Quaternion(q.w, q.x, q.y, q.z));
     if (!std::isfinite(o->pose.pose.position.x + o->pose.pose.position.y + yaw)) {
       throw Error(t, fmt::format("message {}: pose not finite", poses.size()));
     }

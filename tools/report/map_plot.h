@@ -6,13 +6,13 @@
 #include <vector>
 
 #include "ratslam/experience_map.h"
-#include "ratsim/scenarios/geometry.h"
+#include "ratsim/geometry/planar_fit.h"
 
 namespace ratsim {
 
 // The similarity fit lives with the evaluation (map accuracy uses it too).
-using scenarios::FitSimilarity;
-using scenarios::Similarity2;
+using geometry::FitSimilarity;
+using geometry::Similarity2;
 
 // Draws experiences (dots) and links (lines), transformed by `align`, over `truth` (grey line;
 // may be empty) into a PNG of side size_px. Throws std::runtime_error if it cannot be written.

@@ -13,8 +13,9 @@
 #include <stdexcept>
 
 #include "common/errors.h"
+#include "ratsim/geometry/angles.h"
 #include "ratsim/scenarios/evaluation.h"
-#include "ratsim/scenarios/geometry.h"
+#include "ratsim/geometry/planar_fit.h"
 
 namespace ratsim::plots {
 
@@ -23,7 +24,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ratsim::geometry::kPi;
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kTickScale = 0.42, kLabelScale = 0.5, kTitleScale = 0.55;
 
@@ -404,7 +405,7 @@ cv::Scalar ClassColor(Class c) {
 }
 
 std::array<double, 2> Alignment::Apply(double x, double y) const {
-  return scenarios::Similarity2{scale, angle_rad, tx, ty}.Apply(x, y);
+  return geometry::Similarity2{scale, angle_rad, tx, ty}.Apply(x, y);
 }
 
 namespace {
@@ -762,7 +763,7 @@ RunData ReadRunFolder(const fs::path& folder) {
       a.push_back({e.x_m, e.y_m});
       b.push_back({it->second->gt_x_m, it->second->gt_y_m});
     }
-    const auto s = scenarios::FitSimilarity(a, b);
+    const auto s = geometry::FitSimilarity(a, b);
     run.alignment = {s.scale, s.angle_rad, s.tx, s.ty};
     run.alignment_source = "fitted";
   }

@@ -18,6 +18,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ratsim/geometry/angles.h"
 #include "ratslam/params.h"
 #include "ratslam/visual_odometry.h"
 
@@ -38,7 +39,7 @@ constexpr double kSampleDefaultThreshold = 0.03;
 
 namespace fs = std::filesystem;
 
-constexpr double kPi = 3.14159265358979323846;
+using ratsim::geometry::kPi;
 constexpr double kDeg = kPi / 180.0;
 
 // ---------------------------------------------------------------------------------------------

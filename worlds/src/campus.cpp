@@ -10,6 +10,7 @@
 
 #include "catalog_entry.h"
 #include "indoor_mesh.h"
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/lights.h"
 #include "ratsim/worlds/lab.h"
 
@@ -123,7 +124,7 @@ class CampusBuilder {
   }
   void OnWallX(double x_face, double nx, double y, double z0, double w, double hgt, double d, int tile) {
     const Vec3 c = {x_face + nx * d / 2, y, z0 + hgt / 2};
-    in_.AddBox(c, {d / 2, w / 2, hgt / 2}, nx > 0 ? 0.0 : M_PI,
+    in_.AddBox(c, {d / 2, w / 2, hgt / 2}, nx > 0 ? 0.0 : geometry::kPi,
                {Stretch(tile), Stretch(t_->plain), Stretch(t_->plain), Stretch(t_->plain), Stretch(t_->plain), Stretch(t_->plain)});
   }
   // A free-standing cabinet against a wall (vending machine, display case), with a collision box.

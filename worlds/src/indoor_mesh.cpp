@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "ratsim/geometry/angles.h"
+
 namespace ratsim::worlds::indoor {
 
 std::uint64_t Hash(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
@@ -141,7 +143,7 @@ void MeshBuilder::AddPrism(const Vec3& base, double radius, double height, int s
   const int ct = AddVertex(top, atlas_->Uv(tile, 0.5, 0.05));
   std::vector<int> ring_b, ring_t;
   for (int i = 0; i <= sides; ++i) {
-    const double a = 2 * M_PI * i / sides;
+    const double a = 2 * geometry::kPi * i / sides;
     const Vec3 d = {radius * std::cos(a), radius * std::sin(a), 0};
     const double u = static_cast<double>(i) / sides;
     ring_b.push_back(AddVertex(Add(base, d), atlas_->Uv(tile, u, 1)));
@@ -164,7 +166,7 @@ void MeshBuilder::AddBicone(const Vec3& centre, double radius, double up, double
   std::vector<int> ring;
   for (int i = 0; i <= sides; ++i) {
     const int k = i % sides;
-    const double a = 2 * M_PI * k / sides;
+    const double a = 2 * geometry::kPi * k / sides;
     const double r = radius * (0.85 + 0.3 * HashUnit(shape_seed, static_cast<std::uint64_t>(k)));
     const double dz = (HashUnit(shape_seed, static_cast<std::uint64_t>(k), 1) - 0.5) * 0.3 * radius;
     ring.push_back(AddVertex(Add(centre, {r * std::cos(a), r * std::sin(a), dz}),

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "indoor_mesh.h"
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/lights.h"
 
 namespace ratsim::worlds {
@@ -142,7 +143,7 @@ void LabBuilder::Desks(const Tiles& t) {
   for (int row = 0; row < 2; ++row) {
     const double s = row == 0 ? 1 : -1;  // row 0 faces south (sitter at smaller y)
     auto Y = [&](double y_row0) { return row == 0 ? y_row0 : kH - y_row0; };
-    const double face_yaw = row == 0 ? -M_PI / 2 : M_PI / 2;  // box +x towards the sitter
+    const double face_yaw = row == 0 ? -geometry::kPi / 2 : geometry::kPi / 2;  // box +x towards the sitter
     for (int i = 0; i < 5; ++i) {
       const double xc = 4.8 + 1.6 * i;
       mesh_.AddBox({xc, Y(5.1), 0.735}, {0.8, 0.4, 0.015}, 0, side, top);

@@ -14,6 +14,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "ratsim/geometry/angles.h"
+
 namespace ratsim::worlds::outdoor {
 
 std::string Num(double v) {
@@ -215,7 +217,7 @@ void MeshBuilder::Prism(double cx, double cy, double z0, double z1, double r0, d
                         int sides, double rot, UvRect uv) {
   const double du = (uv.u1 - uv.u0) / sides;
   for (int i = 0; i < sides; ++i) {
-    const double a = rot + 2 * M_PI * i / sides, b = rot + 2 * M_PI * (i + 1) / sides;
+    const double a = rot + 2 * geometry::kPi * i / sides, b = rot + 2 * geometry::kPi * (i + 1) / sides;
     const V3 p0{cx + r0 * std::cos(a), cy + r0 * std::sin(a), z0};
     const V3 p1{cx + r0 * std::cos(b), cy + r0 * std::sin(b), z0};
     const V3 q0{cx + r1 * std::cos(a), cy + r1 * std::sin(a), z1};
@@ -237,9 +239,9 @@ void MeshBuilder::Blob(double cx, double cy, double cz, double rx, double ry, do
   // Lattice of (stacks + 1) rings; poles shared.
   std::vector<V3> p((stacks + 1) * slices);
   for (int j = 0; j <= stacks; ++j) {
-    const double th = M_PI * j / stacks;  // 0 at the top
+    const double th = geometry::kPi * j / stacks;  // 0 at the top
     for (int i = 0; i < slices; ++i) {
-      const double ph = 2 * M_PI * (i + 0.5 * (j % 2)) / slices;
+      const double ph = 2 * geometry::kPi * (i + 0.5 * (j % 2)) / slices;
       const int pole_i = (j == 0 || j == stacks) ? 0 : i;
       const double r = 1 + jitter * (2 * Hash01(seed, j, pole_i) - 1);
       p[j * slices + i] = {cx + rx * r * std::sin(th) * std::cos(ph),

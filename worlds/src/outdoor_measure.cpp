@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "outdoor_scenery.h"
+#include "ratsim/geometry/angles.h"
 #include "ratslam/image.h"
 #include "ratslam/params.h"
 #include "ratslam/view_templates.h"
@@ -51,7 +52,7 @@ Setup SetupFor(const std::string& world) {
 sim::CameraView View(const sim::PathTarget& t, const worlds::WorldRoute& r, const Setup& s) {
   sim::CameraView v;
   const double h = t.sample.heading_rad + t.heading_jitter_rad;
-  const double p = s.pitch_deg * M_PI / 180;
+  const double p = s.pitch_deg * geometry::kPi / 180;
   v.pos_m = {t.sample.x_m, t.sample.y_m,
              s.world == "park" ? t.sample.z_m + t.altitude_offset_m : r.camera_height_m};
   v.forward = {std::cos(h) * std::cos(p), std::sin(h) * std::cos(p), -std::sin(p)};
@@ -188,7 +189,7 @@ int main(int argc, char** argv) {
       if (m.best_id >= 0) {
         const auto& p = tpos[m.best_id];
         const double dd = std::hypot(p[0] - v.pos_m[0], p[1] - v.pos_m[1]);
-        const double dh = std::abs(std::remainder(p[2] - hd, 2 * M_PI)) * 180 / M_PI;
+        const double dh = std::abs(std::remainder(p[2] - hd, 2 * geometry::kPi)) * 180 / geometry::kPi;
         scores.push_back({m.score, dd <= s.tol_m && dh <= s.tol_deg});
       }
     }

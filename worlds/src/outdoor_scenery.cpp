@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "ratsim/geometry/angles.h"
+
 namespace ratsim::worlds::outdoor {
 
 using sim::Uniform01;
@@ -124,7 +126,7 @@ void AddTree(MeshBuilder& mesh, const TreeShape& t, double x, double y, double z
              std::uint64_t seed) {
   const UvRect leaf = PaletteCell(kLeaf0 + t.leaf, kPaletteCells);
   const UvRect bark = PaletteCell(t.leaf < 3 ? kDarkBark : kBark, kPaletteCells);
-  const double rot = Hash01(seed, 1, 0) * 2 * M_PI;
+  const double rot = Hash01(seed, 1, 0) * 2 * geometry::kPi;
   const double trunk_r = 0.12 + 0.05 * t.crown_radius_m;
   switch (t.kind) {
     case TreeKind::kRound: {
@@ -178,7 +180,7 @@ void AddBush(MeshBuilder& mesh, double x, double y, double z, double radius_m, d
 }
 
 void SunDirection(double elevation_deg, double azimuth_deg, double dir[3]) {
-  const double el = elevation_deg * M_PI / 180, az = azimuth_deg * M_PI / 180;
+  const double el = elevation_deg * geometry::kPi / 180, az = azimuth_deg * geometry::kPi / 180;
   // From the sun towards the ground.
   dir[0] = -std::cos(el) * std::cos(az);
   dir[1] = -std::cos(el) * std::sin(az);

@@ -17,6 +17,7 @@
 #include "catalog_entry.h"
 #include "outdoor_assets.h"
 #include "outdoor_scenery.h"
+#include "ratsim/geometry/angles.h"
 
 namespace ratsim::worlds {
 namespace {
@@ -53,7 +54,7 @@ std::vector<sim::Waypoint> LoopXY() {
   std::vector<sim::Waypoint> w;
   const int n = 10;
   for (int i = 0; i < n; ++i) {
-    const double t = 2 * M_PI * i / n;
+    const double t = 2 * geometry::kPi * i / n;
     const double x = 19.95 * std::cos(t) + 2.85 * std::cos(2 * t + 0.7) - 2;
     const double y = 11.4 * std::sin(t) + 2.0 * std::sin(3 * t + 0.3) + 1;
     w.push_back({x, y, 0});
@@ -137,7 +138,7 @@ Layout MakeLayout(std::uint64_t seed) {
     const double wob = UniformIn(rng, -4, 4);
     for (int i = 0; i <= 12; ++i) {
       const double t = i / 12.0;
-      const double off = wob * std::sin(M_PI * t);
+      const double off = wob * std::sin(geometry::kPi * t);
       const cv::Point2d d = e - s;
       const cv::Point2d nrm{-d.y / cv::norm(d), d.x / cv::norm(d)};
       p.push_back(s + t * d + off * nrm);
@@ -278,7 +279,7 @@ cv::Mat GroundTexture(std::uint64_t seed, const Layout& L) {
     cv::circle(img, ToTex(b.x, b.y), px(b.r), cv::Scalar(35, 50, 70), -1, cv::LINE_AA);
     const cv::Scalar fc = flowers[static_cast<int>(Uniform01(rng) * 4)];
     for (int k = 0; k < static_cast<int>(b.r * b.r * 60); ++k) {
-      const double a = Uniform01(rng) * 2 * M_PI, d = std::sqrt(Uniform01(rng)) * b.r * 0.92;
+      const double a = Uniform01(rng) * 2 * geometry::kPi, d = std::sqrt(Uniform01(rng)) * b.r * 0.92;
       cv::circle(img, ToTex(b.x + d * std::cos(a), b.y + d * std::sin(a)), px(0.06), fc, -1);
     }
   }
@@ -379,7 +380,7 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   {  // Pavilion near the sand pit: six posts and a roof cone.
     const double x = L.sand.x + L.sand.r + 4, y = L.sand.y, z = H(x, y);
     for (int k = 0; k < 6; ++k) {
-      const double a = k * M_PI / 3;
+      const double a = k * geometry::kPi / 3;
       props.Prism(x + 2.6 * std::cos(a), y + 2.6 * std::sin(a), z - 0.1, z + 2.6, 0.1, 0.1, 4, 0,
                   PaletteCell(kWhite, kPaletteCells));
     }
@@ -390,9 +391,9 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   }
   // Radio mast: tapering lattice-grey tower with antenna panels.
   const double mz = H(L.mast.x, L.mast.y), mast_h = 18;
-  props.Prism(L.mast.x, L.mast.y, mz - 0.2, mz + mast_h, 0.9, 0.25, 4, M_PI / 4, PaletteCell(kSilver, kPaletteCells));
+  props.Prism(L.mast.x, L.mast.y, mz - 0.2, mz + mast_h, 0.9, 0.25, 4, geometry::kPi / 4, PaletteCell(kSilver, kPaletteCells));
   for (int k = 0; k < 3; ++k) {
-    const double a = k * 2 * M_PI / 3;
+    const double a = k * 2 * geometry::kPi / 3;
     props.Box(L.mast.x + 0.45 * std::cos(a), L.mast.y + 0.45 * std::sin(a), mz + mast_h - 2.5, 0.15,
               0.5, 1.8, a, PaletteCell(kWhite, kPaletteCells), PaletteCell(kWhite, kPaletteCells));
   }
@@ -564,7 +565,7 @@ WorldRoute ParkRoute(const std::string&) {
   r.variation.lateral_offset_max_m = 1.0;
   r.variation.altitude_offset_max_m = 0.5;
   r.variation.speed_factor_spread = 0.1;
-  r.variation.heading_jitter_max_rad = 5 * M_PI / 180;
+  r.variation.heading_jitter_max_rad = 5 * geometry::kPi / 180;
   r.variation.correlation_length_m = 10;
   r.camera_height_m = kFlightAltitude;
   r.camera_fovy_deg = 90;

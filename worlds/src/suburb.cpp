@@ -14,6 +14,7 @@
 #include "catalog_entry.h"
 #include "outdoor_assets.h"
 #include "outdoor_scenery.h"
+#include "ratsim/geometry/angles.h"
 
 namespace ratsim::worlds {
 namespace {
@@ -197,7 +198,7 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
       const double lx = c.x + 6.0, ly = c.y + 6.0;
       MeshBuilder& props = tile_at(c).props;
       props.Prism(lx, ly, 0, 6.5, 0.1, 0.07, 6, 0, PaletteCell(kDarkMetal, kPaletteCells));
-      props.Box(lx - 0.6, ly - 0.6, 6.4, 1.6, 0.25, 0.15, M_PI / 4, PaletteCell(kDarkMetal, kPaletteCells),
+      props.Box(lx - 0.6, ly - 0.6, 6.4, 1.6, 0.25, 0.15, geometry::kPi / 4, PaletteCell(kDarkMetal, kPaletteCells),
                 PaletteCell(kDarkMetal, kPaletteCells));
     }
   }
@@ -230,7 +231,7 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
       const int roof = kRoofDark + static_cast<int>(Uniform01(g) * 4);
       const bool ridge_along = Uniform01(g) < 0.7;
       roofs.GableRoof(c.x, c.y, hw, ridge_along ? w : d, ridge_along ? d : w,
-                      UniformIn(g, 1.8, 3.2), 0.5, ridge_along ? yaw : yaw + M_PI / 2,
+                      UniformIn(g, 1.8, 3.2), 0.5, ridge_along ? yaw : yaw + geometry::kPi / 2,
                       PaletteCell(roof, kPaletteCells), PaletteCell(kWhite, kPaletteCells));
       // Garage or porch box beside some houses.
       if (Uniform01(g) < 0.4) {
@@ -336,7 +337,7 @@ std::string SuburbMjcf(std::uint64_t seed, const std::filesystem::path& dir,
       while (s < L - 13) {
         const P2 p = e.a + s * t + (side * kParkLane) * n;
         // Right-hand traffic: cars on the right (side -1) face along t.
-        AddCar(tile_at(p).cars, p.x, p.y, std::atan2(t.y, t.x) + (side < 0 ? 0 : M_PI),
+        AddCar(tile_at(p).cars, p.x, p.y, std::atan2(t.y, t.x) + (side < 0 ? 0 : geometry::kPi),
                paints[static_cast<int>(Uniform01(crng) * 8)], UniformIn(crng, 4.0, 4.8));
         s += UniformIn(crng, 6, 45);
       }
@@ -481,7 +482,7 @@ WorldRoute SuburbRoute(const std::string& name) {
   r.options.corner_radius_m = 6;
   r.variation.lateral_offset_max_m = 0.3;
   r.variation.speed_factor_spread = 0.15;
-  r.variation.heading_jitter_max_rad = 2 * M_PI / 180;
+  r.variation.heading_jitter_max_rad = 2 * geometry::kPi / 180;
   r.variation.correlation_length_m = 60;
   r.camera_height_m = kCameraHeight;
   r.camera_fovy_deg = 46;  // 62 x 46 deg at 4:3

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "ratslam/angles.h"
 #include "ratslam/params.h"
 #include "ratslam/pose_cells.h"
 #include "ratslam/serialization.h"
@@ -65,8 +66,5 @@ class ExperienceMap {
   // Map-frame displacement and heading since the current experience.
   double dx_m_ = 0, dy_m_ = 0, heading_rad_ = 0;
 };
-
-// Wraps an angle to (-pi, pi].
-double WrapPi(double a);
 
 }  // namespace ratslam

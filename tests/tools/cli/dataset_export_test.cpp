@@ -20,7 +20,7 @@
 extern "C" size_t __sanitizer_get_current_allocated_bytes();
 #endif
 
-#include "datasets/dataset_geometry.h"
+#include "datasets/optical_frames.h"
 #include "common/errors.h"
 #include "dataset_test_source.h"
 #include "test_util.h"
@@ -83,9 +83,9 @@ std::map<std::string, std::string> Tree(const fs::path& root) {
 }
 
 // Rotation of a TUM / EuRoC quaternion.
-dataset::Mat3 Rot(double w, double x, double y, double z) { return dataset::FromQuat({w, x, y, z}); }
+geometry::Matrix3 Rot(double w, double x, double y, double z) { return geometry::RotationFromQuaternion(geometry::Quaternion(w, x, y, z)); }
 
-void ExpectVecNear(const dataset::Vec3& a, const dataset::Vec3& b, double tol) {
+void ExpectVecNear(const geometry::Vector3& a, const geometry::Vector3& b, double tol) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(a[i], b[i], tol) << "component " << i;
 }
 
@@ -227,12 +227,12 @@ TEST(DatasetExport, TumRgbd) {
   const auto g0 = Numbers(gt[3], ' ');
   EXPECT_DOUBLE_EQ(g0[1], 0.1);
   const auto R0 = Rot(g0[7], g0[4], g0[5], g0[6]);
-  ExpectVecNear(dataset::Apply(R0, {0, 0, 1}), {1, 0, 0}, 1e-12);
-  ExpectVecNear(dataset::Apply(R0, {1, 0, 0}), {0, -1, 0}, 1e-12);
-  ExpectVecNear(dataset::Apply(R0, {0, 1, 0}), {0, 0, -1}, 1e-12);
+  ExpectVecNear(geometry::Multiply(R0, geometry::Vector3{0, 0, 1}), {1, 0, 0}, 1e-12);
+  ExpectVecNear(geometry::Multiply(R0, geometry::Vector3{1, 0, 0}), {0, -1, 0}, 1e-12);
+  ExpectVecNear(geometry::Multiply(R0, geometry::Vector3{0, 1, 0}), {0, 0, -1}, 1e-12);
   // After the left turn it views along world +y.
   const auto g5 = Numbers(gt[8], ' ');
-  ExpectVecNear(dataset::Apply(Rot(g5[7], g5[4], g5[5], g5[6]), {0, 0, 1}), {0, 1, 0}, 1e-12);
+  ExpectVecNear(geometry::Multiply(Rot(g5[7], g5[4], g5[5], g5[6]), geometry::Vector3{0, 0, 1}), {0, 1, 0}, 1e-12);
 
   const std::string yaml = ReadFile(root / "camera.yaml");
   EXPECT_NE(yaml.find("rgb:\n  name: rgbd\n"), std::string::npos);
@@ -254,7 +254,7 @@ TEST(DatasetExport, TumFisheyeHasNoDepthAndSaysEquidistant) {
   EXPECT_NE(ReadFile(root / "README.md").find("fisheye"), std::string::npos);
   // The fisheye looks down: its optical z is world -z.
   const auto g = Numbers(Lines(root / "groundtruth.txt")[3], ' ');
-  ExpectVecNear(dataset::Apply(Rot(g[7], g[4], g[5], g[6]), {0, 0, 1}), {0, 0, -1}, 1e-12);
+  ExpectVecNear(geometry::Multiply(Rot(g[7], g[4], g[5], g[6]), geometry::Vector3{0, 0, 1}), {0, 0, -1}, 1e-12);
   CheckTimeline(root, {"fish"});
   CheckCommonFiles(root, "fish");
 }
@@ -338,10 +338,10 @@ TEST(DatasetExport, Euroc) {
   std::replace(data.begin(), data.end(), '\n', ' ');
   const auto T = Numbers(data, ',');
   ASSERT_EQ(T.size(), 16u);
-  const dataset::Mat3 R{{{T[0], T[1], T[2]}, {T[4], T[5], T[6]}, {T[8], T[9], T[10]}}};
+  const geometry::Matrix3 R{{T[0], T[1], T[2]}, {T[4], T[5], T[6]}, {T[8], T[9], T[10]}};
   ExpectVecNear({T[3], T[7], T[11]}, {0, 0, -0.05}, 1e-12);
-  ExpectVecNear(dataset::Apply(R, {0, 0, 1}), {0, 0, -1}, 1e-12);
-  ExpectVecNear(dataset::Apply(R, {1, 0, 0}), {0, -1, 0}, 1e-12);
+  ExpectVecNear(geometry::Multiply(R, geometry::Vector3{0, 0, 1}), {0, 0, -1}, 1e-12);
+  ExpectVecNear(geometry::Multiply(R, geometry::Vector3{1, 0, 0}), {0, -1, 0}, 1e-12);
   EXPECT_EQ(T[15], 1);
 
   // imu0: 7 columns, nanoseconds increasing, the noise model given.
@@ -402,24 +402,24 @@ TEST(DatasetExport, KittiPosesInCameraAxes) {
             "1.000000000e+00 0.000000000e+00 0.000000000e+00 0.000000000e+00 0.000000000e+00 1.000000000e+00 "
             "0.000000000e+00 0.000000000e+00 0.000000000e+00 0.000000000e+00 1.000000000e+00 0.000000000e+00");
   struct Pose {
-    dataset::Mat3 R;
-    dataset::Vec3 t;
+    geometry::Matrix3 R;
+    geometry::Vector3 t;
   };
   std::vector<Pose> p;
   for (const auto& line : poses) {
     const auto v = Numbers(line, ' ');
     ASSERT_EQ(v.size(), 12u);
-    p.push_back({{{{v[0], v[1], v[2]}, {v[4], v[5], v[6]}, {v[8], v[9], v[10]}}}, {v[3], v[7], v[11]}});
+    p.push_back({geometry::Matrix3{{v[0], v[1], v[2]}, {v[4], v[5], v[6]}, {v[8], v[9], v[10]}}, {v[3], v[7], v[11]}});
   }
   // Forward motion along the viewing direction is +z; 0.5 m per frame.
   ExpectVecNear(p[1].t, {0, 0, 0.5}, 1e-9);
   ExpectVecNear(p[2].t, {0, 0, 1.0}, 1e-9);
-  ExpectVecNear(dataset::Apply(p[1].R, {0, 0, 1}), {0, 0, 1}, 1e-9);
+  ExpectVecNear(geometry::Multiply(p[1].R, geometry::Vector3{0, 0, 1}), {0, 0, 1}, 1e-9);
   // Frame 4: turned 90 deg left (viewing along the first camera's -x), moved left 1.1 m (-x),
   // up 0.2 m (-y), forward 0.9 m (+z).
   ExpectVecNear(p[3].t, {-1.1, -0.2, 0.9}, 1e-9);
-  ExpectVecNear(dataset::Apply(p[3].R, {0, 0, 1}), {-1, 0, 0}, 1e-9);
-  ExpectVecNear(dataset::Apply(p[3].R, {0, 1, 0}), {0, 1, 0}, 1e-9);  // down stays down
+  ExpectVecNear(geometry::Multiply(p[3].R, geometry::Vector3{0, 0, 1}), {-1, 0, 0}, 1e-9);
+  ExpectVecNear(geometry::Multiply(p[3].R, geometry::Vector3{0, 1, 0}), {0, 1, 0}, 1e-9);  // down stays down
 
   const auto times = Lines(root / "times.txt");
   ASSERT_EQ(times.size(), 5u);

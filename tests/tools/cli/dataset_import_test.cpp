@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "datasets/dataset_export.h"
-#include "datasets/dataset_geometry.h"
+#include "datasets/optical_frames.h"
 #include "common/errors.h"
 #include "cli/replay.h"
 #include "datasets/sequence.h"
@@ -114,7 +114,7 @@ TEST(DatasetImport, KittiRoundTrip) {
   EXPECT_EQ(seq.passes(), (std::vector<int>{0, 0, 0, 1, 1}));  // timeline.csv of the export
   TestSource source;
   // Truth: each camera pose in the first image's camera frame, ratsim axes (x forward).
-  const dataset::Rigid first_from_world = dataset::Inverse(dataset::FromTruth(TestSource::RgbdPose(0)));
+  const geometry::Pose3 first_from_world = geometry::Inverse(dataset::FromTruth(TestSource::RgbdPose(0)));
   cv::Mat im;
   double t;
   std::string name;
@@ -132,12 +132,12 @@ TEST(DatasetImport, KittiRoundTrip) {
     EXPECT_EQ(seq.export_truth()[n].yaw_rad, source.Frame(i).vehicle.yaw_rad);
     const auto& truth = seq.frame_truth()[n++];
     ASSERT_TRUE(truth) << "frame " << i;
-    const dataset::Rigid want = dataset::Compose(first_from_world, dataset::FromTruth(TestSource::RgbdPose(i)));
+    const geometry::Pose3 want = geometry::Compose(first_from_world, dataset::FromTruth(TestSource::RgbdPose(i)));
     EXPECT_NEAR(truth->x, want.t[0], 1e-8);
     EXPECT_NEAR(truth->y, want.t[1], 1e-8);
     EXPECT_NEAR(truth->z, want.t[2], 1e-8);
-    const dataset::Quat q = dataset::ToQuat(want.R);
-    EXPECT_NEAR(std::fabs(q.w * truth->qw + q.x * truth->qx + q.y * truth->qy + q.z * truth->qz), 1, 1e-8);
+    const geometry::Quaternion q = geometry::QuaternionFromRotation(want.R);
+    EXPECT_NEAR(std::fabs(q.w() * truth->qw + q.x() * truth->qx + q.y() * truth->qy + q.z() * truth->qz), 1, 1e-8);
   }
   EXPECT_FALSE(seq.Next(&im, &t, &name));
 }

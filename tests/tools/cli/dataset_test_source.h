@@ -13,6 +13,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/frame_source.h"
 
 namespace ratsim::testing {
@@ -88,7 +89,7 @@ class TestSource : public sim::FrameSource {
   static sim::TruthState Vehicle(int i) {
     if (i <= 2) return MakePose(0.5 * i, 0, 1, 0, 0, 0);
     const double z = i >= 4 ? 1.2 : 1.0;
-    return MakePose(1.0, 0.5 * (i - 2), z, 0, 0, M_PI / 2);
+    return MakePose(1.0, 0.5 * (i - 2), z, 0, 0, geometry::kPi / 2);
   }
   // The RGB-D camera: 0.1 m ahead of the body, looking forward.
   static sim::TruthState RgbdPose(int i) {
@@ -98,7 +99,7 @@ class TestSource : public sim::FrameSource {
   // The fisheye: 0.05 m below the body, looking straight down (pitch +90 deg).
   static sim::TruthState FishPose(int i) {
     const sim::TruthState v = Vehicle(i);
-    return MakePose(v.x_m, v.y_m, v.z_m - 0.05, 0, M_PI / 2, v.yaw_rad);
+    return MakePose(v.x_m, v.y_m, v.z_m - 0.05, 0, geometry::kPi / 2, v.yaw_rad);
   }
 
   static cv::Mat Image(int i, int w, int h, int salt) {
@@ -116,10 +117,10 @@ class TestSource : public sim::FrameSource {
     return d;
   }
 
-  static std::vector<double> LaserAngles() { return {-M_PI / 2, -M_PI / 4, 0, M_PI / 4, M_PI / 2}; }
+  static std::vector<double> LaserAngles() { return {-geometry::kPi / 2, -geometry::kPi / 4, 0, geometry::kPi / 4, geometry::kPi / 2}; }
   static std::vector<double> SonarAngles() {
     std::vector<double> a;
-    for (int b = 0; b < 8; ++b) a.push_back(-M_PI / 2 + b * M_PI / 7);
+    for (int b = 0; b < 8; ++b) a.push_back(-geometry::kPi / 2 + b * geometry::kPi / 7);
     return a;
   }
 

@@ -4,6 +4,7 @@
 
 #include "common/errors.h"
 #include "datasets/sequence.h"
+#include "ratsim/geometry/angles.h"
 #include "test_util.h"
 
 namespace ratsim {
@@ -55,7 +56,7 @@ TEST(TumTrajectory, ReadsAndInterpolates) {
   WriteFile(d / "gt.txt", "# timestamp tx ty tz qx qy qz qw\n0 0 0 0 0 0 0 1\n1 2 4 0 0 0 0.7071068 0.7071068\n");
   const auto tr = ReadTumTrajectory(d / "gt.txt");
   ASSERT_EQ(tr.size(), 2u);
-  EXPECT_NEAR(tr[1].Yaw(), M_PI / 2, 1e-6);
+  EXPECT_NEAR(tr[1].Yaw(), geometry::kPi / 2, 1e-6);
   const auto mid = InterpolatePose(tr, 0.25, 0.5);
   ASSERT_TRUE(mid);
   EXPECT_DOUBLE_EQ(mid->x, 0.5);

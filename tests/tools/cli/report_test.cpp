@@ -1,5 +1,6 @@
 // Figures and report.html from hand-made run folders: sizes, curve colours where they belong,
 // embedded images only, stable bytes, errors naming the file and line; the sweep figures.
+#include "ratsim/geometry/angles.h"
 #include "report/report.h"
 
 #include <fmt/format.h>
@@ -24,7 +25,7 @@ using testing::ReadFile;
 using testing::ScratchDir;
 using testing::WriteFile;
 
-constexpr double kPi = 3.14159265358979323846;
+using ratsim::geometry::kPi;
 constexpr int kLapFrames = 20;
 
 // Where frame i of either lap is: 20 places on a circle of 10 m.

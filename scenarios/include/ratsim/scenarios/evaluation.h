@@ -15,7 +15,7 @@
 
 #include "ratslam/experience_map.h"
 #include "ratslam/pipeline.h"
-#include "ratsim/scenarios/geometry.h"
+#include "ratsim/geometry/planar_fit.h"
 
 namespace ratsim::scenarios {
 
@@ -126,7 +126,7 @@ struct LoopClosureResult {
 struct MapAccuracyResult {
   int64_t experiences = 0, links = 0;
   int64_t aligned_experiences = 0;  // with a known creation pose
-  Similarity2 alignment;            // map -> truth
+  geometry::Similarity2 alignment;            // map -> truth
   double rms_error_m = 0, max_error_m = 0;  // after alignment (NaN with < 2 experiences)
   double link_tolerance_m = 0;              // the tolerance used
   int64_t odometric_links = 0, odometric_links_correct = 0;

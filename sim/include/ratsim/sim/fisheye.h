@@ -10,6 +10,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "ratsim/geometry/vector.h"
 #include "ratsim/sim/renderer.h"
 
 namespace ratsim::sim {
@@ -50,7 +51,7 @@ class FisheyeRig {
 
  private:
   struct Face {
-    std::array<double, 3> forward, up, right;  // in the camera frame
+    geometry::Vector3 forward, up, right;  // in the camera frame
     bool used = false;
     cv::Rect crop;  // in face pixels (0..face_px), the part rendered
   };

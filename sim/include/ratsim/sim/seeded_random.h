@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <random>
 
+#include "ratsim/geometry/angles.h"
+
 namespace ratsim::sim {
 
 // Uniform in [0, 1) from the top 53 bits of one engine output.
@@ -24,7 +26,7 @@ inline double UniformIn(std::mt19937_64& rng, double lo, double hi) {
 inline double Gaussian(std::mt19937_64& rng) {
   const double u1 = 1.0 - Uniform01(rng);  // (0, 1]: log is finite
   const double u2 = Uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * geometry::kPi * u2);
 }
 
 // Mixes a seed with a stream / index into a new well-spread seed (splitmix64 finaliser), so that

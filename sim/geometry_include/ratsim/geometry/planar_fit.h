@@ -1,11 +1,11 @@
-// Small exact 2-D geometry used by the evaluation: similarity alignment and the minimum bounding
-// circle.
+// Planar fits used by the evaluation and the reports: the similarity aligning a map onto truth
+// and the minimum bounding circle. Points are (x, y) pairs.
 #pragma once
 
 #include <array>
 #include <vector>
 
-namespace ratsim::scenarios {
+namespace ratsim::geometry {
 
 // 2-D similarity (scale, rotation, translation) mapping points a onto b in the least-squares
 // sense: b ~ s R a + t. With fewer than two distinct points it is the identity.
@@ -25,4 +25,4 @@ struct Circle {
 // at the origin; one point gives r = 0 at that point.
 Circle MinBoundingCircle(std::vector<std::array<double, 2>> points);
 
-}  // namespace ratsim::scenarios
+}  // namespace ratsim::geometry

@@ -1,4 +1,4 @@
-#include "ratsim/scenarios/geometry.h"
+#include "ratsim/geometry/planar_fit.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <random>
 
-namespace ratsim::scenarios {
+namespace ratsim::geometry {
 
 std::array<double, 2> Similarity2::Apply(double x, double y) const {
   const double c = scale * std::cos(angle_rad), s = scale * std::sin(angle_rad);
@@ -98,4 +98,4 @@ Circle MinBoundingCircle(std::vector<std::array<double, 2>> pts) {
   return c;
 }
 
-}  // namespace ratsim::scenarios
+}  // namespace ratsim::geometry
