@@ -503,7 +503,7 @@ class KittiWriter : public FormatWriter {
       }
       std::vector<std::string> v;
       for (int r = 0; r < 3; ++r) {
-        for (int col = 0; col < 3; ++col) v.push_back(fmt::format("{:.9e}", rel_pose.R[r][col] + 0.0));
+        for (int col = 0; col < 3; ++col) v.push_back(fmt::format("{:.9e}", rel_pose.R(r, col) + 0.0));
         v.push_back(fmt::format("{:.9e}", rel_pose.t[r] + 0.0));
       }
       poses_[k].Write(Join(v, " ") + "\n");
@@ -527,7 +527,7 @@ class KittiWriter : public FormatWriter {
       for (int r = 0; r < 3; ++r) {
         for (int col = 0; col < 4; ++col) {
           double sum = 0;
-          for (int i = 0; i < 3; ++i) sum += K[r][i] * (col < 3 ? (k == 0 ? (i == col ? 1.0 : 0.0) : k_from_0.R[i][col])
+          for (int i = 0; i < 3; ++i) sum += K[r][i] * (col < 3 ? (k == 0 ? (i == col ? 1.0 : 0.0) : k_from_0.R(i, col))
                                                                 : (k == 0 ? 0.0 : k_from_0.t[i]));
           v.push_back(fmt::format("{:.12e}", sum + 0.0));
         }

@@ -403,7 +403,7 @@ DatasetListing ReadKittiFolder(const fs::path& folder) {
       }
     }
     const geometry::Matrix3 R{{v[0], v[1], v[2]}, {v[4], v[5], v[6]}, {v[8], v[9], v[10]}};
-    const geometry::Matrix3 RRt = geometry::Multiply(R, R.transpose());
+    const geometry::Matrix3 RRt = geometry::Multiply(R, geometry::Matrix3(R.transpose()));
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) {
         if (std::fabs(RRt(r, c) - (r == c ? 1.0 : 0.0)) > 1e-3) {

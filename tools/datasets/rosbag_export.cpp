@@ -208,7 +208,7 @@ void BagWriter::Truth(const std::string& topic, double time_s, const std::string
   m.pose.pose.position.x = s.x_m, m.pose.pose.position.y = s.y_m, m.pose.pose.position.z = s.z_m;
   m.pose.pose.orientation = Quaternion(geometry::QuaternionFromRotation(T.R));
   // nav_msgs/Odometry's twist is in the child frame: the world velocity turned into body axes.
-  const geometry::Vector3 v = geometry::Multiply(T.R.transpose(), geometry::Vector3{s.vx_m_per_s, s.vy_m_per_s, s.vz_m_per_s});
+  const geometry::Vector3 v = geometry::Multiply(geometry::Matrix3(T.R.transpose()), geometry::Vector3{s.vx_m_per_s, s.vy_m_per_s, s.vz_m_per_s});
   m.twist.twist.linear.x = v[0], m.twist.twist.linear.y = v[1], m.twist.twist.linear.z = v[2];
   m.twist.twist.angular.x = s.wx_rad_per_s, m.twist.twist.angular.y = s.wy_rad_per_s;
   m.twist.twist.angular.z = s.wz_rad_per_s;
