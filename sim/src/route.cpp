@@ -14,6 +14,9 @@ namespace {
 
 using geometry::kPi;
 
+// [-pi, pi), not geometry::WrapAngle: (a + pi) - pi rounds, so switching changes the route's and
+// the controllers' bits and every golden digest (branch geom-wrap has the change). Kept until the
+// goldens are regenerated on purpose.
 double WrapPi(double a) {
   a = std::fmod(a + kPi, 2 * kPi);
   if (a < 0) a += 2 * kPi;

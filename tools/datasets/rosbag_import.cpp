@@ -48,6 +48,8 @@ double Seconds(const ros::Time& stamp, const ros::Time& record) {
   return static_cast<double>(t.toNSec()) / 1e9;
 }
 
+// Not geometry::WrapAngle: atan2(sin a, cos a) rounds, and switching would change replay outputs
+// of bags with odometry topics (branch geom-wrap has the change).
 double Wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 // The 8-bit BGR image of a raw message, or the reason it has none.

@@ -257,6 +257,8 @@ struct Variation {
   }
 };
 
+// [-pi, pi), not geometry::WrapAngle: (a + pi) - pi rounds, so switching changes the sample
+// sequence's poses and odometry in the last bits (branch geom-wrap has the change).
 double WrapAngle(double a) {
   a = std::fmod(a + kPi, 2 * kPi);
   if (a < 0) a += 2 * kPi;
