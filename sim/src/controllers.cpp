@@ -4,14 +4,19 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ratsim/geometry/angles.h"
+#include "ratsim/geometry/rotation.h"
 #include "ratsim/sim/seeded_random.h"
 
 namespace ratsim::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 constexpr double kGravity = 9.81;
 
+// [-pi, pi), not geometry::WrapAngle: (a + pi) - pi rounds, so switching changes the route's and
+// the controllers' bits and every golden digest (branch geom-wrap has the change). Kept until the
+// goldens are regenerated on purpose.
 double WrapPi(double a) {
   a = std::fmod(a + kPi, 2 * kPi);
   if (a < 0) a += 2 * kPi;
@@ -19,7 +24,7 @@ double WrapPi(double a) {
 }
 
 double YawOfQuat(const double* q) {  // MuJoCo order w, x, y, z
-  return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+  return geometry::YawOfQuaternion(geometry::Quaternion(q[0], q[1], q[2], q[3]));
 }
 
 int JointQpos(const World& w, const std::string& joint) {

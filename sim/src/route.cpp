@@ -6,13 +6,17 @@
 #include <random>
 #include <stdexcept>
 
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/seeded_random.h"
 
 namespace ratsim::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
+// [-pi, pi), not geometry::WrapAngle: (a + pi) - pi rounds, so switching changes the route's and
+// the controllers' bits and every golden digest (branch geom-wrap has the change). Kept until the
+// goldens are regenerated on purpose.
 double WrapPi(double a) {
   a = std::fmod(a + kPi, 2 * kPi);
   if (a < 0) a += 2 * kPi;

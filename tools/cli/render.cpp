@@ -11,6 +11,7 @@
 
 #include "common/errors.h"
 #include "common/png_file.h"
+#include "ratsim/geometry/angles.h"
 #include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/depth_picture.h"
 
@@ -148,7 +149,7 @@ sim::CameraView TopViewCamera(const sim::Route& route, const sim::World& world) 
   const RoutePath path = SampleRoute(route);
   const double span = std::max(path.x1 - path.x0, path.y1 - path.y0) * 1.25 + 4;
   double fovy = 50;
-  double height = 0.5 * span / std::tan(0.5 * fovy * M_PI / 180);
+  double height = 0.5 * span / std::tan(0.5 * fovy * geometry::kPi / 180);
   // Nothing beyond the far clipping plane is drawn: at 50 degrees the suburb's tour (~700 m
   // across) would put the camera ~940 m above a ground that is clipped at 800 m. Stay below the
   // plane (the clip is on depth, so a flat ground is at the camera's height in every pixel) and
@@ -156,7 +157,7 @@ sim::CameraView TopViewCamera(const sim::Route& route, const sim::World& world) 
   const double max_height = kTopViewMaxFarShare * sim::FarClip_m(world);
   if (height > max_height) {
     height = max_height;
-    fovy = 2 * std::atan(0.5 * span / height) * 180 / M_PI;
+    fovy = 2 * std::atan(0.5 * span / height) * 180 / geometry::kPi;
   }
   sim::CameraView top;
   top.pos_m = {0.5 * (path.x0 + path.x1), 0.5 * (path.y0 + path.y1), height};
@@ -186,7 +187,7 @@ cv::Mat TopView(const RenderOptions& o, const sim::Route& route, const sim::Sens
   tro.shadows = o.shadows;
   const int n = o.top_view_px;
   cv::Mat view = renderer.Render(world, top, n, n, tro).bgr;
-  const double px = 2 * std::tan(0.5 * fovy * M_PI / 180) / n;  // per metre of height
+  const double px = 2 * std::tan(0.5 * fovy * geometry::kPi / 180) / n;  // per metre of height
   auto to_px = [&](double x, double y) {
     return cv::Point(static_cast<int>(std::lround(0.5 * n + (x - top.pos_m[0]) / height / px)),
                      static_cast<int>(std::lround(0.5 * n - (y - top.pos_m[1]) / height / px)));

@@ -12,7 +12,8 @@
 
 #include "common/errors.h"
 #include "ratsim/scenarios/evaluation.h"
-#include "ratsim/scenarios/geometry.h"
+#include "ratsim/geometry/angles.h"
+#include "ratsim/geometry/planar_fit.h"
 #include "report/chart.h"
 #include "report/csv_table.h"
 
@@ -20,7 +21,7 @@ namespace ratsim::plots {
 
 namespace fs = std::filesystem;
 
-constexpr double kPi = 3.14159265358979323846;
+using ratsim::geometry::kPi;
 using nlohmann::json;
 
 const char* ClassName(Class c) {
@@ -71,7 +72,7 @@ cv::Scalar ClassColor(Class c) {
 }
 
 std::array<double, 2> Alignment::Apply(double x, double y) const {
-  return scenarios::Similarity2{scale, angle_rad, tx, ty}.Apply(x, y);
+  return geometry::Similarity2{scale, angle_rad, tx, ty}.Apply(x, y);
 }
 
 namespace {
@@ -338,7 +339,7 @@ RunData ReadRunFolder(const fs::path& folder) {
       a.push_back({e.x_m, e.y_m});
       b.push_back({it->second->gt_x_m, it->second->gt_y_m});
     }
-    const auto s = scenarios::FitSimilarity(a, b);
+    const auto s = geometry::FitSimilarity(a, b);
     run.alignment = {s.scale, s.angle_rad, s.tx, s.ty};
     run.alignment_source = "fitted";
   }

@@ -19,6 +19,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/png_file.h"
+#include "ratsim/geometry/angles.h"
 #include "ratslam/params.h"
 #include "ratslam/visual_odometry.h"
 
@@ -39,7 +40,7 @@ constexpr double kSampleDefaultThreshold = 0.03;
 
 namespace fs = std::filesystem;
 
-constexpr double kPi = 3.14159265358979323846;
+using ratsim::geometry::kPi;
 constexpr double kDeg = kPi / 180.0;
 
 // ---------------------------------------------------------------------------------------------
@@ -257,6 +258,8 @@ struct Variation {
   }
 };
 
+// [-pi, pi), not geometry::WrapAngle: (a + pi) - pi rounds, so switching changes the sample
+// sequence's poses and odometry in the last bits (branch geom-wrap has the change).
 double WrapAngle(double a) {
   a = std::fmod(a + kPi, 2 * kPi);
   if (a < 0) a += 2 * kPi;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "ratslam/angles.h"
 #include "ratslam/params.h"
 #include "ratslam/pose_cells.h"
 #include "ratslam/serialization.h"
@@ -74,8 +75,5 @@ class ExperienceMap {
   // Map-frame displacement and heading since the current experience.
   double dx_m_ = 0, dy_m_ = 0, heading_rad_ = 0;
 };
-
-// Wraps an angle to (-pi, pi].
-double WrapPi(double a);
 
 }  // namespace ratslam

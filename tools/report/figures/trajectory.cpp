@@ -8,13 +8,14 @@
 #include <vector>
 #include <opencv2/imgproc.hpp>
 
+#include "ratsim/geometry/angles.h"
 #include "report/figures/figures.h"
 
 namespace ratsim::plots {
 
 namespace fs = std::filesystem;
 
-constexpr double kPi = 3.14159265358979323846;
+using ratsim::geometry::kPi;
 
 // 1. Ground truth with the aligned experience map and its loop closures.
 cv::Mat TrajectoryFigure(const RunData& run) {
