@@ -15,6 +15,11 @@ add_library(ratsim_sim
   src/fisheye.cpp
   src/faults.cpp
   src/render_worker.cpp
+  src/events.cpp
+  src/scene_lighting.cpp
+  src/link_faults.cpp
+  src/imu_model.cpp
+  src/sensor_suite.cpp
   src/simulation.cpp
   src/frame_log.cpp
 )

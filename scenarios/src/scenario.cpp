@@ -173,6 +173,8 @@ class Reader {
   [[noreturn]] void Fail(const YAML::Node& n, const std::string& field, const std::string& what) const {
     throw ScenarioError(Where(file_, n.Mark()) + ": " + field + ": " + what);
   }
+  // A key this mapping must have.
+  [[noreturn]] void Missing(const char* key) const { Fail(node_, Name(key), "missing"); }
   const std::string& file() const { return file_; }
   std::string Name(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
 
@@ -396,7 +398,13 @@ std::vector<std::string> FaultNames() {
 
 template <class V>
 void EventFields(V& v, sim::Event& e) {
-  v.Choice("kind", e.kind, {"lights_off", "light_gain", "sun", "interference", "frame_fault", "silent"});
+  // Parsed once, here: the rest of the code sees an EventKind.
+  std::string kind = V::kReading ? "" : sim::EventKindName(e.kind);
+  v.Choice("kind", kind, sim::EventKindNames());
+  if constexpr (V::kReading) {
+    if (kind.empty()) v.Missing("kind");
+  }
+  e.kind = sim::EventKindByName(kind);
   v.Field("by_lap", e.by_lap);
   v.Field("start", e.start, kNonNegative);
   double end = e.end >= kEventForever ? kInf : e.end;
@@ -622,13 +630,13 @@ void Validate(const Scenario& s, const std::string& file) {
     const auto& e = s.simulation.events[i];
     const std::string name = fmt::format("events[{}]", i);
     if (!(e.end > e.start)) fail(name + ": end must be after start");
-    if (e.kind == "frame_fault" &&
+    if (e.kind == sim::EventKind::kFrameFault &&
         std::find(faults.begin(), faults.end(), e.target) == faults.end()) {
       std::string known;
       for (const auto& f : faults) known += (known.empty() ? "" : ", ") + f;
       fail(name + ".target: frame_fault needs a fault name (" + known + "), not '" + e.target + "'");
     }
-    if (e.kind == "silent") {
+    if (e.kind == sim::EventKind::kSilent) {
       const bool known = names.count(e.target) || (e.target == "laser" && s.simulation.laser) ||
                          (e.target == "sonar" && s.simulation.sonar) || e.target == "odometry";
       if (!known) fail(name + ".target: '" + e.target + "' is not a sensor of this scenario");

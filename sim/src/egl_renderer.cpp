@@ -1,4 +1,4 @@
-#include "ratsim/sim/egl_renderer.h"
+#include "egl_renderer.h"
 
 // Types and constants only: every entry point is resolved at run time, so nothing links libEGL
 // (its mere presence in a process breaks OSMesa's contexts, see renderer.h).

@@ -1,4 +1,4 @@
-#include "ratsim/sim/osmesa_renderer.h"
+#include "osmesa_renderer.h"
 
 #include <GL/osmesa.h>
 #include <dlfcn.h>

@@ -6,8 +6,8 @@
 #include <optional>
 
 #include "gl_scene.h"
-#include "ratsim/sim/egl_renderer.h"
-#include "ratsim/sim/osmesa_renderer.h"
+#include "egl_renderer.h"
+#include "osmesa_renderer.h"
 
 namespace ratsim::sim {
 

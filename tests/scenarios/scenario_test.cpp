@@ -101,7 +101,7 @@ events:
 )",
                                    "e.yaml");
   ASSERT_EQ(s.simulation.events.size(), 2u);
-  EXPECT_EQ(s.simulation.events[0].kind, "lights_off");
+  EXPECT_EQ(s.simulation.events[0].kind, sim::EventKind::kLightsOff);
   EXPECT_TRUE(s.simulation.events[0].by_lap);
   EXPECT_EQ(s.simulation.events[0].end, 5);
   EXPECT_GE(s.simulation.events[1].end, 1e300);  // no end: for ever
@@ -122,6 +122,9 @@ TEST(Scenario, BadInputNamesFileLineAndField) {
   ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nslam: {preset: sea}\n", {"slam.preset", "'sea'"});
   ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nevents:\n  - {kind: earthquake}\n",
               {"s.yaml:4", "events[0].kind", "earthquake"});
+  // The kind is parsed at load; an event without one is no default kind.
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nevents:\n  - {start: 1, end: 2}\n",
+              {"s.yaml:4", "events[0].kind", "missing"});
   ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nevents:\n  - {kind: frame_fault, target: fog}\n",
               {"events[0].target", "fog"});
   ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nevents:\n  - {kind: lights_off, start: 5, end: 2}\n",

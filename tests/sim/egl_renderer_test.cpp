@@ -16,8 +16,8 @@
 #include <thread>
 #include <vector>
 
-#include "ratsim/sim/egl_renderer.h"
-#include "ratsim/sim/osmesa_renderer.h"
+#include "egl_renderer.h"
+#include "osmesa_renderer.h"
 #include "ratsim/sim/range_sensors.h"
 #include "ratsim/sim/renderer.h"
 #include "render_scenes.h"

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "ratsim/sim/fisheye.h"
-#include "ratsim/sim/osmesa_renderer.h"
+#include "osmesa_renderer.h"
 #include "ratsim/sim/renderer.h"
 
 namespace ratsim::sim {

@@ -8,7 +8,7 @@
 
 #include "ratsim/sim/depth_picture.h"
 #include "ratsim/sim/lights.h"
-#include "ratsim/sim/osmesa_renderer.h"
+#include "osmesa_renderer.h"
 #include "ratsim/sim/range_sensors.h"
 #include "ratsim/sim/renderer.h"
 #include "render_scenes.h"

@@ -55,7 +55,7 @@ SimulationConfig Config(uint64_t seed = 1) {
 Event MakeEvent(const std::string& kind, double start, double end, double value = 0,
                 const std::string& target = "") {
   Event e;
-  e.kind = kind;
+  e.kind = EventKindByName(kind);
   e.start = start;
   e.end = end;
   e.value = value;
@@ -153,8 +153,7 @@ TEST(Simulation, ScriptedFaultsAndSilentSensors) {
   }
   cfg.events = {MakeEvent("frame_fault", 0, 1, 1.0, "melted")};
   EXPECT_THROW(Simulation{cfg}, SimError);
-  cfg.events = {MakeEvent("earthquake", 0, 1)};
-  EXPECT_THROW(Simulation{cfg}, SimError);
+  EXPECT_THROW(MakeEvent("earthquake", 0, 1), SimError);  // no such EventKind
 }
 
 TEST(Simulation, RadioLinkDropsFramesAtItsRate) {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "ratsim/sim/controllers.h"
+#include "ratsim/sim/events.h"
 #include "ratsim/sim/faults.h"
 #include "ratsim/sim/fisheye.h"
 #include "ratsim/sim/frame_source.h"
@@ -49,23 +50,6 @@ struct CameraSpec {
   bool radio_link = false;  // frames travel over the RadioLink (drops and degradations)
 };
 
-// A scheduled change, in force for start <= t < end (seconds) or for laps [start, end) when
-// by_lap. Kinds:
-//   lights_off      every light off, real darkness (the sky too)
-//   light_gain      every light times `value` (dimming; 0 is not darkness: see lights.h)
-//   sun             light `target` points along (x, y, z) = vector, colour times value
-//   interference    radio-link interference knob = value (see RadioLinkConfig)
-//   frame_fault     every camera frame gets fault `target` (a FrameFaultName) with probability value
-//   silent          sensor `target` delivers nothing
-struct Event {
-  std::string kind;
-  double start = 0, end = 1e300;
-  bool by_lap = false;
-  double value = 0;
-  std::string target;
-  std::array<double, 3> vector = {0, 0, -1};
-};
-
 struct SimulationConfig {
   std::string world_mjcf;   // the world, without vehicle
   std::string world_name = "world.xml";
@@ -94,7 +78,7 @@ struct SimulationConfig {
   ImuNoiseConfig imu_noise;
   std::optional<RadioLinkConfig> radio;  // base station from the world's site "base_station" if any
   FrameFaultRates degradations;          // mix of degradations a bad link causes
-  std::vector<Event> events;
+  std::vector<Event> events;  // see events.h
   RenderOptions render;
   // The cameras' renderer backend; empty: DefaultRenderBackend() (RATSIM_RENDER_BACKEND).
   std::optional<RenderBackend> render_backend;
@@ -106,10 +90,18 @@ struct SimulationConfig {
 namespace detail {
 class RenderWorker;
 }
+class EventSchedule;
+class ImuModel;
+class LinkFaults;
+class SceneLighting;
+class SensorSuite;
 
+// A world and its driver, plus parts that each own their models and random engines: the event
+// schedule, the sensor suite (odometry, cameras, range sensors), the IMU, the lighting and the
+// link and fault models. Next() calls them in a fixed order.
 class Simulation {
  public:
-  // Throws SimError for a bad world, route or sensor (naming it).
+  // Throws SimError for a bad world, route, sensor or event (naming it).
   explicit Simulation(const SimulationConfig& config);
   ~Simulation();
 
@@ -127,7 +119,7 @@ class Simulation {
   const SimulationConfig& config() const { return config_; }
   // The renderer of the calling thread (null without cameras; with render_threads > 1 some
   // cameras render on renderers of their own), e.g. for extra views of the world.
-  Renderer* renderer() { return renderer_.get(); }
+  Renderer* renderer();
   // What is fixed over the stream: camera intrinsics (as the renderer and fisheye rig draw),
   // range sensor beams, rates, seed, vehicle. StreamInfo::provenance is left to the caller.
   StreamInfo stream_info() const;
@@ -135,45 +127,24 @@ class Simulation {
  private:
   // One driver update and physics step, then an IMU sample if one is due.
   void StepPhysics();
-  void SampleImu();
-  TruthState Truth(int site_or_body, bool site) const;
+  // The frame's time, route progress, vehicle truth and the IMU samples since the last frame.
+  SensorFrame BeginFrame();
+  // The next frame time: the frame interval, varied by the jitter (variable rate video links).
+  void ScheduleNextFrame();
 
   SimulationConfig config_;
   std::unique_ptr<World> world_;
   std::unique_ptr<Driver> driver_;
-  std::unique_ptr<Renderer> renderer_;
-  // Renderers on threads of their own: camera i renders on renderer_ if i % (workers + 1) == 0,
-  // else on workers_[i % (workers + 1) - 1].
-  std::vector<std::unique_ptr<detail::RenderWorker>> workers_;
-  std::vector<std::unique_ptr<FisheyeRig>> rigs_;  // per camera (null for pinholes)
-  std::vector<int> camera_ids_;
-  std::vector<cv::Mat> last_delivered_;
-  std::unique_ptr<Laser> laser_;
-  std::unique_ptr<Sonar> sonar_;
-  std::vector<double> laser_angles_, sonar_angles_;  // for RangeSample::angles_rad
-  std::unique_ptr<RadioLink> link_;
-  std::unique_ptr<WheelOdometry> wheels_;
-  Lighting lighting_;  // as loaded, restored around events
-  std::mt19937_64 timing_rng_, noise_rng_, fault_rng_;
+  DiffDriveDriver* wheeled_ = nullptr;  // driver_ if the vehicle has wheel encoders
+  int vehicle_body_ = -1;
+  std::unique_ptr<EventSchedule> events_;
+  std::unique_ptr<SensorSuite> sensors_;
+  std::unique_ptr<LinkFaults> faults_;
+  std::unique_ptr<ImuModel> imu_;  // null without an IMU
+  std::unique_ptr<SceneLighting> lighting_;
+  std::mt19937_64 timing_rng_;  // frame interval jitter
   std::int64_t index_ = 0;
   double next_frame_s_ = 0;
-  TruthState last_truth_;
-  bool have_last_truth_ = false;
-  int vehicle_body_ = -1;
-  std::vector<std::string> silent_;  // sensors silenced this frame
-  // IMU: site (-1 when off), own engine (so it changes no other draw), schedule, biases and the
-  // samples waiting for the next frame. The state after a step is evaluated in a data copy of
-  // its own: the drivers read the world's (one step old) derived quantities, which must not change.
-  struct DataDeleter {
-    void operator()(mjData* d) const { mj_deleteData(d); }
-  };
-  std::unique_ptr<mjData, DataDeleter> imu_data_;
-  int imu_site_ = -1;
-  std::mt19937_64 imu_rng_;
-  std::int64_t imu_taken_ = 0;
-  double next_imu_s_ = 0;
-  std::array<double, 3> gyro_bias_{}, accel_bias_{};
-  std::vector<ImuSample> pending_imu_;
 };
 
 // Laser beam / sonar transducer directions of a scan, for RangeSample::angles_rad.
