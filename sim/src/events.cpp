@@ -9,7 +9,9 @@ namespace {
 
 std::string KnownKinds() {
   std::string known;
-  for (const EventKindEntry& k : kEventKinds) known += (known.empty() ? "" : ", ") + std::string(k.name);
+  for (const EventKindEntry& k : kEventKinds) {
+    known += (known.empty() ? "" : ", ") + std::string(k.name);
+  }
   return known;
 }
 
@@ -50,7 +52,9 @@ std::string Label(const Event& e) {
 
 EventSchedule::EventSchedule(std::vector<Event> events) : events_(std::move(events)) {
   for (const Event& e : events_) {
-    if (!(e.end > e.start)) throw SimError(std::string("event ") + EventKindName(e.kind) + ": end must be after start");
+    if (!(e.end > e.start)) {
+      throw SimError(std::string("event ") + EventKindName(e.kind) + ": end must be after start");
+    }
     if (e.kind == EventKind::kFrameFault) FrameFaultByName(e.target);
   }
 }

@@ -107,12 +107,15 @@ Simulation::Simulation(const SimulationConfig& config) : config_(config) {
     const DiffDriveSpec spec;
     wheels.emplace(spec.wheel_radius_m, spec.axle_track_m);
   }
-  sensors_ = std::make_unique<SensorSuite>(*world_, config_, std::move(wheels), MixSeed(config_.seed, 4));
+  sensors_ =
+      std::make_unique<SensorSuite>(*world_, config_, std::move(wheels), MixSeed(config_.seed, 4));
   std::optional<RadioLinkConfig> radio = config_.radio;
   if (radio) {
     const int site = mj_name2id(world_->model(), mjOBJ_SITE, "base_station");
     if (site >= 0) {
-      for (int k = 0; k < 3; ++k) radio->base_station_m[k] = world_->data()->site_xpos[3 * site + k];
+      for (int k = 0; k < 3; ++k) {
+        radio->base_station_m[k] = world_->data()->site_xpos[3 * site + k];
+      }
     }
   }
   std::vector<LinkedCamera> linked;

@@ -41,8 +41,10 @@ TEST(ImuNoise, WhiteNoiseAndBiasStepsFollowTheDiscreteFormulas) {
       accel_bias[k] += 3e-3 * g[6 + k];
       EXPECT_NEAR(noise.gyro_bias()[k], gyro_bias[k], 1e-15);
       EXPECT_NEAR(noise.accel_bias()[k], accel_bias[k], 1e-15);
-      EXPECT_NEAR(s.gyro_rad_per_s[k], s.true_gyro_rad_per_s[k] + gyro_bias[k] + 0.1 * g[3 + k], 1e-12);
-      EXPECT_NEAR(s.accel_m_per_s2[k], s.true_accel_m_per_s2[k] + accel_bias[k] + 0.5 * g[9 + k], 1e-12);
+      EXPECT_NEAR(s.gyro_rad_per_s[k], s.true_gyro_rad_per_s[k] + gyro_bias[k] + 0.1 * g[3 + k],
+                  1e-12);
+      EXPECT_NEAR(s.accel_m_per_s2[k],
+                  s.true_accel_m_per_s2[k] + accel_bias[k] + 0.5 * g[9 + k], 1e-12);
     }
     // The truth is left as it was.
     EXPECT_EQ(s.true_accel_m_per_s2[2], 9.81);

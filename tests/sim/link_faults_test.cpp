@@ -14,7 +14,8 @@
 namespace ratsim::sim {
 namespace {
 
-Event MakeEvent(EventKind kind, double start, double end, double value = 0, std::string target = "") {
+Event MakeEvent(EventKind kind, double start, double end, double value = 0,
+                std::string target = "") {
   Event e;
   e.kind = kind;
   e.start = start;
@@ -36,7 +37,8 @@ RadioLinkConfig GoodOnly(double drop) {
 TEST(LinkFaults, WithoutLinkOrEventsEveryFrameIsClean) {
   LinkFaults faults(std::nullopt, 1, {}, 2, {{"front", true}, {"back", false}});
   for (int i = 0; i < 100; ++i) {
-    EXPECT_EQ(faults.Decide(false, {}, {}), (std::vector<FrameFault>{FrameFault::kNone, FrameFault::kNone}));
+    EXPECT_EQ(faults.Decide(false, {}, {}),
+              (std::vector<FrameFault>{FrameFault::kNone, FrameFault::kNone}));
   }
   EXPECT_EQ(faults.link(), nullptr);
 }
@@ -63,7 +65,9 @@ TEST(LinkFaults, InterferenceEventScalesTheLinkOnlyWhileInForce) {
   const Event knob = MakeEvent(EventKind::kInterference, 0, 1, 2.5);  // 0.2 * 2.5 = 0.5
   const int n = 4000;
   int during = 0, after = 0;
-  for (int i = 0; i < n; ++i) during += faults.Decide(false, {&knob}, {})[0] == FrameFault::kDropped;
+  for (int i = 0; i < n; ++i) {
+    during += faults.Decide(false, {&knob}, {})[0] == FrameFault::kDropped;
+  }
   for (int i = 0; i < n; ++i) after += faults.Decide(false, {}, {})[0] == FrameFault::kDropped;
   EXPECT_NEAR(double(during) / n, 0.5, 0.032);  // 4 sigma, sigma = 0.0079
   EXPECT_NEAR(double(after) / n, 0.2, 0.025);   // back to the configured knob

@@ -22,7 +22,8 @@ constexpr char kTwoLights[] = R"(
   </worldbody>
 </mujoco>)";
 
-Event MakeEvent(EventKind kind, double start, double end, double value = 0, std::string target = "") {
+Event MakeEvent(EventKind kind, double start, double end, double value = 0,
+                std::string target = "") {
   Event e;
   e.kind = kind;
   e.start = start;

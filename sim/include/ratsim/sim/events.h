@@ -19,7 +19,7 @@ enum class EventKind : std::uint8_t {
   kLightGain,     // every light times `value` (dimming; 0 is not darkness: see lights.h)
   kSun,           // light `target` points along (x, y, z) = vector, colour times value
   kInterference,  // radio-link interference knob = value (see RadioLinkConfig)
-  kFrameFault,    // every camera frame gets fault `target` (a FrameFaultName) with probability value
+  kFrameFault,    // every camera frame gets fault `target` (a FrameFaultName), probability value
   kSilent,        // sensor `target` delivers nothing
 };
 
