@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bench_common.h"
+#include "ratslam/angles.h"
 #include "ratslam/params.h"
 #include "ratslam/pipeline.h"
 
@@ -28,7 +29,7 @@ struct Stream {
 // Point at arc length t (pixels) along a rounded rectangle centred in the world, and its heading.
 void Route(double t, double* x, double* y, double* heading) {
   constexpr double kHalfW = 380, kHalfH = 260, kR = 120;
-  const double sx = 2 * (kHalfW - kR), sy = 2 * (kHalfH - kR), arc = M_PI / 2 * kR;
+  const double sx = 2 * (kHalfW - kR), sy = 2 * (kHalfH - kR), arc = ratslam::kPi / 2 * kR;
   const double lap = 2 * sx + 2 * sy + 4 * arc;
   t = std::fmod(t, lap);
   const double c = kWorld / 2.0;
@@ -42,17 +43,17 @@ void Route(double t, double* x, double* y, double* heading) {
       continue;
     }
     const int side = k / 2;
-    const double h0 = side * M_PI / 2;  // heading along this side
+    const double h0 = side * ratslam::kPi / 2;  // heading along this side
     if (k % 2 == 0) {
       const double ex = std::cos(h0), ey = std::sin(h0);
       // Start of side `side`: end of the previous corner.
       const int prev = (side + 3) % 4;
-      const double a = h0 - M_PI / 2;
+      const double a = h0 - ratslam::kPi / 2;
       *x = cx[prev] + kR * std::cos(a) + ex * t;
       *y = cy[prev] + kR * std::sin(a) + ey * t;
       *heading = h0;
     } else {
-      const double a = h0 - M_PI / 2 + t / kR;
+      const double a = h0 - ratslam::kPi / 2 + t / kR;
       *x = cx[side] + kR * std::cos(a);
       *y = cy[side] + kR * std::sin(a);
       *heading = h0 + t / kR;
@@ -65,7 +66,7 @@ const Stream& ParkStream() {
   static const Stream stream = [] {
     Stream s;
     const cv::Mat world = ratsim_bench::SmoothImage(2024, kWorld, kWorld, 24);
-    const double lap = 2 * 2 * (380 - 120) + 2 * 2 * (260 - 120) + 2 * M_PI * 120;
+    const double lap = 2 * 2 * (380 - 120) + 2 * 2 * (260 - 120) + 2 * ratslam::kPi * 120;
     const double step = 2 * lap / kFrames;  // two laps
     double px = 0, py = 0, ph = 0;
     for (int i = 0; i < kFrames; ++i) {
@@ -77,7 +78,7 @@ const Stream& ParkStream() {
       ratslam::Odometry o;
       if (i > 0) {
         o.translation_m = 0.05 * std::hypot(x - px, y - py);  // 5 cm per pixel
-        o.rotation_rad = std::remainder(h - ph, 2 * M_PI);
+        o.rotation_rad = std::remainder(h - ph, 2 * ratslam::kPi);
       }
       s.motion.push_back(o);
       px = x, py = y, ph = h;

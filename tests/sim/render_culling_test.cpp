@@ -9,7 +9,7 @@
 
 #include "ratsim/geometry/angles.h"
 #include "ratsim/sim/fisheye.h"
-#include "ratsim/sim/osmesa_renderer.h"
+#include "osmesa_renderer.h"
 #include "ratsim/sim/renderer.h"
 
 namespace ratsim::sim {

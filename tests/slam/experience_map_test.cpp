@@ -282,7 +282,7 @@ TEST(ExperienceMap, FixedPointStopKeepsEveryBitAndSkipsSettledPasses) {
     }
   };
   for (int i = 1; i < 16; ++i) {
-    map.Integrate(1.0, i % 4 == 0 ? M_PI / 2 + 0.05 : 0.01);
+    map.Integrate(1.0, i % 4 == 0 ? ratslam::kPi / 2 + 0.05 : 0.01);
     map.Create({}, i);
     const int64_t skipped = map.relax_passes_skipped();
     frame();
@@ -291,7 +291,7 @@ TEST(ExperienceMap, FixedPointStopKeepsEveryBitAndSkipsSettledPasses) {
     frame();  // nothing added since it settled: no pass
     EXPECT_EQ(map.relax_passes(), run);
   }
-  map.Integrate(1.0, M_PI / 2);
+  map.Integrate(1.0, ratslam::kPi / 2);
   map.MoveTo(0);  // loop closure
   const int64_t skipped = map.relax_passes_skipped();
   for (int k = 0; k < 30; ++k) frame();

@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "common/errors.h"
+#include "ratsim/geometry/angles.h"
 #include "ratsim/sim/renderer.h"
 #include "ratsim/sim/route.h"
 #include "ratsim/sim/world.h"
@@ -134,13 +135,13 @@ TEST(Render, TopViewCameraStaysBelowTheFarClippingPlane) {
   EXPECT_DOUBLE_EQ(near.fovy_deg, 50);
   EXPECT_NEAR(near.pos_m[0], 10, 0.3);
   EXPECT_NEAR(near.pos_m[1], 10, 0.3);
-  EXPECT_NEAR(near.pos_m[2], 0.5 * (20 * 1.25 + 4) / std::tan(25 * M_PI / 180), 0.5);
+  EXPECT_NEAR(near.pos_m[2], 0.5 * (20 * 1.25 + 4) / std::tan(25 * geometry::kPi / 180), 0.5);
   // 500 m square: 629 m across would need 674 m at 50 degrees; the camera stops at 0.8 x 400 m
   // and widens its view to still take in the whole span.
   const sim::Route large({{0, 0, 0}, {500, 0, 0}, {500, 500, 0}, {0, 500, 0}}, {});
   const sim::CameraView far = TopViewCamera(large, world);
   EXPECT_NEAR(far.pos_m[2], kTopViewMaxFarShare * 400, 1e-9);
-  const double seen_m = 2 * far.pos_m[2] * std::tan(0.5 * far.fovy_deg * M_PI / 180);
+  const double seen_m = 2 * far.pos_m[2] * std::tan(0.5 * far.fovy_deg * geometry::kPi / 180);
   EXPECT_NEAR(seen_m, 500 * 1.25 + 4, 0.5);
   EXPECT_GT(far.fovy_deg, 50);
 }
