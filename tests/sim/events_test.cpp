@@ -8,20 +8,12 @@
 #include <vector>
 
 #include "ratsim/sim/world.h"
+#include "test_events.h"
 
 namespace ratsim::sim {
 namespace {
 
-Event MakeEvent(EventKind kind, double start, double end, std::string target = "",
-                bool by_lap = false) {
-  Event e;
-  e.kind = kind;
-  e.start = start;
-  e.end = end;
-  e.target = std::move(target);
-  e.by_lap = by_lap;
-  return e;
-}
+using test::MakeEvent;
 
 std::string What(const std::string& name) {
   try {
@@ -52,8 +44,8 @@ TEST(EventKinds, UnknownNameIsAnErrorListingTheKnownOnes) {
 
 TEST(EventSchedule, WindowsAreHalfOpenInSecondsOrLaps) {
   const EventSchedule s({MakeEvent(EventKind::kLightsOff, 1.0, 2.0),
-                         MakeEvent(EventKind::kFrameFault, 1, 3, "snow", /*by_lap=*/true),
-                         MakeEvent(EventKind::kSilent, 0, 1e300, "laser")});
+                         MakeEvent(EventKind::kFrameFault, 1, 3, 0, "snow", /*by_lap=*/true),
+                         MakeEvent(EventKind::kSilent, 0, 1e300, 0, "laser")});
   const std::vector<Event>& e = s.events();
   using Active = std::vector<const Event*>;
   EXPECT_EQ(s.Active(0.999, 0), (Active{&e[2]}));
@@ -68,9 +60,9 @@ TEST(EventSchedule, WindowsAreHalfOpenInSecondsOrLaps) {
 
 TEST(EventSchedule, LabelsAndSilencedSensors) {
   const EventSchedule s({MakeEvent(EventKind::kLightsOff, 0, 1),
-                         MakeEvent(EventKind::kFrameFault, 0, 1, "snow"),
-                         MakeEvent(EventKind::kSilent, 0, 1, "sonar"),
-                         MakeEvent(EventKind::kSilent, 0.5, 1, "kinect")});
+                         MakeEvent(EventKind::kFrameFault, 0, 1, 0, "snow"),
+                         MakeEvent(EventKind::kSilent, 0, 1, 0, "sonar"),
+                         MakeEvent(EventKind::kSilent, 0.5, 1, 0, "kinect")});
   EXPECT_EQ(Label(s.events()[0]), "lights_off");
   EXPECT_EQ(Label(s.events()[1]), "frame_fault:snow");
   EXPECT_EQ(SilencedSensors(s.Active(0.2, 0)), (std::vector<std::string>{"sonar"}));
@@ -86,12 +78,12 @@ TEST(EventSchedule, BadEventsAreClearErrors) {
     EXPECT_STREQ(e.what(), "event light_gain: end must be after start");
   }
   try {
-    EventSchedule({MakeEvent(EventKind::kFrameFault, 0, 1, "melted")});
+    EventSchedule({MakeEvent(EventKind::kFrameFault, 0, 1, 0, "melted")});
     FAIL();
   } catch (const SimError& e) {
     EXPECT_NE(std::string(e.what()).find("'melted'"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(EventSchedule({MakeEvent(EventKind::kFrameFault, 0, 1, "none")}), SimError);
+  EXPECT_THROW(EventSchedule({MakeEvent(EventKind::kFrameFault, 0, 1, 0, "none")}), SimError);
   EXPECT_EQ(FrameFaultByName("tearing"), FrameFault::kTearing);
 }
 

@@ -10,20 +10,12 @@
 #include <vector>
 
 #include "ratsim/sim/seeded_random.h"
+#include "test_events.h"
 
 namespace ratsim::sim {
 namespace {
 
-Event MakeEvent(EventKind kind, double start, double end, double value = 0,
-                std::string target = "") {
-  Event e;
-  e.kind = kind;
-  e.start = start;
-  e.end = end;
-  e.value = value;
-  e.target = std::move(target);
-  return e;
-}
+using test::MakeEvent;
 
 // A link that never enters its bad state and never degrades: each frame is lost with drop_good.
 RadioLinkConfig GoodOnly(double drop) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ratsim/sim/events.h"
+#include "test_events.h"
 
 namespace ratsim::sim {
 namespace {
@@ -22,16 +23,7 @@ constexpr char kTwoLights[] = R"(
   </worldbody>
 </mujoco>)";
 
-Event MakeEvent(EventKind kind, double start, double end, double value = 0,
-                std::string target = "") {
-  Event e;
-  e.kind = kind;
-  e.start = start;
-  e.end = end;
-  e.value = value;
-  e.target = std::move(target);
-  return e;
-}
+using test::MakeEvent;
 
 void ExpectSameLighting(const Lighting& a, const Lighting& b) {
   ASSERT_EQ(a.lights.size(), b.lights.size());
