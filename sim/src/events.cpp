@@ -1,5 +1,6 @@
 #include "ratsim/sim/events.h"
 
+#include <algorithm>
 #include <iterator>
 
 #include "ratsim/sim/world.h"
@@ -74,6 +75,10 @@ std::vector<std::string> SilencedSensors(const std::vector<const Event*>& active
     if (e->kind == EventKind::kSilent) silent.push_back(e->target);
   }
   return silent;
+}
+
+bool IsSilenced(const std::vector<std::string>& silenced, const std::string& name) {
+  return std::find(silenced.begin(), silenced.end(), name) != silenced.end();
 }
 
 }  // namespace ratsim::sim

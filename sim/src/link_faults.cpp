@@ -38,9 +38,7 @@ std::vector<FrameFault> LinkFaults::Decide(bool blocked, const std::vector<const
   for (size_t i = 0; i < cameras_.size(); ++i) {
     FrameFault fault = cameras_[i].radio_link ? link_fault : FrameFault::kNone;
     if (forced) fault = *forced;
-    if (std::find(silenced.begin(), silenced.end(), cameras_[i].name) != silenced.end()) {
-      fault = FrameFault::kDropped;
-    }
+    if (IsSilenced(silenced, cameras_[i].name)) fault = FrameFault::kDropped;
     faults[i] = fault;
   }
   return faults;

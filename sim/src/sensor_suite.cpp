@@ -5,17 +5,11 @@
 #include <exception>
 
 #include "link_faults.h"
+#include "ratsim/sim/events.h"
 #include "ratsim/geometry/angles.h"
 #include "render_worker.h"
 
 namespace ratsim::sim {
-namespace {
-
-bool Silenced(const std::vector<std::string>& silenced, const std::string& name) {
-  return std::find(silenced.begin(), silenced.end(), name) != silenced.end();
-}
-
-}  // namespace
 
 SensorSuite::SensorSuite(World& world, const SimulationConfig& config,
                          std::optional<WheelOdometry> wheels, std::uint64_t noise_seed)
@@ -155,7 +149,7 @@ void SensorSuite::SampleRanges(const World& world, const std::vector<std::string
     r.max_range_m = max_range_m;
     r.pose = Truth(world, world.SiteId(site), true);
     r.angles_rad = angles;
-    r.silent = Silenced(silenced, name);
+    r.silent = IsSilenced(silenced, name);
     if (!r.silent) {
       std::vector<RangeStatus> status;
       read(&r.ranges_m, &status);

@@ -73,5 +73,7 @@ class EventSchedule {
 
 // The sensors the active events silence (their `target`s).
 std::vector<std::string> SilencedSensors(const std::vector<const Event*>& active);
+// Whether `name` is among them.
+bool IsSilenced(const std::vector<std::string>& silenced, const std::string& name);
 
 }  // namespace ratsim::sim
