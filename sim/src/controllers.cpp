@@ -14,15 +14,6 @@ namespace {
 using geometry::kPi;
 constexpr double kGravity = 9.81;
 
-// [-pi, pi), not geometry::WrapAngle: (a + pi) - pi rounds, so switching changes the route's and
-// the controllers' bits and every golden digest (branch geom-wrap has the change). Kept until the
-// goldens are regenerated on purpose.
-double WrapPi(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a < 0) a += 2 * kPi;
-  return a - kPi;
-}
-
 double YawOfQuat(const double* q) {  // MuJoCo order w, x, y, z
   return geometry::YawOfQuaternion(geometry::Quaternion(q[0], q[1], q[2], q[3]));
 }
@@ -43,7 +34,7 @@ int JointDof(const World& w, const std::string& joint) {
 void PlanarErrors(const PathTarget& t, double x, double y, double yaw, double& e_y, double& e_yaw) {
   const double h = t.sample.heading_rad;
   e_y = -(x - t.sample.x_m) * std::sin(h) + (y - t.sample.y_m) * std::cos(h);
-  e_yaw = WrapPi(yaw - h);
+  e_yaw = geometry::WrapAngle(yaw - h);
 }
 
 // Solves the 4x4 system a x = b (Gauss-Jordan, partial pivoting), a row-major.
@@ -187,7 +178,7 @@ void QuadrotorDriver::Compute(World& world, double dt) {
     status_.altitude_error_m = pos[2] - ref.sample.z_m;
   }
   status_.speed_m_per_s = std::hypot(vel[0], vel[1]);
-  status_.heading_error_rad = WrapPi(YawOfQuat(quat) - yaw_des);
+  status_.heading_error_rad = geometry::WrapAngle(YawOfQuat(quat) - yaw_des);
 
   // Acceleration command, tilt- and thrust-limited.
   double acc[3];
@@ -329,7 +320,7 @@ void CarDriver::Compute(World& world, double dt) {
   mjData* d = world.data();
   // Slide axes are world x and y (see CarMjcf), so the pose follows from qpos directly.
   const double x = x0_m_ + d->qpos[x_qpos_], y = y0_m_ + d->qpos[y_qpos_];
-  const double yaw = WrapPi(yaw0_rad_ + d->qpos[yaw_qpos_]);
+  const double yaw = geometry::WrapAngle(yaw0_rad_ + d->qpos[yaw_qpos_]);
   hint_m_ = plan_.Project(x, y, hint_m_, p_.search_window_m);
   const PathTarget ref = plan_.At(hint_m_);
   double ey, eyaw;
@@ -410,7 +401,7 @@ OdometryStep WheelOdometry::Update(double left, double right) {
                                               : step.translation_m * std::sin(half) / half;
   x_m_ += chord * std::cos(yaw_rad_ + half);
   y_m_ += chord * std::sin(yaw_rad_ + half);
-  yaw_rad_ = WrapPi(yaw_rad_ + step.rotation_rad);
+  yaw_rad_ = geometry::WrapAngle(yaw_rad_ + step.rotation_rad);
   distance_m_ += std::fabs(step.translation_m);
   return step;
 }

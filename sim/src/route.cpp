@@ -14,15 +14,6 @@ namespace {
 
 using geometry::kPi;
 
-// [-pi, pi), not geometry::WrapAngle: (a + pi) - pi rounds, so switching changes the route's and
-// the controllers' bits and every golden digest (branch geom-wrap has the change). Kept until the
-// goldens are regenerated on purpose.
-double WrapPi(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a < 0) a += 2 * kPi;
-  return a - kPi;
-}
-
 // Quintic smootherstep: C2, monotone, so values between two knots stay between them.
 void Smoother(double t, double& s, double& ds, double& dds) {
   s = t * t * t * (10 + t * (-15 + 6 * t));
@@ -123,7 +114,7 @@ RouteSample Route::Eval(const Segment& seg, double u) const {
     const double h = seg.heading0_rad + k * u;
     r.x_m = seg.x0_m + (std::sin(h) - std::sin(seg.heading0_rad)) / k;
     r.y_m = seg.y0_m - (std::cos(h) - std::cos(seg.heading0_rad)) / k;
-    r.heading_rad = WrapPi(h);
+    r.heading_rad = geometry::WrapAngle(h);
   }
   r.curvature_per_m = k;
   r.climb = (seg.z1_m - seg.z0_m) / seg.length_m;
@@ -159,7 +150,7 @@ double Route::ClosestOnSegment(const Segment& seg, double x, double y) const {
   if (std::hypot(wx, wy) < 1e-12) return 0.5 * seg.length_m;
   const double phi = std::atan2(sg * wx, -sg * wy);
   const double mid = k * seg.length_m / 2;
-  const double delta = mid + WrapPi(phi - seg.heading0_rad - mid);
+  const double delta = mid + geometry::WrapAngle(phi - seg.heading0_rad - mid);
   return delta / k;
 }
 
@@ -301,7 +292,7 @@ PathTarget RoutePlan::At(double distance) const {
   p.x_m = base.x_m - d * std::sin(base.heading_rad);
   p.y_m = base.y_m + d * std::cos(base.heading_rad);
   p.z_m = base.z_m + a;
-  p.heading_rad = WrapPi(base.heading_rad + std::atan2(dd, g));
+  p.heading_rad = geometry::WrapAngle(base.heading_rad + std::atan2(dd, g));
   p.curvature_per_m = (k + alpha_dot) / rate;
   p.climb = (base.climb + da) / rate;
   p.s_m = base.s_m;

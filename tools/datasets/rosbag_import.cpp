@@ -12,6 +12,7 @@
 
 #include "common/errors.h"
 #include "datasets/rosbag_export.h"
+#include "ratsim/geometry/angles.h"
 #include "ratsim/geometry/rotation.h"
 
 #ifdef RATSIM_HAVE_ROSBAG
@@ -47,10 +48,6 @@ double Seconds(const ros::Time& stamp, const ros::Time& record) {
   const ros::Time& t = stamp.isZero() ? record : stamp;
   return static_cast<double>(t.toNSec()) / 1e9;
 }
-
-// Not geometry::WrapAngle: atan2(sin a, cos a) rounds, and switching would change replay outputs
-// of bags with odometry topics (branch geom-wrap has the change).
-double Wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 // The 8-bit BGR image of a raw message, or the reason it has none.
 std::string ToBgr(const sensor_msgs::Image& m, cv::Mat* out) {
@@ -253,7 +250,7 @@ void RosbagImages::Impl::ReadOdometry(const std::string& t) {
     if (it == poses.end()) return poses.back();
     const PoseStamped &a = *(it - 1), &b = *it;
     const double f = (s - a.timestamp_s) / (b.timestamp_s - a.timestamp_s);
-    return PoseStamped{s, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), 0, 0, 0, a.qz + f * Wrap(b.qz - a.qz), 0};
+    return PoseStamped{s, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), 0, 0, 0, a.qz + f * geometry::WrapAngle(b.qz - a.qz), 0};
   };
   PoseStamped previous{};
   for (size_t i = 0; i < times_s.size(); ++i) {
@@ -262,7 +259,7 @@ void RosbagImages::Impl::ReadOdometry(const std::string& t) {
     if (i > 0) {
       const double dx = p.x - previous.x, dy = p.y - previous.y;
       const bool backwards = dx * std::cos(previous.qz) + dy * std::sin(previous.qz) < 0;
-      d = {(backwards ? -1 : 1) * std::hypot(dx, dy), Wrap(p.qz - previous.qz)};
+      d = {(backwards ? -1 : 1) * std::hypot(dx, dy), geometry::WrapAngle(p.qz - previous.qz)};
     }
     odometry.push_back({times_s[i], d});
     previous = p;

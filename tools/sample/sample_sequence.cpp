@@ -257,14 +257,6 @@ struct Variation {
   }
 };
 
-// [-pi, pi), not geometry::WrapAngle: (a + pi) - pi rounds, so switching changes the sample
-// sequence's poses and odometry in the last bits (branch geom-wrap has the change).
-double WrapAngle(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a < 0) a += 2 * kPi;
-  return a - kPi;
-}
-
 void Validate(const SampleOptions& o) {
   auto fail = [](const std::string& what) { throw std::invalid_argument("sample: " + what); };
   if (o.laps < 1 || o.laps > 1000) fail(fmt::format("laps must be in [1, 1000], got {}", o.laps));
@@ -821,7 +813,7 @@ SamplePose SampleRoutePose(double s_m) {
   SamplePose pose;
   pose.x_m = p.x;
   pose.y_m = p.y;
-  pose.yaw_rad = WrapAngle(p.heading);
+  pose.yaw_rad = ratsim::geometry::WrapAngle(p.heading);
   pose.distance_m = s_m;
   return pose;
 }
@@ -935,7 +927,7 @@ SampleSequence WriteSample(const SampleOptions& options, const fs::path& out_dir
       if (i > 0) {
         const double n1 = rnd.Gaussian(), n2 = rnd.Gaussian(), n3 = rnd.Gaussian();
         const double dtr = std::hypot(poses[i].x_m - poses[i - 1].x_m, poses[i].y_m - poses[i - 1].y_m);
-        const double drot = WrapAngle(poses[i].yaw_rad - poses[i - 1].yaw_rad);
+        const double drot = ratsim::geometry::WrapAngle(poses[i].yaw_rad - poses[i - 1].yaw_rad);
         trans = dtr * (1 + options.odometry_noise * n1);
         rot = drot * (1 + options.odometry_noise * n2) + options.odometry_noise * 0.05 * dtr * n3;
       }
