@@ -31,6 +31,7 @@ add_library(ratsim_sim
   src/sensor_suite.cpp
   src/simulation.cpp
   src/frame_log.cpp
+  src/sensor_frame.cpp
 )
 add_library(ratsim::sim ALIAS ratsim_sim)
 target_include_directories(ratsim_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -114,7 +114,7 @@ py::object MakeOdometry(double translation_m, double rotation_rad) {
 
 py::object MakePose(const sim::TruthState& s) {
   static py::handle type = TypesAttr("Pose").release();
-  return type(s.x_m, s.y_m, s.z_m, s.roll_rad, s.pitch_rad, s.yaw_rad, s.qw, s.qx, s.qy, s.qz,
+  return type(s.x_m, s.y_m, s.z_m, s.roll_rad(), s.pitch_rad(), s.yaw_rad(), s.qw, s.qx, s.qy, s.qz,
               s.vx_m_per_s, s.vy_m_per_s, s.vz_m_per_s, s.wx_rad_per_s, s.wy_rad_per_s,
               s.wz_rad_per_s);
 }

@@ -63,7 +63,7 @@ FrameRecord ToRecord(const PlaceDecision& d, const Observation& o, const sim::Se
   FrameRecord r;
   r.frame = o.frame;
   r.timestamp_s = o.time_s;
-  r.truth = TruthPose{f.vehicle.x_m, f.vehicle.y_m, f.vehicle.yaw_rad};
+  r.truth = TruthPose{f.vehicle.x_m, f.vehicle.y_m, f.vehicle.yaw_rad()};
   r.corrupted = d.undecided;
   r.template_id = d.place_id;
   r.learnt = d.new_place;

@@ -76,8 +76,10 @@ class Out {
     const auto* c = static_cast<const std::uint8_t*>(p);
     b_->insert(b_->end(), c, c + n);
   }
+  // The Euler angles are written for readers of older versions; Reader ignores them.
   void Truth(const TruthState& t) {
-    for (double v : {t.x_m, t.y_m, t.z_m, t.roll_rad, t.pitch_rad, t.yaw_rad, t.qw, t.qx, t.qy,
+    const geometry::EulerZyx e = t.Euler();
+    for (double v : {t.x_m, t.y_m, t.z_m, e.roll_rad, e.pitch_rad, e.yaw_rad, t.qw, t.qx, t.qy,
                      t.qz, t.vx_m_per_s, t.vy_m_per_s, t.vz_m_per_s, t.wx_rad_per_s,
                      t.wy_rad_per_s, t.wz_rad_per_s}) {
       F64(v);
@@ -324,7 +326,8 @@ class In {
   }
   TruthState Truth() {
     TruthState t;
-    for (double* v : {&t.x_m, &t.y_m, &t.z_m, &t.roll_rad, &t.pitch_rad, &t.yaw_rad, &t.qw, &t.qx,
+    double euler[3];  // derived from the quaternion: read and ignored
+    for (double* v : {&t.x_m, &t.y_m, &t.z_m, &euler[0], &euler[1], &euler[2], &t.qw, &t.qx,
                       &t.qy, &t.qz, &t.vx_m_per_s, &t.vy_m_per_s, &t.vz_m_per_s, &t.wx_rad_per_s,
                       &t.wy_rad_per_s, &t.wz_rad_per_s}) {
       *v = F64();

@@ -73,8 +73,8 @@ void SensorSuite::MeasureOdometry(const std::optional<std::array<double, 2>>& wh
       truth = {step.translation_m, step.rotation_rad};
     } else if (have_last_truth_) {
       const double dx = f->vehicle.x_m - last_truth_.x_m, dy = f->vehicle.y_m - last_truth_.y_m;
-      const double along = dx * std::cos(f->vehicle.yaw_rad) + dy * std::sin(f->vehicle.yaw_rad);
-      truth = {std::copysign(std::hypot(dx, dy), along), geometry::WrapAngle(f->vehicle.yaw_rad - last_truth_.yaw_rad)};
+      const double along = dx * std::cos(f->vehicle.yaw_rad()) + dy * std::sin(f->vehicle.yaw_rad());
+      truth = {std::copysign(std::hypot(dx, dy), along), geometry::WrapAngle(f->vehicle.yaw_rad() - last_truth_.yaw_rad())};
     }
     f->true_odometry = truth;
     OdometrySample noisy = truth;

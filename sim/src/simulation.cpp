@@ -17,15 +17,13 @@ TruthState ToTruth(const FrameState& s) {
   t.x_m = s.pose.x_m;
   t.y_m = s.pose.y_m;
   t.z_m = s.pose.z_m;
-  t.roll_rad = s.pose.roll_rad;
-  t.pitch_rad = s.pose.pitch_rad;
-  t.yaw_rad = s.pose.yaw_rad;
-  mjtNum q[4];
-  mju_mat2Quat(q, s.world_from_frame.data());
-  t.qw = q[0];
-  t.qx = q[1];
-  t.qy = q[2];
-  t.qz = q[3];
+  // Negating a quaternion is exact, so w >= 0 keeps the matrix (and the angles) bit for bit.
+  const auto& q = s.world_from_frame_quat;
+  const double sign = q[0] < 0 ? -1 : 1;
+  t.qw = sign * q[0];
+  t.qx = sign * q[1];
+  t.qy = sign * q[2];
+  t.qz = sign * q[3];
   t.vx_m_per_s = s.linear_velocity_world_m_per_s[0];
   t.vy_m_per_s = s.linear_velocity_world_m_per_s[1];
   t.vz_m_per_s = s.linear_velocity_world_m_per_s[2];

@@ -111,6 +111,7 @@ FrameState BodyState(const World& world, int body_id) {
   FrameState s;
   s.pose = PoseFromRotation(d->xpos + 3 * body_id, d->xmat + 9 * body_id);
   for (int i = 0; i < 9; ++i) s.world_from_frame[i] = d->xmat[9 * body_id + i];
+  for (int i = 0; i < 4; ++i) s.world_from_frame_quat[i] = d->xquat[4 * body_id + i];
   FillVelocities(world, mjOBJ_XBODY, body_id, s);
   return s;
 }
@@ -120,6 +121,10 @@ FrameState SiteState(const World& world, int site_id) {
   FrameState s;
   s.pose = PoseFromRotation(d->site_xpos + 3 * site_id, d->site_xmat + 9 * site_id);
   for (int i = 0; i < 9; ++i) s.world_from_frame[i] = d->site_xmat[9 * site_id + i];
+  // MuJoCo keeps no site quaternion; its site_xmat is made from this product (mj_kinematics).
+  const mjModel* m = world.model();
+  mju_mulQuat(s.world_from_frame_quat.data(), d->xquat + 4 * m->site_bodyid[site_id],
+              m->site_quat + 4 * site_id);
   FillVelocities(world, mjOBJ_SITE, site_id, s);
   return s;
 }

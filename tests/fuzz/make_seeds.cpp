@@ -49,8 +49,7 @@ ratsim::sim::TruthState Truth(double k) {
   ratsim::sim::TruthState t;
   t.x_m = k;
   t.y_m = -k;
-  t.yaw_rad = 0.1 * k;
-  t.qw = 1;
+  t.SetEuler(0, 0, 0.1 * k);
   return t;
 }
 

@@ -157,8 +157,7 @@ StreamInfo HandInfo() {
 TruthState Truth(double k) {
   TruthState t;
   int i = 0;
-  for (double* v : {&t.x_m, &t.y_m, &t.z_m, &t.roll_rad, &t.pitch_rad, &t.yaw_rad, &t.qw, &t.qx,
-                    &t.qy, &t.qz, &t.vx_m_per_s, &t.vy_m_per_s, &t.vz_m_per_s, &t.wx_rad_per_s,
+  for (double* v : {&t.x_m, &t.y_m, &t.z_m, &t.qw, &t.qx, &t.qy, &t.qz, &t.vx_m_per_s, &t.vy_m_per_s, &t.vz_m_per_s, &t.wx_rad_per_s,
                     &t.wy_rad_per_s, &t.wz_rad_per_s}) {
     *v = k + 0.1 * i++;
   }

@@ -154,13 +154,13 @@ TEST(Imu, GyroIntegratesToTheTrueRotation) {
   // The robot at 200 Hz through the first corner (a quarter turn): the yaw rate summed over
   // the samples matches the change of the true heading.
   Simulation robot(Config(VehicleKind::kDiffDrive, 200));
-  const double yaw0 = robot.Next().vehicle.yaw_rad;
+  const double yaw0 = robot.Next().vehicle.yaw_rad();
   double integrated = 0, truth = 0, last = yaw0;
   for (int i = 0; i < 150; ++i) {
     const SensorFrame g = robot.Next();
     for (const ImuSample& s : g.imu) integrated += s.true_gyro_rad_per_s[2] / 200.0;
-    truth += geometry::WrapAngle(g.vehicle.yaw_rad - last);
-    last = g.vehicle.yaw_rad;
+    truth += geometry::WrapAngle(g.vehicle.yaw_rad() - last);
+    last = g.vehicle.yaw_rad();
   }
   EXPECT_GT(std::abs(truth), 1.2);  // it turned
   EXPECT_NEAR(integrated, truth, 2e-3);

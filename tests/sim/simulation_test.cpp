@@ -108,7 +108,7 @@ TEST(Simulation, SameSeedSameBytesOtherSeedDiffers) {
   for (int i = 0; i < 60; ++i) {
     const SensorFrame fa = a.Next(), fb = b.Next(), fc = c.Next();
     ASSERT_EQ(fa.vehicle.x_m, fb.vehicle.x_m);
-    ASSERT_EQ(fa.vehicle.yaw_rad, fb.vehicle.yaw_rad);
+    ASSERT_EQ(fa.vehicle.yaw_rad(), fb.vehicle.yaw_rad());
     ASSERT_EQ(cv::norm(fa.cameras[0].bgr, fb.cameras[0].bgr, cv::NORM_INF), 0);
     ASSERT_EQ(std::memcmp(fa.cameras[0].depth_m.data, fb.cameras[0].depth_m.data,
                           fa.cameras[0].depth_m.total() * sizeof(float)), 0);

@@ -124,7 +124,7 @@ void McapRecorder::FrameArrived(const scenarios::Phase&, const sim::SensorFrame&
   if (!map_placed_) {
     // RatSLAM's map starts at its origin, heading 0, where the vehicle starts.
     const sim::TruthState& v = frame.vehicle;
-    worker_.Post([this, T = geometry::PlanarPose3(v.x_m, v.y_m, v.z_m, v.yaw_rad)] { sensors_.AddTransform("world", "map", T); });
+    worker_.Post([this, T = geometry::PlanarPose3(v.x_m, v.y_m, v.z_m, v.yaw_rad())] { sensors_.AddTransform("world", "map", T); });
     map_placed_ = true;
   }
   // Encoding and compression run on the worker; the frame is copied, pixels included (~2 MB at

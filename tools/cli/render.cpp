@@ -96,7 +96,7 @@ nlohmann::json WriteCameraPictures(const RunFolder& folder, const sim::SensorFra
     WritePng(folder / (c.name + ".png"), c.bgr);
     nlohmann::json j = {{"name", c.name}, {"width_px", c.bgr.cols}, {"height_px", c.bgr.rows},
                         {"fault", sim::FrameFaultName(c.fault)},
-                        {"pose", {c.pose.x_m, c.pose.y_m, c.pose.z_m, c.pose.yaw_rad}}};
+                        {"pose", {c.pose.x_m, c.pose.y_m, c.pose.z_m, c.pose.yaw_rad()}}};
     if (!c.depth_m.empty()) {
       WritePng(folder / (c.name + "_depth.png"), sim::WriteDepthPicture(c.depth_m, 0.5, 4.5));
       j["depth"] = c.name + "_depth.png";
@@ -236,7 +236,7 @@ nlohmann::json RunRender(const RenderOptions& o, const RunFolder& folder) {
       {"route_length_m", route.length_m()}, {"geoms", m->ngeom}, {"meshes", m->nmesh},
       {"textures", m->ntex}, {"lights", m->nlight}, {"render_backend", renderer.backend()},
       {"cameras", cams},
-      {"vehicle", {f.vehicle.x_m, f.vehicle.y_m, f.vehicle.z_m, f.vehicle.yaw_rad}}};
+      {"vehicle", {f.vehicle.x_m, f.vehicle.y_m, f.vehicle.z_m, f.vehicle.yaw_rad()}}};
   WriteTextFile(folder / "render.json", out.dump(2) + "\n");
   out["sample_wall_s"] = sample_s;
   return out;

@@ -100,7 +100,7 @@ class RatSlamObserver : public scenarios::RunObserver {
     const sim::TruthState& v = c.frame.vehicle;
     if (fusion_) fusion_->Add(r, c.frame.lap, c.frame.lights_on);
     recorder_.set_scored(c.phase.scored);
-    recorder_.Add(r, FrameName(c), PlanarTruth{v.x_m, v.y_m, v.yaw_rad}, RunColumns(c), c.record.pass);
+    recorder_.Add(r, FrameName(c), PlanarTruth{v.x_m, v.y_m, v.yaw_rad()}, RunColumns(c), c.record.pass);
     SaveSample(folder_, r.frame, c);
   }
   // fusion.csv closed and the runner's fusion measures written as fusion.json.

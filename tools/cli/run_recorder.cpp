@@ -283,9 +283,8 @@ std::string RunRecorder::SummaryText(const ratslam::ExperienceMap& map,
   }
   if (metrics) {
     const auto& pr = metrics->precision_recall.counts;
-    // "seed 001 rule" is Milford & Wyeth 2010's; the wording stays, summary.txt is golden-digested.
     text += fmt::format(
-        "precision {:.3f}  recall {:.3f} (seed 001 rule, {:g} m / {:g} deg); loop-closure recall "
+        "precision {:.3f}  recall {:.3f} (Milford & Wyeth 2010 rule, {:g} m / {:g} deg); loop-closure recall "
         "{:.3f}; map error {:.2f} m RMS after alignment (metrics.json)\n",
         pr.precision(), pr.recall(), evaluation_.pr_distance_m,
         evaluation_.pr_heading_rad * 180 / geometry::kPi, metrics->loop_closure.recall,

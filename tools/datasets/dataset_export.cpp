@@ -625,8 +625,8 @@ class FolderWriter : public FormatWriter {
         "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", f.index,
         ExactNumberUnsignedZero(f.time_s), f.lap, ExactNumberUnsignedZero(f.route_distance_m),
         ExactNumberUnsignedZero(v.x_m), ExactNumberUnsignedZero(v.y_m),
-        ExactNumberUnsignedZero(v.z_m), ExactNumberUnsignedZero(v.roll_rad),
-        ExactNumberUnsignedZero(v.pitch_rad), ExactNumberUnsignedZero(v.yaw_rad),
+        ExactNumberUnsignedZero(v.z_m), ExactNumberUnsignedZero(v.roll_rad()),
+        ExactNumberUnsignedZero(v.pitch_rad()), ExactNumberUnsignedZero(v.yaw_rad()),
         ExactNumberUnsignedZero(v.qw), ExactNumberUnsignedZero(v.qx), ExactNumberUnsignedZero(v.qy),
         ExactNumberUnsignedZero(v.qz), ExactNumberUnsignedZero(v.vx_m_per_s),
         ExactNumberUnsignedZero(v.vy_m_per_s), ExactNumberUnsignedZero(v.vz_m_per_s),
@@ -892,7 +892,7 @@ class CommonFiles {
         fmt::format(",{},{},{},{},{},{},{}\n", CsvField(Join(silent, ";")),
                     CsvField(Join(f.active_events, ";")), odo(f.odometry), odo(f.true_odometry),
                     ExactNumberUnsignedZero(f.vehicle.x_m), ExactNumberUnsignedZero(f.vehicle.y_m),
-                    ExactNumberUnsignedZero(f.vehicle.yaw_rad));
+                    ExactNumberUnsignedZero(f.vehicle.yaw_rad()));
     timeline_.Write(row);
 
     // Odometry aligned with the primary camera's images: the motion of frames without an image is

@@ -54,7 +54,7 @@ void ExpectSamePose(const PoseStamped& p, const sim::TruthState& s, double tol) 
   EXPECT_NEAR(p.z, s.z_m, tol);
   const double dot = p.qw * s.qw + p.qx * s.qx + p.qy * s.qy + p.qz * s.qz;
   EXPECT_NEAR(std::fabs(dot), 1, tol);
-  EXPECT_NEAR(p.Yaw(), s.yaw_rad, 1e-9);
+  EXPECT_NEAR(p.Yaw(), s.yaw_rad(), 1e-9);
 }
 
 // Reads the whole sequence back and compares it with the frames of the test source that carry
@@ -129,7 +129,7 @@ TEST(DatasetImport, KittiRoundTrip) {
     ASSERT_EQ(seq.export_truth().size(), 5u);
     EXPECT_EQ(seq.export_truth()[n].x_m, source.Frame(i).vehicle.x_m);
     EXPECT_EQ(seq.export_truth()[n].y_m, source.Frame(i).vehicle.y_m);
-    EXPECT_EQ(seq.export_truth()[n].yaw_rad, source.Frame(i).vehicle.yaw_rad);
+    EXPECT_EQ(seq.export_truth()[n].yaw_rad, source.Frame(i).vehicle.yaw_rad());
     const auto& truth = seq.frame_truth()[n++];
     ASSERT_TRUE(truth) << "frame " << i;
     const geometry::Pose3 want = geometry::Compose(first_from_world, dataset::FromTruth(TestSource::RgbdPose(i)));
@@ -275,7 +275,7 @@ TEST(DatasetImport, FolderExportReplaysItsPrimaryCamera) {
     EXPECT_EQ(cv::norm(im, source.Frame(i).cameras[0].bgr, cv::NORM_INF), 0) << name;
     EXPECT_EQ(t, source.Frame(i).time_s);
     EXPECT_EQ(seq.export_truth()[n].x_m, source.Frame(i).vehicle.x_m);
-    EXPECT_EQ(seq.export_truth()[n++].yaw_rad, source.Frame(i).vehicle.yaw_rad);
+    EXPECT_EQ(seq.export_truth()[n++].yaw_rad, source.Frame(i).vehicle.yaw_rad());
   }
   EXPECT_FALSE(seq.Next(&im, &t, &name));
   // A listed image that is missing: the timeline's line and file.

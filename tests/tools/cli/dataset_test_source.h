@@ -22,14 +22,7 @@ namespace ratsim::testing {
 inline sim::TruthState MakePose(double x, double y, double z, double roll, double pitch, double yaw) {
   sim::TruthState s;
   s.x_m = x, s.y_m = y, s.z_m = z;
-  s.roll_rad = roll, s.pitch_rad = pitch, s.yaw_rad = yaw;
-  const double cr = std::cos(roll / 2), sr = std::sin(roll / 2);
-  const double cp = std::cos(pitch / 2), sp = std::sin(pitch / 2);
-  const double cy = std::cos(yaw / 2), sy = std::sin(yaw / 2);
-  s.qw = cy * cp * cr + sy * sp * sr;
-  s.qx = cy * cp * sr - sy * sp * cr;
-  s.qy = cy * sp * cr + sy * cp * sr;
-  s.qz = sy * cp * cr - cy * sp * sr;
+  s.SetEuler(roll, pitch, yaw);
   return s;
 }
 
@@ -94,12 +87,12 @@ class TestSource : public sim::FrameSource {
   // The RGB-D camera: 0.1 m ahead of the body, looking forward.
   static sim::TruthState RgbdPose(int i) {
     const sim::TruthState v = Vehicle(i);
-    return MakePose(v.x_m + 0.1 * std::cos(v.yaw_rad), v.y_m + 0.1 * std::sin(v.yaw_rad), v.z_m, 0, 0, v.yaw_rad);
+    return MakePose(v.x_m + 0.1 * std::cos(v.yaw_rad()), v.y_m + 0.1 * std::sin(v.yaw_rad()), v.z_m, 0, 0, v.yaw_rad());
   }
   // The fisheye: 0.05 m below the body, looking straight down (pitch +90 deg).
   static sim::TruthState FishPose(int i) {
     const sim::TruthState v = Vehicle(i);
-    return MakePose(v.x_m, v.y_m, v.z_m - 0.05, 0, geometry::kPi / 2, v.yaw_rad);
+    return MakePose(v.x_m, v.y_m, v.z_m - 0.05, 0, geometry::kPi / 2, v.yaw_rad());
   }
 
   static cv::Mat Image(int i, int w, int h, int salt) {
@@ -156,7 +149,7 @@ class TestSource : public sim::FrameSource {
     sim::RangeSample laser;
     laser.name = "laser";
     laser.max_range_m = 8;
-    laser.pose = MakePose(f.vehicle.x_m, f.vehicle.y_m, f.vehicle.z_m + 0.2, 0, 0, f.vehicle.yaw_rad);
+    laser.pose = MakePose(f.vehicle.x_m, f.vehicle.y_m, f.vehicle.z_m + 0.2, 0, 0, f.vehicle.yaw_rad());
     laser.angles_rad = LaserAngles();
     laser.silent = i == kLaserSilent;
     if (!laser.silent) {

@@ -82,10 +82,10 @@ std::string ClassLegend(Class c, double tolerance_m) {
 
 std::string ClassSourceNote(const RunData& run) {
   if (run.class_source == "frames.csv") return "classes from frames.csv";
-  if (run.class_source == "frame_classes.csv") return "seed 000 classes from frame_classes.csv";
+  if (run.class_source == "frame_classes.csv") return "Milford et al. 2011 classes from frame_classes.csv";
   if (run.class_source == "metrics.json") return "classes from metrics.json";
   if (run.class_source == "recomputed")
-    return "seed 000 classes recomputed from frames.csv, counts as in metrics.json";
+    return "Milford et al. 2011 classes recomputed from frames.csv, counts as in metrics.json";
   if (run.class_source == "tolerance")
     return "exact classes unavailable: recall error vs tolerance";
   return "no ground truth";

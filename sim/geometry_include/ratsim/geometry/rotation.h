@@ -25,6 +25,21 @@ inline Matrix3 RotationFromQuaternion(const Quaternion& q_in) {
   return m;
 }
 
+// Rotation matrix of a unit quaternion, not normalised again, with the products and sums in
+// MuJoCo's order (mju_quat2Mat): a simulated body's xquat gives exactly its xmat, so angles
+// derived from the stored quaternion equal those MuJoCo's matrix gives (tested bit for bit).
+inline Matrix3 RotationFromUnitQuaternion(const Quaternion& q) {
+  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  const double ww = w * w, wx = w * x, wy = w * y, wz = w * z;
+  const double xx = x * x, xy = x * y, xz = x * z;
+  const double yy = y * y, yz = y * z, zz = z * z;
+  Matrix3 m;
+  m << ww + xx - yy - zz, 2 * (xy - wz), 2 * (xz + wy),  //
+      2 * (xy + wz), ww - xx + yy - zz, 2 * (yz - wx),   //
+      2 * (xz - wy), 2 * (yz + wx), ww - xx - yy + zz;
+  return m;
+}
+
 // Unit quaternion of a rotation matrix (Shepperd's method: the largest of w, x, y, z first, for
 // accuracy near 180 deg), with w >= 0 so the same rotation always gives the same numbers.
 inline Quaternion QuaternionFromRotation(const Matrix3& m) {

@@ -11,6 +11,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "ratsim/geometry/rotation.h"
+
 namespace ratsim::sim {
 
 // What happened to one camera frame on its way to the receiver.
@@ -26,13 +28,28 @@ enum class FrameFault : std::uint8_t {
 const char* FrameFaultName(FrameFault f);
 
 // Exact pose and velocity of a frame (vehicle body or sensor), world axes x east, y north, z up;
-// body axes x forward, y left, z up; Euler angles Z-Y-X.
+// body axes x forward, y left, z up. The orientation is stored once, as a unit quaternion; Euler
+// angles (Z-Y-X) are derived from it (docs/conventions.md).
 struct TruthState {
   double x_m = 0, y_m = 0, z_m = 0;
-  double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;
-  double qw = 1, qx = 0, qy = 0, qz = 0;  // world-from-frame rotation
+  // World-from-frame rotation (w, x, y, z), w >= 0. For simulated frames it is MuJoCo's own
+  // quaternion (a body's xquat; for a site, its body's times the site's local one), so the angles
+  // below equal those of MuJoCo's rotation matrix bit for bit.
+  double qw = 1, qx = 0, qy = 0, qz = 0;
   double vx_m_per_s = 0, vy_m_per_s = 0, vz_m_per_s = 0;  // linear, world axes
   double wx_rad_per_s = 0, wy_rad_per_s = 0, wz_rad_per_s = 0;  // angular, frame axes
+
+  geometry::Quaternion Orientation() const { return geometry::Quaternion(qw, qx, qy, qz); }
+  geometry::EulerZyx Euler() const {
+    return geometry::EulerFromRotation(geometry::RotationFromUnitQuaternion(Orientation()));
+  }
+  double roll_rad() const { return Euler().roll_rad; }
+  double pitch_rad() const { return Euler().pitch_rad; }
+  double yaw_rad() const { return Euler().yaw_rad; }
+  // Sets the orientation from Z-Y-X Euler angles (hand-made states: tests, imported poses).
+  void SetEuler(double roll_rad, double pitch_rad, double yaw_rad);
+  // Sets the orientation from any non-zero quaternion: normalised, w >= 0.
+  void SetOrientation(const geometry::Quaternion& q);
 };
 
 struct CameraSample {

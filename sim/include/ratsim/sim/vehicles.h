@@ -29,6 +29,8 @@ struct Pose {
 struct FrameState {
   Pose pose;
   std::array<double, 9> world_from_frame{};  // rotation, row-major
+  // The same rotation as MuJoCo's quaternion (w, x, y, z), of which the matrix above is made.
+  std::array<double, 4> world_from_frame_quat{1, 0, 0, 0};
   std::array<double, 3> linear_velocity_world_m_per_s{};
   std::array<double, 3> linear_velocity_local_m_per_s{};  // in the frame's own axes
   std::array<double, 3> angular_velocity_local_rad_per_s{};
