@@ -23,6 +23,7 @@ add_library(ratsim_sim
   src/renderer.cpp
   src/fisheye.cpp
   src/faults.cpp
+  src/camera_effects.cpp
   src/render_worker.cpp
   src/events.cpp
   src/scene_lighting.cpp

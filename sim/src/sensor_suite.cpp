@@ -6,8 +6,11 @@
 
 #include "link_faults.h"
 #include "ratsim/sim/events.h"
+#include "ratsim/sim/seeded_random.h"
 #include "ratsim/geometry/angles.h"
 #include "render_worker.h"
+
+#include <opencv2/imgproc.hpp>
 
 namespace ratsim::sim {
 
@@ -47,6 +50,23 @@ SensorSuite::SensorSuite(World& world, const SimulationConfig& config,
     rigs_.push_back(c.fisheye ? std::make_unique<FisheyeRig>(
                                     FisheyeModel{c.width_px, c.height_px, c.fisheye_fov_deg, 0})
                               : nullptr);
+    // Effects: the lens gain over this camera's pixel grid, the exposure controller, the engine.
+    const CameraEffectsConfig& fx = c.effects;
+    if (fx.motion_blur.exposure_ms > 0 && fx.motion_blur.sub_frames < 1) {
+      throw SimError("camera " + c.name + ": motion blur needs at least 1 sub-frame");
+    }
+    if (fx.auto_exposure.enabled && !(fx.auto_exposure.time_constant_s > 0 &&
+                                      fx.auto_exposure.gain_min <= fx.auto_exposure.gain_max)) {
+      throw SimError("camera " + c.name + ": auto-exposure needs time_constant_s > 0 and gain_min <= gain_max");
+    }
+    const double focal_px =
+        rigs_.back() ? rigs_.back()->model().focal_px()
+                     : 0.5 * c.height_px / std::tan(0.5 * world.model()->cam_fovy[id] * geometry::kPi / 180);
+    lens_gains_.push_back(fx.vignetting.strength > 0
+                              ? VignetteGain(c.width_px, c.height_px, focal_px, c.fisheye, fx.vignetting.strength)
+                              : cv::Mat());
+    exposures_.push_back(fx.auto_exposure.enabled ? std::make_unique<AutoExposure>(fx.auto_exposure) : nullptr);
+    effect_rngs_.emplace_back(MixSeed(noise_seed, 7, camera_ids_.size() - 1));
   }
   if (config.laser) {
     laser_ = std::make_unique<Laser>(world, SensorMount::Site(world, "laser"), *config.laser);
@@ -90,6 +110,7 @@ void SensorSuite::SampleCameras(const World& world, const RenderOptions& options
                                 SensorFrame* f) {
   const size_t ncam = cameras_.size();
   std::vector<Frame> images(ncam);
+  std::vector<cv::Mat> linear(ncam);  // the mean of a blurred camera's sub-frames (CV_32FC3)
   const size_t lanes = workers_.size() + 1;
   auto render_lane = [&](size_t lane, Renderer& r) {
     for (size_t i = lane; i < ncam; i += lanes) {
@@ -97,6 +118,10 @@ void SensorSuite::SampleCameras(const World& world, const RenderOptions& options
       RenderOptions o = options;
       o.depth = cameras_[i].depth;
       const CameraSpec& spec = cameras_[i];
+      if (spec.effects.motion_blur.exposure_ms > 0) {
+        images[i] = RenderExposure(r, world, i, o, &linear[i]);
+        continue;
+      }
       images[i] = rigs_[i] ? rigs_[i]->Render(r, world, FixedCameraView(world, camera_ids_[i]), o)
                            : r.Render(world, camera_ids_[i], spec.width_px, spec.height_px, o);
     }
@@ -128,16 +153,55 @@ void SensorSuite::SampleCameras(const World& world, const RenderOptions& options
     c.fault = fault;
     if (fault != FrameFault::kDropped) {
       Frame& img = images[i];
+      const CameraEffectsConfig& fx = spec.effects;
+      // 1-2. Lens and exposure on the linear image, rounded once.
+      if (!lens_gains_[i].empty() || exposures_[i] || !linear[i].empty()) {
+        if (linear[i].empty()) img.bgr.convertTo(linear[i], CV_32FC3);
+        if (!lens_gains_[i].empty()) ApplyLensGain(lens_gains_[i], &linear[i]);
+        const double gain = exposures_[i] ? exposures_[i]->GainFor(f->time_s, MeanLuma(linear[i])) : 1.0;
+        img.bgr = ExposeFrame(linear[i], gain);
+      }
+      // 3. Sensor noise.
       ApplyCameraNoise(spec.noise, &img.bgr, noise_rng_);
       if (spec.depth) {
         ApplyDepthNoise(spec.depth_noise, &img.depth_m, noise_rng_);
         c.depth_m = img.depth_m;
       }
+      // 4. Compression on the way out, then the analog link.
+      if (fx.jpeg.quality > 0) ApplyJpeg(fx.jpeg.quality, &img.bgr);
+      if (fx.analog_video.enabled) ApplyAnalogVideo(fx.analog_video, &img.bgr, effect_rngs_[i]);
+      // 5. The radio link's faults.
       link_faults.Apply(i, fault, &img.bgr);
       c.bgr = img.bgr;
     }
     f->cameras.push_back(std::move(c));
   }
+}
+
+Frame SensorSuite::RenderExposure(Renderer& r, const World& world, size_t i, const RenderOptions& options,
+                                  cv::Mat* linear) const {
+  const CameraSpec& spec = cameras_[i];
+  // The camera's twist at the frame (world axes, about the camera): angular then linear.
+  mjtNum twist[6];
+  mj_objectVelocity(world.model(), world.data(), mjOBJ_CAMERA, camera_ids_[i], twist, 0);
+  const std::array<double, 3> w = {twist[0], twist[1], twist[2]}, v = {twist[3], twist[4], twist[5]};
+  const CameraView view = FixedCameraView(world, camera_ids_[i]);
+  const std::vector<double> offsets = SubFrameOffsets_s(spec.effects.motion_blur);
+  Frame out;
+  *linear = cv::Mat::zeros(spec.height_px, spec.width_px, CV_32FC3);
+  for (size_t k = 0; k < offsets.size(); ++k) {
+    RenderOptions o = options;
+    o.depth = options.depth && k == offsets.size() / 2;  // depth of the middle sub-frame
+    const CameraView moved = MovedView(view, v, w, offsets[k]);
+    Frame sub = rigs_[i] ? rigs_[i]->Render(r, world, moved, o)
+                         : r.Render(world, moved, spec.width_px, spec.height_px, o);
+    cv::accumulate(sub.bgr, *linear);
+    out.stats.geoms_in_scene += sub.stats.geoms_in_scene;
+    out.stats.geoms_culled += sub.stats.geoms_culled;
+    if (o.depth) out.depth_m = sub.depth_m;
+  }
+  *linear *= 1.0 / offsets.size();
+  return out;
 }
 
 void SensorSuite::SampleRanges(const World& world, const std::vector<std::string>& silenced,

@@ -48,6 +48,12 @@ class SensorSuite {
   void Describe(const World& world, StreamInfo* s) const;
 
  private:
+  // Camera i's motion-blurred exposure: its sub-frame renders (MovedView along the camera's
+  // velocity) averaged into *linear (CV_32FC3); the returned frame has the middle sub-frame's
+  // depth and no colour.
+  Frame RenderExposure(Renderer& r, const World& world, size_t i, const RenderOptions& options,
+                       cv::Mat* linear) const;
+
   std::vector<CameraSpec> cameras_;
   bool odometry_;
   OdometryNoiseConfig odometry_noise_;
@@ -59,6 +65,12 @@ class SensorSuite {
   std::vector<std::unique_ptr<detail::RenderWorker>> workers_;
   std::vector<std::unique_ptr<FisheyeRig>> rigs_;  // per camera (null for pinholes)
   std::vector<int> camera_ids_;
+  // Per camera: the lens gain (empty without vignetting), the auto-exposure controller (null
+  // without) and the engine of the effects' own draws (analog video), seeded per camera so the
+  // shared noise engine's draws are the same with effects on or off.
+  std::vector<cv::Mat> lens_gains_;
+  std::vector<std::unique_ptr<AutoExposure>> exposures_;
+  std::vector<std::mt19937_64> effect_rngs_;
   std::unique_ptr<Laser> laser_;
   std::unique_ptr<Sonar> sonar_;
   std::vector<double> laser_angles_, sonar_angles_;  // for RangeSample::angles_rad

@@ -25,6 +25,7 @@ ratsim_sim_private_test(scene_lighting_test SOURCES scene_lighting_test.cpp LIBS
 ratsim_sim_private_test(link_faults_test SOURCES link_faults_test.cpp LIBS ratsim_sim)
 ratsim_sim_private_test(imu_model_test SOURCES imu_model_test.cpp LIBS ratsim_sim)
 ratsim_sim_private_test(sensor_suite_test SOURCES sensor_suite_test.cpp LIBS ratsim_sim)
+ratsim_sim_private_test(camera_effects_test SOURCES camera_effects_test.cpp LIBS ratsim_sim)
 # The test rewrites records itself (CRCs from zlib).
 find_package(ZLIB REQUIRED)
 ratsim_unit_test(frame_log_test SOURCES frame_log_test.cpp LIBS ratsim_sim ratsim_worlds ZLIB::ZLIB)

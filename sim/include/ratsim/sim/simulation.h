@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "ratsim/sim/camera_effects.h"
 #include "ratsim/sim/controllers.h"
 #include "ratsim/sim/events.h"
 #include "ratsim/sim/faults.h"
@@ -48,6 +49,7 @@ struct CameraSpec {
   CameraNoiseConfig noise;
   DepthNoiseConfig depth_noise;
   bool radio_link = false;  // frames travel over the RadioLink (drops and degradations)
+  CameraEffectsConfig effects;  // lens, exposure and compression (camera_effects.h); all off
 };
 
 struct SimulationConfig {
