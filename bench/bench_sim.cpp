@@ -9,11 +9,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <memory>
 #include <tuple>
 #include <vector>
 
 #include "ratsim/scenarios/world_setup.h"
+#include "ratsim/sim/camera_effects.h"
+
+#include <opencv2/imgproc.hpp>
 #include "ratsim/sim/fisheye.h"
 #include "ratsim/sim/range_sensors.h"
 #include "ratsim/sim/renderer.h"
@@ -170,6 +174,72 @@ BENCHMARK(BM_RenderFisheye240x200)
     ->ArgNames({"crop", "culling"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// One camera effect (docs/camera_effects.md) on a rendered 240x200 park view, cycling through the
+// route views' renders: the per-pixel cost each adds to a frame. effect 0 is the float round trip
+// alone (what lens and exposure share), 1 vignetting, 2 auto-exposure, 3 JPEG at quality 50,
+// 4 the analog video link.
+void BM_CameraEffect240x200(benchmark::State& state) {
+  Simulation& sim = SimulationFor("park", false, true, Use::kViews);
+  const std::vector<ratsim::sim::CameraView>& views = RouteViews("park");
+  std::vector<cv::Mat> frames;
+  for (const auto& v : views) frames.push_back(sim.renderer()->Render(sim.world(), v, 240, 200).bgr);
+  const cv::Mat lens = ratsim::sim::VignetteGain(240, 200, 100, false, 0.5);
+  ratsim::sim::AutoExposureConfig ae_config;
+  ae_config.enabled = true;
+  ratsim::sim::AutoExposure ae(ae_config);
+  const ratsim::sim::AnalogVideoConfig analog{true, 4, 2, 0.7};
+  std::mt19937_64 rng(1);
+  const int effect = static_cast<int>(state.range(0));
+  size_t k = 0;
+  for (auto _ : state) {
+    const cv::Mat& frame = frames[k % frames.size()];
+    cv::Mat out;
+    if (effect <= 2) {
+      cv::Mat linear;
+      frame.convertTo(linear, CV_32FC3);
+      if (effect == 1) ratsim::sim::ApplyLensGain(lens, &linear);
+      const double gain = effect == 2 ? ae.GainFor(k / 12.0, ratsim::sim::MeanLuma(linear)) : 1.0;
+      out = ratsim::sim::ExposeFrame(linear, gain);
+    } else {
+      out = frame.clone();
+      if (effect == 3) ratsim::sim::ApplyJpeg(50, &out);
+      if (effect == 4) ratsim::sim::ApplyAnalogVideo(analog, &out, rng);
+    }
+    benchmark::DoNotOptimize(out.data);
+    ++k;
+  }
+  const char* names[] = {"float round trip", "vignetting", "auto-exposure", "jpeg q50", "analog video"};
+  state.SetLabel(std::string("park 240x200 ") + names[effect]);
+}
+BENCHMARK(BM_CameraEffect240x200)->DenseRange(0, 4)->ArgName("effect")->Unit(benchmark::kMicrosecond);
+
+// Motion blur's cost: a 240x200 park pinhole exposed as sub_frames renders along the camera's
+// motion (3 m/s forward, 0.5 rad/s yaw, 8 ms), averaged; sub_frames 1 is one render.
+void BM_MotionBlurPinhole240x200(benchmark::State& state) {
+  Simulation& sim = SimulationFor("park", false, true, Use::kViews);
+  const std::vector<ratsim::sim::CameraView>& views = RouteViews("park");
+  ratsim::sim::Renderer& r = *sim.renderer();
+  const ratsim::sim::MotionBlurConfig blur{8, static_cast<int>(state.range(0))};
+  const std::vector<double> offsets = ratsim::sim::SubFrameOffsets_s(blur);
+  ratsim::sim::RenderOptions o;
+  o.depth = false;
+  size_t k = 0;
+  for (auto _ : state) {
+    const ratsim::sim::CameraView& view = views[k++ % views.size()];
+    const std::array<double, 3> v = {3 * view.forward[0], 3 * view.forward[1], 0}, w = {0, 0, 0.5};
+    cv::Mat linear = cv::Mat::zeros(200, 240, CV_32FC3);
+    for (double t : offsets) {
+      cv::accumulate(r.Render(sim.world(), ratsim::sim::MovedView(view, v, w, t), 240, 200, o).bgr, linear);
+    }
+    benchmark::DoNotOptimize(ratsim::sim::ExposeFrame(linear, 1.0 / offsets.size()).data);
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+  state.SetLabel("park " + std::to_string(blur.sub_frames) + " sub-frames " + r.backend());
+}
+BENCHMARK(BM_MotionBlurPinhole240x200)->Arg(1)->Arg(3)->Arg(5)->ArgName("sub_frames")
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The robot's laser in the lab: rays per second, against the collision boxes the world setup
 // points it at (range 1) or against everything drawn, triangle meshes included (range 0).

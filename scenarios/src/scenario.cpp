@@ -330,6 +330,28 @@ void DepthNoiseFields(V& v, sim::DepthNoiseConfig& c) {
   v.Field("missing_prob", c.missing_prob, kUnit);
 }
 template <class V>
+void CameraEffectsFields(V& v, sim::CameraEffectsConfig& c) {
+  v.Group("vignetting", [&](V& g) { g.Field("strength", c.vignetting.strength, kUnit); });
+  v.Group("motion_blur", [&](V& g) {
+    g.Field("exposure_ms", c.motion_blur.exposure_ms, {0, 1000});
+    g.Field("sub_frames", c.motion_blur.sub_frames, {1, 64});
+  });
+  v.Group("auto_exposure", [&](V& g) {
+    g.Field("enabled", c.auto_exposure.enabled);
+    g.Field("target_mean", c.auto_exposure.target_mean, {1, 254});
+    g.Field("time_constant_s", c.auto_exposure.time_constant_s, {1e-3, 1e3});
+    g.Field("gain_min", c.auto_exposure.gain_min, {0.01, 100});
+    g.Field("gain_max", c.auto_exposure.gain_max, {0.01, 100});
+  });
+  v.Group("jpeg", [&](V& g) { g.Field("quality", c.jpeg.quality, {0, 100}); });
+  v.Group("analog_video", [&](V& g) {
+    g.Field("enabled", c.analog_video.enabled);
+    g.Field("noise_sigma", c.analog_video.noise_sigma, {0, 100});
+    g.Field("chroma_bleed_px", c.analog_video.chroma_bleed_px, {0, 50});
+    g.Field("line_jitter_px", c.analog_video.line_jitter_px, {0, 50});
+  });
+}
+template <class V>
 void CameraFields(V& v, sim::CameraSpec& c) {
   v.Field("name", c.name);
   v.Field("width_px", c.width_px, {8, 8192});
@@ -341,6 +363,10 @@ void CameraFields(V& v, sim::CameraSpec& c) {
   v.Field("radio_link", c.radio_link);
   v.Group("noise", [&](V& g) { CameraNoiseFields(g, c.noise); });
   v.Group("depth_noise", [&](V& g) { DepthNoiseFields(g, c.depth_noise); });
+  // Written only when an effect is on: a scenario without effects writes the file it always did.
+  if (V::kReading || c.effects.any()) {
+    v.Group("effects", [&](V& g) { CameraEffectsFields(g, c.effects); });
+  }
 }
 template <class V>
 void LaserFields(V& v, sim::LaserConfig& c, sim::LaserNoiseConfig& noise) {
@@ -615,6 +641,17 @@ void Validate(const Scenario& s, const std::string& file) {
       for (const auto& n : mounted) known += (known.empty() ? "" : ", ") + n;
       fail(fmt::format("sensors.cameras[{}].name: '{}' is not a camera of the {} world's vehicle ({})", i, cam.name,
                        s.world, known));
+    }
+  }
+  for (size_t i = 0; i < s.simulation.cameras.size(); ++i) {
+    const sim::CameraEffectsConfig& fx = s.simulation.cameras[i].effects;
+    const std::string name = fmt::format("sensors.cameras[{}].effects", i);
+    if (fx.auto_exposure.gain_min > fx.auto_exposure.gain_max) {
+      fail(name + ".auto_exposure.gain_min: above gain_max");
+    }
+    if (fx.motion_blur.exposure_ms * 1e-3 * s.simulation.frame_rate_hz > 1) {
+      fail(fmt::format("{}.motion_blur.exposure_ms: {} ms is longer than the frame interval", name,
+                       fx.motion_blur.exposure_ms));
     }
   }
   if (!s.slam.camera.empty() && !names.count(s.slam.camera)) {

@@ -37,6 +37,13 @@ add_test(NAME determinism.lab_noise_frames
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/determinism -DTWICE=1
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_scenario.cmake)
 set_tests_properties(determinism.lab_noise_frames PROPERTIES LABELS "scenario;determinism" TIMEOUT 1200)
+# Every camera effect on (motion blur, vignetting, auto-exposure, JPEG, analog video): same bytes.
+add_test(NAME determinism.camera_effects_lab
+         COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
+                 -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/camera_effects_lab.yaml
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/determinism_camera_effects -DTWICE=1
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_scenario.cmake)
+set_tests_properties(determinism.camera_effects_lab PROPERTIES LABELS "scenario;determinism" TIMEOUT 600)
 add_test(NAME scenario.expectation_sweep_aerial_park_short
          COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
                  -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/ci/aerial_park_short.yaml

@@ -160,6 +160,42 @@ TEST(Scenario, BadInputNamesFileLineAndField) {
 
 // Every path MetricPaths offers is one that metrics.json really has (checked against the result
 // of an evaluation), so a bound that loads can be checked after the run.
+TEST(Scenario, CameraEffectsAreReadPerCameraAndWrittenOnlyWhenOn) {
+  const Scenario s = ParseScenario(
+      "world: {name: lab}\nrun: {duration_s: 10}\nsensors:\n  cameras:\n    - name: kinect\n      effects:\n"
+      "        vignetting: {strength: 0.4}\n        motion_blur: {exposure_ms: 20, sub_frames: 3}\n"
+      "        auto_exposure: {enabled: true, time_constant_s: 0.3, gain_max: 6}\n"
+      "        jpeg: {quality: 35}\n        analog_video: {enabled: true, noise_sigma: 5}\n",
+      "s.yaml");
+  const sim::CameraEffectsConfig& fx = s.simulation.cameras.at(0).effects;
+  EXPECT_EQ(fx.vignetting.strength, 0.4);
+  EXPECT_EQ(fx.motion_blur.exposure_ms, 20);
+  EXPECT_EQ(fx.motion_blur.sub_frames, 3);
+  EXPECT_TRUE(fx.auto_exposure.enabled);
+  EXPECT_EQ(fx.auto_exposure.time_constant_s, 0.3);
+  EXPECT_EQ(fx.auto_exposure.gain_max, 6);
+  EXPECT_EQ(fx.jpeg.quality, 35);
+  EXPECT_TRUE(fx.analog_video.enabled);
+  EXPECT_EQ(fx.analog_video.noise_sigma, 5);
+  const std::string yaml = EffectiveYaml(s);
+  EXPECT_NE(yaml.find("effects"), std::string::npos);
+  EXPECT_EQ(EffectiveYaml(ParseScenario(yaml, "back.yaml")), yaml);
+  // Without effects the effective file has no effects block (the outputs of before).
+  EXPECT_EQ(EffectiveYaml(WorldScenario("lab")).find("effects"), std::string::npos);
+}
+
+TEST(Scenario, BadCameraEffectsNameTheField) {
+  const std::string head = "world: {name: lab}\nrun: {duration_s: 10}\nsensors:\n  cameras:\n    - name: kinect\n      effects:\n";
+  ExpectError(head + "        jpeg: {quality: 101}\n", {"s.yaml:7:", "sensors.cameras[0].effects.jpeg.quality", "out of range"});
+  ExpectError(head + "        vignetting: {strength: 2}\n", {"sensors.cameras[0].effects.vignetting.strength"});
+  ExpectError(head + "        motion_blur: {exposure_ms: 500}\n",
+              {"sensors.cameras[0].effects.motion_blur.exposure_ms", "longer than the frame interval"});
+  ExpectError(head + "        auto_exposure: {gain_min: 4, gain_max: 2}\n",
+              {"sensors.cameras[0].effects.auto_exposure.gain_min", "above gain_max"});
+  ExpectError(head + "        fog: {density: 1}\n", {"sensors.cameras[0].effects.fog", "unknown key"});
+  ExpectError(head + "        analog_video: {enabled: maybe}\n", {"effects.analog_video.enabled", "true or false"});
+}
+
 TEST(Scenario, MetricPathsAreTheEvaluationsNumbers) {
   Scenario s = WorldScenario("lab");
   const std::vector<std::string> paths = MetricPaths(s);
