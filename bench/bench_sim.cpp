@@ -241,6 +241,35 @@ void BM_MotionBlurPinhole240x200(benchmark::State& state) {
 BENCHMARK(BM_MotionBlurPinhole240x200)->Arg(1)->Arg(3)->Arg(5)->ArgName("sub_frames")
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The park's full aerial set (two 170-degree fisheyes, link model) with every camera effect of
+// scenarios/examples/aerial_park_camera_effects.yaml on both cameras (effects:1) or none
+// (effects:0, the same as BM_SimulationFrame/world:0/shadows:0/culling:1/threads:2).
+void BM_SimulationFrameCameraEffects(benchmark::State& state) {
+  static auto& cache = *new std::map<bool, std::unique_ptr<Simulation>>();
+  const bool effects = state.range(0) != 0;
+  auto& slot = cache[effects];
+  if (!slot) {
+    ratsim::scenarios::WorldSetup s = ratsim::scenarios::DefaultWorldSetup("park", 1, AssetDir() / "park");
+    for (auto& cam : s.simulation.cameras) {
+      if (!effects) continue;
+      cam.effects.vignetting.strength = 0.5;
+      cam.effects.motion_blur = {8, 3};
+      cam.effects.auto_exposure.enabled = true;
+      cam.effects.jpeg.quality = 50;
+      cam.effects.analog_video.enabled = true;
+    }
+    slot = std::make_unique<Simulation>(s.simulation);
+    slot->AdvanceTo(s.settle_s);
+    slot->Next();  // GL context, untimed
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(slot->Next());
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+  state.SetLabel(effects ? "park, every camera effect" : "park, no camera effect");
+}
+BENCHMARK(BM_SimulationFrameCameraEffects)->Arg(0)->Arg(1)->ArgName("effects")
+    ->Iterations(FramesPerRun())->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The robot's laser in the lab: rays per second, against the collision boxes the world setup
 // points it at (range 1) or against everything drawn, triangle meshes included (range 0).
 void BM_LaserScanLab(benchmark::State& state) {

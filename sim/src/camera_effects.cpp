@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "pixel_rng.h"
 #include "ratsim/sim/seeded_random.h"
 
 namespace ratsim::sim {
@@ -137,12 +138,13 @@ void ApplyAnalogVideo(const AnalogVideoConfig& config, cv::Mat* bgr, std::mt1993
       cv::GaussianBlur(ch[c], ch[c], cv::Size(k, 1), config.chroma_bleed_px, 0, cv::BORDER_REPLICATE);
     }
   }
-  // 3. Receiver noise on luma, row by row.
+  // 3. Receiver noise on luma, row by row, from the cheap per-pixel stream (seeded from rng).
   if (config.noise_sigma > 0) {
+    detail::PixelRng noise(rng);
     for (int y = 0; y < ch[0].rows; ++y) {
       uchar* row = ch[0].ptr<uchar>(y);
       for (int x = 0; x < ch[0].cols; ++x) {
-        row[x] = cv::saturate_cast<uchar>(row[x] + config.noise_sigma * Gaussian(rng));
+        row[x] = cv::saturate_cast<uchar>(row[x] + config.noise_sigma * noise.Gaussian());
       }
     }
   }

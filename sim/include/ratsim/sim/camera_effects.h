@@ -117,8 +117,9 @@ cv::Mat ExposeFrame(const cv::Mat& linear_bgr, double exposure_gain);
 // JPEG round trip at `quality` (1-100), in place.
 void ApplyJpeg(int quality, cv::Mat* bgr);
 
-// The analog link, in place; draws from `rng` in a fixed order (each line's jitter, then the
-// noise row by row).
+// The analog link, in place; draws from `rng` in a fixed order (each line's jitter, then one
+// seed of the per-pixel noise stream, drawn row by row). The noise is approximately Gaussian
+// (a sum of four uniforms, bounded at 3.46 sigma, as the camera read noise).
 void ApplyAnalogVideo(const AnalogVideoConfig& config, cv::Mat* bgr, std::mt19937_64& rng);
 
 }  // namespace ratsim::sim
