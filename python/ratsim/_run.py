@@ -15,8 +15,11 @@ class RunResult:
     """What ratsim.run() returns.
 
     metrics: metrics.json as a dict (precision_recall, error_recall, loop_closure, map when the
-    system has a map, fusion with fusion on, config); the shortcuts precision, recall,
-    loop_closure_recall are floats, NaN when undefined (None in the dicts).
+    system has a map, fusion with fusion on, config, and coverage: frames_delivered, frames_lost,
+    lost_revisit_frames, recall_all_frames, loop_closure_recall_all_frames, the recalls with lost
+    revisit frames counted as misses); the shortcuts precision, recall, loop_closure_recall,
+    recall_all_frames, loop_closure_recall_all_frames are floats, NaN when undefined (None in the
+    dicts).
     coverage: frames (scored frames of the stream), dropped (not taken), undecided, decided,
     with_truth, decided_share. bounds: the scenario's bounds, each dict(metric, value, min, max,
     pass); bounds_pass. phases: per stream (the scenario, and first its `after` if any).
@@ -45,6 +48,14 @@ class RunResult:
     @property
     def loop_closure_recall(self):
         return _number((self.loop_closure or {}).get("recall"))
+
+    @property
+    def recall_all_frames(self):
+        return _number(self.metrics.get("coverage", {}).get("recall_all_frames"))
+
+    @property
+    def loop_closure_recall_all_frames(self):
+        return _number(self.metrics.get("coverage", {}).get("loop_closure_recall_all_frames"))
 
     @property
     def error_recall(self):

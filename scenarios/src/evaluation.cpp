@@ -70,14 +70,19 @@ class SpatialHash {
   std::unordered_map<uint64_t, std::vector<int>> cells_;
 };
 
+// Frames marked here (by index) are queried but are never history: lost frames (LostFrame).
+using HiddenFrames = std::vector<char>;
+bool IsHidden(const HiddenFrames* hidden, size_t i) { return hidden && (*hidden)[i]; }
+
 // "Has an eligible earlier frame within tolerance?" for frames queried in order. Earlier usable
 // frames wait in a queue until they become eligible for the current frame (eligibility is
 // monotonic along the run: older frames become eligible first), then go into the grid.
 class RevisitIndex {
  public:
   template <typename Eligible>
-  RevisitIndex(const std::vector<FrameRecord>& frames, Tolerance tol, Eligible eligible)
-      : frames_(frames), tol_(tol), hash_(tol.distance_m), eligible_(std::move(eligible)) {}
+  RevisitIndex(const std::vector<FrameRecord>& frames, Tolerance tol, Eligible eligible,
+               const HiddenFrames* hidden = nullptr)
+      : frames_(frames), tol_(tol), hash_(tol.distance_m), eligible_(std::move(eligible)), hidden_(hidden) {}
 
   // Call once per frame, in order, for every frame (skipped ones too).
   bool Query(int i) {
@@ -90,7 +95,7 @@ class RevisitIndex {
     if (Usable(frames_[size_t(i)])) {
       const TruthPose& q = *frames_[size_t(i)].truth;
       found = hash_.Any(q.x_m, q.y_m, [&](int j) { return tol_.Match(q, *frames_[size_t(j)].truth); });
-      pending_.push_back(i);
+      if (!IsHidden(hidden_, size_t(i))) pending_.push_back(i);
     }
     return found;
   }
@@ -100,16 +105,18 @@ class RevisitIndex {
   Tolerance tol_;
   SpatialHash hash_;
   std::function<bool(int, int)> eligible_;
+  const HiddenFrames* hidden_;
   std::deque<int> pending_;
 };
 
-// Cumulative true path length per frame (over usable frames).
-std::vector<double> PathLength(const std::vector<FrameRecord>& frames) {
+// Cumulative true path length per frame (over usable frames that are not hidden, so a lost frame
+// is judged on the same path as the delivered frames around it).
+std::vector<double> PathLength(const std::vector<FrameRecord>& frames, const HiddenFrames* hidden) {
   std::vector<double> out(frames.size(), 0);
   double total = 0;
   const TruthPose* last = nullptr;
   for (size_t i = 0; i < frames.size(); ++i) {
-    if (Usable(frames[i])) {
+    if (Usable(frames[i]) && !IsHidden(hidden, i)) {
       const TruthPose& p = *frames[i].truth;
       if (last) total += std::hypot(p.x_m - last->x_m, p.y_m - last->y_m);
       last = &p;
@@ -125,13 +132,24 @@ bool EarlierPass(const FrameRecord& a, const FrameRecord& b) {
 
 // The revisit rule shared by the 001 and 000 classifications.
 std::function<bool(int, int)> RevisitEligible(const std::vector<FrameRecord>& frames,
-                                              const EvaluationConfig& config) {
-  auto path = std::make_shared<std::vector<double>>(PathLength(frames));
+                                              const EvaluationConfig& config,
+                                              const HiddenFrames* hidden = nullptr) {
+  auto path = std::make_shared<std::vector<double>>(PathLength(frames, hidden));
   return [&frames, path, gap_s = config.revisit_gap_s, gap_m = config.revisit_gap_path_m](int j, int i) {
     const FrameRecord& a = frames[size_t(j)];
     const FrameRecord& b = frames[size_t(i)];
     if (EarlierPass(a, b)) return true;
     return b.timestamp_s - a.timestamp_s >= gap_s && (*path)[size_t(i)] - (*path)[size_t(j)] >= gap_m;
+  };
+}
+
+// The loop-closure rule's "earlier pass": on an earlier pass when passes are known, else older
+// than gap_s.
+std::function<bool(int, int)> LoopEarlier(const std::vector<FrameRecord>& frames, bool passes, double gap_s) {
+  return [&frames, passes, gap_s](int j, int i) {
+    const FrameRecord& a = frames[size_t(j)];
+    const FrameRecord& b = frames[size_t(i)];
+    return passes ? a.pass < b.pass : b.timestamp_s - a.timestamp_s >= gap_s;
   };
 }
 
@@ -321,13 +339,7 @@ LoopClosureResult EvaluateLoopClosure(const std::vector<FrameRecord>& frames,
   }
   out.used_passes = out.used_passes && any_usable;
   const Tolerance tol{config.pr_distance_m, config.pr_heading_rad};
-  const bool passes = out.used_passes;
-  const double gap = config.loop_gap_s;
-  auto earlier = [&frames, passes, gap](int j, int i) {
-    const FrameRecord& a = frames[size_t(j)];
-    const FrameRecord& b = frames[size_t(i)];
-    return passes ? a.pass < b.pass : b.timestamp_s - a.timestamp_s >= gap;
-  };
+  const auto earlier = LoopEarlier(frames, out.used_passes, config.loop_gap_s);
   RevisitIndex revisits(frames, tol, earlier);
   LearntAt learnt_at;
   for (size_t i = 0; i < frames.size(); ++i) {
@@ -427,6 +439,66 @@ MapAccuracyResult EvaluateMap(const std::vector<FrameRecord>& frames, const MapR
   out.link_correct_share =
       Ratio(out.odometric_links_correct + out.loop_links_correct, out.odometric_links + out.loop_links);
   return out;
+}
+
+CoverageResult EvaluateCoverage(const std::vector<FrameRecord>& delivered, const std::vector<LostFrame>& lost,
+                                const EvaluationResult& result) {
+  // The stream in order: each lost frame after the delivered frames that came before it.
+  std::vector<FrameRecord> stream;
+  HiddenFrames is_lost;
+  stream.reserve(delivered.size() + lost.size());
+  size_t next = 0;
+  const auto deliver_until = [&](size_t n) {
+    for (; next < delivered.size() && next < n; ++next) {
+      stream.push_back(delivered[next]);
+      is_lost.push_back(0);
+    }
+  };
+  for (const LostFrame& l : lost) {
+    deliver_until(size_t(std::max<int64_t>(0, l.delivered_before)));
+    FrameRecord f;
+    f.frame = -1;
+    f.timestamp_s = l.timestamp_s;
+    f.truth = l.truth;
+    f.pass = l.pass;
+    f.scored = l.scored;
+    stream.push_back(f);
+    is_lost.push_back(1);
+  }
+  deliver_until(delivered.size());
+
+  const EvaluationConfig& config = result.config;
+  const Tolerance tol{config.pr_distance_m, config.pr_heading_rad};
+  RevisitIndex revisits(stream, tol, RevisitEligible(stream, config, &is_lost), &is_lost);
+  RevisitIndex loop_revisits(stream, tol, LoopEarlier(stream, result.loop_closure.used_passes, config.loop_gap_s),
+                             &is_lost);
+  CoverageResult c;
+  for (size_t i = 0; i < stream.size(); ++i) {
+    // Both indexes are queried for every frame, in order (their contract).
+    const bool revisit = revisits.Query(int(i));
+    const bool loop_revisit = loop_revisits.Query(int(i));
+    if (!stream[i].scored) continue;
+    if (!is_lost[i]) {
+      ++c.frames_delivered;
+      continue;
+    }
+    ++c.frames_lost;
+    c.lost_revisit_frames += revisit;
+    c.lost_loop_revisit_frames += loop_revisit;
+  }
+  const Confusion& pr = result.precision_recall.counts;
+  c.recall_all_frames = Ratio(pr.tp, pr.tp + pr.fn + c.lost_revisit_frames);
+  const LoopClosureResult& lc = result.loop_closure;
+  c.loop_closure_recall_all_frames = Ratio(lc.recalled_earlier, lc.revisit_frames + c.lost_loop_revisit_frames);
+  return c;
+}
+
+nlohmann::json ToJson(const CoverageResult& c) {
+  return {{"frames_delivered", c.frames_delivered},
+          {"frames_lost", c.frames_lost},
+          {"lost_revisit_frames", c.lost_revisit_frames},
+          {"recall_all_frames", JsonNumberOrNull(c.recall_all_frames)},
+          {"loop_closure_recall_all_frames", JsonNumberOrNull(c.loop_closure_recall_all_frames)}};
 }
 
 EvaluationResult Evaluate(const std::vector<FrameRecord>& frames, const std::optional<MapRecord>& map,
@@ -531,6 +603,7 @@ nlohmann::json ToJson(const EvaluationResult& r, bool per_frame) {
                 {"loop_correct_share", JsonNumberOrNull(m.loop_correct_share)},
                 {"link_correct_share", JsonNumberOrNull(m.link_correct_share)}};
   }
+  if (r.coverage) j["coverage"] = ToJson(*r.coverage);
   if (per_frame) {
     // One character per frame: P = TP, p = FP, N = TN, n = FN, . = skipped.
     j["precision_recall"]["frames"] = Classes(r.precision_recall.frames);

@@ -113,6 +113,10 @@ struct Loop {
       if (!system.Takes(obs)) {
         ++result.frames_dropped;
         if (phase.scored) ++result.metrics.coverage.dropped;
+        // Live and recorded frames carry truth even when the camera frame was lost.
+        result.lost.push_back({static_cast<std::int64_t>(result.records.size()), obs.time_s,
+                               TruthPose{f.vehicle.x_m, f.vehicle.y_m, f.vehicle.yaw_rad},
+                               static_cast<int>(pass_offset + f.lap), phase.scored});
         continue;
       }
       pending.reset();
@@ -242,6 +246,7 @@ RunResult RunScenario(const Scenario& s, SystemUnderTest& system, const RunnerOp
 
   Metrics& m = result.metrics;
   m.evaluation = Evaluate(result.records, system.Map(), s.evaluation);
+  m.evaluation->coverage = EvaluateCoverage(result.records, result.lost, *m.evaluation);
   if (fusion) m.fusion = fusion->Finish();
   for (RunObserver* o : all) o->AddMetrics(result, &m.extra);
   if (!s.bounds.empty()) {

@@ -926,6 +926,7 @@ std::vector<std::string> MetricPaths(const Scenario& s) {
   EvaluationResult shape;
   shape.config = s.evaluation;
   shape.map.emplace();
+  shape.coverage.emplace();  // the runner scores every run's coverage
   json m = ToJson(shape);
   m.erase("config");  // the rule, not a result
   if (s.slam.params.fusion.enabled) {

@@ -209,6 +209,7 @@ const METRIC_SECTIONS = [
   ['precision_recall', 'Precision-recall (Milford & Wyeth 2010, section 6)'],
   ['error_recall', 'Error-recall and template area (Milford et al. 2011)'],
   ['loop_closure', 'Loop closure'],
+  ['coverage', 'Coverage (lost frames counted as misses)'],
   ['map', 'Map accuracy'],
   ['config', 'Evaluation settings'],
 ];
@@ -235,6 +236,7 @@ function runTables(files) {
       rows: [
         row('precision (Milford & Wyeth 2010 rule)', pct, ['precision_recall', 'precision']),
         row('recall (Milford & Wyeth 2010 rule)', pct, ['precision_recall', 'recall']),
+        row('recall over all frames (lost revisits as misses)', pct, ['coverage', 'recall_all_frames']),
         [
           'precision / recall (Milford et al. 2011 rule)',
           `${pct(er('precision'))} / ${pct(er('recall'))}`,
@@ -244,6 +246,13 @@ function runTables(files) {
         row('mean recall error', metres, ['error_recall', 'mean_error_m']),
         row('mean template radius', metres, ['error_recall', 'mean_template_radius_m']),
         row('loop-closure recall', pct, ['loop_closure', 'recall']),
+        row('loop-closure recall over all frames', pct, ['coverage', 'loop_closure_recall_all_frames']),
+        [
+          'frames delivered / lost',
+          `${valueText(at(m, ['coverage', 'frames_delivered']))} / ${valueText(at(m, ['coverage', 'frames_lost']))}`,
+          `${raw(at(m, ['coverage', 'frames_delivered']))} / ${raw(at(m, ['coverage', 'frames_lost']))}`,
+          'coverage.frames_delivered / frames_lost',
+        ],
         row('map error after alignment (RMS)', metres, ['map', 'rms_error_m']),
         row('correct links', pct, ['map', 'link_correct_share']),
         ['recall tolerance', `${fmtGeneral(numOf(tol[0]), 6)} m`, ...tol],
@@ -561,7 +570,9 @@ function compareSweep(problems, files, page, stats) {
       );
     }
   }
-  const cols = ['label', 'group', 'td', 'precision', 'recall', 'mean_error_m', 'template_radius_m'];
+  // recall_all_frames: sweeps written before it have no such column (report.cpp shows n/a).
+  const cols = ['label', 'group', 'td', 'precision', 'recall', 'recall_all_frames', 'mean_error_m',
+    'template_radius_m'];
   trials.forEach((t, i) => {
     if (!body[i]) return;
     cols.forEach((c, k) => {

@@ -69,6 +69,9 @@ def test_takes_chooses_the_frames():
 
     r = ratsim.run(ratsim.load_scenario(LAB_SHORT, duration_s=1), Even())
     assert r.coverage["dropped"] == 5 and r.coverage["decided"] == 5 and r.frames_dropped == 5
+    # The frames not taken are metrics.json's lost frames (one second: no place is revisited).
+    cov = r.metrics["coverage"]
+    assert (cov["frames_delivered"], cov["frames_lost"], cov["lost_revisit_frames"]) == (5, 5, 0)
 
 
 @pytest.mark.parametrize("answer, error, message", [

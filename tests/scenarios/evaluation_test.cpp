@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -442,6 +443,138 @@ TEST(EvaluationConfigJson, RoundTripsAndRejectsWhatItDoesNotKnow) {
   EXPECT_EQ(error({{"revisit_gap_s", -1}}), "e.json: revisit_gap_s: must be >= 0");
   EXPECT_EQ(error({{"loop_link_min_frames", 2.5}}), "e.json: loop_link_min_frames: must be a whole number >= 0");
   EXPECT_EQ(error(nlohmann::json::array()), "e.json: not a JSON object");
+}
+
+// A stream split at the frames the system never saw: the rest delivered, `lost` frames with their
+// truth, as the runner collects them.
+struct SplitStream {
+  std::vector<FrameRecord> delivered;
+  std::vector<LostFrame> lost;
+};
+SplitStream Lose(const std::vector<FrameRecord>& stream, const std::function<bool(const FrameRecord&)>& lost) {
+  SplitStream out;
+  for (const FrameRecord& f : stream) {
+    if (lost(f)) {
+      out.lost.push_back({int64_t(out.delivered.size()), f.timestamp_s, f.truth, f.pass, f.scored});
+    } else {
+      out.delivered.push_back(f);
+      out.delivered.back().frame = int64_t(out.delivered.size() - 1);
+    }
+  }
+  return out;
+}
+
+CoverageResult Coverage(const SplitStream& s, const EvaluationConfig& config) {
+  return EvaluateCoverage(s.delivered, s.lost, Evaluate(s.delivered, std::nullopt, config));
+}
+
+TEST(Coverage, WithoutLostFramesBothRecallsAreTheSame) {
+  auto frames = TwoPass();
+  for (int k = 0; k < 10; ++k) {  // pass 1 learns anew at x = 20..29 m: 10 FN
+    frames[size_t(120 + k)].template_id = 500 + k;
+    frames[size_t(120 + k)].learnt = true;
+  }
+  const EvaluationResult r = Evaluate(frames, std::nullopt, IndoorConfig());
+  const CoverageResult c = EvaluateCoverage(frames, {}, r);
+  EXPECT_EQ(c.frames_delivered, 200);
+  EXPECT_EQ(c.frames_lost, 0);
+  EXPECT_EQ(c.lost_revisit_frames, 0);
+  EXPECT_DOUBLE_EQ(r.precision_recall.counts.recall(), 0.9);  // 90 TP, 10 FN
+  EXPECT_EQ(c.recall_all_frames, r.precision_recall.counts.recall());  // bit for bit
+  EXPECT_EQ(c.loop_closure_recall_all_frames, r.loop_closure.recall);
+}
+
+TEST(Coverage, LostRevisitFramesCountAsMisses) {
+  // Pass 1 loses 20 frames (x = 10..29 m), each exactly where pass 0 was: 20 lost revisits. The
+  // 80 delivered pass-1 frames all recall: recall 1 over delivered frames, 80 / 100 over all.
+  const SplitStream s = Lose(TwoPass(), [](const FrameRecord& f) { return f.pass == 1 && f.truth->x_m >= 10 && f.truth->x_m < 30; });
+  const EvaluationResult r = Evaluate(s.delivered, std::nullopt, IndoorConfig());
+  EXPECT_DOUBLE_EQ(r.precision_recall.counts.recall(), 1.0);
+  EXPECT_DOUBLE_EQ(r.loop_closure.recall, 1.0);
+  const CoverageResult c = EvaluateCoverage(s.delivered, s.lost, r);
+  EXPECT_EQ(c.frames_delivered, 180);
+  EXPECT_EQ(c.frames_lost, 20);
+  EXPECT_EQ(c.lost_revisit_frames, 20);
+  EXPECT_EQ(c.lost_loop_revisit_frames, 20);
+  EXPECT_DOUBLE_EQ(c.recall_all_frames, 80.0 / 100.0);
+  EXPECT_DOUBLE_EQ(c.loop_closure_recall_all_frames, 80.0 / 100.0);
+}
+
+TEST(Coverage, APlaceSeenOnlyOnLostFramesIsNoRevisit) {
+  // Pass 0 loses x = 40..59 m, so pass 1 learns new places there (1 m tolerance: x = 40 is 1 m
+  // from x = 39, not within). Pass 1 loses x = 50..54 (never seen: no revisit) and x = 10..14
+  // (seen on pass 0: 5 revisits). 75 pass-1 frames recall: 75 / 80 over all frames.
+  auto stream = TwoPass();
+  for (auto& f : stream) {
+    if (f.pass == 1 && f.truth->x_m >= 40 && f.truth->x_m < 60) {
+      f.template_id = 1000 + int(f.truth->x_m);
+      f.learnt = true;
+    }
+  }
+  const SplitStream s = Lose(stream, [](const FrameRecord& f) {
+    const double x = f.truth->x_m;
+    return f.pass == 0 ? x >= 40 && x < 60 : (x >= 50 && x < 55) || (x >= 10 && x < 15);
+  });
+  const EvaluationResult r = Evaluate(s.delivered, std::nullopt, IndoorConfig());
+  EXPECT_EQ(r.precision_recall.counts.tp, 75);
+  EXPECT_EQ(r.precision_recall.counts.fn, 0);
+  EXPECT_EQ(r.precision_recall.counts.tn, 80 + 15);
+  const CoverageResult c = EvaluateCoverage(s.delivered, s.lost, r);
+  EXPECT_EQ(c.frames_delivered, 170);
+  EXPECT_EQ(c.frames_lost, 30);
+  EXPECT_EQ(c.lost_revisit_frames, 5);
+  EXPECT_DOUBLE_EQ(c.recall_all_frames, 75.0 / 80.0);
+  EXPECT_DOUBLE_EQ(c.loop_closure_recall_all_frames, 75.0 / 80.0);
+}
+
+TEST(Coverage, WithoutPassesALostFrameIsARevisitAfterTheGap) {
+  // Out along x = 0..49 m and back at 1 m/s, no pass indices, every frame back recalling the
+  // template learnt there: the frame back at x (t = 99 - x) revisits x only when
+  // 99 - 2 x >= 30 s (revisit_gap_s, loop_gap_s). Lost on the way back: x = 39..30, of which
+  // x = 34..30 are revisits.
+  std::vector<FrameRecord> stream;
+  for (int t = 0; t < 100; ++t) {
+    const int x = t < 50 ? t : 99 - t;
+    stream.push_back(Frame(t, t, x, 0, t < 50 ? 0 : kPi, x, t < 50));
+  }
+  EvaluationConfig config = IndoorConfig();
+  config.pr_heading_rad = kPi;  // the way back faces the other way
+  const SplitStream s = Lose(stream, [](const FrameRecord& f) { return f.timestamp_s >= 60 && f.timestamp_s < 70; });
+  const CoverageResult c = Coverage(s, config);
+  EXPECT_EQ(c.frames_lost, 10);
+  EXPECT_EQ(c.lost_revisit_frames, 5);
+  EXPECT_EQ(c.lost_loop_revisit_frames, 5);
+  // Precision-recall: all 40 delivered frames back are TP (a recall needs no gap): 40 / 45.
+  EXPECT_DOUBLE_EQ(c.recall_all_frames, 40.0 / 45.0);
+  // Loop closure: 30 delivered revisits (x = 29..0), all recalled: 30 / 35.
+  EXPECT_DOUBLE_EQ(c.loop_closure_recall_all_frames, 30.0 / 35.0);
+}
+
+TEST(Coverage, LostFramesOfAPhaseLearntFirstAreNotCounted) {
+  auto stream = TwoPass();
+  for (auto& f : stream) f.scored = f.pass == 1;  // pass 0 is the `after` phase
+  const SplitStream s = Lose(stream, [](const FrameRecord& f) { return int(f.truth->x_m) % 10 == 0; });
+  const CoverageResult c = Coverage(s, IndoorConfig());
+  EXPECT_EQ(c.frames_delivered, 90);  // pass 1 only
+  EXPECT_EQ(c.frames_lost, 10);       // of the 20 lost, pass 1's
+  EXPECT_EQ(c.lost_revisit_frames, 0);  // pass 0 lost the same places: never seen
+  EXPECT_DOUBLE_EQ(c.recall_all_frames, 1.0);
+}
+
+TEST(Coverage, JsonHasExactlyTheFiveFieldsAndNullForUndefined) {
+  CoverageResult c;
+  c.frames_delivered = 3;
+  c.frames_lost = 2;
+  c.lost_revisit_frames = 1;
+  c.recall_all_frames = 0.5;
+  c.loop_closure_recall_all_frames = std::nan("");
+  const nlohmann::json j = ToJson(c);
+  EXPECT_EQ(j, nlohmann::json::parse(R"({"frames_delivered": 3, "frames_lost": 2, "lost_revisit_frames": 1,
+                                         "recall_all_frames": 0.5, "loop_closure_recall_all_frames": null})"));
+  EvaluationResult r;
+  EXPECT_FALSE(ToJson(r).contains("coverage"));  // only when scored
+  r.coverage = c;
+  EXPECT_EQ(ToJson(r)["coverage"], j);
 }
 
 }  // namespace

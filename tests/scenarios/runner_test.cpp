@@ -175,6 +175,31 @@ TEST(Runner, CarriesTheOdometryOfADroppedFrameToTheNextOneTaken) {
   EXPECT_DOUBLE_EQ(r.metrics.coverage.decided_share(), double(2 * kPlaces - 1) / (2 * kPlaces));
 }
 
+TEST(Runner, ScoresALostRevisitFrameAsAMissOverAllFrames) {
+  // Stream frame 25 (lap 2 at place 5) loses its image: a revisit the system never saw.
+  Scenario s = LineScenario();
+  s.bounds = {{"coverage.recall_all_frames", 0.99, 1e300}, {"precision_recall.recall", 0.99, 1e300}};
+  Oracle oracle;
+  const RunResult r = RunScenario(s, oracle, LineOptions(2, /*drop=*/25));
+  ASSERT_EQ(r.lost.size(), 1u);
+  EXPECT_EQ(r.lost[0].delivered_before, 25);
+  EXPECT_EQ(r.lost[0].pass, 1);
+  EXPECT_DOUBLE_EQ(r.lost[0].truth->x_m, 5);
+  const CoverageResult& c = r.metrics.evaluation->coverage.value();
+  EXPECT_EQ(c.frames_delivered, 2 * kPlaces - 1);
+  EXPECT_EQ(c.frames_lost, 1);
+  EXPECT_EQ(c.lost_revisit_frames, 1);
+  EXPECT_DOUBLE_EQ(r.metrics.evaluation->precision_recall.counts.recall(), 1.0);  // delivered frames
+  EXPECT_DOUBLE_EQ(c.recall_all_frames, double(kPlaces - 1) / kPlaces);
+  EXPECT_DOUBLE_EQ(c.loop_closure_recall_all_frames, double(kPlaces - 1) / kPlaces);
+  // metrics.json names it, and a bound on it fails where the papers' recall passes.
+  EXPECT_EQ(r.metrics.ToJson(false)["coverage"]["frames_lost"], 1);
+  ASSERT_EQ(r.bounds.size(), 2u);
+  EXPECT_FALSE(r.bounds[0].pass);
+  EXPECT_DOUBLE_EQ(r.bounds[0].value, double(kPlaces - 1) / kPlaces);
+  EXPECT_TRUE(r.bounds[1].pass);
+}
+
 TEST(Runner, ChecksBoundsAgainstTheMetricsAndObserversExtras) {
   struct Extra : RunObserver {
     int decided = 0;
@@ -220,7 +245,8 @@ TEST(Runner, ScoreRecordsScoresPlainArraysAsTheRunnerDoes) {
     passes.push_back(rec.pass);
   }
   const auto records = ScoreRecords(r.decisions, truth, t, passes);
-  const EvaluationResult e = Evaluate(records, std::nullopt, IndoorConfig());
+  EvaluationResult e = Evaluate(records, std::nullopt, IndoorConfig());
+  e.coverage = EvaluateCoverage(records, {}, e);  // the runner's, with no frame lost
   EXPECT_EQ(ToJson(e), ToJson(*r.metrics.evaluation));
   EXPECT_THROW(ScoreRecords(r.decisions, truth, {}, {}), std::invalid_argument);
 }

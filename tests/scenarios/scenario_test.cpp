@@ -164,7 +164,8 @@ TEST(Scenario, MetricPathsAreTheEvaluationsNumbers) {
   Scenario s = WorldScenario("lab");
   const std::vector<std::string> paths = MetricPaths(s);
   for (const char* p : {"precision_recall.precision", "precision_recall.recall", "error_recall.mean_error_m",
-                        "loop_closure.recall", "map.rms_error_m", "frames"}) {
+                        "loop_closure.recall", "map.rms_error_m", "frames", "coverage.recall_all_frames",
+                        "coverage.loop_closure_recall_all_frames", "coverage.frames_lost"}) {
     EXPECT_NE(std::find(paths.begin(), paths.end(), p), paths.end()) << p;
   }
   for (const std::string& p : paths) EXPECT_NE(p.rfind("config.", 0), 0u) << p;

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/run_recorder.h"
 #include "common/tum_line.h"
 #include "ratsim/geometry/angles.h"
 #include "ratsim/text/number_text.h"
@@ -85,6 +86,7 @@ json PlaceRecorder::Finish(const scenarios::Metrics& m, json s, double elapsed_s
                         Fixed(pr.precision(), "{:.3f}"), Fixed(pr.recall(), "{:.3f}"), evaluation_.pr_distance_m,
                         evaluation_.pr_heading_rad * 180 / geometry::kPi, Fixed(m.evaluation->loop_closure.recall, "{:.3f}"),
                         c.decided, c.frames);
+    if (m.evaluation->coverage) text += CoverageText(*m.evaluation->coverage);
   }
   const double fps = elapsed_s > 0 ? static_cast<double>(n) / elapsed_s : 0.0;
   WriteTextFile(folder_ / "summary.json", s.dump(2) + "\n");

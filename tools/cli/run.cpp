@@ -103,9 +103,11 @@ class RatSlamObserver : public scenarios::RunObserver {
     recorder_.Add(r, FrameName(c), PlanarTruth{v.x_m, v.y_m, v.yaw_rad}, RunColumns(c), c.record.pass);
     SaveSample(folder_, r.frame, c);
   }
-  // fusion.csv closed and the runner's fusion measures written as fusion.json.
+  // fusion.csv closed and the runner's fusion measures written as fusion.json; the lost frames
+  // for metrics.json's coverage.
   void AddMetrics(const scenarios::RunResult& r, json*) override {
     if (fusion_) fusion_->Finish(r.metrics.fusion.value());
+    recorder_.set_lost_frames(r.lost);
   }
   RunRecorder& recorder() { return recorder_; }
 

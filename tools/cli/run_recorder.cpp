@@ -62,7 +62,16 @@ json MapJson(const ratslam::ExperienceMap& map) {
   return {{"experiences", exps}, {"links", links}, {"current", map.current()}};
 }
 
+std::string ShareOrDash(double v) { return std::isnan(v) ? std::string("-") : fmt::format("{:.3f}", v); }
+
 }  // namespace
+
+std::string CoverageText(const scenarios::CoverageResult& c) {
+  return fmt::format("coverage: {} frames delivered, {} lost ({} of them revisits); over all frames, lost "
+                     "revisits as misses: recall {}, loop-closure recall {} (metrics.json coverage)\n",
+                     c.frames_delivered, c.frames_lost, c.lost_revisit_frames, ShareOrDash(c.recall_all_frames),
+                     ShareOrDash(c.loop_closure_recall_all_frames));
+}
 
 RunRecorder::RunRecorder(const RunFolder& folder, const scenarios::EvaluationConfig& evaluation,
                          std::vector<std::string> extra_columns)
@@ -237,8 +246,9 @@ void RunRecorder::AddCounts(const ratslam::Pipeline& pipeline, const Similarity2
 // The papers' evaluation against the ground truth (docs/evaluation.md): metrics.json and
 // frame_classes.csv.
 scenarios::EvaluationResult RunRecorder::WriteMetrics(const ratslam::ExperienceMap& map) {
-  const scenarios::EvaluationResult metrics =
+  scenarios::EvaluationResult metrics =
       scenarios::Evaluate(records_, scenarios::ToMapRecord(map, created_frames_), evaluation_);
+  metrics.coverage = scenarios::EvaluateCoverage(records_, lost_, metrics);
   metrics_ = scenarios::ToJson(metrics);
   WriteTextFile(folder_ / "metrics.json", metrics_.dump(2) + "\n");
   WriteFrameClasses(metrics);
@@ -290,6 +300,7 @@ std::string RunRecorder::SummaryText(const ratslam::ExperienceMap& map,
         pr.precision(), pr.recall(), evaluation_.pr_distance_m,
         evaluation_.pr_heading_rad * 180 / geometry::kPi, metrics->loop_closure.recall,
         metrics->map ? metrics->map->rms_error_m : std::nan(""));
+    text += CoverageText(*metrics->coverage);
   }
   return text;
 }

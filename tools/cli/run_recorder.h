@@ -24,6 +24,10 @@ struct PlanarTruth {
   double x_m = 0, y_m = 0, yaw_rad = 0;
 };
 
+// summary.txt's coverage line (RunRecorder and PlaceRecorder): frames delivered and lost, and
+// both recalls over every frame, lost revisits counted as misses; "-" for an undefined recall.
+std::string CoverageText(const scenarios::CoverageResult& coverage);
+
 class RunRecorder {
  public:
   // extra_columns are appended to frames.csv (values given per frame to Add). With ground truth,
@@ -45,6 +49,9 @@ class RunRecorder {
   void set_scored(bool scored) { scored_ = scored; }
   // metrics.json as written by Finish() (null without ground truth).
   const nlohmann::json& metrics() const { return metrics_; }
+  // The frames the system never saw (the runner's RunResult::lost), scored as metrics.json's
+  // coverage. Without any (a replayed dataset), coverage reports no lost frame.
+  void set_lost_frames(std::vector<scenarios::LostFrame> lost) { lost_ = std::move(lost); }
 
   // Closes the streams and writes the map, the state and the summary; `summary` holds the
   // caller's fields (input, command, ...) and gets the counts and evaluation added. Returns it
@@ -69,6 +76,7 @@ class RunRecorder {
   const RunFolder& folder_;
   scenarios::EvaluationConfig evaluation_;
   std::vector<scenarios::FrameRecord> records_;
+  std::vector<scenarios::LostFrame> lost_;
   std::vector<std::int64_t> created_frames_;  // per experience id
   size_t extra_columns_;
   std::ofstream frames_, trajectory_, truth_file_;

@@ -250,8 +250,11 @@ json MergeSweep(const fs::path& out, double min_precision) {
   } catch (const json::exception& e) {
     throw InputError((out / "plan.json").string() + ": " + e.what());
   }
-  std::string csv = "label,group,td,precision,recall,mean_error_m,template_radius_m,loop_closure_recall,"
-                    "map_rms_error_m,experiences,templates,trial\n";
+  // recall and loop_closure_recall over delivered frames (the papers' way), each followed by the
+  // same over all frames, lost revisit frames counted as misses (metrics.json coverage).
+  std::string csv = "label,group,td,precision,recall,recall_all_frames,mean_error_m,template_radius_m,"
+                    "loop_closure_recall,loop_closure_recall_all_frames,map_rms_error_m,experiences,templates,"
+                    "trial\n";
   std::map<std::string, std::vector<scenarios::TrialPoint>> groups;
   int missing = 0;
   for (const auto& t : plan.at("trials")) {
@@ -277,9 +280,12 @@ json MergeSweep(const fs::path& out, double min_precision) {
     p.template_radius_m = scenarios::MetricValue(m, "error_recall.mean_template_radius_m");
     const std::string group = t.at("group").get<std::string>();
     groups[group].push_back(p);
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", label, group, t.at("x").get<std::string>(),
-                       Csv(p.precision), Csv(p.recall), Csv(p.mean_error_m), Csv(p.template_radius_m),
-                       Csv(scenarios::MetricValue(m, "loop_closure.recall")), Csv(scenarios::MetricValue(m, "map.rms_error_m")),
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", label, group, t.at("x").get<std::string>(),
+                       Csv(p.precision), Csv(p.recall), Csv(scenarios::MetricValue(m, "coverage.recall_all_frames")),
+                       Csv(p.mean_error_m), Csv(p.template_radius_m),
+                       Csv(scenarios::MetricValue(m, "loop_closure.recall")),
+                       Csv(scenarios::MetricValue(m, "coverage.loop_closure_recall_all_frames")),
+                       Csv(scenarios::MetricValue(m, "map.rms_error_m")),
                        Csv(scenarios::MetricValue(m, "map.experiences")), Csv(scenarios::MetricValue(m, "error_recall.templates")), name);
   }
   WriteTextFile(out / "trials.csv", csv);

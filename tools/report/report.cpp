@@ -327,6 +327,7 @@ std::string MetricsTables(const json& metrics) {
       {"precision_recall", "Precision-recall (Milford & Wyeth 2010, section 6)"},
       {"error_recall", "Error-recall and template area (Milford et al. 2011)"},
       {"loop_closure", "Loop closure"},
+      {"coverage", "Coverage (lost frames counted as misses)"},
       {"map", "Map accuracy"},
       {"config", "Evaluation settings"}};
   std::string s = "<div class=\"tables\">\n";
@@ -445,6 +446,9 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
   if (m.is_object()) {
     key.emplace_back("precision (Milford & Wyeth 2010 rule)", Pct(At(m, {"precision_recall", "precision"})));
     key.emplace_back("recall (Milford & Wyeth 2010 rule)", Pct(At(m, {"precision_recall", "recall"})));
+    // The papers score delivered frames only; frames lost on the link are misses here.
+    key.emplace_back("recall over all frames (lost revisits as misses)",
+                     Pct(At(m, {"coverage", "recall_all_frames"})));
     key.emplace_back(
         "precision / recall (Milford et al. 2011 rule)",
         Pct(At(m, {"error_recall", "precision"})) + " / " + Pct(At(m, {"error_recall", "recall"})));
@@ -452,6 +456,10 @@ std::string RunReportHtml(const plots::RunData& run, const std::vector<fs::path>
     key.emplace_back("mean template radius",
                      Metres(At(m, {"error_recall", "mean_template_radius_m"})));
     key.emplace_back("loop-closure recall", Pct(At(m, {"loop_closure", "recall"})));
+    key.emplace_back("loop-closure recall over all frames",
+                     Pct(At(m, {"coverage", "loop_closure_recall_all_frames"})));
+    key.emplace_back("frames delivered / lost", ValueText(At(m, {"coverage", "frames_delivered"})) + " / " +
+                                                    ValueText(At(m, {"coverage", "frames_lost"})));
     key.emplace_back("map error after alignment (RMS)", Metres(At(m, {"map", "rms_error_m"})));
     key.emplace_back("correct links", Pct(At(m, {"map", "link_correct_share"})));
     key.emplace_back("recall tolerance", fmt::format("{:g} m", run.tolerance_m));
@@ -526,12 +534,12 @@ std::string SweepHtmlSection(const fs::path& trials_csv, const fs::path& out_dir
   for (const auto& f : files) s += "<figure>" + HtmlImage(f, f.filename().string()) + "</figure>\n";
   s += "<details><summary>trials (" + std::to_string(trials.size()) +
        ")</summary>\n<table class=\"grid\">\n"
-       "<tr><th>label</th><th>group</th><th>TD</th><th>precision</th><th>recall</th><th>mean error "
-       "(m)</th>"
+       "<tr><th>label</th><th>group</th><th>TD</th><th>precision</th><th>recall</th><th>recall over all "
+       "frames</th><th>mean error (m)</th>"
        "<th>template radius (m)</th></tr>\n";
   for (const auto& t : trials) {
     s += "<tr><td>" + HtmlEscape(t.label) + "</td><td>" + HtmlEscape(t.group) + "</td>";
-    for (double v : {t.td, t.precision, t.recall, t.mean_error_m, t.template_radius_m})
+    for (double v : {t.td, t.precision, t.recall, t.recall_all_frames, t.mean_error_m, t.template_radius_m})
       s += "<td>" + ValueText(v) + "</td>";
     s += "</tr>\n";
   }

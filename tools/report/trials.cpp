@@ -36,6 +36,7 @@ std::vector<Trial> ReadTrials(const fs::path& trials_csv) {
     t.recall = num("recall");
     t.mean_error_m = num("mean_error_m");
     t.template_radius_m = num("template_radius_m");
+    if (col.count("recall_all_frames")) t.recall_all_frames = num("recall_all_frames");
     out.push_back(std::move(t));
   };
   ReadCsv(trials_csv, on_header, on_row);

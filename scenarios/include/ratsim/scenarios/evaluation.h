@@ -136,6 +136,31 @@ struct MapAccuracyResult {
   double odometric_correct_share = 0, loop_correct_share = 0, link_correct_share = 0;  // NaN if none
 };
 
+// A frame of the stream the system never saw (lost on the radio link, to a camera fault or a
+// dropout): the simulator knows where the vehicle was, the system made no decision. Lost frames
+// are not history (a place seen only on lost frames was never seen), but a lost frame that
+// revisits a place is a recall the system could not make.
+struct LostFrame {
+  int64_t delivered_before = 0;    // delivered FrameRecords before it in the stream
+  double timestamp_s = 0;
+  std::optional<TruthPose> truth;  // nullopt: unknown, never judged a revisit
+  int pass = -1;
+  bool scored = true;              // false: a phase learnt first (not counted)
+};
+
+// Recall over every frame of the stream, lost frames counted as misses, beside the papers' recall
+// over delivered frames (metrics.json's "coverage"). Only scored frames count.
+struct CoverageResult {
+  int64_t frames_delivered = 0;     // frames the system took
+  int64_t frames_lost = 0;          // frames it never saw
+  int64_t lost_revisit_frames = 0;  // lost frames that revisit a place (precision-recall rule)
+  // Lost frames near a place of an earlier pass (loop-closure rule); not in the JSON.
+  int64_t lost_loop_revisit_frames = 0;
+  double recall_all_frames = 0;  // TP / (TP + FN + lost_revisit_frames); NaN when 0 / 0
+  // recalled_earlier / (revisit_frames + lost_loop_revisit_frames); NaN when 0 / 0
+  double loop_closure_recall_all_frames = 0;
+};
+
 struct EvaluationResult {
   EvaluationConfig config;
   int64_t frames = 0;
@@ -143,6 +168,7 @@ struct EvaluationResult {
   ErrorRecallResult error_recall;
   LoopClosureResult loop_closure;
   std::optional<MapAccuracyResult> map;
+  std::optional<CoverageResult> coverage;  // set by EvaluateCoverage's caller
 };
 
 PrecisionRecallResult EvaluatePrecisionRecall(const std::vector<FrameRecord>& frames,
@@ -156,6 +182,13 @@ MapAccuracyResult EvaluateMap(const std::vector<FrameRecord>& frames, const MapR
 // All of the above (the map part only when `map` is given).
 EvaluationResult Evaluate(const std::vector<FrameRecord>& frames, const std::optional<MapRecord>& map,
                           const EvaluationConfig& config);
+// The coverage of `delivered` (the frames `result` scored, as given to Evaluate) and the `lost`
+// frames between them (ordered by delivered_before). A lost frame revisits a place when an
+// earlier delivered frame matches it by the rule its recall uses: the precision-recall tolerance
+// and revisit gap for recall_all_frames, an earlier pass (or loop_gap_s, as
+// result.loop_closure.used_passes says) for the loop-closure recall.
+CoverageResult EvaluateCoverage(const std::vector<FrameRecord>& delivered, const std::vector<LostFrame>& lost,
+                                const EvaluationResult& result);
 
 // The config as metrics.json's "config" holds it (headings in degrees) and back. The reader is
 // strict: every key known, every value a finite number in range; missing keys keep `defaults`.
@@ -165,7 +198,11 @@ EvaluationConfig EvaluationConfigFromJson(const nlohmann::json& j, const std::st
                                           EvaluationConfig defaults = {});
 
 // Per-frame classes are included only when asked (they are as long as the run). NaN -> null.
+// "coverage" only when result.coverage is set.
 nlohmann::json ToJson(const EvaluationResult& result, bool per_frame = false);
+// metrics.json's "coverage": frames_delivered, frames_lost, lost_revisit_frames,
+// recall_all_frames, loop_closure_recall_all_frames.
+nlohmann::json ToJson(const CoverageResult& coverage);
 
 // One trial of a threshold sweep.
 struct TrialPoint {

@@ -77,7 +77,8 @@ struct Coverage {
 };
 
 struct Metrics {
-  std::optional<EvaluationResult> evaluation;  // nullopt without ground truth
+  // nullopt without ground truth; its coverage (lost frames scored) is always set.
+  std::optional<EvaluationResult> evaluation;
   Coverage coverage;
   std::optional<FusionMetrics> fusion;  // RatSLAM with fusion (fusion_score.h)
   // Metrics observers added (RunObserver::AddMetrics), for bounds.
@@ -96,6 +97,8 @@ struct RunResult {
   bool interrupted = false;
   std::vector<FrameRecord> records;  // one per frame taken, in order
   std::vector<PlaceDecision> decisions;  // same order
+  // Every frame not taken, with its truth, for metrics.json's coverage (EvaluateCoverage).
+  std::vector<LostFrame> lost;
   Metrics metrics;
   std::vector<BoundCheck> bounds;  // the scenario's bounds against `metrics` (extra included)
   bool bounds_pass = true;
