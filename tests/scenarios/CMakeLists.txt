@@ -43,6 +43,17 @@ add_test(NAME scenario.expectation_sweep_aerial_park_short
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/expectation_sweep -DFLOOR=0.95 -DMARGIN=0.04
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_expectation.cmake)
 set_tests_properties(scenario.expectation_sweep_aerial_park_short PROPERTIES LABELS scenario TIMEOUT 1800)
+# The bounds catch a real regression: aerial_park_short (the cheapest CI scenario whose bounds
+# include recall) with T_D doubled, 0.06 -> 0.12, recalls everything and loses precision and
+# loop-closure recall (measured 0.36 and 0.37 against bounds 0.95 and 0.5).
+add_test(NAME scenario.degraded_slam_aerial_park_short
+         COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
+                 -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/ci/aerial_park_short.yaml
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/degraded_slam_aerial_park_short
+                 -DSET=templates.default_threshold=0.12
+                 -DFAILS=precision_recall.precision,loop_closure.recall
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/degraded_slam.cmake)
+set_tests_properties(scenario.degraded_slam_aerial_park_short PROPERTIES LABELS scenario TIMEOUT 1200)
 # Round trips: live runs once (fixture), then each format exported and replayed (docs/datasets.md).
 foreach(format live tum euroc kitti folder rosbag)
   if(format STREQUAL "rosbag" AND NOT RATSIM_HAVE_ROSBAG)
