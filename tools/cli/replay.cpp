@@ -107,6 +107,20 @@ std::optional<PlanarTruth> TruthAt(const std::vector<PoseStamped>& truth, const 
   return gt;
 }
 
+// A ratsim export's lost frames (timeline.csv) among the frames replayed, when the export's
+// vehicle poses are the truth scored (not --groundtruth): so its coverage is the live run's.
+// Any other input has no lost-frame truth: none.
+std::vector<scenarios::LostFrame> LostFramesReplayed(const ImageSequence& seq, const std::vector<PoseStamped>& truth,
+                                                     int64_t frames) {
+  std::vector<scenarios::LostFrame> out;
+  if (!truth.empty() || seq.export_truth().empty()) return out;
+  const bool whole = frames == seq.size();  // else only the lost frames before the last one replayed
+  for (const auto& l : seq.export_lost()) {
+    if (whole || l.delivered_before < frames) out.push_back(l);
+  }
+  return out;
+}
+
 struct LoopResult {
   int64_t frames = 0;
   bool interrupted = false;
@@ -228,6 +242,7 @@ json RunReplay(const ReplayOptions& o, const RunFolder& folder) {
   if (o.profile) recorder.EnableProfile();
   const LoopResult loop = ProcessFrames(o, seq, odometry, truth, *pipeline, recorder);
   if (loop.frames == 0) throw InputError(o.input.string() + ": no frames");
+  recorder.set_lost_frames(LostFramesReplayed(seq, truth, loop.frames));
 
   // 3. Map, picture, state, summary.
   const json s = SummaryFields(o, seq, evaluation_source, params, loop.interrupted);

@@ -95,6 +95,8 @@ struct TimelineImages {
   std::vector<double> times_s;
   std::vector<int> laps;
   std::vector<PlanarPose> vehicle;  // empty when the timeline has no vehicle columns
+  // Rows without a primary image, with the vehicle's pose (empty without the vehicle columns).
+  std::vector<scenarios::LostFrame> lost;
 };
 
 TimelineImages ReadTimeline(const fs::path& timeline) {
@@ -136,11 +138,21 @@ TimelineImages ReadTimeline(const fs::path& timeline) {
       throw InputError(fmt::format("{}: line {}: expected {} fields, found {}", timeline.string(), line_no,
                                    columns, fields.size()));
     }
-    if (fields[kPrimaryImage].empty()) continue;  // dropped: no image
     double lap;
     if (!ParseNumber(fields[kLap], &lap) || lap < 0 || lap != std::floor(lap) || lap > 1e9) {
       throw InputError(fmt::format("{}: line {}: lap '{}' is not a whole number >= 0", timeline.string(), line_no,
                                    fields[kLap]));
+    }
+    const bool has_vehicle =
+        std::none_of(vehicle.begin(), vehicle.end(), [](size_t k) { return k == std::string::npos; });
+    if (fields[kPrimaryImage].empty()) {  // dropped: no image, but the live run knew where it was
+      if (has_vehicle) {
+        out.lost.push_back({static_cast<int64_t>(out.files.size()), number(fields, kTime),
+                            scenarios::TruthPose{number(fields, vehicle[0]), number(fields, vehicle[1]),
+                                                 number(fields, vehicle[2])},
+                            static_cast<int>(lap), true});
+      }
+      continue;
     }
     const double t = number(fields, kTime);
     if (!out.times_s.empty() && !(t > out.times_s.back())) {
@@ -150,7 +162,7 @@ TimelineImages ReadTimeline(const fs::path& timeline) {
     out.line_numbers.push_back(line_no);
     out.times_s.push_back(t);
     out.laps.push_back(static_cast<int>(lap));
-    if (std::none_of(vehicle.begin(), vehicle.end(), [](size_t k) { return k == std::string::npos; })) {
+    if (has_vehicle) {
       out.vehicle.push_back({number(fields, vehicle[0]), number(fields, vehicle[1]), number(fields, vehicle[2])});
     }
   }
@@ -173,6 +185,7 @@ void ReadRatsimExtras(const fs::path& root, DatasetListing* out) {
     out->passes = std::move(rows.laps);
     out->export_times_s = std::move(rows.times_s);
     out->export_truth = std::move(rows.vehicle);
+    out->export_lost = std::move(rows.lost);
     if (!out->export_truth.empty()) out->export_truth_file = timeline;
   }
   const fs::path evaluation = root / "evaluation.json";

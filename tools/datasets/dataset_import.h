@@ -32,6 +32,10 @@ struct DatasetListing {
   std::vector<double> export_times_s;
   std::vector<PlanarPose> export_truth;
   fs::path export_truth_file;
+  // timeline.csv's frames without a primary image (dropped, a silent camera) with their exact
+  // time, lap and vehicle pose: the frames the live run lost, scored as its metrics.json's
+  // coverage (empty without the vehicle columns).
+  std::vector<scenarios::LostFrame> export_lost;
 };
 
 // "tum_rgbd" (rgb.txt), "euroc" (mav0/cam0/data.csv, or cam0/data.csv inside mav0/), "kitti"

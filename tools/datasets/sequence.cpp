@@ -73,6 +73,7 @@ void ImageSequence::OpenBag(const fs::path& bag, const BagTopics& topics) {
   if (topics.groundtruth.empty()) {
     export_truth_ = std::move(listing.export_truth);
     export_truth_file_ = listing.export_truth_file;
+    export_lost_ = std::move(listing.export_lost);
   }
   passes_ = std::move(listing.passes);
   evaluation_ = listing.evaluation;
@@ -111,6 +112,7 @@ ImageSequence ImageSequence::Open(const fs::path& input, double rate_hz, const B
     if (!listing.export_times_s.empty()) seq.timestamps_ = std::move(listing.export_times_s);
     seq.export_truth_ = std::move(listing.export_truth);
     seq.export_truth_file_ = listing.export_truth_file;
+    seq.export_lost_ = std::move(listing.export_lost);
     seq.passes_ = std::move(listing.passes);
     seq.evaluation_ = listing.evaluation;
     seq.size_ = static_cast<int64_t>(seq.files_.size());

@@ -80,6 +80,8 @@ class ImageSequence {
   // frame_truth, it is what the live run scored. With it, timestamps() are the exact times too.
   const std::vector<PlanarPose>& export_truth() const { return export_truth_; }
   const fs::path& export_truth_file() const { return export_truth_file_; }
+  // With export_truth, the frames the live run lost (DatasetListing::export_lost).
+  const std::vector<scenarios::LostFrame>& export_lost() const { return export_lost_; }
   // A ratsim export's laps per frame (empty otherwise) and its evaluation rule (evaluation.json).
   const std::vector<int>& passes() const { return passes_; }
   const std::optional<scenarios::EvaluationConfig>& evaluation() const { return evaluation_; }
@@ -98,6 +100,7 @@ class ImageSequence {
   fs::path truth_file_;
   std::vector<PlanarPose> export_truth_;
   fs::path export_truth_file_;
+  std::vector<scenarios::LostFrame> export_lost_;
   std::vector<int> passes_;
   std::optional<scenarios::EvaluationConfig> evaluation_;
   std::vector<fs::path> files_;

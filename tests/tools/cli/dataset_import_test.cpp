@@ -113,6 +113,17 @@ TEST(DatasetImport, KittiRoundTrip) {
   ASSERT_EQ(seq.frame_truth().size(), 5u);
   EXPECT_EQ(seq.passes(), (std::vector<int>{0, 0, 0, 1, 1}));  // timeline.csv of the export
   TestSource source;
+  // The dropped frame comes back as a lost frame with the live run's exact time, lap and truth
+  // (metrics.json's coverage of the replay).
+  ASSERT_EQ(seq.export_lost().size(), 1u);
+  const scenarios::LostFrame& lost = seq.export_lost()[0];
+  const sim::SensorFrame dropped = source.Frame(TestSource::kRgbdDropped);
+  EXPECT_EQ(lost.delivered_before, TestSource::kRgbdDropped);  // every frame before it has an image
+  EXPECT_EQ(lost.timestamp_s, dropped.time_s);
+  EXPECT_EQ(lost.pass, dropped.lap);
+  ASSERT_TRUE(lost.truth);
+  EXPECT_EQ(lost.truth->x_m, dropped.vehicle.x_m);
+  EXPECT_EQ(lost.truth->yaw_rad, dropped.vehicle.yaw_rad);
   // Truth: each camera pose in the first image's camera frame, ratsim axes (x forward).
   const geometry::Pose3 first_from_world = geometry::Inverse(dataset::FromTruth(TestSource::RgbdPose(0)));
   cv::Mat im;
