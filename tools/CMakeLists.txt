@@ -6,7 +6,7 @@
 #   ratsim_datasets      dataset formats: TUM RGB-D, EuRoC, KITTI, folders, ROS bags (write and
 #                        read), MCAP (write), image sequences and trajectories
 #   ratsim_cli           the subcommands' jobs: replay, run (over scenarios::RunScenario),
-#                        record, sweep, export, batch, render
+#                        record, sweep, export, batch, reproduce, render
 # and `ratsim` (main.cpp), which parses arguments and calls them.
 add_library(ratsim_tools_common
   common/image_header.cpp
@@ -75,6 +75,8 @@ add_library(ratsim_cli
   cli/record.cpp
   cli/render.cpp
   cli/replay.cpp
+  cli/reproduce.cpp
+  cli/reproduction_tables.cpp
   cli/run.cpp
   cli/run_recorder.cpp
   cli/sweep.cpp

@@ -21,6 +21,7 @@
 #include "report/report.h"
 #include "cli/run.h"
 #include "cli/replay.h"
+#include "cli/reproduce.h"
 #include "common/run_folder.h"
 #include "ratslam/io/params_json.h"
 #include "sample/sample_sequence.h"
@@ -394,6 +395,62 @@ void AddBatch(CLI::App& app, const Context&, Commands* commands) {
   });
 }
 
+void AddReproduce(CLI::App& app, const Context&, Commands* commands) {
+  struct Args {
+    ratsim::ReproduceOptions rpo;
+    bool ci = false, full = false;
+    std::string out, scenarios = "scenarios", seeds = "1,2,3", from_runs, write_doc, check_doc;
+  };
+  auto a = std::make_shared<Args>();
+  ratsim::ReproduceOptions& rpo = a->rpo;
+  auto* rep = app.add_subcommand(
+      "reproduce", "Run every scenario of a suite for several seeds and write the tables of docs/reproduction.md");
+  auto* ci = rep->add_flag("--ci", a->ci, "the CI suite: scenarios/ci/*.yaml and scenarios/stress/*.yaml");
+  auto* full = rep->add_flag("--full", a->full, "the full-size scenarios, scenarios/*.yaml (hours)");
+  ci->excludes(full);
+  rep->add_option("--out", a->out, "reproduction folder to write: runs/NAME_sSEED and reproduction_SUITE.{json,csv,md}");
+  rep->add_option("--seeds", a->seeds,
+                  "seeds to run each scenario at, comma-separated; each scenario's own random_seed is added; "
+                  "'own': that alone")
+      ->default_val("1,2,3");
+  rep->add_option("--scenarios", a->scenarios, "the folder holding the suites (ci/, stress/, *.yaml)")
+      ->default_val("scenarios");
+  rep->add_option("--jobs", rpo.jobs, "runs at once (default: one per core)")->default_val(0)->check(kJobs);
+  rep->add_option("--from-runs", a->from_runs,
+                  "read finished run folders in DIR (or DIR/runs) instead of running, matched by summary.json's "
+                  "scenario and random_seed");
+  rep->add_option("--write-doc", a->write_doc,
+                  "replace the tables between the suite's marker lines (<!-- reproduce:SUITE begin --> ... end, "
+                  "reproduce:SUITE-seeds) of this Markdown file");
+  rep->add_option("--check-doc", a->check_doc,
+                  "exit 1 when this Markdown file's tables differ from what these runs regenerate");
+  rep->add_flag("--resume", rpo.resume, "keep the finished runs of an earlier reproduce into --out (same command)");
+  rep->add_flag("--quiet", rpo.quiet, "no progress bar");
+  rep->add_flag("--force", rpo.force, kForceHelp);
+  rep->footer(
+      "Each run is what `ratsim run FILE --seed N --quiet --out OUT/runs/NAME_sN` writes (the seed replaces the "
+      "scored scenario's random_seed; a scenario named by after: runs first with its own). The same seeds give the "
+      "same bytes, timing.json and report.html aside. The CI test scenario.reproduction_doc checks docs/"
+      "reproduction.md against the scenario tests' own-seed runs (--from-runs --seeds own --check-doc).");
+  commands->emplace_back(rep, [a] {
+    if (a->ci == a->full) throw ratsim::InputError("give --ci or --full");
+    a->rpo.suite = a->ci ? "ci" : "full";
+    a->rpo.seeds = ratsim::ParseSeeds(a->seeds);
+    a->rpo.scenarios_dir = a->scenarios;
+    a->rpo.out = a->out;
+    a->rpo.from_runs = a->from_runs;
+    a->rpo.write_doc = a->write_doc;
+    a->rpo.check_doc = a->check_doc;
+    a->rpo.stop = &g_stop;
+    StopOnSignals();
+    const auto r = ratsim::RunReproduce(a->rpo);
+    std::cout << r["text"].get<std::string>();
+    for (const auto& d : r["doc_differences"]) std::cerr << d.get<std::string>() << "\n";
+    if (g_signal != 0) return 128 + g_signal;
+    return r["doc_differences"].empty() ? 0 : 1;
+  });
+}
+
 void AddRender(CLI::App& app, const Context&, Commands* commands) {
   struct Args { ratsim::RenderOptions rdo; std::string out; bool force = false; };
   auto a = std::make_shared<Args>();
@@ -465,7 +522,7 @@ int main(int argc, char** argv) {
   const Context c{argc, argv};
   Commands commands;
   for (auto add : {AddReplay, AddSample, AddRun, AddRecord, AddSweep, AddExport, AddBatch,
-                   AddRender, AddReport, AddParams}) {
+                   AddReproduce, AddRender, AddReport, AddParams}) {
     add(app, c, &commands);
   }
 

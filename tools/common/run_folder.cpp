@@ -23,7 +23,7 @@ constexpr char kWriterFile[] = ".ratsim-writer";
 
 constexpr FolderKind kKinds[] = {FolderKind::kRun,   FolderKind::kRecording, FolderKind::kDataset,
                                  FolderKind::kRender, FolderKind::kSweep,    FolderKind::kBatch,
-                                 FolderKind::kSample};
+                                 FolderKind::kSample, FolderKind::kReproduction};
 
 // Absolute, with symlinks and "..": resolved as far as the path exists, no trailing separator.
 fs::path Resolved(const fs::path& p) {
@@ -77,6 +77,7 @@ std::string KindName(FolderKind kind) {
     case FolderKind::kSweep: return "sweep folder";
     case FolderKind::kBatch: return "batch folder";
     case FolderKind::kSample: return "sample sequence";
+    case FolderKind::kReproduction: return "reproduction folder";
   }
   return "folder";
 }
@@ -90,6 +91,7 @@ std::string MarkerName(FolderKind kind) {
     case FolderKind::kSweep: return ".ratsim-sweep";
     case FolderKind::kBatch: return ".ratsim-batch";
     case FolderKind::kSample: return ".ratsim-sample";
+    case FolderKind::kReproduction: return ".ratsim-reproduction";
   }
   return ".ratsim";
 }

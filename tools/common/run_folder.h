@@ -15,7 +15,7 @@
 namespace ratsim {
 
 // What a ratsim output folder holds; each kind has its own marker file (.ratsim-run, ...).
-enum class FolderKind { kRun, kRecording, kDataset, kRender, kSweep, kBatch, kSample };
+enum class FolderKind { kRun, kRecording, kDataset, kRender, kSweep, kBatch, kSample, kReproduction };
 
 // "run folder", "recording", ... for messages.
 std::string KindName(FolderKind kind);

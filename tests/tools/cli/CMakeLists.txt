@@ -14,3 +14,8 @@ target_compile_definitions(report_test PRIVATE RATSIM_EXE="$<TARGET_FILE:ratsim>
 add_dependencies(report_test ratsim)
 ratsim_unit_test(fusion_recorder_test SOURCES fusion_recorder_test.cpp LIBS ratsim_cli)
 ratsim_unit_test(png_file_test SOURCES png_file_test.cpp LIBS ratsim_tools_common)
+ratsim_unit_test(reproduction_tables_test SOURCES reproduction_tables_test.cpp LIBS ratsim_cli)
+# `ratsim reproduce` runs the real executable over a suite of 1-second lab scenarios.
+ratsim_unit_test(reproduce_test SOURCES reproduce_test.cpp LIBS ratsim_cli)
+target_compile_definitions(reproduce_test PRIVATE RATSIM_EXE="$<TARGET_FILE:ratsim>")
+add_dependencies(reproduce_test ratsim)
