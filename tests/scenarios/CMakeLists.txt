@@ -21,7 +21,7 @@ function(ratsim_scenario_test label file)
            COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim> -DSCENARIO=${file}
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/${label}_${name} ${extra}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_scenario.cmake)
-  set_tests_properties(${label}.${name} PROPERTIES LABELS ${label} TIMEOUT 1200)
+  set_tests_properties(${label}.${name} PROPERTIES LABELS ${label} TIMEOUT 1200 FIXTURES_SETUP scenario_runs)
 endfunction()
 file(GLOB ci_scenarios CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/ci/*.yaml)
 foreach(f ${ci_scenarios})
@@ -31,6 +31,23 @@ file(GLOB stress_scenarios CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/str
 foreach(f ${stress_scenarios})
   ratsim_scenario_test(stress ${f})
 endforeach()
+# docs/reproduction.md's CI tables regenerated from the runs above (each scenario at its own
+# random_seed, `ratsim reproduce --from-runs`): the change-of-conditions table must match exactly;
+# in the spread-over-seeds table every own-seed cell and every bound, and the own seed's value
+# must lie within the doc's min and max. The other seeds' columns come from `ratsim reproduce
+# --ci --seeds 1,2,3` (label reproduce, below). The fixture runs every scenario and stress test first.
+add_test(NAME scenario.reproduction_doc
+         COMMAND ratsim reproduce --ci --scenarios ${PROJECT_SOURCE_DIR}/scenarios --seeds own
+                 --from-runs ${CMAKE_CURRENT_BINARY_DIR}/runs --check-doc ${PROJECT_SOURCE_DIR}/docs/reproduction.md)
+set_tests_properties(scenario.reproduction_doc PROPERTIES LABELS scenario TIMEOUT 300
+                     FIXTURES_REQUIRED scenario_runs)
+# Every CI and stress scenario at seeds 1, 2, 3 and its own (~40 runs, ~1 h on 2 cores): the
+# spread the bounds are set from, checked against the whole doc table. Label `reproduce` and
+# `long`, so the default `ctest -LE 'benchmark|long'` leaves it out.
+add_test(NAME reproduce.ci_seeds
+         COMMAND ratsim reproduce --ci --scenarios ${PROJECT_SOURCE_DIR}/scenarios --seeds 1,2,3 --quiet --jobs 2
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/runs_reproduce --check-doc ${PROJECT_SOURCE_DIR}/docs/reproduction.md)
+set_tests_properties(reproduce.ci_seeds PROPERTIES LABELS "reproduce;long" TIMEOUT 14400)
 add_test(NAME determinism.lab_noise_frames
          COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
                  -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/stress/lab_noise_frames.yaml
