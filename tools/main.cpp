@@ -424,6 +424,8 @@ void AddReproduce(CLI::App& app, const Context&, Commands* commands) {
                   "reproduce:SUITE-seeds) of this Markdown file");
   rep->add_option("--check-doc", a->check_doc,
                   "exit 1 when this Markdown file's tables differ from what these runs regenerate");
+  rep->add_flag("--allow-missing", rpo.allow_missing,
+                "with --from-runs: show a seed's missing run as '-' (each scenario's own seed must be there)");
   rep->add_flag("--resume", rpo.resume, "keep the finished runs of an earlier reproduce into --out (same command)");
   rep->add_flag("--quiet", rpo.quiet, "no progress bar");
   rep->add_flag("--force", rpo.force, kForceHelp);

@@ -6,7 +6,11 @@ run: {laps: 2}
 sensors:
   cameras:
     - {name: camera_front}
+# Recall and map bounds from `ratsim reproduce --ci --seeds 1,2,3` (seeds 1, 2, 3 (own 1); docs/reproduction.md):
+# recall min = worst seed less 0.03, map RMS max = worst seed plus 15 %, rounded outwards to
+# 0.01 / 0.1 m.
 bounds:
   precision_recall.precision: {min: 0.95}
   loop_closure.recall: {min: 0.5}
-  map.rms_error_m: {max: 15}
+  precision_recall.recall: {min: 0.9}
+  map.rms_error_m: {max: 4.3}

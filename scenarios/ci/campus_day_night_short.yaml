@@ -20,9 +20,14 @@ slam:
 # Measured (docs/fusion.md): dark recall 0.346 to lit-lap super templates within 1 m (unweighted:
 # 0), mean dark weights camera 0.08, kinect 0.69, laser 0.97, sonar 0.89; 41 % of dark frames on
 # lit-lap experiences (at 640x480: 0.368, 49 %). 55 s on the loaded 2-core machine.
+# Recall and map bounds from `ratsim reproduce --ci --seeds 1,2,3` (seeds 1, 2, 3 (own 2); docs/reproduction.md):
+# recall min = worst seed less 0.03, map RMS max = worst seed plus 15 %, rounded outwards to
+# 0.01 / 0.1 m.
 bounds:
   fusion.dark.frames: {min: 900}
   fusion.dark.mean_weight.camera: {max: 0.2}
   fusion.dark.mean_weight.laser: {min: 0.8}
   fusion.dark.recall: {min: 0.25}
   fusion.dark.on_lit_experience: {min: 0.3}
+  precision_recall.recall: {min: 0.82}
+  map.rms_error_m: {max: 34.7}

@@ -21,8 +21,13 @@ slam:
     fusion: {enabled: true, super_threshold: 0.03, dynamic_weights: false}
 # Measured (docs/fusion.md): dark recall 0 (weighted 0.346), no dark frame on a lit-lap experience;
 # weights stay 1.
+# Recall and map bounds from `ratsim reproduce --ci --seeds 1,2,3` (seeds 1, 2, 3 (own 2); docs/reproduction.md):
+# recall min = worst seed less 0.03, map RMS max = worst seed plus 15 %, rounded outwards to
+# 0.01 / 0.1 m.
 bounds:
   fusion.dark.frames: {min: 900}
   fusion.dark.mean_weight.camera: {min: 0.99}
   fusion.dark.recall: {max: 0.05}
   fusion.dark.on_lit_experience: {max: 0.05}
+  precision_recall.recall: {min: 0.79}
+  map.rms_error_m: {max: 31.4}

@@ -228,23 +228,33 @@ std::vector<fs::path> SuiteFiles(const std::string& suite, const fs::path& dir) 
 json RunReproduce(const ReproduceOptions& o) {
   if (o.out.empty() && o.from_runs.empty()) throw InputError("--out is required (or --from-runs DIR)");
   if (!o.from_runs.empty() && o.resume) throw InputError("--resume: only when running (not with --from-runs)");
+  if (o.allow_missing && o.from_runs.empty()) throw InputError("--allow-missing: only with --from-runs");
   std::vector<ScenarioRuns> suite = SuiteScenarios(o);
   if (!o.out.empty()) PrepareOutput(o);
 
   std::vector<RunJob> todo;
+  std::vector<std::string> missing;  // --allow-missing: runs not found (shown as "-")
   size_t reused = 0, total = 0;
   if (!o.from_runs.empty()) {
     const auto index = IndexRuns(o.from_runs);
     for (auto& s : suite) {
+      std::vector<SeedRun> found_runs;
       for (auto& r : s.runs) {
         const auto found = index.find({s.name, r.seed});
-        if (found == index.end()) {
+        // The own seed is never optional: the change table and the doc test show it.
+        if (found == index.end() && (!o.allow_missing || r.seed == s.own_seed)) {
           throw InputError(fmt::format("--from-runs: no run of {} at seed {} in {} (summary.json's scenario and "
                                        "random_seed)", s.name, r.seed, o.from_runs.string()));
         }
+        if (found == index.end()) {
+          missing.push_back(fmt::format("{} seed {}", s.name, r.seed));
+          continue;
+        }
         r.folder = found->second;
+        found_runs.push_back(r);
         ++total;
       }
+      s.runs = found_runs;
     }
   } else {
     for (size_t i = 0; i < suite.size(); ++i) {
@@ -268,6 +278,11 @@ json RunReproduce(const ReproduceOptions& o) {
   json out;
   std::string text = fmt::format("{} scenarios, {} runs ({} run now, {} {})\n", suite.size(), total, todo.size(),
                                  o.from_runs.empty() ? reused : total, o.from_runs.empty() ? "kept" : "read");
+  if (!missing.empty()) {
+    text += fmt::format("{} runs missing, shown as \"-\": ", missing.size());
+    for (size_t i = 0; i < missing.size(); ++i) text += (i ? ", " : "") + missing[i];
+    text += "\n";
+  }
   if (!failing.empty()) {
     text += fmt::format("bounds failed in {} of the runs made now: ", failing.size());
     for (size_t i = 0; i < failing.size(); ++i) text += (i ? ", " : "") + failing[i];

@@ -37,6 +37,7 @@ struct ReproduceOptions {
   std::filesystem::path write_doc;          // replace the suite's regions of this Markdown file
   std::filesystem::path check_doc;          // compare this Markdown file with the regenerated tables
   bool resume = false;                      // keep finished run folders of an earlier reproduce in out
+  bool allow_missing = false;               // from_runs: a run not found is "-" (never the own seed's)
   int jobs = 0;                             // runs at once; 0: one per core
   bool quiet = false;
   bool force = false;
