@@ -98,6 +98,13 @@ TEST(Reproduce, RunsEverySeedPlusTheOwnWritesTablesAndChecksTheDoc) {
   EXPECT_NE(doc.find("| `short` | precision |"), std::string::npos) << doc;
   EXPECT_EQ(Ratsim("reproduce --ci --scenarios suite --seeds own --from-runs rep --check-doc doc.md", d), 0)
       << ReadFile(d / "out.txt");
+  // A seed not run: an input error, or with --allow-missing a "-" (never for the own seed).
+  EXPECT_EQ(Ratsim("reproduce --ci --scenarios suite --seeds 1,3 --from-runs rep", d), 2);
+  ASSERT_EQ(Ratsim("reproduce --ci --scenarios suite --seeds 1,3 --from-runs rep --allow-missing --out part", d), 0)
+      << ReadFile(d / "out.txt");
+  EXPECT_NE(ReadFile(d / "out.txt").find("2 runs missing, shown as \"-\": short seed 3, later seed 3"), std::string::npos)
+      << ReadFile(d / "out.txt");
+  EXPECT_NE(ReadFile(d / "part" / "reproduction_ci.md").find("| seed 1 | seed 2 | seed 7 |"), std::string::npos);
   const size_t at = doc.find("|  | `frames` | ");  // short's row: the first scenario listed
   ASSERT_NE(at, std::string::npos) << doc;
   std::string edited = doc;
