@@ -172,6 +172,8 @@ void Validate(const PipelineParams& params) {
   for (double f : {o.patch_a_center_x, o.patch_a_center_y, o.patch_b_center_x, o.patch_b_center_y}) {
     require(f >= 0 && f <= 1, "odometry.patch_*_center_*", "must lie in [0, 1]");
   }
+  // Neighbour differences over the mean brightness reach at most 2 (0 beside 255).
+  require(o.min_patch_texture >= 0 && o.min_patch_texture <= 2, "odometry.min_patch_texture", "must lie in [0, 2]");
   const auto& t = p.templates;
   require(t.template_size_px >= 4 && t.template_size_px <= 256, "templates.template_size_px",
           "must be in [4, 256]");

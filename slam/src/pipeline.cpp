@@ -64,6 +64,12 @@ FrameResult Pipeline::Process(const FrameInput& input) {
       const VisualOdometryResult vo = vo_.Process(gray);
       r.vo_valid = vo.valid;
       r.vo = vo.odometry;
+      if (vo.valid) {
+        r.vo_texture_a = vo.patch_a_texture;
+        r.vo_texture_b = vo.patch_b_texture;
+        r.vo_flat_a = vo.patch_a_flat;
+        r.vo_flat_b = vo.patch_b_flat;
+      }
     }
   }
   r.external_odometry = input.odometry.has_value();

@@ -74,14 +74,33 @@ VisualOdometry::VisualOdometry(const VisualOdometryParams& params) : params_(par
   });
 }
 
-void VisualOdometry::Track(const cv::Mat& current, double cx, double cy, int* dx, int* dy) const {
+double PatchTexture(const cv::Mat& gray, int x0, int y0, int r, bool along_x) {
+  uint64_t sum = 0, diff = 0;
+  for (int y = 0; y < r; ++y) {
+    const uint8_t* row = gray.ptr<uint8_t>(y0 + y) + x0;
+    const uint8_t* below = y + 1 < r ? gray.ptr<uint8_t>(y0 + y + 1) + x0 : nullptr;
+    for (int x = 0; x < r; ++x) {
+      sum += row[x];
+      if (along_x && x + 1 < r) diff += static_cast<uint64_t>(std::abs(int{row[x + 1]} - int{row[x]}));
+      if (!along_x && below) diff += static_cast<uint64_t>(std::abs(int{below[x]} - int{row[x]}));
+    }
+  }
+  if (sum == 0 || r < 2) return 0.0;
+  const double pairs = static_cast<double>(r) * (r - 1);
+  const double mean = static_cast<double>(sum) / (static_cast<double>(r) * r);
+  return static_cast<double>(diff) / pairs / mean;
+}
+
+void VisualOdometry::PatchCorner(double cx, double cy, int* x0, int* y0) const {
   const int r = params_.patch_size_px;
   const int rho = params_.offset_range_px;
-  // Keep the patch and every offset window inside the image.
-  const int x0 = std::clamp(static_cast<int>(std::lround(cx * current.cols)) - r / 2, rho,
-                            current.cols - r - rho);
-  const int y0 = std::clamp(static_cast<int>(std::lround(cy * current.rows)) - r / 2, rho,
-                            current.rows - r - rho);
+  const int w = params_.image_width_px, h = params_.image_height_px;
+  *x0 = std::clamp(static_cast<int>(std::lround(cx * w)) - r / 2, rho, w - r - rho);
+  *y0 = std::clamp(static_cast<int>(std::lround(cy * h)) - r / 2, rho, h - r - rho);
+}
+
+void VisualOdometry::Track(const cv::Mat& current, int x0, int y0, int* dx, int* dy) const {
+  const int r = params_.patch_size_px;
   const int bytes = PaddedBlockBytes(r * r);
   std::vector<uint8_t> cur(bytes, 0), past(bytes, 0);
   PatchBlock(current, x0, y0, r, cur.data());
@@ -117,12 +136,28 @@ VisualOdometryResult VisualOdometry::Process(const cv::Mat& gray) {
   CheckOdometryImage(gray, params_);
   VisualOdometryResult res;
   if (!previous_.empty()) {
-    Track(gray, params_.patch_a_center_x, params_.patch_a_center_y, &res.patch_a_dx_px,
-          &res.patch_a_dy_px);
-    Track(gray, params_.patch_b_center_x, params_.patch_b_center_y, &res.patch_b_dx_px,
-          &res.patch_b_dy_px);
-    res.odometry.rotation_rad = params_.yaw_gain_deg_per_px * kDegToRad * res.patch_a_dx_px;
-    res.odometry.translation_m = params_.speed_gain_m_per_px * res.patch_b_dy_px;
+    const int r = params_.patch_size_px;
+    int ax = 0, ay = 0, bx = 0, by = 0;
+    PatchCorner(params_.patch_a_center_x, params_.patch_a_center_y, &ax, &ay);
+    PatchCorner(params_.patch_b_center_x, params_.patch_b_center_y, &bx, &by);
+    res.patch_a_texture = PatchTexture(gray, ax, ay, r, true);
+    res.patch_b_texture = PatchTexture(gray, bx, by, r, false);
+    res.patch_a_flat = res.patch_a_texture < params_.min_patch_texture;
+    res.patch_b_flat = res.patch_b_texture < params_.min_patch_texture;
+    if (!res.patch_a_flat) {
+      Track(gray, ax, ay, &res.patch_a_dx_px, &res.patch_a_dy_px);
+      res.odometry.rotation_rad = params_.yaw_gain_deg_per_px * kDegToRad * res.patch_a_dx_px;
+      last_textured_.rotation_rad = res.odometry.rotation_rad;
+    } else if (params_.hold_motion_when_flat) {
+      res.odometry.rotation_rad = last_textured_.rotation_rad;
+    }
+    if (!res.patch_b_flat) {
+      Track(gray, bx, by, &res.patch_b_dx_px, &res.patch_b_dy_px);
+      res.odometry.translation_m = params_.speed_gain_m_per_px * res.patch_b_dy_px;
+      last_textured_.translation_m = res.odometry.translation_m;
+    } else if (params_.hold_motion_when_flat) {
+      res.odometry.translation_m = last_textured_.translation_m;
+    }
     res.valid = true;
   }
   previous_ = gray.clone();
@@ -130,13 +165,17 @@ VisualOdometryResult VisualOdometry::Process(const cv::Mat& gray) {
 }
 
 void VisualOdometry::Save(BinaryWriter& w) const {
-  w.Tag("VO01");
+  w.Tag("VO02");
+  w.Write(last_textured_.translation_m);
+  w.Write(last_textured_.rotation_rad);
   w.Write<uint8_t>(previous_.empty() ? 0 : 1);
   if (!previous_.empty()) w.WriteVector(std::vector<uint8_t>(previous_.datastart, previous_.dataend));
 }
 
 void VisualOdometry::Load(BinaryReader& r) {
-  r.ExpectTag("VO01");
+  r.ExpectTag("VO02");
+  last_textured_.translation_m = r.Read<double>();
+  last_textured_.rotation_rad = r.Read<double>();
   previous_ = cv::Mat();
   if (r.Read<uint8_t>() == 0) return;
   std::vector<uint8_t> pixels = r.ReadVector<uint8_t>();

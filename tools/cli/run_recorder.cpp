@@ -22,7 +22,8 @@ using nlohmann::json;
 
 const char* kFramesHeader =
     "frame,timestamp_s,image,corrupted,frame_difference,vo_valid,vo_translation_m,"
-    "vo_rotation_rad,odometry_translation_m,odometry_rotation_rad,external_odometry,template_id,"
+    "vo_rotation_rad,vo_texture_a,vo_texture_b,vo_flat_a,vo_flat_b,odometry_translation_m,"
+    "odometry_rotation_rad,external_odometry,template_id,"
     "template_learnt,template_score,template_threshold,best_template_id,shift_x_px,shift_y_px,"
     "pc_x,pc_y,pc_th,experience_id,experience_created,map_x_m,map_y_m,map_th_rad,templates,"
     "experiences,links,gt_x_m,gt_y_m,gt_yaw_rad,recall_error_m";
@@ -30,11 +31,11 @@ const char* kFramesHeader =
 std::string FrameRow(const ratslam::FrameResult& r, const std::string& image,
                      const std::optional<PlanarTruth>& gt, double recall_error) {
   return fmt::format(
-      "{},{},{},{:d},{},{:d},{},{},{},{},{:d},{},{:d},{},{},{},{},{},{},{},{},{},{:d},{},{},{},{},{"
-      "},{},"
-      "{},{},{},{}",
+      "{},{},{},{:d},{},{:d},{},{},{},{},{:d},{:d},{},{},{:d},{},{:d},{},{},{},{},{},{},{},{},{},"
+      "{:d},{},{},{},{},{},{},{},{},{},{}",
       r.frame, ExactNumber(r.timestamp_s), image, r.corrupted, ExactNumber(r.frame_difference),
       r.vo_valid, ExactNumber(r.vo.translation_m), ExactNumber(r.vo.rotation_rad),
+      ExactNumber(r.vo_texture_a), ExactNumber(r.vo_texture_b), r.vo_flat_a, r.vo_flat_b,
       ExactNumber(r.odometry.translation_m), ExactNumber(r.odometry.rotation_rad),
       r.external_odometry, r.view.id, r.view.learnt, ExactNumber(r.view.score),
       ExactNumber(r.view.threshold), r.view.best_id, r.view.shift_x_px, r.view.shift_y_px,
@@ -108,6 +109,9 @@ void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
   }
   double recall_error = std::nan("");
   corrupted_ += r.corrupted;
+  vo_flat_frames_ += r.vo_flat_a || r.vo_flat_b;
+  vo_flat_a_ += r.vo_flat_a;
+  vo_flat_b_ += r.vo_flat_b;
   if (!r.corrupted && r.view.learnt) {
     ++learnt_;
     if (gt) learnt_at_[r.view.id] = {gt->x_m, gt->y_m};
@@ -217,6 +221,10 @@ void RunRecorder::AddCounts(const ratslam::Pipeline& pipeline, const Similarity2
   const auto& map = pipeline.experience_map();
   s["frames"] = n_;
   s["corrupted_frames"] = corrupted_;
+  // The visual odometry's texture test: frames with a patch too flat to track.
+  s["odometry_flat_frames"] = vo_flat_frames_;
+  s["odometry_flat_yaw_patch"] = vo_flat_a_;
+  s["odometry_flat_speed_patch"] = vo_flat_b_;
   s["templates_learnt"] = learnt_;
   s["frames_recalled"] = recalled_;
   s["templates"] = pipeline.templates().size();
@@ -275,6 +283,8 @@ std::string RunRecorder::SummaryText(const ratslam::ExperienceMap& map,
   std::string text = fmt::format(
       "frames {}  corrupted {}  templates learnt {}  frames recalled {}  experiences {}  links {}\n",
       n_, corrupted_, learnt_, recalled_, map.size(), map.links().size());
+  text += fmt::format("visual odometry: {} frames with a patch too flat to track (yaw patch {}, speed patch {})\n",
+                      vo_flat_frames_, vo_flat_a_, vo_flat_b_);
   if (!truth_path_.empty() && tp_ + fp_ > 0) {
     text += fmt::format("recalls within {} m of where the template was learnt: {}/{} ({:.1f} %), "
                         "mean recall error {:.2f} m\n",

@@ -83,6 +83,7 @@ class RunRecorder {
   };
   std::vector<MapAnchor> anchors_;
   std::int64_t n_ = 0, corrupted_ = 0, learnt_ = 0, recalled_ = 0, tp_ = 0, fp_ = 0;
+  std::int64_t vo_flat_frames_ = 0, vo_flat_a_ = 0, vo_flat_b_ = 0;  // texture test rejections
   double error_sum_ = 0;
   bool scored_ = true;
   nlohmann::json metrics_;

@@ -25,6 +25,14 @@ struct VisualOdometryParams {
   double patch_a_center_y = 0.3;
   double patch_b_center_x = 0.5;
   double patch_b_center_y = 0.75;
+  // Texture test: a patch is too flat to track (sky, blank wall, smooth asphalt) when its mean
+  // absolute difference between neighbouring pixels along the axis it measures (x for A, y for
+  // B), divided by its mean brightness, is below this. On a flat patch every offset matches
+  // about equally well and the winner is noise (up to +-rho px). 0 switches the test off.
+  double min_patch_texture = 0.0;
+  // What a rejected patch reports: true = the last motion measured on a textured patch (the
+  // vehicle's speed and turn rate change little over a frame), false = no motion.
+  bool hold_motion_when_flat = true;
 
   template <class V>
   void Visit(V&& v) {
@@ -38,6 +46,10 @@ struct VisualOdometryParams {
     v("patch_a_center_y", patch_a_center_y, "yaw patch centre, fraction of height");
     v("patch_b_center_x", patch_b_center_x, "speed patch centre, fraction of width");
     v("patch_b_center_y", patch_b_center_y, "speed patch centre, fraction of height");
+    v("min_patch_texture", min_patch_texture,
+      "texture test: least mean neighbour difference / mean brightness of a patch (0: off)");
+    v("hold_motion_when_flat", hold_motion_when_flat,
+      "a flat patch reports the last textured motion (false: no motion)");
   }
 };
 

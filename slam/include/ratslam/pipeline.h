@@ -48,6 +48,11 @@ struct FrameResult {
   // odometry was given without measure_visual_odometry).
   bool vo_valid = false;
   Odometry vo;
+  // Its texture test (VisualOdometryResult): the patches' textures and whether each was too
+  // flat to track (NaN and false when vo was not measured).
+  double vo_texture_a = std::numeric_limits<double>::quiet_NaN();
+  double vo_texture_b = std::numeric_limits<double>::quiet_NaN();
+  bool vo_flat_a = false, vo_flat_b = false;
   Odometry odometry;        // what drove pose cells and map: external if given, else vo
   bool external_odometry = false;
   // Recalled or learnt local view cell, its score and threshold. With fusion: the super
