@@ -247,14 +247,36 @@ TEST(VisualOdometryTexture, WithoutHoldAFlatPatchReportsNoMotion) {
   EXPECT_EQ(flat.odometry.translation_m, 0.0);
 }
 
-TEST(VisualOdometryTexture, OffByDefaultAndFlatFramesUntouched) {
-  // Default 0: nothing is rejected, so a flat frame still searches (and finds no motion).
-  const VisualOdometryParams p;
-  ASSERT_EQ(p.min_patch_texture, 0.0);
+TEST(VisualOdometryTexture, OffAtZero) {
+  // 0 switches the test off: a flat frame is searched as before (and shows no motion).
+  VisualOdometryParams p;
+  p.min_patch_texture = 0;
   VisualOdometry vo(p);
   const cv::Mat grey(p.image_height_px, p.image_width_px, CV_8U, cv::Scalar(77));
   vo.Process(grey);
   const VisualOdometryResult r = vo.Process(grey);
+  EXPECT_FALSE(r.patch_a_flat);
+  EXPECT_FALSE(r.patch_b_flat);
+}
+
+TEST(VisualOdometryTexture, DefaultRejectsABareHorizonButNotNoise) {
+  // The suburb's failure: sky above a grey road, one horizontal edge through patch A (no texture
+  // along x), against the faint noise of a rendered facade (+-4 grey levels).
+  const VisualOdometryParams p;
+  cv::Mat horizon(p.image_height_px, p.image_width_px, CV_8U, cv::Scalar(200));
+  horizon(cv::Rect(0, 60, p.image_width_px, p.image_height_px - 60)).setTo(cv::Scalar(110));
+  EXPECT_EQ(PatchTexture(horizon, 100, 44, p.patch_size_px, true), 0.0);
+  EXPECT_GT(PatchTexture(horizon, 100, 44, p.patch_size_px, false), p.min_patch_texture);
+  VisualOdometry vo(p);
+  vo.Process(horizon);
+  EXPECT_TRUE(vo.Process(horizon).patch_a_flat);
+  std::mt19937 rng(14);
+  std::uniform_int_distribution<int> noise(-4, 4);
+  cv::Mat facade(p.image_height_px, p.image_width_px, CV_8U);
+  for (int i = 0; i < facade.rows * facade.cols; ++i) facade.data[i] = static_cast<uint8_t>(120 + noise(rng));
+  VisualOdometry vo2(p);
+  vo2.Process(facade);
+  const VisualOdometryResult r = vo2.Process(facade);
   EXPECT_FALSE(r.patch_a_flat);
   EXPECT_FALSE(r.patch_b_flat);
 }

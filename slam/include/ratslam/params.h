@@ -29,9 +29,13 @@ struct VisualOdometryParams {
   // absolute difference between neighbouring pixels along the axis it measures (x for A, y for
   // B), divided by its mean brightness, is below this. On a flat patch every offset matches
   // about equally well and the winner is noise (up to +-rho px). 0 switches the test off.
-  double min_patch_texture = 0.0;
+  // 0.015 from the suburb tour (docs/maps.md): yaw patches below 0.013 (sky over a bare horizon)
+  // erred by 2.3 deg a frame, those above by 0.02-0.08 deg.
+  double min_patch_texture = 0.015;
   // What a rejected patch reports: true = the last motion measured on a textured patch (the
-  // vehicle's speed and turn rate change little over a frame), false = no motion.
+  // vehicle's speed and turn rate change little over a frame), false = no motion. On the suburb
+  // tour both give the same map (262 / 261 m); holding keeps the heading error smaller on the
+  // way (max 67 against 83 deg) and does not stop the vehicle when the speed patch is flat.
   bool hold_motion_when_flat = true;
 
   template <class V>
