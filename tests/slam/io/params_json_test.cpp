@@ -24,6 +24,8 @@ PipelineParams Modified() {
   PipelineParams p = AerialPreset();
   p.odometry.yaw_gain_deg_per_px = 0.33;
   p.odometry.patch_b_center_y = 0.8;
+  p.odometry.min_patch_texture = 0.02;
+  p.odometry.hold_motion_when_flat = false;
   p.templates.subframe_px = 20;
   p.templates.default_threshold = 0.0725;
   p.templates.expectation = false;
@@ -43,7 +45,8 @@ TEST(ParamsJson, ToJsonHasEveryGroupAndField) {
   EXPECT_EQ(j.at("pose_cells").at("dim_xy"), 21);
   EXPECT_DOUBLE_EQ(j.at("experience_map").at("correction").get<double>(), 0.5);
   EXPECT_EQ(j.at("templates").size(), 15u);
-  EXPECT_EQ(j.at("odometry").size(), 10u);
+  EXPECT_EQ(j.at("odometry").size(), 12u);
+  EXPECT_DOUBLE_EQ(j.at("odometry").at("min_patch_texture").get<double>(), 0.015);
 }
 
 TEST(ParamsJson, RoundTripRestoresEveryField) {
