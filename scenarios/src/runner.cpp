@@ -115,7 +115,7 @@ struct Loop {
         if (phase.scored) ++result.metrics.coverage.dropped;
         // Live and recorded frames carry truth even when the camera frame was lost.
         result.lost.push_back({static_cast<std::int64_t>(result.records.size()), obs.time_s,
-                               TruthPose{f.vehicle.x_m, f.vehicle.y_m, f.vehicle.yaw_rad},
+                               TruthPose{f.vehicle.x_m, f.vehicle.y_m, f.vehicle.yaw_rad()},
                                static_cast<int>(pass_offset + f.lap), phase.scored});
         continue;
       }

@@ -701,13 +701,13 @@ Scenario WorldDefaults(const std::string& world, const std::string& route) {
   ratslam::VisualOdometryParams& vo = s.slam.params.odometry;
   if (world == "park") {
     vo.speed_gain_m_per_px = 0.136;
-    // The fisheye's low-texture yaw patches (0.005-0.015) still track (1.2 deg a frame against
-    // 0.6 elsewhere, unbiased), while the drone's turn rate changes too fast to hold: the texture
-    // test made aerial_park_short's map 2.03 -> 2.59 m (docs/maps.md).
-    vo.min_patch_texture = 0;
   } else if (world == "suburb") {
     vo.patch_a_center_y = 0.5;  // at 0.3 the yaw patch sees sky: no texture to track
     vo.offset_range_px = 30;    // a car turning a corner shifts the image ~20 px per frame
+    // Streets ending at open ground leave the yaw patch only sky over a bare horizon: not
+    // tracked, the last textured motion held (the tour's heading drift 415 -> -16 deg,
+    // docs/maps.md). Off elsewhere: the park's fisheye and the lab's walls lost by it.
+    vo.min_patch_texture = 0.015;
     vo.yaw_gain_deg_per_px = 0.2;
     vo.speed_gain_m_per_px = 0.081;
   } else {

@@ -259,10 +259,12 @@ TEST(VisualOdometryTexture, OffAtZero) {
   EXPECT_FALSE(r.patch_b_flat);
 }
 
-TEST(VisualOdometryTexture, DefaultRejectsABareHorizonButNotNoise) {
+TEST(VisualOdometryTexture, SuburbThresholdRejectsABareHorizonButNotNoise) {
   // The suburb's failure: sky above a grey road, one horizontal edge through patch A (no texture
   // along x), against the faint noise of a rendered facade (+-4 grey levels).
-  const VisualOdometryParams p;
+  VisualOdometryParams p;
+  EXPECT_EQ(p.min_patch_texture, 0) << "off by default";
+  p.min_patch_texture = 0.015;  // the suburb world's setting (scenarios' WorldDefaults)
   cv::Mat horizon(p.image_height_px, p.image_width_px, CV_8U, cv::Scalar(200));
   horizon(cv::Rect(0, 60, p.image_width_px, p.image_height_px - 60)).setTo(cv::Scalar(110));
   EXPECT_EQ(PatchTexture(horizon, 100, 44, p.patch_size_px, true), 0.0);

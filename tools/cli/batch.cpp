@@ -11,6 +11,7 @@
 #include "common/errors.h"
 #include "cli/export.h"
 #include "cli/jobs.h"
+#include "common/job_pool.h"
 #include "common/progress.h"
 #include "common/run_folder.h"
 #include "ratsim/scenarios/scenario.h"
@@ -151,16 +152,10 @@ std::string ExportCommand(const fs::path& out, const std::string& format, const 
 // A pool of threads, each job an export in-process; the first failure is rethrown once all end.
 void ExportLocally(const BatchOptions& o, const std::vector<Job>& jobs, const std::string& format,
                    const fs::path& out) {
-  const int n = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<size_t> next{0};
-  std::mutex mutex;
-  std::string first_error;
-  size_t done = 0;
   Progress progress("batch", static_cast<int64_t>(jobs.size()), o.quiet, "datasets");
-  auto worker = [&] {
-    for (size_t i; (i = next++) < jobs.size();) {
-      if (o.stop && o.stop->load()) return;
-      try {
+  RunJobPool(
+      jobs.size(), o.jobs, o.stop, progress,
+      [&](size_t i) {
         ExportCommandOptions e;
         e.source = jobs[i].scenario_file;
         e.format = format;
@@ -169,19 +164,8 @@ void ExportLocally(const BatchOptions& o, const std::vector<Job>& jobs, const st
         e.stop = o.stop;
         e.command_line = ExportCommand(out, format, jobs[i]);
         RunExport(e);
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (first_error.empty()) first_error = jobs[i].name + ": " + e.what();
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      progress.Update(static_cast<int64_t>(++done));
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  progress.Finish();
-  if (!first_error.empty()) throw std::runtime_error(first_error);
+      },
+      [&](size_t i) { return jobs[i].name; });
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "cli/jobs.h"
 #include "cli/run.h"
 #include "common/errors.h"
+#include "common/job_pool.h"
 #include "common/progress.h"
 #include "common/run_folder.h"
 #include "report/csv_table.h"
@@ -122,20 +123,14 @@ std::map<std::pair<std::string, std::uint64_t>, fs::path> IndexRuns(const fs::pa
 // once all have ended (the others still run). Returns the jobs whose bounds failed.
 std::vector<std::string> RunLocally(const ReproduceOptions& o, const std::vector<ScenarioRuns>& suite,
                                     const std::vector<RunJob>& jobs) {
-  const int n = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<size_t> next{0};
   std::mutex mutex;
-  std::string first_error;
   std::vector<std::string> failing;
-  size_t done = 0;
   Progress progress("reproduce", static_cast<int64_t>(jobs.size()), o.quiet, "runs");
-  auto worker = [&] {
-    for (size_t i; (i = next++) < jobs.size();) {
-      if (o.stop && o.stop->load()) return;
-      const RunJob& j = jobs[i];
-      const ScenarioRuns& s = suite[j.scenario];
-      bool pass = true;
-      try {
+  RunJobPool(
+      jobs.size(), o.jobs, o.stop, progress,
+      [&](size_t i) {
+        const RunJob& j = jobs[i];
+        const ScenarioRuns& s = suite[j.scenario];
         RunOptions r;
         r.scenario = s.file;
         r.seed = j.seed;
@@ -146,21 +141,12 @@ std::vector<std::string> RunLocally(const ReproduceOptions& o, const std::vector
         const json summary = RunLive(r, folder);
         WriteRunReport(folder.dir());
         folder.Commit();
-        pass = summary["bounds_pass"].get<bool>();
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (first_error.empty()) first_error = fmt::format("{} seed {}: {}", s.name, j.seed, e.what());
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!pass) failing.push_back(fmt::format("{} seed {}", s.name, j.seed));
-      progress.Update(static_cast<int64_t>(++done));
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  progress.Finish();
-  if (!first_error.empty()) throw std::runtime_error(first_error);
+        if (!summary["bounds_pass"].get<bool>()) {
+          std::lock_guard<std::mutex> lock(mutex);
+          failing.push_back(fmt::format("{} seed {}", s.name, j.seed));
+        }
+      },
+      [&](size_t i) { return fmt::format("{} seed {}", suite[jobs[i].scenario].name, jobs[i].seed); });
   std::sort(failing.begin(), failing.end());
   return failing;
 }

@@ -29,9 +29,11 @@ struct VisualOdometryParams {
   // absolute difference between neighbouring pixels along the axis it measures (x for A, y for
   // B), divided by its mean brightness, is below this. On a flat patch every offset matches
   // about equally well and the winner is noise (up to +-rho px). 0 switches the test off.
-  // 0.015 from the suburb tour (docs/maps.md): yaw patches below 0.013 (sky over a bare horizon)
-  // erred by 2.3 deg a frame, those above by 0.02-0.08 deg.
-  double min_patch_texture = 0.015;
+  // Off by default (the papers' odometry): holding the last motion over flat patches made the
+  // lab's map worse (lab_short 1.19 -> 1.97 m RMS, 436 of 1,739 frames flat) and the park's
+  // (2.03 -> 2.59 m). The suburb world sets 0.015 (docs/maps.md): there yaw patches below 0.013
+  // (sky over a bare horizon) erred by 2.3 deg a frame, those above by 0.02-0.08 deg.
+  double min_patch_texture = 0;
   // What a rejected patch reports: true = the last motion measured on a textured patch (the
   // vehicle's speed and turn rate change little over a frame), false = no motion. On the suburb
   // tour both give the same map (262 / 261 m); holding keeps the heading error smaller on the

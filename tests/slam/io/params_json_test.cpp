@@ -46,7 +46,7 @@ TEST(ParamsJson, ToJsonHasEveryGroupAndField) {
   EXPECT_DOUBLE_EQ(j.at("experience_map").at("correction").get<double>(), 0.5);
   EXPECT_EQ(j.at("templates").size(), 15u);
   EXPECT_EQ(j.at("odometry").size(), 12u);
-  EXPECT_DOUBLE_EQ(j.at("odometry").at("min_patch_texture").get<double>(), 0.015);
+  EXPECT_DOUBLE_EQ(j.at("odometry").at("min_patch_texture").get<double>(), 0.0);  // off
 }
 
 TEST(ParamsJson, RoundTripRestoresEveryField) {

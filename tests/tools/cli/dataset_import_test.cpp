@@ -123,7 +123,7 @@ TEST(DatasetImport, KittiRoundTrip) {
   EXPECT_EQ(lost.pass, dropped.lap);
   ASSERT_TRUE(lost.truth);
   EXPECT_EQ(lost.truth->x_m, dropped.vehicle.x_m);
-  EXPECT_EQ(lost.truth->yaw_rad, dropped.vehicle.yaw_rad);
+  EXPECT_EQ(lost.truth->yaw_rad, dropped.vehicle.yaw_rad());
   // Truth: each camera pose in the first image's camera frame, ratsim axes (x forward).
   const geometry::Pose3 first_from_world = geometry::Inverse(dataset::FromTruth(TestSource::RgbdPose(0)));
   cv::Mat im;
