@@ -1,9 +1,7 @@
 #include "cli/batch.h"
 
 #include <fstream>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>

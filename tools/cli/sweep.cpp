@@ -2,13 +2,12 @@
 
 #include <cmath>
 #include <fstream>
-#include <mutex>
-#include <thread>
 
 #include <fmt/format.h>
 
 #include "common/errors.h"
 #include "cli/jobs.h"
+#include "common/job_pool.h"
 #include "common/progress.h"
 #include "cli/record.h"
 #include "ratsim/text/number_text.h"
@@ -123,15 +122,10 @@ void WritePlan(const SweepOptions& o, const std::vector<SweepTrial>& trials, con
 // all end.
 void RunTrialsLocally(const SweepOptions& o, const std::vector<SweepTrial>& trials,
                       const fs::path& recording, const fs::path& out) {
-  const int jobs_n = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<size_t> next{0}, done{0};
-  std::mutex mutex;
-  std::string first_error;
   Progress progress("sweep", static_cast<int64_t>(trials.size()), o.quiet, "trials");
-  auto worker = [&] {
-    for (size_t i; (i = next++) < trials.size();) {
-      if (o.stop && o.stop->load()) return;
-      try {
+  RunJobPool(
+      trials.size(), o.jobs, o.stop, progress,
+      [&](size_t i) {
         RunOptions r;
         r.replay = recording;
         r.overrides = o.fixed_overrides;
@@ -142,19 +136,8 @@ void RunTrialsLocally(const SweepOptions& o, const std::vector<SweepTrial>& tria
         RunFolder folder(out / "trials" / trials[i].name, FolderKind::kRun, {{recording}});
         RunLive(r, folder);
         folder.Commit();
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (first_error.empty()) first_error = "trial " + trials[i].name + ": " + e.what();
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      progress.Update(static_cast<int64_t>(++done));
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < jobs_n; ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  progress.Finish();
-  if (!first_error.empty()) throw std::runtime_error(first_error);
+      },
+      [&](size_t i) { return "trial " + trials[i].name; });
 }
 
 }  // namespace
