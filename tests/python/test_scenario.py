@@ -32,7 +32,9 @@ def test_file_fields(lab_short):
     assert s.has_laser and s.has_sonar and s.has_wheel_odometry
     assert s.params["templates"]["default_threshold"] == 0.04
     assert s.bounds[0] == {"metric": "precision_recall.precision", "min": 0.93, "max": None}
-    assert {"metric": "map.rms_error_m", "min": None, "max": 3.0} in s.bounds
+    # The bounds from three seeds (docs/reproduction.md): recall and map RMS, not precision alone.
+    assert {"metric": "precision_recall.recall", "min": 0.96, "max": None} in s.bounds
+    assert {"metric": "map.rms_error_m", "min": None, "max": 1.4} in s.bounds
     assert math.isclose(s.evaluation["pr_distance_m"], 1.0)  # the lab's indoor tolerance
 
 
