@@ -400,7 +400,8 @@ std::vector<std::string> CompareDoc(const std::string& doc, const std::string& s
     }
   }
   // Rows for scenarios the suite no longer has.
-  for (const auto& [name, unused] : rows) {
+  for (const auto& row : rows) {
+    const std::string& name = row.first;  // a plain reference: clang 14 cannot capture a binding
     const bool known = std::any_of(scenarios.begin(), scenarios.end(), [&](const ScenarioRuns& s) { return Code(s.name) == name; });
     if (!known) diffs.push_back(fmt::format("{}: reproduce:{}: rows for {}, not in the suite", doc_name, region, name));
   }
