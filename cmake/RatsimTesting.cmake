@@ -1,6 +1,8 @@
 # ratsim_unit_test(NAME SOURCES a.cpp ... LIBS lib ... [OWN_MAIN]): a Google Test executable whose
 # tests carry the ctest label `unit`. OWN_MAIN: the sources define main() (e.g. to re-run the
-# binary as a helper child process) instead of linking gtest_main.
+# binary as a helper child process) instead of linking gtest_main. The target `unit_tests` builds
+# every such executable and what they run (the sanitiser build needs nothing else).
+add_custom_target(unit_tests)
 function(ratsim_unit_test name)
   cmake_parse_arguments(ARG "OWN_MAIN" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -16,6 +18,7 @@ function(ratsim_unit_test name)
     set(env ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS unit ${env} DISCOVERY_TIMEOUT 60)
+  add_dependencies(unit_tests ${name})
 endfunction()
 
 # ratsim_tsan_test(NAME TARGET FILTER): the Google Tests of TARGET matching FILTER as one ctest test
