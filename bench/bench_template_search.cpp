@@ -64,7 +64,7 @@ void BM_TemplateSearch(benchmark::State& state) {
 
 BENCHMARK(BM_TemplateSearch)
     ->ArgNames({"templates", "recall", "fast"})
-    ->ArgsProduct({{1000, 10000, 100000}, {1, 0}, {1, 0}})
+    ->ArgsProduct({{256, 1000, 10000, 100000}, {1, 0}, {1, 0}})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

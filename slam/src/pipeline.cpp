@@ -13,6 +13,7 @@ namespace ratslam {
 Pipeline::Pipeline(const PipelineParams& params)
     : params_((Validate(params), params)),
       templates_(params.templates),
+      search_(params.templates),
       fusion_(params.fusion),
       vo_(params.odometry),
       pose_cells_(params.pose_cells),
@@ -31,7 +32,7 @@ FrameResult Pipeline::Process(const FrameInput& input) {
   cv::Mat gray;
   if (!params_.fusion.enabled) {
     gray = ToGray(input.image, params_.odometry.image_width_px, params_.odometry.image_height_px);
-    r.view = templates_.Process(templates_.Prepare(gray), frame_);
+    r.view = templates_.Process(templates_.Prepare(gray), frame_, &search_);
     r.corrupted = r.view.corrupted;
     r.frame_difference = r.view.frame_difference;
   } else {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "ratslam/sad.h"
 
@@ -123,22 +125,30 @@ void TemplateSearch::Sync(const ViewTemplates& vt) {
   const int s = params_.subframe_px, c = (params_.template_size_px - s) / 2;
   for (int id = size(); id < vt.size(); ++id) {
     const cv::Mat image = vt.image(id);
-    const size_t at = centres_.size();
-    centres_.resize(at + block_bytes_, 0);
-    for (int y = 0; y < s; ++y) {
-      const uint8_t* row = image.ptr<uint8_t>(c + y) + c;
-      std::copy(row, row + s, centres_.data() + at + static_cast<size_t>(y) * s);
-    }
     cells_.resize(cells_.size() + kCells);
     CellSums(image, c, c, s, cells_.data() + cells_.size() - kCells);
     fine_cells_.resize(fine_cells_.size() + kFineCells);
     GridSums(image, c, c, s, 4, fine_cells_.data() + fine_cells_.size() - kFineCells);
   }
+  size_ = vt.size();
+}
+
+size_t TemplateSearch::MemoryBytes() const {
+  return (cells_.capacity() + fine_cells_.capacity()) * sizeof(uint16_t) +
+         shift_order_.capacity() * sizeof(int);
 }
 
 TemplateMatch TemplateSearch::Match(const ViewTemplates& vt, const PreparedFrame& frame,
                                     double* best_ratio_out) const {
+  if (vt.size() != size()) {
+    throw std::logic_error("TemplateSearch::Match: the store has " + std::to_string(vt.size()) +
+                           " templates, the index " + std::to_string(size()) + " (Sync first)");
+  }
   const int n_templates = size();
+  if (n_templates < kMinIndexedTemplates) {
+    last_exact_ = n_templates;
+    return vt.Match(frame, best_ratio_out);
+  }
   const std::vector<double>& thresholds = vt.thresholds();
   const int s = params_.subframe_px, sigma = params_.offset_range_px;
   const int c = (params_.template_size_px - s) / 2, n = 2 * sigma + 1;
@@ -199,7 +209,7 @@ TemplateMatch TemplateSearch::Match(const ViewTemplates& vt, const PreparedFrame
     ++last_exact_;
     int shift = shift_order_.front();
     const uint32_t sad = MinSadBounded(frame.shifted.data(), shift_order_.data(), shifts_,
-                                       centres_.data() + static_cast<size_t>(j) * block_bytes_,
+                                       vt.centre_block(j),
                                        block_bytes_, bound, &shift);
     if (sad >= bound) return;
     const double d = sad / norm;

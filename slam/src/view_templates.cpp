@@ -6,6 +6,7 @@
 
 #include "ratslam/image.h"
 #include "ratslam/sad.h"
+#include "ratslam/template_search.h"
 
 namespace ratslam {
 namespace {
@@ -100,7 +101,8 @@ bool ViewTemplates::IsCorrupted(const PreparedFrame& frame, TemplateMatch* match
   return Difference(frame, last_accepted_) > params_.corrupt_threshold;
 }
 
-TemplateMatch ViewTemplates::Process(const PreparedFrame& frame, int64_t frame_index) {
+TemplateMatch ViewTemplates::Process(const PreparedFrame& frame, int64_t frame_index,
+                                     TemplateSearch* search) {
   TemplateMatch m;
   m.corrupted = IsCorrupted(frame, &m);
   previous_ = frame;
@@ -111,7 +113,8 @@ TemplateMatch ViewTemplates::Process(const PreparedFrame& frame, int64_t frame_i
   last_accepted_ = frame;
 
   double best_ratio = 0;
-  const TemplateMatch best = Match(frame, &best_ratio);
+  if (search) search->Sync(*this);
+  const TemplateMatch best = search ? search->Match(*this, frame, &best_ratio) : Match(frame, &best_ratio);
   m.best_id = best.best_id;
   m.score = best.score;
   m.threshold = best.threshold;

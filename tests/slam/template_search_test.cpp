@@ -48,16 +48,18 @@ void ExpectSameMatch(const ViewTemplates& vt, const TemplateSearch& search, cons
 TEST(TemplateSearch, HandMadeTiesGoToTheSmallestIdAsInOrder) {
   // Templates 0..4: two identical pairs and a flat one; the frame equals the second pair. The
   // in-order search keeps the first of equal ratios, the accelerated one must too, although it
-  // matches the template with the smallest lower bound first.
+  // matches the template with the smallest lower bound first. Random templates after them make
+  // the store large enough for the indexed search.
   ViewTemplates vt(Params());
   std::mt19937 rng(1);
   const cv::Mat a = Smooth(rng, 1.0), b = Smooth(rng, 1.0);
   for (const cv::Mat& image : {a, b, cv::Mat(32, 32, CV_8U, cv::Scalar(128)), b, a}) {
     vt.Learn(vt.Prepare(image), 0);
   }
+  while (vt.size() < TemplateSearch::kMinIndexedTemplates) vt.Learn(vt.Prepare(Smooth(rng, 1.0)), 0);
   TemplateSearch search(vt.params());
   search.Sync(vt);
-  ASSERT_EQ(search.size(), 5);
+  ASSERT_EQ(search.size(), TemplateSearch::kMinIndexedTemplates);
   ExpectSameMatch(vt, search, vt.Prepare(b), "frame = template 1 = template 3");
   EXPECT_EQ(search.Match(vt, vt.Prepare(b)).best_id, 1);
   EXPECT_EQ(search.Match(vt, vt.Prepare(b)).score, 0.0);
@@ -121,12 +123,66 @@ TEST(TemplateSearch, SyncAddsOnlyNewTemplates) {
   ViewTemplates vt(Params());
   std::mt19937 rng(3);
   TemplateSearch search(vt.params());
+  // 150, 300, 450 templates: below and above the size where the index takes over.
   for (int round = 0; round < 3; ++round) {
-    for (int i = 0; i < 50; ++i) vt.Learn(vt.Prepare(Smooth(rng, 1.0)), i);
+    for (int i = 0; i < 150; ++i) vt.Learn(vt.Prepare(Smooth(rng, 1.0)), i);
     search.Sync(vt);
     EXPECT_EQ(search.size(), vt.size());
     ExpectSameMatch(vt, search, vt.Prepare(Smooth(rng, 1.0)), "after a sync");
   }
+}
+
+TEST(TemplateSearch, MatchingAStoreItWasNotSyncedWithThrows) {
+  ViewTemplates vt(Params());
+  std::mt19937 rng(4);
+  TemplateSearch search(vt.params());
+  search.Sync(vt);
+  vt.Learn(vt.Prepare(Smooth(rng, 1.0)), 0);
+  EXPECT_THROW(search.Match(vt, vt.Prepare(Smooth(rng, 1.0))), std::logic_error);
+}
+
+TEST(TemplateSearch, ProcessWithTheSearchIsProcessWithout) {
+  // Two stores fed the same 900 frames, one matching through a TemplateSearch: every decision,
+  // score and shift, and every threshold expectation moved, must be the same bits. The frames
+  // revisit earlier images (noisy, shifted) so that recalls prime thresholds, and the store grows
+  // past kMinIndexedTemplates.
+  ViewTemplateParams p = Params();
+  p.default_threshold = 0.05;
+  p.corrupted_gate = false;  // consecutive frames are unrelated images here
+  ViewTemplates plain(p), fast(p);
+  TemplateSearch search(p);
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0.f, 3.f);
+  std::vector<cv::Mat> seen;
+  int recalls = 0;
+  for (int k = 0; k < 900; ++k) {
+    cv::Mat frame;
+    if (k < 400 || k % 2 == 0) {
+      frame = Smooth(rng, 1.0);
+      seen.push_back(frame);
+    } else {
+      const cv::Mat& src = seen[(k * 7919) % seen.size()];
+      cv::warpAffine(src, frame, cv::Mat_<double>({2, 3}, {1, 0, double(k % 3 - 1), 0, 1, 0}),
+                     src.size(), cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+      cv::Mat n(frame.size(), CV_32F), f32;
+      for (int i = 0; i < 32 * 32; ++i) n.at<float>(i / 32, i % 32) = noise(rng);
+      frame.convertTo(f32, CV_32F);
+      cv::Mat(f32 + n).convertTo(frame, CV_8U);
+    }
+    const TemplateMatch a = plain.Process(plain.Prepare(frame), k);
+    const TemplateMatch b = fast.Process(fast.Prepare(frame), k, &search);
+    ASSERT_EQ(b.id, a.id) << "frame " << k;
+    ASSERT_EQ(b.learnt, a.learnt) << "frame " << k;
+    ASSERT_EQ(b.best_id, a.best_id) << "frame " << k;
+    ASSERT_TRUE(SameBits(b.score, a.score)) << "frame " << k;
+    ASSERT_EQ(b.shift_x_px, a.shift_x_px) << "frame " << k;
+    ASSERT_EQ(b.shift_y_px, a.shift_y_px) << "frame " << k;
+    if (!a.learnt && a.id >= 0) ++recalls;
+  }
+  ASSERT_EQ(fast.size(), plain.size());
+  EXPECT_GT(plain.size(), TemplateSearch::kMinIndexedTemplates);
+  EXPECT_GT(recalls, 100);
+  for (int i = 0; i < plain.size(); ++i) ASSERT_TRUE(SameBits(fast.threshold(i), plain.threshold(i)));
 }
 
 }  // namespace

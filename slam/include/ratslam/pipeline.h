@@ -19,6 +19,7 @@
 #include "ratslam/fusion.h"
 #include "ratslam/params.h"
 #include "ratslam/pose_cells.h"
+#include "ratslam/template_search.h"
 #include "ratslam/view_templates.h"
 #include "ratslam/visual_odometry.h"
 
@@ -106,6 +107,7 @@ class Pipeline {
 
   PipelineParams params_;
   ViewTemplates templates_;
+  TemplateSearch search_;  // exact, faster matching over templates_ (rebuilt after a Load)
   Fusion fusion_;
   VisualOdometry vo_;
   PoseCellNetwork pose_cells_;

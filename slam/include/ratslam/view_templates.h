@@ -43,6 +43,8 @@ struct TemplateMatch {
   double frame_difference = std::numeric_limits<double>::quiet_NaN();
 };
 
+class TemplateSearch;
+
 class ViewTemplates {
  public:
   explicit ViewTemplates(const ViewTemplateParams& params);
@@ -52,8 +54,11 @@ class ViewTemplates {
   PreparedFrame Prepare(const cv::Mat& gray) const;
 
   // One frame: gate, match or learn, expectation update. frame_index is stored with a learnt
-  // template (when it was learnt).
-  TemplateMatch Process(const PreparedFrame& frame, int64_t frame_index);
+  // template (when it was learnt). search, when given, does the matching step (the same result
+  // bit for bit, faster with many templates); Process syncs it with this store first, so one
+  // search must serve one store.
+  TemplateMatch Process(const PreparedFrame& frame, int64_t frame_index,
+                        TemplateSearch* search = nullptr);
 
   // The matching step of Process (eq. 7) without its side effects: fills best_id, score,
   // threshold and the shift of the template with the smallest D/T; id stays -1. *best_ratio, when
@@ -74,6 +79,11 @@ class ViewTemplates {
   double threshold(int id) const { return thresholds_.at(id); }
   const std::vector<double>& thresholds() const { return thresholds_; }
   cv::Mat image(int id) const;  // the template's full normalised image
+  // The template's central sub frame as Match compares it: s x s bytes, zero-padded to the
+  // SAD kernels' block size.
+  const uint8_t* centre_block(int id) const {
+    return centres_.data() + static_cast<size_t>(id) * block_bytes_;
+  }
   int64_t learnt_frame(int id) const { return learnt_frame_.at(id); }
   const ViewTemplateParams& params() const { return params_; }
   // Heap bytes the template store holds (vector capacities): what the map costs in memory.
