@@ -4,8 +4,8 @@ ratsim_unit_test(runner_test SOURCES runner_test.cpp LIBS ratsim::scenarios)
 
 # Scenario regression tests (label `scenario`): each short scenario of scenarios/ci run end to end
 # against the bounds in its file. Stress tests (label `stress`): drops, darkness, noise frames and
-# silent sensors must not crash the run, produce NaN or break the bounds. One scenario also runs
-# twice to check bit-for-bit reproducibility.
+# silent sensors must not crash the run, produce NaN or break the bounds. The determinism tests
+# (below) check bit-for-bit reproducibility between two processes.
 function(ratsim_scenario_test label file)
   get_filename_component(name ${file} NAME_WE)
   set(extra "")
@@ -48,12 +48,17 @@ add_test(NAME reproduce.ci_seeds
          COMMAND ratsim reproduce --ci --scenarios ${PROJECT_SOURCE_DIR}/scenarios --seeds 1,2,3 --quiet --jobs 2
                  --out ${CMAKE_CURRENT_BINARY_DIR}/runs_reproduce --check-doc ${PROJECT_SOURCE_DIR}/docs/reproduction.md)
 set_tests_properties(reproduce.ci_seeds PROPERTIES LABELS "reproduce;long" TIMEOUT 14400)
+# A second process runs the stress test's scenario: every byte of the two run folders must agree
+# (the stress test's own run is the first; its fixture runs it when this test is run alone).
 add_test(NAME determinism.lab_noise_frames
          COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
                  -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/stress/lab_noise_frames.yaml
-                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/determinism -DTWICE=1
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/determinism
+                 -DSAME_AS=${CMAKE_CURRENT_BINARY_DIR}/runs/stress_lab_noise_frames
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_scenario.cmake)
-set_tests_properties(determinism.lab_noise_frames PROPERTIES LABELS "scenario;determinism" TIMEOUT 1200)
+set_tests_properties(stress.lab_noise_frames PROPERTIES FIXTURES_SETUP "scenario_runs;lab_noise_frames_run")
+set_tests_properties(determinism.lab_noise_frames PROPERTIES LABELS "scenario;determinism" TIMEOUT 1200
+                     FIXTURES_REQUIRED lab_noise_frames_run)
 # Every camera effect on (motion blur, vignetting, auto-exposure, JPEG, analog video): same bytes.
 add_test(NAME determinism.camera_effects_lab
          COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
