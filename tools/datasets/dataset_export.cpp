@@ -621,12 +621,13 @@ class FolderWriter : public FormatWriter {
                                 ExactNumberUnsignedZero(p.qy), ExactNumberUnsignedZero(p.qz)));
     }
     const sim::TruthState& v = f.vehicle;
+    const geometry::EulerZyx e = v.Euler();  // one derivation for the three angles
     vehicle_.Write(fmt::format(
         "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", f.index,
         ExactNumberUnsignedZero(f.time_s), f.lap, ExactNumberUnsignedZero(f.route_distance_m),
         ExactNumberUnsignedZero(v.x_m), ExactNumberUnsignedZero(v.y_m),
-        ExactNumberUnsignedZero(v.z_m), ExactNumberUnsignedZero(v.roll_rad()),
-        ExactNumberUnsignedZero(v.pitch_rad()), ExactNumberUnsignedZero(v.yaw_rad()),
+        ExactNumberUnsignedZero(v.z_m), ExactNumberUnsignedZero(e.roll_rad),
+        ExactNumberUnsignedZero(e.pitch_rad), ExactNumberUnsignedZero(e.yaw_rad),
         ExactNumberUnsignedZero(v.qw), ExactNumberUnsignedZero(v.qx), ExactNumberUnsignedZero(v.qy),
         ExactNumberUnsignedZero(v.qz), ExactNumberUnsignedZero(v.vx_m_per_s),
         ExactNumberUnsignedZero(v.vy_m_per_s), ExactNumberUnsignedZero(v.vz_m_per_s),
