@@ -10,7 +10,7 @@ slam:
   # apart (precision 0.90 on the CI loop), 0.03 keeps them apart (1.00, recall 0.99).
   params:
     templates: {default_threshold: 0.03}
-# Recall and map bounds from `ratsim reproduce --ci --seeds 1,2,3` (seeds 1 (own 1); docs/reproduction.md):
+# Recall and map bounds from `ratsim reproduce --ci --seeds 1,2,3` (seeds 1, 2, 3 (own 1); docs/reproduction.md):
 # recall min = worst seed less 0.03, map RMS max = worst seed plus 15 %, rounded outwards to
 # 0.01 / 0.1 m.
 bounds:

@@ -13,10 +13,10 @@ slam:
   # apart (precision 0.90 on the CI loop), 0.03 keeps them apart (1.00, recall 0.99).
   params:
     templates: {default_threshold: 0.03}
-# Recall and map bounds from `ratsim reproduce --ci --seeds 1,2,3` (seeds 2 (own 2); docs/reproduction.md):
+# Recall and map bounds from `ratsim reproduce --ci --seeds 1,2,3` (seeds 1, 2, 3 (own 2); docs/reproduction.md):
 # recall min = worst seed less 0.03, map RMS max = worst seed plus 15 %, rounded outwards to
 # 0.01 / 0.1 m.
 bounds:
   precision_recall.precision: {min: 0.9}
   precision_recall.recall: {min: 0.96}
-  map.rms_error_m: {max: 10.2}
+  map.rms_error_m: {max: 10.4}

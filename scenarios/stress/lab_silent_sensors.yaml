@@ -12,11 +12,11 @@ events:
   - {kind: silent, target: kinect, start: 30, end: 45}
   - {kind: silent, target: laser, start: 20, end: 50}
   - {kind: silent, target: sonar, start: 1, end: 2, by_lap: true}
-# Recall and map bounds from `ratsim reproduce --ci --seeds 1,2,3` (seeds 6 (own 6); docs/reproduction.md):
+# Recall and map bounds from `ratsim reproduce --ci --seeds 1,2,3` (seeds 1, 2, 3, 6 (own 6); docs/reproduction.md):
 # recall min = worst seed less 0.03, map RMS max = worst seed plus 15 %, rounded outwards to
 # 0.01 / 0.1 m.
 bounds:
   frames: {min: 1}
   precision_recall.precision: {min: 0.8}
   precision_recall.recall: {min: 0.96}
-  map.rms_error_m: {max: 1.2}
+  map.rms_error_m: {max: 1.4}
