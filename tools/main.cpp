@@ -465,7 +465,7 @@ void AddRender(CLI::App& app, const Context&, Commands* commands) {
   render->add_option("--seed", rdo.seed,
                      "world seed: geometry, textures and route (0, as in every shipped scenario's world.seed)")
       ->default_val(0);
-  render->add_option("--variant", rdo.variant, "world variant (suburb: day1, weeks_later)");
+  render->add_option("--variant", rdo.variant, "world variant (park: aliased; suburb: day1, weeks_later)");
   render->add_option("--at", rdo.at_s, "simulated time of the sample, s (default: under way)")->check(kDuration);
   render->add_option("--top-view-px", rdo.top_view_px, "size of the top view")
       ->default_val(1000)->check(CLI::Range(64, 8000));

@@ -1,13 +1,17 @@
 // Outdoor worlds: loading for several seeds, determinism of MJCF text and rendered images, the
 // park's base-station site, routes clear of static scenery (above the park's terrain, on the
-// suburb's roads), and the suburb's parked-car variant.
+// suburb's roads), the park's aliased variant and the suburb's parked-car variant.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+
+#include <opencv2/core.hpp>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ratsim/geometry/angles.h"
 #include "ratsim/sim/renderer.h"
@@ -142,8 +146,9 @@ TEST(Park, BaseStationSiteStandsOnTheMast) {
 // everything static, for several seeds.
 TEST(Park, LoopFlightStaysAboveTerrainAndClear) {
   const WorldRoute r = WorldRouteOf("park");
-  for (std::uint64_t seed : {0ull, 5ull}) {
-    sim::World w = LoadWorld("park", seed, AssetDir());
+  for (const auto& [seed, variant] : {std::pair{0ull, ""}, {5ull, ""}, {0ull, "aliased"}}) {
+    SCOPED_TRACE(std::string("variant '") + variant + "' seed " + std::to_string(seed));
+    sim::World w = LoadWorld("park", seed, AssetDir(), {variant});
     const sim::RoutePlan plan(sim::Route(r.waypoints, r.options), r.variation, seed + 1000);
     const double L = plan.route().length_m();
     double lo = 1e9, hi = 0, max_lateral = 0;
@@ -212,6 +217,71 @@ TEST(Suburb, RoutesStayOnRoadsAndClear) {
       }
     }
   }
+}
+
+// "aliased" is its own world (other MJCF, other image, its own texture files), deterministic, and
+// leaves the default park alone: the default's text is the same whether or not the variant was
+// built first into the same asset directory.
+TEST(Park, AliasedVariantIsDeterministicAndLeavesTheDefaultAlone) {
+  ASSERT_EQ(WorldVariants("park"), std::vector<std::string>{"aliased"});
+  const std::string plain = WorldMjcf("park", 0, AssetDir());
+  const std::string a = WorldMjcf("park", 0, AssetDir(), {"aliased"});
+  const std::string b = WorldMjcf("park", 0, AssetDir(), {"aliased"});
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, plain);
+  EXPECT_EQ(WorldMjcf("park", 0, AssetDir(), {""}), plain);
+  // One repeated grass tile instead of the four strips of the non-repeating ground.
+  EXPECT_NE(a.find("park_aliased_0_grass.png"), std::string::npos);
+  EXPECT_EQ(a.find("park_0_"), std::string::npos);  // never overwrites the default's files
+  EXPECT_EQ(a.find("ground_0.png"), std::string::npos);
+  EXPECT_NE(plain.find("park_0_ground_0.png"), std::string::npos);
+  EXPECT_EQ(plain.find("aliased"), std::string::npos);
+  EXPECT_THROW(WorldMjcf("park", 0, AssetDir(), {"weeks_later"}), std::invalid_argument);
+
+  auto renderer = sim::MakeRenderer();
+  auto load = [&](const std::string& text) {
+    sim::World w = sim::World::FromString(text, "park.xml");
+    FinishWorld(w, "park", 0);
+    return w;
+  };
+  sim::World wa = load(a), wb = load(b), wp = load(plain);
+  const cv::Mat ia = RenderSmall(wa, *renderer, StartView("park"));
+  const cv::Mat ib = RenderSmall(wb, *renderer, StartView("park"));
+  const cv::Mat ip = RenderSmall(wp, *renderer, StartView("park"));
+  EXPECT_TRUE(SameBytes(ia, ib));
+  EXPECT_FALSE(SameBytes(ia, ip));
+}
+
+// The variant's point: its trees are one shape, so two grid cells a whole number of grid steps
+// apart, seen from the same offset, look nearly alike, far more so than in the default park.
+// Views look straight down from 9 m over tree-grid points (5 m x 6 m grid) away from the loop.
+TEST(Park, AliasedTreesRepeatOnTheGrid) {
+  auto renderer = sim::MakeRenderer();
+  auto view_at = [](double x, double y) {
+    sim::CameraView v;
+    v.pos_m = {x, y, 12};
+    v.forward = {0, 0, -1};
+    v.up = {0, 1, 0};
+    v.fovy_deg = 40;
+    return v;
+  };
+  auto mean_abs_diff = [](const cv::Mat& p, const cv::Mat& q) {
+    cv::Mat d;
+    cv::absdiff(p, q, d);
+    const cv::Scalar m = cv::mean(d);
+    return (m[0] + m[1] + m[2]) / 3;
+  };
+  double diff[2];
+  for (int k = 0; k < 2; ++k) {
+    sim::World w = LoadWorld("park", 0, AssetDir(), {k == 0 ? "aliased" : ""});
+    UploadHeightFields(w, *renderer);
+    renderer->ForgetModel();
+    // Two tree-grid points 15 m apart (3 tree steps, 4 grass tiles) in the park's north-west.
+    const cv::Mat p = renderer->Render(w, view_at(-42.5, 21), 64, 64).bgr.clone();
+    const cv::Mat q = renderer->Render(w, view_at(-27.5, 21), 64, 64).bgr.clone();
+    diff[k] = mean_abs_diff(p, q);
+  }
+  EXPECT_LT(diff[0], 0.5 * diff[1]) << "aliased " << diff[0] << ", default " << diff[1];
 }
 
 TEST(Suburb, WeeksLaterMovesOnlyTheParkedCars) {

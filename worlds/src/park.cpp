@@ -6,6 +6,9 @@
 // For the renderer's frustum culling everything drawn comes in pieces with the same triangles:
 // each mesh in 4 x 4 tiles, the streets in 5 x 5 planes, the terrain in 4 strips (drawn only;
 // physics and rays keep the whole height field).
+// Variant "aliased" (docs/aliased_park.md) keeps the terrain, the loop, the lamps, benches and mast,
+// and replaces the rest by repetition: a tiled grass texture, identical trees on a grid, identical
+// buildings.
 // The flight loop (~100 m around the middle, 3 m above the path) does not depend on the seed:
 // terrain near it follows a fixed profile and nothing tall stands within reach of it.
 #include <opencv2/imgproc.hpp>
@@ -215,6 +218,95 @@ Layout MakeLayout(std::uint64_t seed) {
   return L;
 }
 
+// Variant "aliased": the real park's poverty of landmarks. Nothing but identical trees on a
+// regular grid (one shape, one seed, so every crown has the same triangles), the loop's lamps and
+// benches, and the mast; no pond, playground, flower beds, scrub, monument or pavilion.
+// WORLD_NOTES: identical trees on a grid are what aliased the matcher most.
+constexpr double kGridDxM = 5, kGridDyM = 6;  // tree grid spacing
+constexpr double kAvenueMinM = 4, kAvenueMaxM = 11, kAvenueOffsetM = 4.5;
+TreeShape AliasedTree() {
+  TreeShape t;
+  t.kind = TreeKind::kRound;
+  t.crown_radius_m = 2;
+  t.height_m = 7;
+  t.trunk_height_m = 2.5;
+  t.leaf = 1;  // dark crowns against the sky
+  return t;
+}
+
+Layout MakeAliasedLayout(std::uint64_t seed) {
+  Layout L;
+  const TreeShape t = AliasedTree();
+  std::vector<Placed> used = {{L.mast.x, L.mast.y, 3}};
+  // An avenue along the loop: on each side, a tree every kAvenueMinM-kAvenueMaxM of path (seeded
+  // gaps), kAvenueOffsetM from the path. Every tree looks the same, so single views alias, but
+  // the gaps differ, so a sequence of views does not repeat (a fixed spacing would make the whole
+  // avenue look the same one period further on, docs/aliased_park.md).
+  const std::vector<sim::Waypoint> loop = LoopXY();
+  std::mt19937_64 rng(MixSeed(seed, 5));
+  for (double side : {-1.0, 1.0}) {
+    double next = UniformIn(rng, 0, kAvenueMaxM);  // path length to the next tree
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const auto& a = loop[i];
+      const auto& b = loop[(i + 1) % loop.size()];
+      const double len = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m);
+      const double ux = (b.x_m - a.x_m) / len, uy = (b.y_m - a.y_m) / len;
+      for (; next < len; next += UniformIn(rng, kAvenueMinM, kAvenueMaxM)) {
+        const double x = a.x_m + next * ux - side * kAvenueOffsetM * uy;
+        const double y = a.y_m + next * uy + side * kAvenueOffsetM * ux;
+        if (DistToLoop(x, y) < kAvenueOffsetM - 0.1 || !Clear(used, x, y, t.crown_radius_m)) continue;
+        used.push_back({x, y, t.crown_radius_m});
+        L.trees.push_back({x, y, t.crown_radius_m});
+        L.shapes.push_back(t);
+      }
+      next -= len;
+    }
+  }
+  for (double y = -27; y <= 27 + 1e-9; y += kGridDyM) {
+    for (double x = -42.5; x <= 42.5 + 1e-9; x += kGridDxM) {
+      if (DistToLoop(x, y) < kAvenueOffsetM + 2 * t.crown_radius_m || !Clear(used, x, y, t.crown_radius_m)) continue;
+      used.push_back({x, y, t.crown_radius_m});
+      L.trees.push_back({x, y, t.crown_radius_m});
+      L.shapes.push_back(t);
+    }
+  }
+  return L;
+}
+
+// A 3.75 m square of grass repeated over the terrain (6 x 16 times per strip): periodic noise
+// only (whole waves per tile, per-pixel grain), so the tiles meet without seams and every tile
+// looks the same.
+constexpr int kGrassTilePx = 256;
+constexpr double kGrassTileM = 3.75;
+cv::Mat GrassTile(std::uint64_t seed) {
+  const int n = kGrassTilePx;
+  std::mt19937_64 rng(MixSeed(seed, 25));
+  struct Wave {
+    int kx, ky;
+    double phase, amp;
+  };
+  std::vector<Wave> waves;
+  for (int k = 0; k < 12; ++k) {
+    const int kx = static_cast<int>(UniformIn(rng, -6, 7)), ky = static_cast<int>(UniformIn(rng, -6, 7));
+    waves.push_back({kx, ky, UniformIn(rng, 0, 2 * geometry::kPi), UniformIn(rng, 0.02, 0.06)});
+  }
+  cv::Mat img(n, n, CV_8UC3);
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) {
+      double l = 0.62;
+      for (const Wave& w : waves) {
+        l += w.amp * std::sin(2 * geometry::kPi * (w.kx * c + w.ky * r) / n + w.phase);
+      }
+      l *= 0.85 + 0.3 * Hash01(MixSeed(seed, 26), c, r);
+      const cv::Vec3d col = cv::Vec3d(55, 135, 75) * l;
+      img.at<cv::Vec3b>(r, c) = cv::Vec3b(cv::saturate_cast<uint8_t>(col[0]),
+                                          cv::saturate_cast<uint8_t>(col[1]),
+                                          cv::saturate_cast<uint8_t>(col[2]));
+    }
+  }
+  return img;
+}
+
 cv::Point2f ToTex(double x, double y) {
   return {static_cast<float>((x + kHalfX) / (2 * kHalfX) * kTexW),
           static_cast<float>((kHalfY - y) / (2 * kHalfY) * kTexH)};
@@ -321,13 +413,20 @@ cv::Mat PavementTexture(std::uint64_t seed) {
   return img;
 }
 
-std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
-  const Layout L = MakeLayout(seed);
-  const std::string tag = "park_" + std::to_string(seed) + "_";
-  const cv::Mat ground = GroundTexture(seed, L);
+std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir, const WorldOptions& options) {
+  const bool aliased = options.variant == "aliased";
+  const Layout L = aliased ? MakeAliasedLayout(seed) : MakeLayout(seed);
+  // The variant's own file names: both variants may share an asset directory.
+  const std::string tag = std::string(aliased ? "park_aliased_" : "park_") + std::to_string(seed) + "_";
   std::vector<std::string> strip_png;
-  for (int k = 0; k < kTerrainStrips; ++k) {
-    strip_png.push_back(WriteTexture(GroundStrip(ground, k), dir, tag + "ground_" + std::to_string(k) + ".png"));
+  std::string grass_png;
+  if (aliased) {
+    grass_png = WriteTexture(GrassTile(seed), dir, tag + "grass.png");
+  } else {
+    const cv::Mat ground = GroundTexture(seed, L);
+    for (int k = 0; k < kTerrainStrips; ++k) {
+      strip_png.push_back(WriteTexture(GroundStrip(ground, k), dir, tag + "ground_" + std::to_string(k) + ".png"));
+    }
   }
   const std::string pave_png = WriteTexture(PavementTexture(MixSeed(seed, 31)), dir, tag + "pavement.png");
   const std::string palette_png = WriteTexture(OutdoorPalette(MixSeed(seed, 32)), dir, tag + "palette.png");
@@ -338,7 +437,7 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   MeshBuilder veg;
   for (size_t i = 0; i < L.trees.size(); ++i) {
     const Placed& t = L.trees[i];
-    AddTree(veg, L.shapes[i], t.x, t.y, H(t.x, t.y), MixSeed(seed, 200 + i));
+    AddTree(veg, L.shapes[i], t.x, t.y, H(t.x, t.y), MixSeed(seed, aliased ? 200 : 200 + i));
   }
   std::mt19937_64 rng(MixSeed(seed, 3));
   for (size_t i = 0; i < L.bushes.size(); ++i) {
@@ -371,13 +470,13 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
                 PaletteCell(kDarkMetal, kPaletteCells));
     }
   }
-  {  // Monument in the loop's middle: a stone plinth and a dark figure-like column.
+  if (!aliased) {  // Monument in the loop's middle: a stone plinth and a dark figure-like column.
     const double x = -3, y = 1, z = H(x, y);
     props.Box(x, y, z - 0.2, 2.4, 2.4, 1.6, 0.3, PaletteCell(kStone, kPaletteCells), PaletteCell(kStone, kPaletteCells));
     props.Prism(x, y, z + 1.4, z + 5.5, 0.55, 0.3, 6, 0.1, PaletteCell(kDarkMetal, kPaletteCells));
     props.Blob(x, y, z + 5.9, 0.6, 0.6, 0.7, 6, 4, 0.1, seed, PaletteCell(kDarkMetal, kPaletteCells));
   }
-  {  // Pavilion near the sand pit: six posts and a roof cone.
+  if (!aliased) {  // Pavilion near the sand pit: six posts and a roof cone.
     const double x = L.sand.x + L.sand.r + 4, y = L.sand.y, z = H(x, y);
     for (int k = 0; k < 6; ++k) {
       const double a = k * geometry::kPi / 3;
@@ -410,20 +509,21 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   MeshBuilder buildings[5];
   std::mt19937_64 brng(MixSeed(seed, 4));
   auto row = [&](double along0, double along1, double offset, bool x_axis, double sign) {
-    double a = along0 + UniformIn(brng, 0, 3);
+    // Aliased: one block, repeated (same size, style and gaps all round).
+    double a = along0 + (aliased ? 1.5 : UniformIn(brng, 0, 3));
     while (a < along1) {
-      const double w = UniformIn(brng, 10, 24), d = UniformIn(brng, 12, 18);
-      const double h = 3.2 * std::floor(UniformIn(brng, 3, 9.99));
-      const int st = static_cast<int>(Uniform01(brng) * 5);
+      const double w = aliased ? 16 : UniformIn(brng, 10, 24), d = aliased ? 15 : UniformIn(brng, 12, 18);
+      const double h = 3.2 * (aliased ? 4 : std::floor(UniformIn(brng, 3, 9.99)));
+      const int st = aliased ? 0 : static_cast<int>(Uniform01(brng) * 5);
       const double c = std::min(a + w / 2, along1 - w / 2);
-      const double o = offset + sign * (d / 2 + UniformIn(brng, 0, 2));
+      const double o = offset + sign * (d / 2 + (aliased ? 1 : UniformIn(brng, 0, 2)));
       const UvRect top{0.02, 0.02, 0.06, 0.06};
       if (x_axis) {
         buildings[st].Box(c, o, -0.5, w, d, h + 0.5, 0, {}, top, 1 / 3.5, 1 / 3.2);
       } else {
         buildings[st].Box(o, c, -0.5, d, w, h + 0.5, 0, {}, top, 1 / 3.5, 1 / 3.2);
       }
-      a += w + UniformIn(brng, 0.5, 5);
+      a += w + (aliased ? 3 : UniformIn(brng, 0.5, 5));
     }
   };
   row(-62, 62, kHalfY + 8, true, 1);
@@ -437,7 +537,16 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir) {
   x += "  <asset>\n"
        "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.52 0.68 0.88\" "
        "rgb2=\"0.93 0.95 0.98\" width=\"256\" height=\"256\"/>\n";
-  for (int k = 0; k < kTerrainStrips; ++k) {
+  if (aliased) {
+    // Every strip shows the same grass tile a whole number of times across it.
+    x += "    <texture name=\"grass\" type=\"2d\" file=\"" + grass_png + "\"/>\n";
+    for (int k = 0; k < kTerrainStrips; ++k) {
+      x += "    <material name=\"ground_" + std::to_string(k) + "\" texture=\"grass\" texrepeat=\"" +
+           TrimmedFixed4List({2 * kHalfX / kTerrainStrips / kGrassTileM, 2 * kHalfY / kGrassTileM}) +
+           "\" specular=\"0.05\"/>\n";
+    }
+  }
+  for (int k = 0; k < kTerrainStrips && !aliased; ++k) {
     const std::string n = "ground_" + std::to_string(k);
     x += "    <texture name=\"" + n + "\" type=\"2d\" file=\"" + strip_png[static_cast<size_t>(k)] + "\"/>\n";
     // The strip's own columns are the middle kStripPx of the crop.
@@ -584,12 +693,11 @@ WorldRoute ParkRoute(const std::string&) {
 CatalogEntry ParkEntry() {
   CatalogEntry e;
   e.name = "park";
-  e.mjcf = [](std::uint64_t seed, const std::filesystem::path& dir, const WorldOptions&) {
-    return ParkMjcf(seed, dir);
-  };
+  e.mjcf = ParkMjcf;
   e.finish = ParkFinish;
   e.routes = {"loop"};
   e.route = ParkRoute;
+  e.variants = {"aliased"};
   return e;
 }
 

@@ -40,7 +40,9 @@ WorldRoute WorldRouteOf(const std::string& name);
 
 // --- Variants, post-load hook, several routes per world -------------------------------------
 // A world's variant, "" = its default. suburb: "day1" (default) or "weeks_later" (the same
-// streets, houses and trees; the parked cars are elsewhere). Unknown variants throw
+// streets, houses and trees; the parked cars are elsewhere). park: "aliased" (the same terrain,
+// loop, lamps and mast, but one grass tile repeated, identical trees on a 5 x 6 m grid and
+// identical buildings: as poor in landmarks as Milford et al. 2011's park). Unknown variants throw
 // std::invalid_argument.
 struct WorldOptions {
   std::string variant;

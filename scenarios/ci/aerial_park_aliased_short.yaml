@@ -1,0 +1,13 @@
+# CI version of aerial_park_aliased (docs/aliased_park.md): two loops over the aliased park, the
+# forward fisheye through the same poor analog camera.
+description: "CI: two loops over the aliased park, forward fisheye, poor analog camera"
+random_seed: 1
+world: {name: park, variant: aliased, seed: 0}
+run: {laps: 2}
+sensors:
+  cameras:
+    - name: camera_front
+      effects:
+        vignetting: {strength: 0.6}
+        jpeg: {quality: 30}
+        analog_video: {enabled: true, noise_sigma: 6, chroma_bleed_px: 2, line_jitter_px: 1.0}
