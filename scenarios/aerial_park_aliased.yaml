@@ -15,3 +15,5 @@ sensors:
         analog_video: {enabled: true, noise_sigma: 6, chroma_bleed_px: 2, line_jitter_px: 1.0}
 slam:
   camera: camera_front
+  params:
+    templates: {default_threshold: 0.045}  # as in ci/aerial_park_aliased_short.yaml

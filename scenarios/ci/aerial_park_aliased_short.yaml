@@ -11,3 +11,8 @@ sensors:
         vignetting: {strength: 0.6}
         jpeg: {quality: 30}
         analog_video: {enabled: true, noise_sigma: 6, chroma_bleed_px: 2, line_jitter_px: 1.0}
+slam:
+  params:
+    # Expectation's operating point in this park (docs/aliased_park.md): the default 0.06 is past
+    # the T_D at which its chains run away (precision 0.45-0.65 over seeds 1-3).
+    templates: {default_threshold: 0.045}

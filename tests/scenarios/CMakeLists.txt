@@ -67,6 +67,17 @@ add_test(NAME scenario.expectation_sweep_aerial_park_short
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/expectation_sweep -DFLOOR=0.95 -DMARGIN=0.04
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_expectation.cmake)
 set_tests_properties(scenario.expectation_sweep_aerial_park_short PROPERTIES LABELS scenario TIMEOUT 1800)
+# Milford et al. 2011's comparison in the aliased park (docs/aliased_park.md): at a matched mean
+# recall error of at most 1 m, expectation's best recall must beat no expectation's by 0.02 (the
+# smallest lead over seeds 1-3 was 0.043). The sweep records the flight once (~25 s), then 20
+# trials replay it (~30 s).
+add_test(NAME scenario.expectation_sweep_aerial_park_aliased_short
+         COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
+                 -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/ci/aerial_park_aliased_short.yaml
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/expectation_sweep_aliased -DFLOOR=0.99
+                 -DTD=0.04:0.0625:0.0025 -DMAX_ERROR_M=1.0 -DMARGIN=0.02
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_expectation.cmake)
+set_tests_properties(scenario.expectation_sweep_aerial_park_aliased_short PROPERTIES LABELS scenario TIMEOUT 900)
 # The bounds catch a real regression: aerial_park_short (the cheapest CI scenario whose bounds
 # include recall) with T_D doubled, 0.06 -> 0.12, recalls everything and loses precision and
 # loop-closure recall (measured 0.36 and 0.37 against bounds 0.95 and 0.5).

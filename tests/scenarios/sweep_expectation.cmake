@@ -9,7 +9,8 @@
 # since without expectation a higher T_D buys the same recall.
 # With MAX_ERROR_M the claim is Milford et al. 2011's instead: at a matched mean recall error, the
 # best recall of a trial whose mean recall error is at most MAX_ERROR_M, expectation's must exceed
-# no expectation's by at least MARGIN (FLOOR is then unused; docs/aliased_park.md).
+# no expectation's by at least MARGIN (FLOOR is then only the floor of the sweep's printed "best
+# recall"; docs/aliased_park.md).
 if(NOT TD)
   set(TD 0.02:0.08:0.01)
 endif()
@@ -55,7 +56,10 @@ function(to_milli value out)
     message(FATAL_ERROR "trials.csv: '${value}' is not a non-negative decimal")
   endif()
   string(REGEX MATCH "^[0-9]+" whole "${value}")
-  string(REGEX REPLACE "^[0-9]+\\.?" "" decimals "${value}")
+  set(decimals "")
+  if(value MATCHES "\\.([0-9]*)$")
+    set(decimals "${CMAKE_MATCH_1}")
+  endif()
   string(SUBSTRING "${decimals}000" 0 3 frac)
   string(REGEX REPLACE "^0+" "" whole "${whole}")
   string(REGEX REPLACE "^0+" "" frac "${frac}")

@@ -254,12 +254,16 @@ TEST(Park, AliasedVariantIsDeterministicAndLeavesTheDefaultAlone) {
 
 // The variant's point: its trees are one shape, so two grid cells a whole number of grid steps
 // apart, seen from the same offset, look nearly alike, far more so than in the default park.
-// Views look straight down from 9 m over tree-grid points (5 m x 6 m grid) away from the loop.
+// Views look straight down over tree-grid points (5 m x 6 m grid) away from the loop.
 TEST(Park, AliasedTreesRepeatOnTheGrid) {
   auto renderer = sim::MakeRenderer();
-  auto view_at = [](double x, double y) {
+  // 10 m above the ground between four grid trees, so hills do not change the scale.
+  auto view_at = [](const sim::World& w, double x, double y) {
+    const double from[3] = {x + 2.5, y + 3, 30}, down[3] = {0, 0, -1};
+    int g = -1;
+    const double ground_z = 30 - Ray(w, from, down, &g);
     sim::CameraView v;
-    v.pos_m = {x, y, 12};
+    v.pos_m = {x, y, ground_z + 10};
     v.forward = {0, 0, -1};
     v.up = {0, 1, 0};
     v.fovy_deg = 40;
@@ -276,12 +280,12 @@ TEST(Park, AliasedTreesRepeatOnTheGrid) {
     sim::World w = LoadWorld("park", 0, AssetDir(), {k == 0 ? "aliased" : ""});
     UploadHeightFields(w, *renderer);
     renderer->ForgetModel();
-    // Two tree-grid points 15 m apart (3 tree steps, 4 grass tiles) in the park's north-west.
-    const cv::Mat p = renderer->Render(w, view_at(-42.5, 21), 64, 64).bgr.clone();
-    const cv::Mat q = renderer->Render(w, view_at(-27.5, 21), 64, 64).bgr.clone();
+    // Two tree-grid points 30 m apart (5 tree rows, 8 grass tiles) in the park's west.
+    const cv::Mat p = renderer->Render(w, view_at(w, -37.5, 15), 64, 64).bgr.clone();
+    const cv::Mat q = renderer->Render(w, view_at(w, -37.5, -15), 64, 64).bgr.clone();
     diff[k] = mean_abs_diff(p, q);
   }
-  EXPECT_LT(diff[0], 0.5 * diff[1]) << "aliased " << diff[0] << ", default " << diff[1];
+  EXPECT_LT(diff[0], 0.5 * diff[1]) << "mean abs difference, aliased " << diff[0] << ", default " << diff[1];
 }
 
 TEST(Suburb, WeeksLaterMovesOnlyTheParkedCars) {
