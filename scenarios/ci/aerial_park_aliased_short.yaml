@@ -16,3 +16,11 @@ slam:
     # Expectation's operating point in this park (docs/aliased_park.md): the default 0.06 is past
     # the T_D at which its chains run away (precision 0.45-0.65 over seeds 1-3).
     templates: {default_threshold: 0.045}
+# Bounds from `ratsim reproduce --ci --seeds 1,2,3` (own 1; docs/aliased_park.md): precision, recall
+# and loop-closure recall min = worst seed less 0.03, map RMS max = worst seed plus 15 %, rounded
+# outwards to 0.01 / 0.1 m. Seed 2's map is broken (12.5 m RMS), so the map bound is loose.
+bounds:
+  precision_recall.precision: {min: 0.89}
+  precision_recall.recall: {min: 0.84}
+  loop_closure.recall: {min: 0.44}
+  map.rms_error_m: {max: 14.4}

@@ -7,8 +7,8 @@
 // each mesh in 4 x 4 tiles, the streets in 5 x 5 planes, the terrain in 4 strips (drawn only;
 // physics and rays keep the whole height field).
 // Variant "aliased" (docs/aliased_park.md) keeps the terrain, the loop, the lamps, benches and mast,
-// and replaces the rest by repetition: a tiled grass texture, identical trees on a grid, identical
-// buildings.
+// and replaces the rest by repetition: a tiled grass texture, identical trees on a grid and along
+// the loop, identical buildings.
 // The flight loop (~100 m around the middle, 3 m above the path) does not depend on the seed:
 // terrain near it follows a fixed profile and nothing tall stands within reach of it.
 #include <opencv2/imgproc.hpp>
@@ -218,10 +218,11 @@ Layout MakeLayout(std::uint64_t seed) {
   return L;
 }
 
-// Variant "aliased": the real park's poverty of landmarks. Nothing but identical trees on a
-// regular grid (one shape, one seed, so every crown has the same triangles), the loop's lamps and
-// benches, and the mast; no pond, playground, flower beds, scrub, monument or pavilion.
-// WORLD_NOTES: identical trees on a grid are what aliased the matcher most.
+// Variant "aliased": the real park's poverty of landmarks. Nothing but identical trees (one shape,
+// one seed, so every crown has the same triangles) on a regular grid and in an avenue along the
+// loop, the loop's lamps and benches, and the mast; no pond, playground, flower beds, scrub,
+// monument or pavilion. Identical trees are what aliased a plain matcher most in the measurements
+// that chose these worlds' content (docs/aliased_park.md).
 constexpr double kGridDxM = 5, kGridDyM = 6;  // tree grid spacing
 constexpr double kAvenueMinM = 4, kAvenueMaxM = 11, kAvenueOffsetM = 4.5;
 TreeShape AliasedTree() {
@@ -264,7 +265,8 @@ Layout MakeAliasedLayout(std::uint64_t seed) {
   }
   for (double y = -27; y <= 27 + 1e-9; y += kGridDyM) {
     for (double x = -42.5; x <= 42.5 + 1e-9; x += kGridDxM) {
-      if (DistToLoop(x, y) < kAvenueOffsetM + 2 * t.crown_radius_m || !Clear(used, x, y, t.crown_radius_m)) continue;
+      if (DistToLoop(x, y) < kAvenueOffsetM + 2 * t.crown_radius_m) continue;  // the avenue's room
+      if (!Clear(used, x, y, t.crown_radius_m)) continue;
       used.push_back({x, y, t.crown_radius_m});
       L.trees.push_back({x, y, t.crown_radius_m});
       L.shapes.push_back(t);
@@ -287,7 +289,8 @@ cv::Mat GrassTile(std::uint64_t seed) {
   };
   std::vector<Wave> waves;
   for (int k = 0; k < 12; ++k) {
-    const int kx = static_cast<int>(UniformIn(rng, -6, 7)), ky = static_cast<int>(UniformIn(rng, -6, 7));
+    const int kx = static_cast<int>(UniformIn(rng, -6, 7));
+    const int ky = static_cast<int>(UniformIn(rng, -6, 7));
     waves.push_back({kx, ky, UniformIn(rng, 0, 2 * geometry::kPi), UniformIn(rng, 0.02, 0.06)});
   }
   cv::Mat img(n, n, CV_8UC3);
@@ -512,7 +515,8 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir, const
     // Aliased: one block, repeated (same size, style and gaps all round).
     double a = along0 + (aliased ? 1.5 : UniformIn(brng, 0, 3));
     while (a < along1) {
-      const double w = aliased ? 16 : UniformIn(brng, 10, 24), d = aliased ? 15 : UniformIn(brng, 12, 18);
+      const double w = aliased ? 16 : UniformIn(brng, 10, 24);
+      const double d = aliased ? 15 : UniformIn(brng, 12, 18);
       const double h = 3.2 * (aliased ? 4 : std::floor(UniformIn(brng, 3, 9.99)));
       const int st = aliased ? 0 : static_cast<int>(Uniform01(brng) * 5);
       const double c = std::min(a + w / 2, along1 - w / 2);
