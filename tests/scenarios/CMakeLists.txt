@@ -89,10 +89,12 @@ set_tests_properties(scenario.expectation_sweep_aerial_park_aliased_short PROPER
 add_test(NAME scenario.degraded_slam_aerial_park_short
          COMMAND ${CMAKE_COMMAND} -DRATSIM=$<TARGET_FILE:ratsim>
                  -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/ci/aerial_park_short.yaml
-                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs/degraded_slam_aerial_park_short
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runs_degraded/aerial_park_short
                  -DSET=templates.default_threshold=0.12
                  -DFAILS=precision_recall.precision,loop_closure.recall
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/degraded_slam.cmake)
+# Not under runs/: scenario.reproduction_doc reads the scenario's own run from there, matched by
+# scenario name and seed, and this run has both.
 set_tests_properties(scenario.degraded_slam_aerial_park_short PROPERTIES LABELS scenario TIMEOUT 1200)
 # Round trips: live runs once (fixture), then each format exported and replayed (docs/datasets.md).
 foreach(format live tum euroc kitti folder rosbag)
