@@ -549,14 +549,15 @@ std::string ParkMjcf(std::uint64_t seed, const std::filesystem::path& dir, const
            TrimmedFixed4List({2 * kHalfX / kTerrainStrips / kGrassTileM, 2 * kHalfY / kGrassTileM}) +
            "\" specular=\"0.05\"/>\n";
     }
-  }
-  for (int k = 0; k < kTerrainStrips && !aliased; ++k) {
-    const std::string n = "ground_" + std::to_string(k);
-    x += "    <texture name=\"" + n + "\" type=\"2d\" file=\"" + strip_png[static_cast<size_t>(k)] + "\"/>\n";
-    // The strip's own columns are the middle kStripPx of the crop.
-    x += "    <material name=\"" + n + "\" texture=\"" + n + "\" texrepeat=\"" +
-         TrimmedFixed4List({static_cast<double>(kStripPx) / (kStripPx + 2 * kStripBorderPx), 1}) +
-         "\" specular=\"0.05\"/>\n";
+  } else {
+    for (int k = 0; k < kTerrainStrips; ++k) {
+      const std::string n = "ground_" + std::to_string(k);
+      x += "    <texture name=\"" + n + "\" type=\"2d\" file=\"" + strip_png[static_cast<size_t>(k)] + "\"/>\n";
+      // The strip's own columns are the middle kStripPx of the crop.
+      x += "    <material name=\"" + n + "\" texture=\"" + n + "\" texrepeat=\"" +
+           TrimmedFixed4List({static_cast<double>(kStripPx) / (kStripPx + 2 * kStripBorderPx), 1}) +
+           "\" specular=\"0.05\"/>\n";
+    }
   }
   x += "    <texture name=\"pavement\" type=\"2d\" file=\"" + pave_png + "\"/>\n";
   x += "    <texture name=\"palette\" type=\"2d\" file=\"" + palette_png + "\"/>\n";
