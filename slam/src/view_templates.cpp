@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 
 #include "ratslam/image.h"
@@ -169,6 +170,7 @@ int ViewTemplates::Learn(const PreparedFrame& frame, int64_t frame_index) {
   centres_.insert(centres_.end(), centre, centre + block_bytes_);
   images_.insert(images_.end(), frame.image.datastart, frame.image.dataend);
   thresholds_.push_back(params_.default_threshold);
+  active_.push_back(0);  // at T_D: its update leaves it there until primed
   learnt_frame_.push_back(frame_index);
   return size() - 1;
 }
@@ -181,13 +183,33 @@ void ViewTemplates::UpdateThresholds(int recalled_id) {
   const double tm = params_.max_threshold_factor * td;
   const double psi =
       params_.expectation_increment * (params_.expectation_increment_relative ? td : 1.0);
-  for (int i = 0; i < size(); ++i) {
-    const bool primed = recalled_id >= 0 && i > recalled_id &&
-                        i <= recalled_id + params_.expectation_range;
-    double t = thresholds_[i];
+  const int first = recalled_id + 1;
+  const int last = recalled_id >= 0 ? std::min(size() - 1, recalled_id + params_.expectation_range) : -1;
+  for (int i = first; i <= last; ++i) {
+    if (!active_[i]) {
+      active_[i] = 1;
+      active_ids_.push_back(i);
+    }
+  }
+  // The update of an unprimed threshold is a function of the threshold alone: once it leaves
+  // the value's bits as they were (T_D, or a few ulps above where the decay rounds away), it does
+  // so on every later frame, so the template leaves the active list until it is primed again.
+  // The same bits as updating every template each frame, at a cost that does not grow with them.
+  size_t kept = 0;
+  for (size_t k = 0; k < active_ids_.size(); ++k) {
+    const int i = active_ids_[k];
+    const bool primed = i >= first && i <= last;
+    const double old = thresholds_[i];
+    double t = old;
     t += (primed ? psi : 0.0) - params_.threshold_decay * (t - td);
     thresholds_[i] = std::clamp(t, td, tm);
+    if (primed || std::memcmp(&thresholds_[i], &old, sizeof old) != 0) {
+      active_ids_[kept++] = i;
+    } else {
+      active_[i] = 0;
+    }
   }
+  active_ids_.resize(kept);
 }
 
 cv::Mat ViewTemplates::image(int id) const {
@@ -200,7 +222,8 @@ cv::Mat ViewTemplates::image(int id) const {
 
 size_t ViewTemplates::MemoryBytes() const {
   return centres_.capacity() + images_.capacity() + thresholds_.capacity() * sizeof(double) +
-         learnt_frame_.capacity() * sizeof(int64_t) + shift_order_.capacity() * sizeof(int);
+         learnt_frame_.capacity() * sizeof(int64_t) + shift_order_.capacity() * sizeof(int) +
+         active_.capacity() + active_ids_.capacity() * sizeof(int);
 }
 
 void ViewTemplates::Save(BinaryWriter& w) const {
@@ -222,6 +245,13 @@ void ViewTemplates::Load(BinaryReader& r) {
   centres_ = r.ReadVector<uint8_t>();
   images_ = r.ReadVector<uint8_t>();
   thresholds_ = r.ReadVector<double>();
+  for (double t : thresholds_) {
+    if (!(t >= 0 && std::isfinite(t))) throw std::runtime_error("map state corrupt: template threshold");
+  }
+  // Whether each loaded threshold is at rest is not saved: the first update finds out.
+  active_.assign(thresholds_.size(), 1);
+  active_ids_.resize(thresholds_.size());
+  for (size_t i = 0; i < active_ids_.size(); ++i) active_ids_[i] = static_cast<int>(i);
   learnt_frame_ = r.ReadVector<int64_t>();
   const size_t n = thresholds_.size();
   const size_t side = static_cast<size_t>(params_.template_size_px);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
@@ -248,6 +250,46 @@ void CheckExpectation(ViewTemplateParams p) {
   EXPECT_GT(expected, td);
 }
 
+TEST(ViewTemplates, ExpectationOverThousandsOfFramesIsEq8ForEveryTemplate) {
+  // Process updates only the thresholds that can change; the result must be eq. 8 applied to
+  // every template on every frame, bit for bit: through random recalls, a decay long enough to
+  // come to rest (a few ulps above T_D, where the decay rounds away), renewed priming, and a
+  // Save/Load in the middle (the loaded store cannot know which thresholds rest).
+  ViewTemplateParams p;
+  p.blur_radius_px = 0;
+  p.corrupted_gate = false;
+  p.expectation_increment_relative = true;
+  ViewTemplates vt(p);
+  const int n = 40;
+  const std::vector<cv::Mat> images = LearnDistinct(&vt, n);
+  std::vector<double> ref(n, p.default_threshold);
+  std::mt19937 rng(21);
+  auto recall = [&](ViewTemplates& store, int id, int64_t frame) {
+    const TemplateMatch m = store.Process(store.Prepare(images[id]), frame);
+    ASSERT_EQ(m.id, id);
+    for (int i = 0; i < n; ++i) ref[i] = Eq8(ref[i], i > id && i <= id + p.expectation_range, p);
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(std::memcmp(&ref[i], &store.thresholds()[i], sizeof(double)), 0)
+          << "template " << i << " at frame " << frame << ": " << store.thresholds()[i] << " vs " << ref[i];
+    }
+  };
+  int64_t frame = n;
+  for (int k = 0; k < 300; ++k) recall(vt, static_cast<int>(rng() % n), frame++);
+  for (int k = 0; k < 2500; ++k) recall(vt, n - 1, frame++);  // primes nothing: all decay
+  int resting_above_td = 0;
+  for (double t : vt.thresholds()) resting_above_td += t != p.default_threshold;
+  for (int k = 0; k < 300; ++k) recall(vt, static_cast<int>(rng() % n), frame++);
+  std::stringstream buffer;
+  BinaryWriter w(buffer);
+  vt.Save(w);
+  ViewTemplates loaded(p);
+  BinaryReader r(buffer);
+  loaded.Load(r);
+  for (int k = 0; k < 300; ++k) recall(loaded, k % 3 == 0 ? n - 1 : static_cast<int>(rng() % n), frame++);
+  // The decay must have reached a resting value somewhere above T_D for the test to mean much.
+  EXPECT_GT(resting_above_td, 0);
+}
+
 TEST(ViewTemplates, ExpectationPrimesTheMuSuccessorsAndDecays) {
   ViewTemplateParams p;
   p.expectation_increment = 0.01;  // absolute, small enough not to clamp at T_M = 0.12
@@ -453,6 +495,34 @@ TEST(ViewTemplates, CorruptedFramesDecayThresholds) {
   vt2.Load(r);
   ASSERT_TRUE(vt2.Process(vt2.Prepare(cv::Mat(32, 32, CV_8U, cv::Scalar(0))), 4).corrupted);
   EXPECT_DOUBLE_EQ(vt2.threshold(1), Eq8(primed, false, p));
+}
+
+TEST(ViewTemplates, LoadRejectsAThresholdThatIsNotAFiniteNonNegativeNumber) {
+  ViewTemplateParams p;
+  p.blur_radius_px = 0;
+  p.corrupted_gate = false;
+  ViewTemplates vt(p);
+  LearnDistinct(&vt, 3);
+  std::stringstream buffer;
+  BinaryWriter w(buffer);
+  vt.Save(w);
+  const std::string saved = buffer.str();
+  char td_bytes[sizeof(double)];
+  std::memcpy(td_bytes, &p.default_threshold, sizeof td_bytes);
+  const size_t at = saved.find(std::string(td_bytes, sizeof td_bytes));
+  ASSERT_NE(at, std::string::npos);
+  for (double bad : {std::nan(""), -0.5, std::numeric_limits<double>::infinity()}) {
+    std::string corrupt = saved;
+    std::memcpy(&corrupt[at], &bad, sizeof bad);
+    std::stringstream in(corrupt);
+    BinaryReader r(in);
+    ViewTemplates loaded(p);
+    EXPECT_THROW(loaded.Load(r), std::runtime_error) << bad;
+  }
+  std::stringstream good(saved);
+  BinaryReader r(good);
+  ViewTemplates loaded(p);
+  EXPECT_NO_THROW(loaded.Load(r));
 }
 
 TEST(ViewTemplates, SaveLoadContinuesIdentically) {

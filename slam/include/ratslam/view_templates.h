@@ -108,6 +108,9 @@ class ViewTemplates {
   std::vector<uint8_t> centres_;  // each template's padded central sub frame
   std::vector<uint8_t> images_;   // each template's full image
   std::vector<double> thresholds_;
+  // Templates whose threshold the next update may change (primed and not yet back at rest).
+  std::vector<char> active_;
+  std::vector<int> active_ids_;
   std::vector<int64_t> learnt_frame_;
   PreparedFrame previous_;        // previous frame, for the gate
   PreparedFrame last_accepted_;   // last frame that passed the gate
