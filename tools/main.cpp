@@ -179,7 +179,7 @@ void AddReplay(CLI::App& app, const Context& c, Commands* commands) {
       "recall error above which a recall is false, metres (default 5; a ratsim export: its evaluation.json)")
       ->check(CLI::Range(1e-6, 1e6));
   replay->add_flag("--quiet", ro.quiet, "no progress bar");
-  replay->add_flag("--profile", ro.profile, "write profile.csv: wall time and resident memory per frame");
+  replay->add_flag("--profile", ro.profile, "write profile.csv: wall time, CPU time (simulation, SLAM and its stages) and resident memory per frame");
   replay->add_flag("--force", a->force, kForceHelp);
   commands->emplace_back(replay, [a, c] { return Replay(*a, c); });
 }
@@ -256,7 +256,7 @@ void AddRun(CLI::App& app, const Context& c, Commands* commands) {
   run->add_option("--max-frames", rno.max_frames, "stop after N simulated frames")->default_val(-1)->check(kFrameCount);
   run->add_flag("--check", a->check, "exit 1 when a bound of the scenario fails");
   run->add_flag("--quiet", rno.quiet, "no progress bar");
-  run->add_flag("--profile", rno.profile, "write profile.csv: wall time and resident memory per frame");
+  run->add_flag("--profile", rno.profile, "write profile.csv: wall time, CPU time (simulation, SLAM and its stages) and resident memory per frame");
   run->add_flag("--mcap", rno.mcap,
                 "write run.mcap for Foxglove: the sensor topics, and per frame the template decision, "
                 "the experience map and the pose estimate (docs/datasets.md)");

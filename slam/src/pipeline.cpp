@@ -1,5 +1,7 @@
 #include "ratslam/pipeline.h"
 
+#include <time.h>
+
 #include <cmath>
 #include <istream>
 #include <ostream>
@@ -9,6 +11,16 @@
 #include "params_binary.h"
 
 namespace ratslam {
+namespace {
+
+// CPU time of the calling thread, ms (FrameResult::cpu_ms).
+double ThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
+
+}  // namespace
 
 Pipeline::Pipeline(const PipelineParams& params)
     : params_((Validate(params), params)),
@@ -30,9 +42,18 @@ FrameResult Pipeline::Process(const FrameInput& input) {
 
   // 1. Local view: gate, recall or learn.
   cv::Mat gray;
+  double t = ThreadCpuMs();
+  // Adds the CPU time since the last mark to *stage_ms.
+  auto mark = [&t](double* stage_ms) {
+    const double now = ThreadCpuMs();
+    *stage_ms += now - t;
+    t = now;
+  };
   if (!params_.fusion.enabled) {
     gray = ToGray(input.image, params_.odometry.image_width_px, params_.odometry.image_height_px);
-    r.view = templates_.Process(templates_.Prepare(gray), frame_, &search_);
+    const PreparedFrame prepared = templates_.Prepare(gray);
+    mark(&r.cpu_ms.view_prepare);
+    r.view = templates_.Process(prepared, frame_, &search_);
     r.corrupted = r.view.corrupted;
     r.frame_difference = r.view.frame_difference;
   } else {
@@ -55,6 +76,7 @@ FrameResult Pipeline::Process(const FrameInput& input) {
     r.view.score = r.fusion.super_distance;
     r.view.threshold = params_.fusion.super_threshold;
   }
+  mark(&r.cpu_ms.view_match);
 
   // 2. Self-motion. A corrupted frame is not shown to visual odometry, so the next good frame
   // is compared with the last good one.
@@ -75,6 +97,7 @@ FrameResult Pipeline::Process(const FrameInput& input) {
   }
   r.external_odometry = input.odometry.has_value();
   r.odometry = r.external_odometry ? *input.odometry : r.vo;
+  mark(&r.cpu_ms.odometry);
 
   // 3. Pose cells: view injection, attractor dynamics, path integration, decoding.
   for (ViewCell& cell : view_cells_) {
@@ -85,6 +108,7 @@ FrameResult Pipeline::Process(const FrameInput& input) {
   pose_cells_.Step();
   pose_cells_.PathIntegrate(r.odometry.translation_m, r.odometry.rotation_rad);
   r.pose_cells = pose_cells_.BestPose();
+  mark(&r.cpu_ms.pose_cells);
 
   // 4. Experience map.
   map_.Integrate(r.odometry.translation_m, r.odometry.rotation_rad);
@@ -108,6 +132,7 @@ FrameResult Pipeline::Process(const FrameInput& input) {
   r.templates = ViewCount();
   r.experiences = map_.size();
   r.links = static_cast<int>(map_.links().size());
+  mark(&r.cpu_ms.map);
   ++frame_;
   return r;
 }

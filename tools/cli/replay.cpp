@@ -148,6 +148,7 @@ LoopResult ProcessFrames(const ReplayOptions& o, ImageSequence& seq,
       loop.interrupted = true;
       break;
     }
+    recorder.MarkArrived();  // the profile's source part: reading the frame
     ratslam::FrameInput in;
     in.image = image;
     in.timestamp_s = t;

@@ -35,7 +35,7 @@ struct ReplayOptions {
   std::string command_line;   // recorded in the summary
   std::string input_label;    // how the summary names the input (default: the input path)
   const std::atomic<bool>* stop = nullptr;  // set: end after the current frame, write what was done
-  bool profile = false;  // profile.csv: wall time and resident memory per frame
+  bool profile = false;  // profile.csv: wall and CPU time and resident memory per frame
 };
 
 // The effective parameters: preset, then files, then overrides. Throws InputError.

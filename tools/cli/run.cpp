@@ -93,8 +93,12 @@ class RatSlamObserver : public scenarios::RunObserver {
                   bool profile)
       : folder_(folder), system_(system), recorder_(folder, s.evaluation, kRunColumns) {
     if (profile) recorder_.EnableProfile();
+    // The runner keeps every frame's record and decision (RunResult) until the run ends.
+    recorder_.set_runner_bytes_per_frame(sizeof(scenarios::FrameRecord) + sizeof(scenarios::PlaceDecision));
     if (s.slam.params.fusion.enabled) fusion_.emplace(folder, s.slam.params.fusion);
   }
+  // The profile's split of a frame's CPU time: simulated until here, SLAM's from here.
+  void FrameArrived(const scenarios::Phase&, const sim::SensorFrame&) override { recorder_.MarkArrived(); }
   void FrameDecided(const scenarios::FrameContext& c) override {
     const ratslam::FrameResult& r = system_.last_result();
     const sim::TruthState& v = c.frame.vehicle;
@@ -102,6 +106,7 @@ class RatSlamObserver : public scenarios::RunObserver {
     recorder_.set_scored(c.phase.scored);
     recorder_.Add(r, FrameName(c), PlanarTruth{v.x_m, v.y_m, v.yaw_rad()}, RunColumns(c), c.record.pass);
     SaveSample(folder_, r.frame, c);
+    recorder_.MarkRecorded();
   }
   // fusion.csv closed and the runner's fusion measures written as fusion.json; the lost frames
   // for metrics.json's coverage.

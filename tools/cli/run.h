@@ -34,7 +34,7 @@ struct RunOptions {
   std::string command_line;
   // Set from outside (Ctrl-C) to stop after the current frame; what was done is written.
   const std::atomic<bool>* stop = nullptr;
-  bool profile = false;  // profile.csv: wall time and resident memory per frame
+  bool profile = false;  // profile.csv: wall and CPU time and resident memory per frame
   bool mcap = false;     // run.mcap: sensors and the system's outputs (cli/mcap_recorder.h)
   std::string system = "ratslam";  // built-in system under test: "ratslam" or "seqslam"
 };

@@ -1,5 +1,6 @@
 #include "cli/run_recorder.h"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -95,11 +96,34 @@ double ResidentMb() {
   statm >> pages_total >> pages_resident;
   return pages_resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1e6;
 }
+
+// Heap bytes in use (malloc's arenas and its mmapped blocks), MB: unlike the resident set, it
+// does not hide growth in pages an earlier free left resident, nor count those pages.
+double HeapInUseMb() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd) / 1e6;
+}
+
+// CPU time of the whole process, all threads, ms.
+double ProcessCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
 }  // namespace
 
 void RunRecorder::EnableProfile() {
   profile_ = true;
   last_frame_ = std::chrono::steady_clock::now();
+  cpu_at_add_ms_ = cpu_at_recorded_ms_ = ProcessCpuMs();
+}
+
+void RunRecorder::MarkArrived() {
+  if (profile_) cpu_at_arrived_ms_ = ProcessCpuMs();
+}
+
+void RunRecorder::MarkRecorded() {
+  if (profile_) cpu_at_recorded_ms_ = ProcessCpuMs();
 }
 
 void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
@@ -157,9 +181,15 @@ void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
   ++n_;
   if (profile_) {
     const auto now = std::chrono::steady_clock::now();
+    const double cpu = ProcessCpuMs();
+    // Without a mark since the previous frame, the source's part is unknown: all of it counts as SLAM's.
+    const double arrived = cpu_at_arrived_ms_ >= cpu_at_recorded_ms_ ? cpu_at_arrived_ms_ : cpu_at_recorded_ms_;
     profile_rows_.push_back({std::chrono::duration<double, std::milli>(now - last_frame_).count(), ResidentMb(),
-                             r.templates, r.experiences, r.links});
+                             r.templates, r.experiences, r.links, cpu - cpu_at_add_ms_,
+                             arrived - cpu_at_recorded_ms_, cpu - arrived, r.cpu_ms, HeapInUseMb()});
     last_frame_ = now;
+    cpu_at_add_ms_ = cpu;
+    cpu_at_recorded_ms_ = ProcessCpuMs();
   }
 }
 
@@ -266,12 +296,18 @@ scenarios::EvaluationResult RunRecorder::WriteMetrics(const ratslam::ExperienceM
 // profile.csv; returns timing.json's "profile": peak memory and the map's heap bytes.
 json RunRecorder::WriteProfile(const ratslam::Pipeline& pipeline) const {
   const auto& map = pipeline.experience_map();
-  std::string csv = "frame,wall_ms,rss_mb,templates,experiences,links\n";
+  // The first six columns as before the CPU times were added; every CPU time in ms.
+  std::string csv =
+      "frame,wall_ms,rss_mb,templates,experiences,links,cpu_ms,sim_cpu_ms,slam_cpu_ms,"
+      "view_prepare_cpu_ms,match_cpu_ms,odometry_cpu_ms,pose_cells_cpu_ms,map_cpu_ms,heap_mb\n";
   double peak = 0;
   for (size_t i = 0; i < profile_rows_.size(); ++i) {
     const ProfileRow& p = profile_rows_[i];
-    csv += fmt::format("{},{:.3f},{:.2f},{},{},{}\n", records_[i].frame, p.wall_ms, p.rss_mb, p.templates,
-                       p.experiences, p.links);
+    const ratslam::FrameResult::StageCpuMs& st = p.stages;
+    csv += fmt::format("{},{:.3f},{:.2f},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.6f}\n",
+                       records_[i].frame, p.wall_ms, p.rss_mb, p.templates, p.experiences, p.links, p.cpu_ms,
+                       p.sim_cpu_ms, p.slam_cpu_ms, st.view_prepare, st.view_match, st.odometry, st.pose_cells,
+                       st.map, p.heap_mb);
     peak = std::max(peak, p.rss_mb);
   }
   WriteTextFile(folder_ / "profile.csv", csv);
@@ -283,8 +319,11 @@ json RunRecorder::WriteProfile(const ratslam::Pipeline& pipeline) const {
       {"bytes_per_template", templates > 0 ? json(double(template_bytes) / templates) : json(nullptr)},
       {"experience_map_bytes", map_bytes},
       {"bytes_per_experience", map.size() > 0 ? json(double(map_bytes) / map.size()) : json(nullptr)},
+      // What the recorder keeps per frame until Finish(): the frame record, the truth point, the
+      // map anchor and the profile row; and what the caller (the runner) said it keeps.
       {"recorder_bytes_per_frame",
-       sizeof(scenarios::FrameRecord) + sizeof(std::array<double, 2>) + sizeof(ProfileRow)}};
+       sizeof(scenarios::FrameRecord) + sizeof(std::array<double, 2>) + sizeof(MapAnchor) + sizeof(ProfileRow)},
+      {"runner_bytes_per_frame", runner_bytes_per_frame_}};
 }
 
 // summary.txt's text (reproducible: no timing).

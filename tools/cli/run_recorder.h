@@ -44,7 +44,18 @@ class RunRecorder {
   // Records, per frame, the wall time since the previous frame and the process's resident memory,
   // written by Finish() as profile.csv with the map's heap bytes in timing.json (the soak
   // benchmark; docs/reliability.md). Timing varies run to run, so it is opt-in.
+  // Also the frame's CPU time: the process's (all threads: llvmpipe renders on threads of its
+  // own), split at the marks below into the source's part (simulation or reading) and SLAM's,
+  // and the pipeline's stages (FrameResult::cpu_ms); and the heap bytes in use. A caller that
+  // never marks gets the source's part as 0 and SLAM's as all since the previous frame's record.
   void EnableProfile();
+  // The source delivered a frame: what the process spent since the previous frame was recorded
+  // is the source's; from here to Add() it is SLAM's.
+  void MarkArrived();
+  // The caller's own per-frame recording after Add() ended (e.g. a thumbnail): not the source's.
+  void MarkRecorded();
+  // What the caller keeps per frame besides the recorder (timing.json's runner_bytes_per_frame).
+  void set_runner_bytes_per_frame(size_t bytes) { runner_bytes_per_frame_ = bytes; }
   // Frames added from now on count as history only, not scored (scenarios::FrameRecord::scored).
   void set_scored(bool scored) { scored_ = scored; }
   // metrics.json as written by Finish() (null without ground truth).
@@ -98,10 +109,17 @@ class RunRecorder {
   struct ProfileRow {
     double wall_ms, rss_mb;
     int templates, experiences, links;
+    double cpu_ms, sim_cpu_ms, slam_cpu_ms;  // process CPU time: the frame, the source, SLAM
+    ratslam::FrameResult::StageCpuMs stages;
+    double heap_mb;  // heap bytes in use after the frame
   };
   bool profile_ = false;
   std::vector<ProfileRow> profile_rows_;
   std::chrono::steady_clock::time_point last_frame_;
+  // Process CPU time (ms) at the previous Add(), the previous frame's end of recording, and the
+  // latest arrival.
+  double cpu_at_add_ms_ = 0, cpu_at_recorded_ms_ = 0, cpu_at_arrived_ms_ = -1;
+  size_t runner_bytes_per_frame_ = 0;
 };
 
 }  // namespace ratsim

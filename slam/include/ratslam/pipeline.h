@@ -68,6 +68,15 @@ struct FrameResult {
   // vehicle's offset from it does not change, which gives its pose in the final map.
   double experience_x_m = 0, experience_y_m = 0, experience_th_rad = 0;
   int templates = 0, experiences = 0, links = 0;    // sizes after this frame
+  // This thread's CPU time in each stage of the frame, ms. It varies run to run, so it goes to
+  // the profile (run --profile) only, never into a reproducible output.
+  struct StageCpuMs {
+    double view_prepare = 0;  // grey image and the template's preparation (constant work)
+    double view_match = 0;    // the template search and the learn-or-recall decision (fusion: super templates)
+    double odometry = 0;      // visual odometry
+    double pose_cells = 0;    // injection, attractor dynamics, path integration, decoding
+    double map = 0;           // experience map: integration, experience update, relaxation
+  } cpu_ms;
 };
 
 // Per local view cell: where in pose-cell space it was learnt and which experiences use it.

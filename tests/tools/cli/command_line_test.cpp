@@ -242,7 +242,8 @@ TEST(CommandLine, ProfileWritesTimeAndMemoryPerFrame) {
   testing::WriteSlidingSequence(d / "img", 25, 10);
   ASSERT_EQ(RunRatsim("replay " + (d / "img").string() + " --profile --quiet --out " + (d / "p").string(), d).code, 0);
   const std::string csv = testing::ReadFile(d / "p" / "profile.csv");
-  EXPECT_EQ(csv.rfind("frame,wall_ms,rss_mb,templates,experiences,links\n", 0), 0u) << csv;
+  EXPECT_EQ(csv.rfind("frame,wall_ms,rss_mb,templates,experiences,links,cpu_ms,sim_cpu_ms,slam_cpu_ms,", 0), 0u)
+      << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 26);
   const std::string timing = testing::ReadFile(d / "p" / "timing.json");
   for (const char* key : {"peak_rss_mb", "bytes_per_template", "bytes_per_experience"}) {

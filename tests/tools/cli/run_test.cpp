@@ -6,6 +6,8 @@
 
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "common/errors.h"
 #include "test_util.h"
@@ -104,6 +106,49 @@ TEST(Run, BoundsAreWrittenAsJunitFailingFirstAndExportAsRpg) {
   e.out = d / "rpg2";
   EXPECT_THROW(RunExport(e), InputError);
   EXPECT_FALSE(fs::exists(d / "rpg2"));
+}
+
+// --profile splits each frame's CPU time: the simulation (rendering, on llvmpipe's threads too),
+// SLAM and the pipeline's stages. Nested intervals, so the parts never exceed the whole; no claim
+// on speed (a shared machine).
+TEST(Run, ProfileSplitsEachFramesCpuTime) {
+  ScratchDir d;
+  RunOptions o = Lab(3);
+  o.profile = true;
+  RunTo(o, d / "run");
+  std::ifstream csv(d / "run" / "profile.csv");
+  std::string line;
+  std::getline(csv, line);
+  ASSERT_EQ(line,
+            "frame,wall_ms,rss_mb,templates,experiences,links,cpu_ms,sim_cpu_ms,slam_cpu_ms,view_prepare_cpu_ms,"
+            "match_cpu_ms,odometry_cpu_ms,pose_cells_cpu_ms,map_cpu_ms,heap_mb");
+  constexpr double kRoundingMs = 0.01;  // three decimals per column
+  int rows = 0;
+  double sim_total_ms = 0, match_total_ms = 0;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 15u) << line;
+    EXPECT_EQ(v[0], rows) << line;
+    for (size_t i = 6; i < v.size(); ++i) EXPECT_GE(v[i], 0) << "column " << i << ": " << line;
+    EXPECT_GT(v[14], 1.0) << line;  // the heap holds at least the world's MB
+    const double wall = v[1], cpu = v[6], sim = v[7], slam = v[8];
+    const double stages = v[9] + v[10] + v[11] + v[12] + v[13];
+    EXPECT_LE(sim + slam, cpu + kRoundingMs) << line;
+    // The stages run on one thread inside SLAM's interval, which lies inside the frame's.
+    EXPECT_LE(stages, slam + kRoundingMs) << line;
+    EXPECT_LE(stages, wall + kRoundingMs) << line;
+    sim_total_ms += sim;
+    match_total_ms += v[10];
+    ++rows;
+  }
+  EXPECT_EQ(rows, 30);
+  EXPECT_GT(sim_total_ms, 0);    // rendering 30 frames costs CPU
+  EXPECT_GT(match_total_ms, 0);  // so does matching them
+  const auto timing = nlohmann::json::parse(ReadFile(d / "run" / "timing.json"));
+  EXPECT_GT(timing["profile"]["runner_bytes_per_frame"].get<int>(), 0);
+  EXPECT_GT(timing["profile"]["recorder_bytes_per_frame"].get<int>(), 0);
 }
 
 TEST(Run, SameSeedSameBytes) {

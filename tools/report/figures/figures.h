@@ -28,7 +28,8 @@ cv::Mat ClassMapFigure(const RunData& run);
 cv::Mat FusionWeightsFigure(const RunData& run, const std::filesystem::path& csv);
 // 6. Super template graph (the fusion paper, Fig. 10/11) from fusion.csv.
 cv::Mat FusionSuperTemplatesFigure(const RunData& run, const std::filesystem::path& csv);
-// 7. profile.csv (run --profile): resident memory, per-frame time and the map's size over frames.
+// 7. profile.csv (run --profile): resident memory, per-frame CPU and wall time and the map's size
+// over frames.
 cv::Mat ProfileFigure(const std::filesystem::path& csv);
 // 8. A sweep: one curve per group through its trials, y = y_scale * trial.*y_field over recall.
 cv::Mat SweepFigure(const std::vector<Trial>& trials, const std::string& title,
