@@ -431,5 +431,27 @@ TEST(Pipeline, TimestampsAreCarriedNotUsed) {
   }
 }
 
+// Each stage's CPU time is measured on the calling thread: never negative, and over a lap and a
+// half the stages that do work (matching, odometry, pose cells) take some. No claim on speed.
+TEST(Pipeline, StageCpuTimesAreNonNegativeAndCounted) {
+  Pipeline p(AerialPreset());
+  FrameResult::StageCpuMs total;
+  for (const FrameInput& in : MixedSequence()) {
+    const FrameResult r = p.Process(in);
+    for (double ms : {r.cpu_ms.view_prepare, r.cpu_ms.view_match, r.cpu_ms.odometry, r.cpu_ms.pose_cells,
+                      r.cpu_ms.map}) {
+      EXPECT_GE(ms, 0) << "frame " << r.frame;
+    }
+    total.view_prepare += r.cpu_ms.view_prepare;
+    total.view_match += r.cpu_ms.view_match;
+    total.odometry += r.cpu_ms.odometry;
+    total.pose_cells += r.cpu_ms.pose_cells;
+  }
+  EXPECT_GT(total.view_prepare, 0);
+  EXPECT_GT(total.view_match, 0);
+  EXPECT_GT(total.odometry, 0);
+  EXPECT_GT(total.pose_cells, 0);
+}
+
 }  // namespace
 }  // namespace ratslam
