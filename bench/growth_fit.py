@@ -34,6 +34,26 @@ def read_profile(path):
     return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
 
 
+def lap_ends(frames_csv, n):
+    """(first, last) row of each complete lap from frames.csv's lap column, or None without it."""
+    if not frames_csv.exists():
+        return None
+    with open(frames_csv, newline="") as f:
+        r = csv.reader(f)
+        header = next(r)
+        if "lap" not in header:
+            return None
+        i = header.index("lap")
+        laps = [int(row[i]) for row in r]
+    laps = laps[:n]
+    out, start = [], 0
+    for k in range(1, len(laps)):
+        if laps[k] != laps[k - 1]:
+            out.append((start, k - 1))
+            start = k
+    return out  # the last, unfinished lap left out
+
+
 def windowed_median(y, window):
     n = len(y) // window
     return np.median(y[: n * window].reshape(n, window), axis=1)
@@ -102,19 +122,69 @@ def main():
               f"{timing.get('runner_bytes_per_frame', 0)} B/frame (recorder + runner): growth "
               f"{mem['stated_growth_mb']:.2f} MB stated; measured {mem['measured_growth_mb']:.2f} MB resident, "
               f"{mem.get('measured_heap_growth_mb', float('nan')):.2f} MB heap")
-    # The first and the last full lap at the same frame of the lap.
-    lap = o.frames_per_lap
-    laps = n // lap
-    if laps >= 2:
-        rows = []
-        for k in (0, laps - 1):
-            i = k * lap + lap - 1
-            rows.append({"lap": k + 1, "frame": int(p["frame"][i]), "rss_mb": float(p["rss_mb"][i]),
-                         "heap_mb": float(p["heap_mb"][i]) if "heap_mb" in p else None,
-                         "templates": int(p["templates"][i]), "experiences": int(p["experiences"][i])})
-            print(f"  end of lap {k + 1}: {rows[-1]['rss_mb']:.1f} MB resident, heap {rows[-1]['heap_mb']} MB, with "
-                  f"{rows[-1]['templates']} templates, {rows[-1]['experiences']} experiences")
-        mem["laps"] = rows
+    # Lap by lap, at the same place: memory at each lap's last frame (the simulation's own heap
+    # changes along the route, with the scene), and each lap's median CPU time per frame.
+    laps = lap_ends(o.run / "frames.csv", n)
+    if laps is None:
+        laps = [(k * o.frames_per_lap, (k + 1) * o.frames_per_lap - 1) for k in range(n // o.frames_per_lap)]
+    rows = []
+    for k, (a, b) in enumerate(laps):
+        row = {"lap": k + 1, "first_frame": a, "last_frame": b, "templates": int(p["templates"][b]),
+               "experiences": int(p["experiences"][b]), "links": int(p["links"][b]),
+               "rss_mb": float(p["rss_mb"][b])}
+        if "heap_mb" in p:
+            row["heap_mb"] = float(p["heap_mb"][b])
+        for k2 in ("sim_cpu_ms", "slam_cpu_ms", "match_cpu_ms", "odometry_cpu_ms", "pose_cells_cpu_ms", "map_cpu_ms",
+                   "view_prepare_cpu_ms", "wall_ms"):
+            if k2 in p:
+                row[k2] = float(np.median(p[k2][a:b + 1]))
+        if "match_cpu_ms" in p:
+            row["slam_rest_cpu_ms"] = float(np.median(p["slam_cpu_ms"][a:b + 1] - p["match_cpu_ms"][a:b + 1]))
+        rows.append(row)
+    mem["laps"] = rows
+    if rows:
+        print("lap  frames          templates experiences links  resident_MB heap_MB | median CPU ms: sim slam match "
+              "odometry pose_cells map")
+        for r in rows:
+            print(f"{r['lap']:3d}  {r['first_frame']:6d}-{r['last_frame']:6d}  {r['templates']:8d} {r['experiences']:10d} "
+                  f"{r['links']:6d}  {r['rss_mb']:10.2f} {r.get('heap_mb', float('nan')):8.2f} | "
+                  + " ".join(f"{r.get(k, float('nan')):.3f}" for k in ("sim_cpu_ms", "slam_cpu_ms", "match_cpu_ms",
+                                                                      "odometry_cpu_ms", "pose_cells_cpu_ms",
+                                                                      "map_cpu_ms")))
+    if len(rows) >= 3 and "heap_mb" in p and timing.get("bytes_per_template") is not None:
+        # From the end of lap 1 (start-up done) to the end of the last lap: the heap's growth
+        # against what the stated bytes per template, experience and frame predict.
+        a, b = rows[0], rows[-1]
+        per_frame = timing.get("recorder_bytes_per_frame", 0) + timing.get("runner_bytes_per_frame", 0)
+        predicted = ((b["templates"] - a["templates"]) * timing["bytes_per_template"] +
+                     (b["experiences"] - a["experiences"]) * timing["bytes_per_experience"] +
+                     (b["last_frame"] - a["last_frame"]) * per_frame) / 1e6
+        lapfit = {"from_lap": 1, "to_lap": b["lap"], "heap_growth_mb": b["heap_mb"] - a["heap_mb"],
+                  "rss_growth_mb": b["rss_mb"] - a["rss_mb"], "predicted_mb": predicted,
+                  "frames": b["last_frame"] - a["last_frame"]}
+        lapfit["unexplained_bytes_per_frame"] = (lapfit["heap_growth_mb"] - predicted) * 1e6 / lapfit["frames"]
+        mem["lap_ends"] = lapfit
+        print(f"heap from the end of lap 1 to the end of lap {b['lap']}: {lapfit['heap_growth_mb']:+.2f} MB "
+              f"(resident {lapfit['rss_growth_mb']:+.2f} MB) over {lapfit['frames']} frames; predicted by the stated "
+              f"bytes {predicted:+.2f} MB; unexplained {lapfit['unexplained_bytes_per_frame']:+.1f} B/frame")
+    if len(rows) >= 3 and "match_cpu_ms" in p:
+        # Per-lap medians against the map's size: what the cost per frame grows with.
+        t = np.array([r["templates"] for r in rows], float)
+        links = np.array([r["links"] for r in rows], float)
+        f = np.array([r["last_frame"] for r in rows], float)
+        lapcpu = {}
+        for k in ("sim_cpu_ms", "slam_cpu_ms", "match_cpu_ms", "slam_rest_cpu_ms", "odometry_cpu_ms",
+                  "pose_cells_cpu_ms", "map_cpu_ms", "view_prepare_cpu_ms"):
+            y = np.array([r[k] for r in rows])
+            c_t, rms_t = fit([t], y)
+            c_l, rms_l = fit([links], y)
+            c_f, rms_f = fit([f], y)
+            lapcpu[k] = {"lap1_ms": float(y[0]), "last_lap_ms": float(y[-1]), "per_1000_templates_ms": c_t[1] * 1e3,
+                         "per_1000_links_ms": c_l[1] * 1e3, "per_10000_frames_ms": c_f[1] * 1e4,
+                         "rms_templates_ms": rms_t, "rms_links_ms": rms_l}
+            print(f"  {k:20s} lap 1 {y[0]:.3f} ms, last lap {y[-1]:.3f} ms; slope {c_t[1] * 1e3:+.4f} ms per 1000 "
+                  f"templates, {c_l[1] * 1e3:+.4f} per 1000 links, {c_f[1] * 1e4:+.4f} per 10,000 frames")
+        out["cpu_per_lap"] = lapcpu
 
     # Per-frame CPU time: what each part grows with.
     if "match_cpu_ms" not in p:
