@@ -163,10 +163,18 @@ def main():
                   "rss_growth_mb": b["rss_mb"] - a["rss_mb"], "predicted_mb": predicted,
                   "frames": b["last_frame"] - a["last_frame"]}
         lapfit["unexplained_bytes_per_frame"] = (lapfit["heap_growth_mb"] - predicted) * 1e6 / lapfit["frames"]
+        # The per-frame records live in std::vectors, whose capacity doubles: held bytes are the
+        # per-frame bytes times the next power of two of the frame count.
+        def held(frames):
+            return per_frame * (1 << int(frames).bit_length())
+        predicted_capacity = predicted - (b["last_frame"] - a["last_frame"]) * per_frame / 1e6 + \
+            (held(b["last_frame"] + 1) - held(a["last_frame"] + 1)) / 1e6
+        lapfit["predicted_with_capacity_mb"] = predicted_capacity
         mem["lap_ends"] = lapfit
         print(f"heap from the end of lap 1 to the end of lap {b['lap']}: {lapfit['heap_growth_mb']:+.2f} MB "
               f"(resident {lapfit['rss_growth_mb']:+.2f} MB) over {lapfit['frames']} frames; predicted by the stated "
-              f"bytes {predicted:+.2f} MB; unexplained {lapfit['unexplained_bytes_per_frame']:+.1f} B/frame")
+              f"bytes {predicted:+.2f} MB; unexplained {lapfit['unexplained_bytes_per_frame']:+.1f} B/frame; with the "
+              f"per-frame vectors' doubled capacity {predicted_capacity:+.2f} MB")
     if len(rows) >= 3 and "match_cpu_ms" in p:
         # Per-lap medians against the map's size: what the cost per frame grows with.
         t = np.array([r["templates"] for r in rows], float)
