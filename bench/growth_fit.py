@@ -70,14 +70,15 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("run", type=pathlib.Path)
     ap.add_argument("--skip-frames", type=int, default=4200, help="start-up frames left out of the memory fit")
-    ap.add_argument("--frames-per-lap", type=int, default=4200, help="the suburb tour at 10 m/s and 15 fps")
+    ap.add_argument("--frames-per-lap", type=int, default=4200,
+                    help="lap length when frames.csv has no lap column (the tour at a steady 10 m/s, 15 fps)")
     ap.add_argument("--json", type=pathlib.Path, help="also write the numbers here")
     o = ap.parse_args()
     p = read_profile(o.run / "profile.csv")
     timing = json.loads((o.run / "timing.json").read_text()).get("profile", {})
     n = len(p["frame"])
-    out = {"frames": n, "laps": n / o.frames_per_lap, "timing_profile": timing}
-    print(f"{n} frames ({n / o.frames_per_lap:.2f} laps of {o.frames_per_lap} frames); map at the end: "
+    out = {"frames": n, "timing_profile": timing}
+    print(f"{n} frames; map at the end: "
           f"{int(p['templates'][-1])} templates, {int(p['experiences'][-1])} experiences, {int(p['links'][-1])} links")
 
     # Memory: bytes per template, experience and frame, of the resident set and (where profile.csv
