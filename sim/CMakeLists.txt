@@ -32,6 +32,7 @@ add_library(ratsim_sim
   src/sensor_suite.cpp
   src/simulation.cpp
   src/frame_log.cpp
+  src/prefetch_source.cpp
   src/sensor_frame.cpp
 )
 add_library(ratsim::sim ALIAS ratsim_sim)

@@ -257,6 +257,11 @@ void AddRun(CLI::App& app, const Context& c, Commands* commands) {
   run->add_flag("--check", a->check, "exit 1 when a bound of the scenario fails");
   run->add_flag("--quiet", rno.quiet, "no progress bar");
   run->add_flag("--profile", rno.profile, "write profile.csv: wall time and resident memory per frame");
+  run->add_option("--prefetch-frames", rno.prefetch_frames,
+                  "frames simulated ahead on a thread of their own while the system works (0: none; "
+                  "the outputs are the same)")
+      ->default_val(1)
+      ->check(CLI::Range(0, 8));
   run->add_flag("--mcap", rno.mcap,
                 "write run.mcap for Foxglove: the sensor topics, and per frame the template decision, "
                 "the experience map and the pose estimate (docs/datasets.md)");

@@ -4,12 +4,14 @@
 
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 
 #include "ratsim/scenarios/ratslam_system.h"
 #include "ratsim/scenarios/scenario_source.h"
 #include "ratsim/sim/frame_log.h"
+#include "ratsim/sim/prefetch_source.h"
 
 namespace ratsim::scenarios {
 namespace {
@@ -36,6 +38,13 @@ class LogSource : public sim::FrameSource {
  private:
   std::unique_ptr<sim::FrameLogReader> reader_;
 };
+
+// The source made by make(), read ahead on a thread of its own (prefetch_frames > 0) or directly.
+std::unique_ptr<sim::FrameSource> Prefetched(const std::function<std::unique_ptr<sim::FrameSource>()>& make,
+                                             int prefetch_frames) {
+  if (prefetch_frames <= 0) return make();
+  return std::make_unique<sim::PrefetchSource>(make, prefetch_frames);
+}
 
 // A folder for live worlds' assets when the caller gave none, removed with the run.
 class TemporaryFolder {
@@ -232,11 +241,16 @@ RunResult RunScenario(const Scenario& s, SystemUnderTest& system, const RunnerOp
     } else if (phase.log.empty()) {
       if (options.asset_dir.empty() && !temporary) temporary.emplace();
       const std::filesystem::path assets = temporary ? temporary->path() : options.asset_dir;
-      auto live = std::make_unique<SimulatedSource>(phase.scenario, assets / phase.scenario.name);
-      expected = live->expected_frames();
-      source = std::move(live);
+      const std::filesystem::path dir = assets / phase.scenario.name;
+      auto make = [&phase, dir, &expected]() -> std::unique_ptr<sim::FrameSource> {
+        auto live = std::make_unique<SimulatedSource>(phase.scenario, dir);
+        expected = live->expected_frames();
+        return live;
+      };
+      source = Prefetched(make, options.prefetch_frames);
     } else {
-      source = std::make_unique<LogSource>(phase.log);
+      const std::filesystem::path log = phase.log;
+      source = Prefetched([log] { return std::make_unique<LogSource>(log); }, options.prefetch_frames);
     }
     for (RunObserver* o : all) o->PhaseStarted(phase, expected);
     for (RunObserver* o : all) o->StreamOpened(phase, source->info());

@@ -18,6 +18,7 @@ ratsim_unit_test(vehicles_test SOURCES vehicles_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(fisheye_test SOURCES fisheye_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(faults_test SOURCES faults_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(simulation_test SOURCES simulation_test.cpp LIBS ratsim_sim)
+ratsim_unit_test(prefetch_source_test SOURCES prefetch_source_test.cpp LIBS ratsim_sim)
 ratsim_unit_test(imu_test SOURCES imu_test.cpp LIBS ratsim_sim)
 # The Simulation's parts, each on hand-made inputs.
 ratsim_unit_test(events_test SOURCES events_test.cpp LIBS ratsim_sim)

@@ -329,6 +329,7 @@ json RunLive(const RunOptions& o, const RunFolder& folder, scenarios::SystemUnde
   options.asset_dir = folder / "world";
   options.max_frames = o.max_frames;
   options.stop = o.stop;
+  options.prefetch_frames = o.prefetch_frames;
   const auto start = std::chrono::steady_clock::now();
   scenarios::RunResult r = AsInput([&] { return scenarios::RunScenario(s, system, options, observers); });
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

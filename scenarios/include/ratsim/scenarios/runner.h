@@ -54,6 +54,10 @@ struct RunnerOptions {
   // Set: each phase's frames come from here instead of the simulator or the recording (a user's
   // own stream, hand-made frames in tests).
   std::function<std::unique_ptr<sim::FrameSource>(const Phase&)> source;
+  // Frames the simulator or the recording makes ahead on a thread of their own while the system
+  // processes the current one (sim::PrefetchSource; the same frames). 0: made on the caller's
+  // thread when asked. `source` above is never read ahead.
+  int prefetch_frames = 1;
 };
 
 struct PhaseSummary {
