@@ -320,6 +320,12 @@ template <class V>
 void CameraNoiseFields(V& v, sim::CameraNoiseConfig& c) {
   v.Field("exposure_gain", c.exposure_gain, {0, 100});
   v.Field("read_noise_sigma", c.read_noise_sigma, {0, 255});
+  // Written only when per row: a scenario with the image stream writes the file it always did.
+  if (V::kReading || c.streams != sim::NoiseStreams::kImage) {
+    std::string streams = sim::NoiseStreamsName(c.streams);
+    v.Choice("streams", streams, {"image", "row"});
+    c.streams = streams == "row" ? sim::NoiseStreams::kRow : sim::NoiseStreams::kImage;
+  }
 }
 template <class V>
 void DepthNoiseFields(V& v, sim::DepthNoiseConfig& c) {
@@ -359,6 +365,8 @@ void CameraFields(V& v, sim::CameraSpec& c) {
   v.Field("fovy_deg", c.fovy_deg, {0, 179});
   v.Field("fisheye", c.fisheye);
   v.Field("fisheye_fov_deg", c.fisheye_fov_deg, {1, 359});
+  // Written only when set: a scenario with the default faces writes the file it always did.
+  if (V::kReading || c.fisheye_face_px != 0) v.Field("fisheye_face_px", c.fisheye_face_px, {0, 4096});
   v.Field("depth", c.depth);
   v.Field("radio_link", c.radio_link);
   v.Group("noise", [&](V& g) { CameraNoiseFields(g, c.noise); });

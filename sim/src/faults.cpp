@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
+
+#include <opencv2/core/utility.hpp>
 
 #include "pixel_rng.h"
 #include "ratsim/sim/seeded_random.h"
@@ -136,26 +139,88 @@ FrameFault RadioLink::Next(bool blocked, const FrameFaultRates& rates) {
   return kinds[4];
 }
 
-void ApplyCameraNoise(const CameraNoiseConfig& config, cv::Mat* bgr, std::mt19937_64& engine) {
+namespace {
+
+// Images from this many pixels up draw their noise on OpenCV's threads; below, the threads'
+// start-up costs more than they save.
+constexpr int kParallelNoisePixels = 1 << 15;
+
+// Runs row_noise(rng, row) for every row of an image of rows x cols.
+//   kImage: one stream in row order. On several threads, a first pass only steps the stream
+//           through each row (row_draws(rng, row) takes the draws row_noise would) and keeps the
+//           state at every row's start; the rows then run in parallel from those states, so each
+//           pixel gets the same draws as in the one sequential pass, to the byte.
+//   kRow:   a stream of each row's own, rows in parallel.
+template <class RowNoise, class RowDraws>
+void ForEachNoisyRow(int rows, int cols, std::mt19937_64& engine, NoiseStreams streams,
+                     const RowNoise& row_noise, const RowDraws& row_draws) {
+  const bool parallel = rows * cols >= kParallelNoisePixels && cv::getNumThreads() > 1;
+  if (streams == NoiseStreams::kImage) {
+    PixelRng rng(engine);
+    if (!parallel) {
+      for (int y = 0; y < rows; ++y) row_noise(rng, y);
+      return;
+    }
+    std::vector<PixelRng> row_start;
+    row_start.reserve(static_cast<size_t>(rows));
+    for (int y = 0; y < rows; ++y) {
+      row_start.push_back(rng);
+      row_draws(rng, y);
+    }
+    cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
+      for (int y = range.start; y < range.end; ++y) {
+        PixelRng r = row_start[static_cast<size_t>(y)];
+        row_noise(r, y);
+      }
+    });
+    return;
+  }
+  const uint64_t seed = engine();
+  auto body = [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y) {
+      PixelRng rng(PixelRng::RowSeed(seed, y));
+      row_noise(rng, y);
+    }
+  };
+  if (parallel) {
+    cv::parallel_for_(cv::Range(0, rows), body);
+  } else {
+    body(cv::Range(0, rows));
+  }
+}
+
+}  // namespace
+
+const char* NoiseStreamsName(NoiseStreams s) { return s == NoiseStreams::kRow ? "row" : "image"; }
+
+void ApplyCameraNoise(const CameraNoiseConfig& config, cv::Mat* bgr, std::mt19937_64& engine,
+                      NoiseStreams streams) {
   CV_Assert(bgr && bgr->type() == CV_8UC3);
-  PixelRng rng(engine);
-  for (int y = 0; y < bgr->rows; ++y) {
+  const int cols = bgr->cols;
+  const auto noise = [&](PixelRng& rng, int y) {
     auto* row = bgr->ptr<cv::Vec3b>(y);
-    for (int x = 0; x < bgr->cols; ++x) {
+    for (int x = 0; x < cols; ++x) {
       for (int c = 0; c < 3; ++c) {
         const double n = config.read_noise_sigma > 0 ? config.read_noise_sigma * rng.Gaussian() : 0.0;
         row[x][c] = Saturate(config.exposure_gain * row[x][c] + n);
       }
     }
-  }
+  };
+  // One draw per channel with read noise, none without.
+  const int draws_per_row = config.read_noise_sigma > 0 ? 3 * cols : 0;
+  const auto draws = [&](PixelRng& rng, int) {
+    for (int k = 0; k < draws_per_row; ++k) rng.Next();
+  };
+  ForEachNoisyRow(bgr->rows, cols, engine, streams, noise, draws);
 }
 
-void ApplyDepthNoise(const DepthNoiseConfig& config, cv::Mat* depth_m, std::mt19937_64& engine) {
+void ApplyDepthNoise(const DepthNoiseConfig& config, cv::Mat* depth_m, std::mt19937_64& engine,
+                     NoiseStreams streams) {
   CV_Assert(depth_m && depth_m->type() == CV_32F);
-  PixelRng rng(engine);
-  for (int y = 0; y < depth_m->rows; ++y) {
+  const int cols = depth_m->cols;
+  const auto noise = [&](PixelRng& rng, int y) {
     float* row = depth_m->ptr<float>(y);
-    for (int x = 0; x < depth_m->cols; ++x) {
+    for (int x = 0; x < cols; ++x) {
       const double z = row[x];
       if (!(z >= config.min_range_m && z <= config.max_range_m) || rng.Uniform() < config.missing_prob) {
         row[x] = 0;  // no return
@@ -165,7 +230,17 @@ void ApplyDepthNoise(const DepthNoiseConfig& config, cv::Mat* depth_m, std::mt19
       const double sigma = config.sigma_a_m + config.sigma_b_per_m * dz * dz;
       row[x] = static_cast<float>(std::max(config.min_range_m, z + sigma * rng.Gaussian()));
     }
-  }
+  };
+  // The same draws without the arithmetic: a return's test, then its Gaussian if it returned.
+  const auto draws = [&](PixelRng& rng, int y) {
+    const float* row = depth_m->ptr<float>(y);
+    for (int x = 0; x < cols; ++x) {
+      const double z = row[x];
+      if (!(z >= config.min_range_m && z <= config.max_range_m) || rng.Uniform() < config.missing_prob) continue;
+      rng.Next();
+    }
+  };
+  ForEachNoisyRow(depth_m->rows, cols, engine, streams, noise, draws);
 }
 
 void ApplyLaserNoise(const LaserNoiseConfig& config, double max_range_m, LaserScan* scan,

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "ratsim/geometry/vector.h"
@@ -13,6 +14,8 @@ namespace ratsim::sim::detail {
 namespace {
 
 constexpr int kMaxImageSide = 8192;
+// Depth pictures from this many pixels up are converted on OpenCV's threads.
+constexpr size_t kParallelDepthPixels = size_t{1} << 15;
 
 geometry::Vector3 Normalised(const geometry::Vector3& v) {
   const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -255,19 +258,28 @@ Frame GlScene::Draw(const World& world, const ViewRequest& view, int width, int 
     }
     const float inf = std::numeric_limits<float>::infinity();
     out.depth_m.create(height, width, CV_32FC1);
-    for (int r = 0; r < height; ++r) {
-      const float* src = depth_.data() + static_cast<size_t>(height - 1 - r) * width;
-      float* dst = out.depth_m.ptr<float>(r);
-      const double y = (0.5 * height - (r + 0.5)) * px + cy;
-      for (int c = 0; c < width; ++c) {
-        if (src[c] >= 1.0f) {
-          dst[c] = inf;
-          continue;
+    // Each pixel on its own: rows in parallel on OpenCV's threads for a large picture (the lab's
+    // 640x480), the same values in any order.
+    const auto convert_rows = [&](const cv::Range& rows) {
+      for (int r = rows.start; r < rows.end; ++r) {
+        const float* src = depth_.data() + static_cast<size_t>(height - 1 - r) * width;
+        float* dst = out.depth_m.ptr<float>(r);
+        const double y = (0.5 * height - (r + 0.5)) * px + cy;
+        for (int c = 0; c < width; ++c) {
+          if (src[c] >= 1.0f) {
+            dst[c] = inf;
+            continue;
+          }
+          const double z = MetricDepth(src[c], near_m, far_m);
+          const double x = (c + 0.5 - 0.5 * width) * px + cx;
+          dst[c] = z * std::sqrt(1 + x * x + y * y) > horizon_m ? inf : static_cast<float>(z);
         }
-        const double z = MetricDepth(src[c], near_m, far_m);
-        const double x = (c + 0.5 - 0.5 * width) * px + cx;
-        dst[c] = z * std::sqrt(1 + x * x + y * y) > horizon_m ? inf : static_cast<float>(z);
       }
+    };
+    if (static_cast<size_t>(width) * height >= kParallelDepthPixels) {
+      cv::parallel_for_(cv::Range(0, height), convert_rows);
+    } else {
+      convert_rows(cv::Range(0, height));
     }
   }
   return out;

@@ -11,8 +11,9 @@ namespace ratsim::sim::detail {
 // engine, so still reproducible) is several times cheaper per draw than mt19937_64.
 class PixelRng {
  public:
-  explicit PixelRng(std::mt19937_64& seed_from) {
-    uint64_t x = seed_from();
+  explicit PixelRng(std::mt19937_64& seed_from) : PixelRng(seed_from()) {}
+  explicit PixelRng(uint64_t seed) {
+    uint64_t x = seed;
     for (uint64_t& v : s_) {  // splitmix64 expands one seed into the state
       x += 0x9E3779B97F4A7C15ull;
       uint64_t z = x;
@@ -32,6 +33,11 @@ class PixelRng {
     s_[3] = Rotl(s_[3], 45);
     return result;
   }
+  // The seed of row `row`'s own stream in an image whose noise draws one `seed`: hashed, so that
+  // neighbouring rows' states do not overlap as consecutive splitmix seeds would.
+  static uint64_t RowSeed(uint64_t seed, int row) {
+    return Mix(seed ^ Mix(0x9E3779B97F4A7C15ull * (static_cast<uint64_t>(row) + 1)));
+  }
   double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
   // Approximately standard normal: four 16-bit uniforms summed (Irwin-Hall), centred and
   // scaled. Bounded at +-3.46 sigma, which sensor noise does not miss; no log or cos.
@@ -44,6 +50,11 @@ class PixelRng {
   }
 
  private:
+  static uint64_t Mix(uint64_t z) {  // splitmix64's finaliser
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
   static uint64_t Rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   uint64_t s_[4];
 };

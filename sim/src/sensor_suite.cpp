@@ -48,7 +48,7 @@ SensorSuite::SensorSuite(World& world, const SimulationConfig& config,
     if (c.fovy_deg > 0) world.model()->cam_fovy[id] = c.fovy_deg;
     camera_ids_.push_back(id);
     rigs_.push_back(c.fisheye ? std::make_unique<FisheyeRig>(
-                                    FisheyeModel{c.width_px, c.height_px, c.fisheye_fov_deg, 0})
+                                    FisheyeModel{c.width_px, c.height_px, c.fisheye_fov_deg, c.fisheye_face_px})
                               : nullptr);
     // Effects: the lens gain over this camera's pixel grid, the exposure controller, the engine.
     const CameraEffectsConfig& fx = c.effects;
@@ -162,9 +162,9 @@ void SensorSuite::SampleCameras(const World& world, const RenderOptions& options
         img.bgr = ExposeFrame(linear[i], gain);
       }
       // 3. Sensor noise.
-      ApplyCameraNoise(spec.noise, &img.bgr, noise_rng_);
+      ApplyCameraNoise(spec.noise, &img.bgr, noise_rng_, spec.noise.streams);
       if (spec.depth) {
-        ApplyDepthNoise(spec.depth_noise, &img.depth_m, noise_rng_);
+        ApplyDepthNoise(spec.depth_noise, &img.depth_m, noise_rng_, spec.noise.streams);
         c.depth_m = img.depth_m;
       }
       // 4. Compression on the way out, then the analog link.

@@ -5,7 +5,11 @@
 #include <cmath>
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <random>
+
+#include <opencv2/core/utility.hpp>
 
 namespace ratsim::sim {
 namespace {
@@ -255,6 +259,105 @@ TEST(CameraNoise, GainRoundsHalvesUpAndSaturates) {
       ASSERT_EQ(img.at<cv::Vec3b>(0, v)[0], expected) << "level " << v << " gain " << gain;
     }
   }
+}
+
+}  // namespace
+}  // namespace ratsim::sim
+
+namespace ratsim::sim {
+namespace {
+
+// A 480x640 grey frame and depth picture with every per-row noise, under `threads` OpenCV threads.
+std::pair<cv::Mat, cv::Mat> RowNoiseFrames(int threads, std::mt19937_64& rng) {
+  const int before = cv::getNumThreads();
+  cv::setNumThreads(threads);
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(100, 120, 140));
+  cv::Mat depth(480, 640, CV_32F, cv::Scalar(2.0f));
+  ApplyCameraNoise(CameraNoiseConfig{}, &img, rng, NoiseStreams::kRow);
+  ApplyDepthNoise(DepthNoiseConfig{}, &depth, rng, NoiseStreams::kRow);
+  cv::setNumThreads(before);
+  return {img, depth};
+}
+
+// The image stream on OpenCV's threads (a stepping pass, then rows in parallel) against the one
+// sequential pass it runs on one thread: the same bytes, on a depth picture where rows take
+// different numbers of draws (pixels out of range draw nothing, missing returns one, the rest two).
+TEST(ImageNoiseStream, OnSeveralThreadsIsTheSequentialStreamToTheByte) {
+  cv::Mat bgr(480, 640, CV_8UC3), depth(480, 640, CV_32F);
+  cv::RNG pattern(4);
+  pattern.fill(bgr, cv::RNG::UNIFORM, 0, 256);
+  pattern.fill(depth, cv::RNG::UNIFORM, 0.0, 6.0);  // a quarter under 0.5 m or over 4.5 m
+  depth.rowRange(100, 140).setTo(std::numeric_limits<float>::infinity());
+  DepthNoiseConfig d;
+  d.missing_prob = 0.2;
+  std::vector<cv::Mat> images, depths;
+  std::vector<uint64_t> next_draw;
+  const int before = cv::getNumThreads();
+  for (int threads : {1, 2, 8}) {
+    cv::setNumThreads(threads);
+    std::mt19937_64 rng(21);
+    images.push_back(bgr.clone());
+    depths.push_back(depth.clone());
+    ApplyCameraNoise(CameraNoiseConfig{}, &images.back(), rng);
+    ApplyDepthNoise(d, &depths.back(), rng);
+    next_draw.push_back(rng());
+  }
+  cv::setNumThreads(before);
+  ASSERT_GT(cv::norm(images[0], bgr, cv::NORM_L1), 0);  // noise was added
+  for (size_t k = 1; k < images.size(); ++k) {
+    EXPECT_EQ(cv::norm(images[0], images[k], cv::NORM_INF), 0) << k;
+    EXPECT_EQ(std::memcmp(depths[0].data, depths[k].data, depths[0].total() * sizeof(float)), 0) << k;
+    EXPECT_EQ(next_draw[0], next_draw[k]) << k;
+  }
+}
+
+TEST(RowNoiseStreams, SameBytesForAnyThreadCountAndSeedDifferentForAnother) {
+  std::mt19937_64 a(5), b(5), c(5), other(6);
+  const auto one = RowNoiseFrames(1, a), two = RowNoiseFrames(2, b), eight = RowNoiseFrames(8, c);
+  EXPECT_EQ(cv::norm(one.first, two.first, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(one.first, eight.first, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(one.second, two.second, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(one.second, eight.second, cv::NORM_INF), 0);
+  const auto seed6 = RowNoiseFrames(2, other);
+  EXPECT_GT(cv::norm(one.first, seed6.first, cv::NORM_L1), 0);
+}
+
+// The engine gives one value per image either way, so later draws (depth, laser, the next frame)
+// are the same with either stream layout.
+TEST(RowNoiseStreams, DrawAsMuchFromTheEngineAsTheImageStream) {
+  for (NoiseStreams s : {NoiseStreams::kImage, NoiseStreams::kRow}) {
+    std::mt19937_64 rng(9), reference(9);
+    cv::Mat img(37, 53, CV_8UC3, cv::Scalar::all(50));
+    cv::Mat depth(37, 53, CV_32F, cv::Scalar(1.0f));
+    ApplyCameraNoise({}, &img, rng, s);
+    ApplyDepthNoise({}, &depth, rng, s);
+    reference.discard(2);
+    EXPECT_EQ(rng(), reference()) << NoiseStreamsName(s);
+  }
+}
+
+// Each row's stream has the model's statistics, and neighbouring rows are not the same noise.
+TEST(RowNoiseStreams, KeepTheNoiseModelAndRowsAreUncorrelated) {
+  std::mt19937_64 rng(3);
+  const auto [img, depth] = RowNoiseFrames(2, rng);
+  cv::Mat blue;
+  cv::extractChannel(img, blue, 0);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(blue, mean, sd);
+  EXPECT_NEAR(mean[0], 100, 0.05);
+  EXPECT_NEAR(sd[0], CameraNoiseConfig{}.read_noise_sigma, 0.05);
+  // Correlation of each row's blue noise with the next row's, over the frame.
+  cv::Mat b;
+  blue.convertTo(b, CV_64F, 1, -100);
+  const double corr = b.rowRange(0, 479).dot(b.rowRange(1, 480)) / b.rowRange(0, 479).dot(b.rowRange(0, 479));
+  EXPECT_LT(std::abs(corr), 0.01);
+  const cv::Mat returned = depth > 0;
+  EXPECT_NEAR(double(cv::countNonZero(returned)) / depth.total(), 1 - DepthNoiseConfig{}.missing_prob, 0.002);
+  cv::meanStdDev(depth, mean, sd, returned);
+  const DepthNoiseConfig d;
+  const double sigma = d.sigma_a_m + d.sigma_b_per_m * 1.5 * 1.5;
+  EXPECT_NEAR(mean[0], 2.0, 1e-4);
+  EXPECT_NEAR(sd[0], sigma, 0.02 * sigma);
 }
 
 }  // namespace

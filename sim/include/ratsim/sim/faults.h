@@ -77,12 +77,25 @@ class RadioLink {
   bool bad_ = false;
 };
 
+// How an image's per-pixel noise is drawn. Either way one value is drawn from the caller's engine
+// per image, so the engine's later draws (depth, laser, sonar, the next frame) are the same.
+//   kImage: one stream through the whole image, row after row (the bytes of every recording
+//           made so far); sequential.
+//   kRow:   one stream per row, seeded from that value and the row number: rows are drawn on
+//           OpenCV's threads and the bytes do not depend on how many there are.
+enum class NoiseStreams { kImage, kRow };
+const char* NoiseStreamsName(NoiseStreams s);  // "image", "row"
+
 // Camera: exposure gain, then per-pixel Gaussian read noise (8-bit units), saturating.
 struct CameraNoiseConfig {
   double exposure_gain = 1.0;
   double read_noise_sigma = 2.0;
+  // The camera's image and depth noise; kRow is several times faster on a 640x480 frame but
+  // gives other noise than the recordings made with kImage.
+  NoiseStreams streams = NoiseStreams::kImage;
 };
-void ApplyCameraNoise(const CameraNoiseConfig& config, cv::Mat* bgr, std::mt19937_64& rng);
+void ApplyCameraNoise(const CameraNoiseConfig& config, cv::Mat* bgr, std::mt19937_64& rng,
+                      NoiseStreams streams = NoiseStreams::kImage);
 
 // Kinect-like depth: returns outside [min, max] become 0 (no return, as TUM depth PNGs),
 // sigma(z) = a + b (z - min)^2, and a share of missing returns.
@@ -93,7 +106,8 @@ struct DepthNoiseConfig {
   double sigma_b_per_m = 0.0019;
   double missing_prob = 0.01;
 };
-void ApplyDepthNoise(const DepthNoiseConfig& config, cv::Mat* depth_m, std::mt19937_64& rng);
+void ApplyDepthNoise(const DepthNoiseConfig& config, cv::Mat* depth_m, std::mt19937_64& rng,
+                     NoiseStreams streams = NoiseStreams::kImage);
 
 // Laser: Gaussian range noise and spurious max-range returns (dark or glossy surfaces).
 struct LaserNoiseConfig {

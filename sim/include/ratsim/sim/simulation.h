@@ -45,6 +45,9 @@ struct CameraSpec {
   double fovy_deg = 0;  // pinhole vertical field of view; 0: the model camera's
   bool fisheye = false;  // equidistant wide-angle instead of a pinhole
   double fisheye_fov_deg = 170;
+  // Side of the fisheye's cube faces; 0: 2 f (FisheyeModel::face_px), the centre at full
+  // resolution. Smaller faces render fewer pixels and resample the image (other bytes).
+  int fisheye_face_px = 0;
   bool depth = false;
   CameraNoiseConfig noise;
   DepthNoiseConfig depth_noise;
