@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -17,6 +18,7 @@
 #include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/camera_effects.h"
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include "ratsim/sim/fisheye.h"
 #include "ratsim/sim/range_sensors.h"
@@ -269,6 +271,58 @@ void BM_SimulationFrameCameraEffects(benchmark::State& state) {
 }
 BENCHMARK(BM_SimulationFrameCameraEffects)->Arg(0)->Arg(1)->ArgName("effects")
     ->Iterations(FramesPerRun())->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Each speed lever of docs/benchmarks_sim.md on or off, in one run, on the world's full sensor set
+// (as BM_SimulationFrame/.../culling:1/threads:2 otherwise). lever:
+//   0  today's defaults (every same-bytes lever on)
+//   1  per-pixel work on one thread: OpenCV's threads off (cv::setNumThreads(1)), so camera and
+//      depth noise and the depth read-back run in one pass each, as before (same bytes as 0)
+//   2  per-row noise streams (CameraNoiseConfig::streams = kRow; other noise bytes)
+//   3  fisheye cube faces of 3/4 the side (2 f -> 1.5 f; resampled images)
+//   4  fisheye cube faces of half the side (f)
+const char* const kLeverNames[] = {"defaults", "per-pixel work on one thread", "per-row noise streams",
+                                   "fisheye faces 3/4", "fisheye faces 1/2"};
+
+Simulation& LeverSimulation(const std::string& world, int lever) {
+  static auto& cache = *new std::map<std::pair<std::string, int>, std::unique_ptr<Simulation>>();
+  auto& slot = cache[{world, lever}];
+  if (!slot) {
+    ratsim::scenarios::WorldSetup s = ratsim::scenarios::DefaultWorldSetup(world, 1, AssetDir() / world);
+    for (auto& cam : s.simulation.cameras) {
+      if (lever == 2) cam.noise.streams = ratsim::sim::NoiseStreams::kRow;
+      if ((lever == 3 || lever == 4) && cam.fisheye) {
+        const ratsim::sim::FisheyeModel m{cam.width_px, cam.height_px, cam.fisheye_fov_deg, 0};
+        cam.fisheye_face_px = static_cast<int>(std::lround((lever == 3 ? 1.5 : 1.0) * m.focal_px()));
+      }
+    }
+    slot = std::make_unique<Simulation>(s.simulation);
+    slot->AdvanceTo(s.settle_s);
+    slot->Next();  // GL context, untimed
+  }
+  return *slot;
+}
+
+void BM_SimulationLever(benchmark::State& state) {
+  const std::string world = kWorlds[state.range(0)];
+  if (!Known(world, state)) return;
+  const int lever = static_cast<int>(state.range(1));
+  Simulation& sim = LeverSimulation(world, lever);
+  const int threads_before = cv::getNumThreads();
+  if (lever == 1) cv::setNumThreads(1);
+  for (auto _ : state) benchmark::DoNotOptimize(sim.Next());
+  cv::setNumThreads(threads_before);
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+  state.SetLabel(world + " " + kLeverNames[lever]);
+}
+BENCHMARK(BM_SimulationLever)
+    ->ArgsProduct({{0, 2, 3}, {0, 1, 2}})
+    ->Args({0, 3})
+    ->Args({0, 4})
+    ->ArgNames({"world", "lever"})
+    ->Iterations(FramesPerRun())
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The robot's laser in the lab: rays per second, against the collision boxes the world setup
 // points it at (range 1) or against everything drawn, triangle meshes included (range 0).
