@@ -177,6 +177,47 @@ BENCHMARK(BM_RenderFisheye240x200)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// What each part of the park costs a fisheye render, the bound of what a cheaper version of it
+// (a coarser terrain far away, impostors for far trees) could save: one 170-degree 240x200 park
+// fisheye along the route views (as BM_RenderFisheye240x200 crop:1 culling:1) with one part left
+// out (its geoms moved to the undrawn group 5 of a simulation of its own). hidden: 0 nothing,
+// 1 the terrain strips, 2 the vegetation (trees, bushes), 3 the streets, 4 buildings and props.
+void BM_ParkFisheyeWithout(benchmark::State& state) {
+  const int hidden = static_cast<int>(state.range(0));
+  const char* const prefixes[][2] = {{"", ""}, {"terrain_", ""}, {"vegetation_", ""}, {"streets_", ""},
+                                     {"buildings", "props_"}};
+  static auto& cache = *new std::map<int, std::unique_ptr<Simulation>>();
+  auto& slot = cache[hidden];
+  if (!slot) {
+    ratsim::scenarios::WorldSetup s = ratsim::scenarios::DefaultWorldSetup("park", 1, AssetDir() / "park");
+    slot = std::make_unique<Simulation>(s.simulation);
+    slot->AdvanceTo(s.settle_s);
+    mjModel* m = slot->world().model();
+    for (int g = 0; g < m->ngeom; ++g) {
+      const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+      if (!name || hidden == 0) continue;
+      for (const char* prefix : prefixes[hidden]) {
+        if (*prefix && std::string(name).rfind(prefix, 0) == 0) m->geom_group[g] = 5;
+      }
+    }
+  }
+  Simulation& sim = *slot;
+  const std::vector<ratsim::sim::CameraView>& views = RouteViews("park");
+  const ratsim::sim::FisheyeRig rig(ratsim::sim::FisheyeModel{240, 200, 170, 0});
+  ratsim::sim::RenderOptions o;
+  o.geomgroup[5] = false;
+  rig.Render(*sim.renderer(), sim.world(), views.front(), o);  // GL context, untimed
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(rig.Render(*sim.renderer(), sim.world(), views[k++ % views.size()], o));
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+  const char* names[] = {"everything", "no terrain", "no vegetation", "no streets", "no buildings, props"};
+  state.SetLabel(std::string("park fisheye, ") + names[hidden]);
+}
+BENCHMARK(BM_ParkFisheyeWithout)->DenseRange(0, 4)->ArgName("hidden")->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // One camera effect (docs/camera_effects.md) on a rendered 240x200 park view, cycling through the
 // route views' renders: the per-pixel cost each adds to a frame. effect 0 is the float round trip
 // alone (what lens and exposure share), 1 vignetting, 2 auto-exposure, 3 JPEG at quality 50,
@@ -322,6 +363,7 @@ BENCHMARK(BM_SimulationLever)
     ->ArgNames({"world", "lever"})
     ->Iterations(FramesPerRun())
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()  // CPU time of every thread (llvmpipe's, OpenCV's): the work per frame
     ->UseRealTime();
 
 // The robot's laser in the lab: rays per second, against the collision boxes the world setup

@@ -15,13 +15,19 @@ revision's bench/ sources (they use the public API only), e.g.:
     cmake --build /tmp/base/build --target ratsim_bench
 
 --write-doc replaces the text between the markers in docs/benchmarks.md; without it the tables go
-to stdout.
+to stdout. --sim also runs bench/benchmarks_sim_table.py (ratsim_sim_bench's levers and the default
+run) and writes docs/benchmarks_sim.md's table, so one command regenerates both documents:
+
+    bench/benchmarks_table.py --sim --write-doc
 """
 import argparse
 import json
 import pathlib
 import subprocess
 import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import benchmarks_sim_table  # noqa: E402  (beside this file)
 
 BEGIN, END = "<!-- benchmarks_table: begin -->", "<!-- benchmarks_table: end -->"
 
@@ -94,7 +100,11 @@ def main():
     ap.add_argument("--repetitions", type=int, default=3)
     ap.add_argument("--write-doc", action="store_true")
     ap.add_argument("--doc", default=str(pathlib.Path(__file__).resolve().parent.parent / "docs/benchmarks.md"))
+    ap.add_argument("--sim", action="store_true", help="also docs/benchmarks_sim.md (benchmarks_sim_table.py)")
+    benchmarks_sim_table.add_arguments(ap)
     a = ap.parse_args()
+    if a.sim:
+        benchmarks_sim_table.generate(a, a.write_doc)
     new, old = {}, {}
     for pattern in GROUPS:
         new.update(run(a.bench, pattern, a.repetitions))

@@ -184,6 +184,31 @@ TEST(Scenario, CameraEffectsAreReadPerCameraAndWrittenOnlyWhenOn) {
   EXPECT_EQ(EffectiveYaml(WorldScenario("lab")).find("effects"), std::string::npos);
 }
 
+// The speed options that change image bytes (docs/benchmarks_sim.md) are read per camera and
+// written only when set, so a scenario without them writes the scenario.yaml of before.
+TEST(Scenario, NoiseStreamsAndFisheyeFacesAreReadAndWrittenOnlyWhenSet) {
+  const Scenario s = ParseScenario(
+      "world: {name: park}\nrun: {duration_s: 10}\nsensors:\n  cameras:\n"
+      "    - {name: camera_front, fisheye_face_px: 121, noise: {streams: row}}\n",
+      "s.yaml");
+  const sim::CameraSpec& cam = s.simulation.cameras.at(0);
+  EXPECT_EQ(cam.noise.streams, sim::NoiseStreams::kRow);
+  EXPECT_EQ(cam.fisheye_face_px, 121);
+  EXPECT_TRUE(cam.fisheye);  // the world's camera settings stay the defaults
+  const std::string yaml = EffectiveYaml(s);
+  EXPECT_NE(yaml.find("streams: row"), std::string::npos);
+  EXPECT_NE(yaml.find("fisheye_face_px: 121"), std::string::npos);
+  EXPECT_EQ(EffectiveYaml(ParseScenario(yaml, "back.yaml")), yaml);
+  for (const char* world : {"park", "lab"}) {
+    const std::string plain = EffectiveYaml(WorldScenario(world));
+    EXPECT_EQ(plain.find("streams"), std::string::npos) << world;
+    EXPECT_EQ(plain.find("fisheye_face_px"), std::string::npos) << world;
+  }
+  ExpectError("world: {name: lab}\nrun: {duration_s: 10}\nsensors:\n  cameras:\n"
+              "    - {name: kinect, noise: {streams: column}}\n",
+              {"sensors.cameras[0].noise.streams", "'column' is not one of image, row"});
+}
+
 TEST(Scenario, BadCameraEffectsNameTheField) {
   const std::string head = "world: {name: lab}\nrun: {duration_s: 10}\nsensors:\n  cameras:\n    - name: kinect\n      effects:\n";
   ExpectError(head + "        jpeg: {quality: 101}\n", {"s.yaml:7:", "sensors.cameras[0].effects.jpeg.quality", "out of range"});
