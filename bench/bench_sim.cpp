@@ -216,7 +216,8 @@ void BM_ParkFisheyeWithout(benchmark::State& state) {
   const char* names[] = {"everything", "no terrain", "no vegetation", "no streets", "no buildings, props"};
   state.SetLabel(std::string("park fisheye, ") + names[hidden]);
 }
-BENCHMARK(BM_ParkFisheyeWithout)->DenseRange(0, 4)->ArgName("hidden")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ParkFisheyeWithout)->DenseRange(0, 4)->ArgName("hidden")->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()->UseRealTime();
 
 // One camera effect (docs/camera_effects.md) on a rendered 240x200 park view, cycling through the
 // route views' renders: the per-pixel cost each adds to a frame. effect 0 is the float round trip
