@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -17,6 +18,7 @@
 #include "ratsim/scenarios/world_setup.h"
 #include "ratsim/sim/camera_effects.h"
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include "ratsim/sim/fisheye.h"
 #include "ratsim/sim/range_sensors.h"
@@ -175,6 +177,48 @@ BENCHMARK(BM_RenderFisheye240x200)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// What each part of the park costs a fisheye render, the bound of what a cheaper version of it
+// (a coarser terrain far away, impostors for far trees) could save: one 170-degree 240x200 park
+// fisheye along the route views (as BM_RenderFisheye240x200 crop:1 culling:1) with one part left
+// out (its geoms moved to the undrawn group 5 of a simulation of its own). hidden: 0 nothing,
+// 1 the terrain strips, 2 the vegetation (trees, bushes), 3 the streets, 4 buildings and props.
+void BM_ParkFisheyeWithout(benchmark::State& state) {
+  const int hidden = static_cast<int>(state.range(0));
+  const char* const prefixes[][2] = {{"", ""}, {"terrain_", ""}, {"vegetation_", ""}, {"streets_", ""},
+                                     {"buildings", "props_"}};
+  static auto& cache = *new std::map<int, std::unique_ptr<Simulation>>();
+  auto& slot = cache[hidden];
+  if (!slot) {
+    ratsim::scenarios::WorldSetup s = ratsim::scenarios::DefaultWorldSetup("park", 1, AssetDir() / "park");
+    slot = std::make_unique<Simulation>(s.simulation);
+    slot->AdvanceTo(s.settle_s);
+    mjModel* m = slot->world().model();
+    for (int g = 0; g < m->ngeom; ++g) {
+      const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+      if (!name || hidden == 0) continue;
+      for (const char* prefix : prefixes[hidden]) {
+        if (*prefix && std::string(name).rfind(prefix, 0) == 0) m->geom_group[g] = 5;
+      }
+    }
+  }
+  Simulation& sim = *slot;
+  const std::vector<ratsim::sim::CameraView>& views = RouteViews("park");
+  const ratsim::sim::FisheyeRig rig(ratsim::sim::FisheyeModel{240, 200, 170, 0});
+  ratsim::sim::RenderOptions o;
+  o.geomgroup[5] = false;
+  rig.Render(*sim.renderer(), sim.world(), views.front(), o);  // GL context, untimed
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(rig.Render(*sim.renderer(), sim.world(), views[k++ % views.size()], o));
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+  const char* names[] = {"everything", "no terrain", "no vegetation", "no streets", "no buildings, props"};
+  state.SetLabel(std::string("park fisheye, ") + names[hidden]);
+}
+BENCHMARK(BM_ParkFisheyeWithout)->DenseRange(0, 4)->ArgName("hidden")->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()->UseRealTime();
+
 // One camera effect (docs/camera_effects.md) on a rendered 240x200 park view, cycling through the
 // route views' renders: the per-pixel cost each adds to a frame. effect 0 is the float round trip
 // alone (what lens and exposure share), 1 vignetting, 2 auto-exposure, 3 JPEG at quality 50,
@@ -269,6 +313,59 @@ void BM_SimulationFrameCameraEffects(benchmark::State& state) {
 }
 BENCHMARK(BM_SimulationFrameCameraEffects)->Arg(0)->Arg(1)->ArgName("effects")
     ->Iterations(FramesPerRun())->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Each speed lever of docs/benchmarks_sim.md on or off, in one run, on the world's full sensor set
+// (as BM_SimulationFrame/.../culling:1/threads:2 otherwise). lever:
+//   0  today's defaults (every same-bytes lever on)
+//   1  per-pixel work on one thread: OpenCV's threads off (cv::setNumThreads(1)), so camera and
+//      depth noise and the depth read-back run in one pass each, as before (same bytes as 0)
+//   2  per-row noise streams (CameraNoiseConfig::streams = kRow; other noise bytes)
+//   3  fisheye cube faces of 3/4 the side (2 f -> 1.5 f; resampled images)
+//   4  fisheye cube faces of half the side (f)
+const char* const kLeverNames[] = {"defaults", "per-pixel work on one thread", "per-row noise streams",
+                                   "fisheye faces 3/4", "fisheye faces 1/2"};
+
+Simulation& LeverSimulation(const std::string& world, int lever) {
+  static auto& cache = *new std::map<std::pair<std::string, int>, std::unique_ptr<Simulation>>();
+  auto& slot = cache[{world, lever}];
+  if (!slot) {
+    ratsim::scenarios::WorldSetup s = ratsim::scenarios::DefaultWorldSetup(world, 1, AssetDir() / world);
+    for (auto& cam : s.simulation.cameras) {
+      if (lever == 2) cam.noise.streams = ratsim::sim::NoiseStreams::kRow;
+      if ((lever == 3 || lever == 4) && cam.fisheye) {
+        const ratsim::sim::FisheyeModel m{cam.width_px, cam.height_px, cam.fisheye_fov_deg, 0};
+        cam.fisheye_face_px = static_cast<int>(std::lround((lever == 3 ? 1.5 : 1.0) * m.focal_px()));
+      }
+    }
+    slot = std::make_unique<Simulation>(s.simulation);
+    slot->AdvanceTo(s.settle_s);
+    slot->Next();  // GL context, untimed
+  }
+  return *slot;
+}
+
+void BM_SimulationLever(benchmark::State& state) {
+  const std::string world = kWorlds[state.range(0)];
+  if (!Known(world, state)) return;
+  const int lever = static_cast<int>(state.range(1));
+  Simulation& sim = LeverSimulation(world, lever);
+  const int threads_before = cv::getNumThreads();
+  if (lever == 1) cv::setNumThreads(1);
+  for (auto _ : state) benchmark::DoNotOptimize(sim.Next());
+  cv::setNumThreads(threads_before);
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+  state.SetLabel(world + " " + kLeverNames[lever]);
+}
+BENCHMARK(BM_SimulationLever)
+    ->ArgsProduct({{0, 2, 3}, {0, 1, 2}})
+    ->Args({0, 3})
+    ->Args({0, 4})
+    ->ArgNames({"world", "lever"})
+    ->Iterations(FramesPerRun())
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()  // CPU time of every thread (llvmpipe's, OpenCV's): the work per frame
+    ->UseRealTime();
 
 // The robot's laser in the lab: rays per second, against the collision boxes the world setup
 // points it at (range 1) or against everything drawn, triangle meshes included (range 0).
