@@ -132,13 +132,14 @@ def load():
         return "unknown"
 
 
-def write_doc(doc, text):
+def write_doc(doc, text, begin=BEGIN, end=END):
+    """Replaces what lies between the markers begin and end in doc with text."""
     content = doc.read_text()
-    if BEGIN not in content or END not in content:
-        sys.exit(f"{doc}: markers {BEGIN} / {END} not found")
-    head, rest = content.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    doc.write_text(f"{head}{BEGIN}\n{text}\n{END}{tail}")
+    if begin not in content or end not in content:
+        sys.exit(f"{doc}: markers {begin} / {end} not found")
+    head, rest = content.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    doc.write_text(f"{head}{begin}\n{text}\n{end}{tail}")
     print(f"wrote {doc}")
 
 

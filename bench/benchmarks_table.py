@@ -140,14 +140,7 @@ def main():
     if not a.write_doc:
         print(table)
         return
-    doc = pathlib.Path(a.doc)
-    text = doc.read_text()
-    if BEGIN not in text or END not in text:
-        sys.exit(f"{doc}: markers {BEGIN} / {END} not found")
-    head_text, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    doc.write_text(f"{head_text}{BEGIN}\n{table}\n{END}{tail}")
-    print(f"wrote {doc}")
+    benchmarks_sim_table.write_doc(pathlib.Path(a.doc), table, BEGIN, END)
 
 
 if __name__ == "__main__":
