@@ -120,6 +120,7 @@ PlaceDecision RatSlamSystem::Process(const Observation& o) {
   ratslam::FrameInput in;
   in.timestamp_s = o.time_s;
   in.image = o.slam_camera().bgr;
+  in.measure_stage_cpu = measure_stage_cpu_;
   if (wheel_) {
     const sim::OdometrySample od = o.odometry.value_or(sim::OdometrySample{});
     in.odometry = ratslam::Odometry{od.translation_m, od.rotation_rad};

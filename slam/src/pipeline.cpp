@@ -42,9 +42,11 @@ FrameResult Pipeline::Process(const FrameInput& input) {
 
   // 1. Local view: gate, recall or learn.
   cv::Mat gray;
-  double t = ThreadCpuMs();
+  const bool timed = input.measure_stage_cpu;
+  double t = timed ? ThreadCpuMs() : 0;
   // Adds the CPU time since the last mark to *stage_ms.
-  auto mark = [&t](double* stage_ms) {
+  auto mark = [&t, timed](double* stage_ms) {
+    if (!timed) return;
     const double now = ThreadCpuMs();
     *stage_ms += now - t;
     t = now;

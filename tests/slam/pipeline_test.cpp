@@ -434,9 +434,15 @@ TEST(Pipeline, TimestampsAreCarriedNotUsed) {
 // Each stage's CPU time is measured on the calling thread: never negative, and over a lap and a
 // half the stages that do work (matching, odometry, pose cells) take some. No claim on speed.
 TEST(Pipeline, StageCpuTimesAreNonNegativeAndCounted) {
-  Pipeline p(AerialPreset());
+  Pipeline p(AerialPreset()), untimed(AerialPreset());
   FrameResult::StageCpuMs total;
-  for (const FrameInput& in : MixedSequence()) {
+  for (FrameInput in : MixedSequence()) {
+    const FrameResult quiet = untimed.Process(in);
+    for (double ms : {quiet.cpu_ms.view_prepare, quiet.cpu_ms.view_match, quiet.cpu_ms.odometry,
+                      quiet.cpu_ms.pose_cells, quiet.cpu_ms.map}) {
+      EXPECT_EQ(ms, 0) << "not asked for, frame " << quiet.frame;
+    }
+    in.measure_stage_cpu = true;
     const FrameResult r = p.Process(in);
     for (double ms : {r.cpu_ms.view_prepare, r.cpu_ms.view_match, r.cpu_ms.odometry, r.cpu_ms.pose_cells,
                       r.cpu_ms.map}) {

@@ -152,6 +152,7 @@ LoopResult ProcessFrames(const ReplayOptions& o, ImageSequence& seq,
     ratslam::FrameInput in;
     in.image = image;
     in.timestamp_s = t;
+    in.measure_stage_cpu = o.profile;
     if (!odometry_source.empty()) {
       if (n >= static_cast<int64_t>(odometry.size())) {
         throw InputError(fmt::format("{}: fewer rows than frames", odometry_source));

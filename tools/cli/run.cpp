@@ -323,6 +323,7 @@ json RunLive(const RunOptions& o, const RunFolder& folder, scenarios::SystemUnde
   ProgressObserver progress(o.max_frames, o.quiet);
   std::vector<scenarios::RunObserver*> observers = {&progress};
   if (ratslam_system) {
+    ratslam_system->set_measure_stage_cpu(o.profile);
     observers.push_back(&ratslam_observer.emplace(folder, s, *ratslam_system, o.profile));
   } else {
     observers.push_back(&place_observer.emplace(folder, s));

@@ -36,6 +36,9 @@ struct FrameInput {
   // odometry, and the saved state, are as if it had run). true: run it anyway and report vo, for
   // callers that log it next to the odometry that was used.
   bool measure_visual_odometry = false;
+  // true: fill FrameResult::cpu_ms (six reads of the thread's CPU clock, about 1 us each here:
+  // off unless a profile asks for it).
+  bool measure_stage_cpu = false;
   // With fusion: a reading of every sensor in fusion.sensors, by name (ignored without fusion).
   SensorReadings sensors;
 };
@@ -68,8 +71,9 @@ struct FrameResult {
   // vehicle's offset from it does not change, which gives its pose in the final map.
   double experience_x_m = 0, experience_y_m = 0, experience_th_rad = 0;
   int templates = 0, experiences = 0, links = 0;    // sizes after this frame
-  // This thread's CPU time in each stage of the frame, ms. It varies run to run, so it goes to
-  // the profile (run --profile) only, never into a reproducible output.
+  // This thread's CPU time in each stage of the frame, ms (zero unless
+  // FrameInput::measure_stage_cpu). It varies run to run, so it goes to the profile
+  // (run --profile) only, never into a reproducible output.
   struct StageCpuMs {
     double view_prepare = 0;  // grey image and the template's preparation (constant work)
     double view_match = 0;    // the template search and the learn-or-recall decision (fusion: super templates)

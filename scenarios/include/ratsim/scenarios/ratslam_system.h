@@ -48,10 +48,13 @@ class RatSlamSystem : public SystemUnderTest {
   // The pipeline's full result for the frame just processed (the CLI's frames.csv).
   const ratslam::FrameResult& last_result() const { return last_; }
   bool wheel_odometry() const { return wheel_; }
+  // Fill last_result().cpu_ms (FrameInput::measure_stage_cpu) from the next frame on.
+  void set_measure_stage_cpu(bool on) { measure_stage_cpu_ = on; }
 
  private:
   ratslam::Pipeline pipeline_;
   bool wheel_ = false;
+  bool measure_stage_cpu_ = false;
   ratslam::FrameResult last_;
   std::vector<std::int64_t> created_frames_;  // per experience id
 };
