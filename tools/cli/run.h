@@ -37,7 +37,7 @@ struct RunOptions {
   bool profile = false;  // profile.csv: wall and CPU time and resident memory per frame
   bool mcap = false;     // run.mcap: sensors and the system's outputs (cli/mcap_recorder.h)
   std::string system = "ratslam";  // built-in system under test: "ratslam" or "seqslam"
-  int prefetch_frames = 1;  // frames simulated ahead while the system works (0: none; same outputs)
+  int prefetch_frames = 0;  // frames simulated ahead while the system works (0: none; same outputs)
 };
 
 // The scenario the options describe (file or built-in, with the command line's overrides).

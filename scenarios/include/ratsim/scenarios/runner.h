@@ -57,7 +57,7 @@ struct RunnerOptions {
   // Frames the simulator or the recording makes ahead on a thread of their own while the system
   // processes the current one (sim::PrefetchSource; the same frames). 0: made on the caller's
   // thread when asked. `source` above is never read ahead.
-  int prefetch_frames = 1;
+  int prefetch_frames = 0;
 };
 
 struct PhaseSummary {
