@@ -4,8 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include <opencv2/core/utility.hpp>
-
+#include "parallel_rows.h"
 #include "pixel_rng.h"
 #include "ratsim/sim/seeded_random.h"
 
@@ -167,7 +166,7 @@ void ForEachNoisyRow(int rows, int cols, std::mt19937_64& engine, NoiseStreams s
       row_start.push_back(rng);
       row_draws(rng, y);
     }
-    cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
+    detail::ParallelRows(cv::Range(0, rows), [&](const cv::Range& range) {
       for (int y = range.start; y < range.end; ++y) {
         PixelRng r = row_start[static_cast<size_t>(y)];
         row_noise(r, y);
@@ -183,7 +182,7 @@ void ForEachNoisyRow(int rows, int cols, std::mt19937_64& engine, NoiseStreams s
     }
   };
   if (parallel) {
-    cv::parallel_for_(cv::Range(0, rows), body);
+    detail::ParallelRows(cv::Range(0, rows), body);
   } else {
     body(cv::Range(0, rows));
   }

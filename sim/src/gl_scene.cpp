@@ -5,8 +5,9 @@
 #include <limits>
 #include <string>
 
-#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "parallel_rows.h"
 
 #include "ratsim/geometry/vector.h"
 
@@ -277,7 +278,7 @@ Frame GlScene::Draw(const World& world, const ViewRequest& view, int width, int 
       }
     };
     if (static_cast<size_t>(width) * height >= kParallelDepthPixels) {
-      cv::parallel_for_(cv::Range(0, height), convert_rows);
+      ParallelRows(cv::Range(0, height), convert_rows);
     } else {
       convert_rows(cv::Range(0, height));
     }

@@ -2,6 +2,12 @@
 
 #include <malloc.h>
 #include <unistd.h>
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+// The sanitisers' allocator statistics (compiler-rt's sanitizer/allocator_interface.h; GCC 12
+// ships the runtime function but not that header).
+extern "C" size_t __sanitizer_get_current_allocated_bytes();
+#define RATSIM_SANITIZER_ALLOCATOR 1
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -98,10 +104,15 @@ double ResidentMb() {
 }
 
 // Heap bytes in use (malloc's arenas and its mmapped blocks), MB: unlike the resident set, it
-// does not hide growth in pages an earlier free left resident, nor count those pages.
+// does not hide growth in pages an earlier free left resident, nor count those pages. Under a
+// sanitiser malloc is the sanitiser's, and glibc's mallinfo2 reads zero: ask the sanitiser.
 double HeapInUseMb() {
+#ifdef RATSIM_SANITIZER_ALLOCATOR
+  return static_cast<double>(__sanitizer_get_current_allocated_bytes()) / 1e6;
+#else
   const struct mallinfo2 m = mallinfo2();
   return static_cast<double>(m.uordblks + m.hblkhd) / 1e6;
+#endif
 }
 
 // CPU time of the whole process, all threads, ms.
