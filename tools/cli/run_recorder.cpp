@@ -2,11 +2,18 @@
 
 #include <malloc.h>
 #include <unistd.h>
+// Under ASan or TSan (GCC's macros; clang's __has_feature) malloc is the sanitiser's.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define RATSIM_SANITIZER_ALLOCATOR 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define RATSIM_SANITIZER_ALLOCATOR 1
+#endif
+#endif
+#ifdef RATSIM_SANITIZER_ALLOCATOR
 // The sanitisers' allocator statistics (compiler-rt's sanitizer/allocator_interface.h; GCC 12
 // ships the runtime function but not that header).
 extern "C" size_t __sanitizer_get_current_allocated_bytes();
-#define RATSIM_SANITIZER_ALLOCATOR 1
 #endif
 
 #include <algorithm>
