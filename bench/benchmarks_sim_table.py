@@ -9,9 +9,11 @@ One invocation measures every lever off and on on this machine's state:
   per-row noise streams; 3 and 4: smaller fisheye cube faces), --sim-repetitions runs of
   --frames frames each, interleaved at random; a cell is the median frame rate (wall time: the
   levers move work between threads).
-- The README's default run (`ratsim run --out DIR`) end to end, with the next frame simulated
-  while SLAM works (--prefetch-frames 1, the default) and without (0), alternated --run-repetitions
-  times; a cell is the median of timing.json's frames_per_s (world generation included).
+- The README's default run (`ratsim run --out DIR`) end to end, --run-repetitions times; a cell is
+  the median of timing.json's frames_per_s (world generation included). With --prefetch 0,1 it
+  also times the next frame simulated while SLAM works (--prefetch-frames 1), alternated with the
+  default (0). Prefetching is off by default: it crashed inside Mesa about once in 7-20 park runs
+  (docs/STATUS.md), so it is timed only when asked.
 
 Only ratios from one invocation are worth quoting on a shared machine. --write-doc replaces the
 text between the markers in docs/benchmarks_sim.md; without it the table goes to stdout.
@@ -65,13 +67,13 @@ def run_levers(bench, repetitions, frames):
     return {k: (statistics.median(r for r, _ in v), statistics.median(c for _, c in v)) for k, v in rates.items()}
 
 
-def run_default(ratsim, repetitions, max_frames):
-    """Median frames_per_s of the default run without and with prefetching, alternated."""
-    rates = {0: [], 1: []}
+def run_default(ratsim, repetitions, max_frames, prefetches=(0,)):
+    """Median frames_per_s of the default run for each --prefetch-frames value, alternated."""
+    rates = {p: [] for p in prefetches}
     work = pathlib.Path(tempfile.mkdtemp(prefix="ratsim_sim_table_"))
     try:
         for _ in range(repetitions):
-            for prefetch in (0, 1):
+            for prefetch in prefetches:
                 out = work / f"default_{prefetch}"
                 cmd = [ratsim, "run", "--quiet", "--force", "--prefetch-frames", str(prefetch), "--out", str(out)]
                 if max_frames > 0:
@@ -110,10 +112,14 @@ def table(levers, default_run, a):
         lines.append(f"| {WORLDS[world]}, {SETS[world]}, today's defaults | | {fmt(v[0])} | | {v[1]:.1f} | yes | "
                      f">= {TARGETS[world]} | {met(v[0], TARGETS[world])} |")
     if default_run:
-        off, on = default_run[0], default_run[1]
-        lines.append(f"| default run end to end (`ratsim run`), SLAM beside the next frame's simulation | "
-                     f"{fmt(off)} | {fmt(on)} | {on / off:.2f} | | yes | >= {DEFAULT_RUN_TARGET} | "
-                     f"{met(on, DEFAULT_RUN_TARGET)} |")
+        off = default_run[0]
+        lines.append(f"| default run end to end (`ratsim run`) | | {fmt(off)} | | | yes | >= {DEFAULT_RUN_TARGET} | "
+                     f"{met(off, DEFAULT_RUN_TARGET)} |")
+        if 1 in default_run:
+            on = default_run[1]
+            lines.append(f"| default run, SLAM beside the next frame's simulation (`--prefetch-frames 1`, "
+                         f"off by default) | {fmt(off)} | {fmt(on)} | {on / off:.2f} | | yes | "
+                         f">= {DEFAULT_RUN_TARGET} | {met(on, DEFAULT_RUN_TARGET)} |")
     for label, world, off_lever, on_lever, same in LEVERS:
         off, on = levers.get((world, off_lever)), levers.get((world, on_lever))
         if off is None or on is None:
@@ -149,14 +155,19 @@ def add_arguments(ap, standalone=False):
     ap.add_argument("--ratsim", default=str(ROOT / "build/ratsim"))
     ap.add_argument("--sim-repetitions", dest="sim_repetitions", type=int, default=5)
     ap.add_argument("--frames", type=int, default=96, help="frames per BM_SimulationLever repetition")
-    ap.add_argument("--run-repetitions", type=int, default=2, help="default runs per prefetch setting")
+    ap.add_argument("--run-repetitions", type=int, default=2, help="default runs per --prefetch value")
     ap.add_argument("--run-frames", type=int, default=-1, help="stop each default run after N frames (-1: whole)")
+    ap.add_argument("--prefetch", default="0",
+                    help="--prefetch-frames values of the default run, e.g. 0,1 (default 0: prefetching is off by default)")
     ap.add_argument("--sim-doc", default=str(ROOT / "docs/benchmarks_sim.md"))
 
 
 def generate(a, write):
     levers = run_levers(a.sim_bench, a.sim_repetitions, a.frames)
-    default_run = run_default(a.ratsim, a.run_repetitions, a.run_frames) if a.run_repetitions > 0 else None
+    prefetches = tuple(int(v) for v in a.prefetch.split(","))
+    if 0 not in prefetches:
+        sys.exit("--prefetch must include 0 (the default the target is stated for)")
+    default_run = run_default(a.ratsim, a.run_repetitions, a.run_frames, prefetches) if a.run_repetitions > 0 else None
     text = table(levers, default_run, a)
     if write:
         write_doc(pathlib.Path(a.sim_doc), text)

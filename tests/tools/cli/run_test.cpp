@@ -162,23 +162,21 @@ TEST(Run, SameSeedSameBytes) {
 }
 
 // Prefetching simulates the next frames on a thread of their own while SLAM works on this one:
-// the same frames in the same order, so every output byte is the run's without it. The lab (one
-// camera, depth, laser) and the park (two fisheye cameras on the render workers, radio link).
+// the same frames in the same order, so every output byte is the run's without it. The lab: one
+// camera, so one render at a time. Not the park: there, with prefetching, llvmpipe crashed about
+// once in 7-20 default runs while the prefetch thread and a render worker each drew a camera
+// (docs/STATUS.md); prefetching is off by default until that is understood.
 TEST(Run, PrefetchingChangesNoOutputByte) {
   ScratchDir d;
-  for (const char* world : {"lab", "park"}) {
-    RunOptions o = Lab(2);
-    o.world = world;
-    const fs::path direct = d / (std::string(world) + "_direct");
-    RunTo(o, direct);
-    for (int ahead : world == std::string("lab") ? std::vector<int>{1, 3} : std::vector<int>{1}) {
-      o.prefetch_frames = ahead;
-      const fs::path ahead_dir = d / (std::string(world) + "_ahead" + std::to_string(ahead));
-      RunTo(o, ahead_dir);
-      for (const char* f : {"frames.csv", "trajectory.txt", "groundtruth.txt", "experience_map.json",
-                            "map_state.bin", "summary.json", "metrics.json", "frame_classes.csv"}) {
-        EXPECT_EQ(ReadFile(direct / f), ReadFile(ahead_dir / f)) << world << " ahead " << ahead << ": " << f;
-      }
+  RunOptions o = Lab(2);
+  RunTo(o, d / "direct");
+  for (int ahead : {1, 3}) {
+    o.prefetch_frames = ahead;
+    const fs::path ahead_dir = d / ("ahead" + std::to_string(ahead));
+    RunTo(o, ahead_dir);
+    for (const char* f : {"frames.csv", "trajectory.txt", "groundtruth.txt", "experience_map.json",
+                          "map_state.bin", "summary.json", "metrics.json", "frame_classes.csv"}) {
+      EXPECT_EQ(ReadFile(d / "direct" / f), ReadFile(ahead_dir / f)) << "ahead " << ahead << ": " << f;
     }
   }
 }
