@@ -11,7 +11,15 @@
 
 #include <opencv2/core/utility.hpp>
 
-#ifdef __SANITIZE_THREAD__
+// GCC's macro for a TSan build, and clang's feature test.
+#if defined(__SANITIZE_THREAD__)
+#define RATSIM_TSAN_ANNOTATE 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define RATSIM_TSAN_ANNOTATE 1
+#endif
+#endif
+#ifdef RATSIM_TSAN_ANNOTATE
 #include <sanitizer/tsan_interface.h>
 #endif
 
@@ -19,7 +27,7 @@ namespace ratsim::sim::detail {
 
 template <class Body>
 void ParallelRows(const cv::Range& range, const Body& body) {
-#ifdef __SANITIZE_THREAD__
+#ifdef RATSIM_TSAN_ANNOTATE
   // A ParallelLoopBody, not a lambda: OpenCV's lambda wrapper reads its std::function on the
   // worker before any code of ours could acquire.
   class Annotated : public cv::ParallelLoopBody {
