@@ -11,7 +11,8 @@
 
 #include <opencv2/core/utility.hpp>
 
-// GCC's macro for a TSan build, and clang's feature test.
+// GCC's macro for a TSan build, and clang's feature test (as tools/common/sanitizers.h, which
+// sim, below tools, cannot include).
 #if defined(__SANITIZE_THREAD__)
 #define RATSIM_TSAN_ANNOTATE 1
 #elif defined(__has_feature)

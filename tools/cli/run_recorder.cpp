@@ -2,19 +2,6 @@
 
 #include <malloc.h>
 #include <unistd.h>
-// Under ASan or TSan (GCC's macros; clang's __has_feature) malloc is the sanitiser's.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define RATSIM_SANITIZER_ALLOCATOR 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define RATSIM_SANITIZER_ALLOCATOR 1
-#endif
-#endif
-#ifdef RATSIM_SANITIZER_ALLOCATOR
-// The sanitisers' allocator statistics (compiler-rt's sanitizer/allocator_interface.h; GCC 12
-// ships the runtime function but not that header).
-extern "C" size_t __sanitizer_get_current_allocated_bytes();
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +9,7 @@ extern "C" size_t __sanitizer_get_current_allocated_bytes();
 
 #include <fmt/format.h>
 
+#include "common/sanitizers.h"
 #include "common/tum_line.h"
 #include "ratsim/geometry/angles.h"
 #include "ratsim/geometry/pose.h"
@@ -114,7 +102,7 @@ double ResidentMb() {
 // does not hide growth in pages an earlier free left resident, nor count those pages. Under a
 // sanitiser malloc is the sanitiser's, and glibc's mallinfo2 reads zero: ask the sanitiser.
 double HeapInUseMb() {
-#ifdef RATSIM_SANITIZER_ALLOCATOR
+#if defined(RATSIM_UNDER_ASAN) || defined(RATSIM_UNDER_TSAN)
   return static_cast<double>(__sanitizer_get_current_allocated_bytes()) / 1e6;
 #else
   const struct mallinfo2 m = mallinfo2();

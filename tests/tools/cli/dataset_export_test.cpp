@@ -8,20 +8,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#if defined(__SANITIZE_ADDRESS__)
-#define RATSIM_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define RATSIM_ASAN 1
-#endif
-#endif
-#ifdef RATSIM_ASAN
-// From the sanitizer runtime (GCC ships no header for it).
-extern "C" size_t __sanitizer_get_current_allocated_bytes();
-#endif
-
 #include "datasets/optical_frames.h"
 #include "common/errors.h"
+#include "common/sanitizers.h"
 #include "dataset_test_source.h"
 #include "test_util.h"
 
@@ -508,7 +497,7 @@ TEST(DatasetExport, SecondExportIsByteIdentical) {
 // Resident memory of this process, bytes. Under AddressSanitizer the live heap instead: its
 // quarantine keeps freed blocks resident (up to 256 MB), which would read as growth.
 long ResidentBytes() {
-#ifdef RATSIM_ASAN
+#ifdef RATSIM_UNDER_ASAN
   return static_cast<long>(__sanitizer_get_current_allocated_bytes());
 #endif
   std::ifstream in("/proc/self/statm");
