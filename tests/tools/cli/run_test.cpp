@@ -163,8 +163,8 @@ TEST(Run, SameSeedSameBytes) {
 
 // Prefetching simulates the next frames on a thread of their own while SLAM works on this one:
 // the same frames in the same order, so every output byte is the run's without it. The lab: one
-// camera, so one render at a time. Not the park: there, with prefetching, llvmpipe crashed about
-// once in 7-20 default runs while the prefetch thread and a render worker each drew a camera
+// camera, so one render at a time. Not the park: there, with prefetching, llvmpipe crashed in 3 of
+// about 10 default runs on an idle machine while the prefetch thread and a render worker each drew a camera
 // (docs/STATUS.md); prefetching is off by default until that is understood.
 TEST(Run, PrefetchingChangesNoOutputByte) {
   ScratchDir d;
