@@ -259,8 +259,7 @@ void AddRun(CLI::App& app, const Context& c, Commands* commands) {
   run->add_flag("--profile", rno.profile, "write profile.csv: wall time, CPU time (simulation, SLAM and its stages) and resident memory per frame");
   run->add_option("--prefetch-frames", rno.prefetch_frames,
                   "frames simulated ahead on a thread of their own while the system works (0: none; "
-                  "the outputs are the same; off by default until an intermittent crash of the default "
-                  "run with 1 is understood)")
+                  "the outputs are the same; that thread draws every camera itself, as render.threads 1)")
       ->default_val(0)
       ->check(CLI::Range(0, 8));
   run->add_flag("--mcap", rno.mcap,

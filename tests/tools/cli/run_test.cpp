@@ -162,15 +162,14 @@ TEST(Run, SameSeedSameBytes) {
 }
 
 // Prefetching simulates the next frames on a thread of their own while SLAM works on this one:
-// the same frames in the same order, so every output byte is the run's without it. The lab: one
-// camera, so one render at a time. Not the park: there, with prefetching, llvmpipe crashed in 3 of
-// about 10 default runs on an idle machine while the prefetch thread and a render worker each drew a camera
-// (docs/STATUS.md); prefetching is off by default until that is understood.
-TEST(Run, PrefetchingChangesNoOutputByte) {
+// the same frames in the same order, so every output byte is the run's without it. The lab has one
+// camera; the default park flight two, which a run without prefetching draws on two threads and a
+// run read ahead on the prefetch thread alone (two GL contexts drawing beside SLAM crashed inside
+// llvmpipe, docs/STATUS.md session 12).
+void ExpectPrefetchingChangesNoByte(RunOptions o, const std::vector<int>& aheads) {
   ScratchDir d;
-  RunOptions o = Lab(2);
   RunTo(o, d / "direct");
-  for (int ahead : {1, 3}) {
+  for (int ahead : aheads) {
     o.prefetch_frames = ahead;
     const fs::path ahead_dir = d / ("ahead" + std::to_string(ahead));
     RunTo(o, ahead_dir);
@@ -179,6 +178,14 @@ TEST(Run, PrefetchingChangesNoOutputByte) {
       EXPECT_EQ(ReadFile(d / "direct" / f), ReadFile(ahead_dir / f)) << "ahead " << ahead << ": " << f;
     }
   }
+}
+
+TEST(Run, PrefetchingChangesNoOutputByte) { ExpectPrefetchingChangesNoByte(Lab(2), {1, 3}); }
+
+TEST(Run, PrefetchingTwoCamerasChangesNoOutputByte) {
+  RunOptions park;  // the built-in default: two fisheye cameras over a radio link
+  park.duration_s = 2;
+  ExpectPrefetchingChangesNoByte(park, {1});
 }
 
 TEST(Run, BadOptionsAreInputErrors) {

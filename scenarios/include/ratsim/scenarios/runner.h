@@ -56,7 +56,8 @@ struct RunnerOptions {
   std::function<std::unique_ptr<sim::FrameSource>(const Phase&)> source;
   // Frames the simulator or the recording makes ahead on a thread of their own while the system
   // processes the current one (sim::PrefetchSource; the same frames). 0: made on the caller's
-  // thread when asked. `source` above is never read ahead.
+  // thread when asked. `source` above is never read ahead. A simulation read ahead renders with
+  // one thread (render.threads 1), so GL is only ever used by the thread that reads ahead.
   int prefetch_frames = 0;
 };
 
