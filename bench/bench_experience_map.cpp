@@ -3,6 +3,10 @@
 // The chain follows noisy odometry (1 m steps, slow random turns); every 25th step the walk
 // closes a loop to a random earlier experience and continues from there, so there are about
 // N / 25 extra links. Counter time_per_link_loop = time per Relax call / (links x loops).
+// BM_ExperienceMapRelax has the bitwise fixed-point test alone (settle_tolerance 0);
+// BM_ExperienceMapRelaxSettleCheck also runs the tolerance test of every pass (settle_tolerance
+// 1e-300, which never settles these maps, so every pass still runs: the check's own cost). The
+// default 1e-9 settles the map and then runs no pass at all, which is its point, not a cost per pass.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -14,8 +18,10 @@ namespace {
 
 constexpr int kLoops = 10;
 
-ratslam::ExperienceMap Build(int n) {
-  ratslam::ExperienceMap map(ratslam::AerialPreset().experience_map);
+ratslam::ExperienceMap Build(int n, double settle_tolerance) {
+  ratslam::ExperienceMapParams params = ratslam::AerialPreset().experience_map;
+  params.settle_tolerance = settle_tolerance;
+  ratslam::ExperienceMap map(params);
   std::mt19937 rng(7);
   std::normal_distribution<double> turn(0.0, 0.3);
   map.Create({}, 0);
@@ -30,8 +36,8 @@ ratslam::ExperienceMap Build(int n) {
   return map;
 }
 
-void BM_ExperienceMapRelax(benchmark::State& state) {
-  ratslam::ExperienceMap map = Build(static_cast<int>(state.range(0)));
+void RelaxLoop(benchmark::State& state, double settle_tolerance) {
+  ratslam::ExperienceMap map = Build(static_cast<int>(state.range(0)), settle_tolerance);
   map.Relax(50);  // settle the worst of the loop-closure error first
   for (auto _ : state) {
     map.Relax(kLoops);
@@ -44,7 +50,15 @@ void BM_ExperienceMapRelax(benchmark::State& state) {
                                              benchmark::Counter::kInvert);
 }
 
+void BM_ExperienceMapRelax(benchmark::State& state) { RelaxLoop(state, 0.0); }
+void BM_ExperienceMapRelaxSettleCheck(benchmark::State& state) { RelaxLoop(state, 1e-300); }
+
 BENCHMARK(BM_ExperienceMapRelax)
+    ->ArgName("experiences")
+    ->Arg(1000)
+    ->Arg(5000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ExperienceMapRelaxSettleCheck)
     ->ArgName("experiences")
     ->Arg(1000)
     ->Arg(5000)

@@ -1,5 +1,6 @@
 #include "ratslam/experience_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -87,6 +88,7 @@ uint64_t Bits(double v) {
 
 void ExperienceMap::Relax(int loops) {
   const double c = params_.correction;
+  const double tolerance = params_.settle_tolerance;
   for (int loop = 0; loop < loops; ++loop) {
     if (settled_) {
       relax_passes_skipped_ += loops - loop;
@@ -94,6 +96,12 @@ void ExperienceMap::Relax(int loops) {
     }
     ++relax_passes_;
     uint64_t moved = 0;  // OR of old ^ new bits of every pose value this pass
+    if (tolerance > 0) {
+      pass_start_.resize(experiences_.size());
+      for (size_t i = 0; i < experiences_.size(); ++i) {
+        pass_start_[i] = {experiences_[i].x_m, experiences_[i].y_m, experiences_[i].th_rad};
+      }
+    }
     for (const Link& l : links_) {
       Experience& a = experiences_[l.from];
       Experience& b = experiences_[l.to];
@@ -117,19 +125,29 @@ void ExperienceMap::Relax(int loops) {
       moved |= Bits(bth) ^ Bits(b.th_rad);
       b.th_rad = bth;
     }
-    // The pass is a function of the poses alone: unchanged poses repeat it exactly.
-    settled_ = moved == 0;
+    // The pass is a function of the poses alone: unchanged poses repeat it exactly. With a
+    // tolerance, the net move of each pose over the pass counts (a loop whose links disagree
+    // keeps correcting every link by the same amount both ways at its balance).
+    bool within = tolerance > 0;
+    for (size_t i = 0; within && i < experiences_.size(); ++i) {
+      const Experience& e = experiences_[i];
+      const std::array<double, 3>& s0 = pass_start_[i];
+      within = std::abs(e.x_m - s0[0]) <= tolerance && std::abs(e.y_m - s0[1]) <= tolerance &&
+               std::abs(WrapPi(e.th_rad - s0[2])) <= tolerance;
+    }
+    settled_ = moved == 0 || within;
   }
 }
 
 size_t ExperienceMap::MemoryBytes() const {
   size_t bytes = experiences_.capacity() * sizeof(Experience) + links_.capacity() * sizeof(Link);
   for (const Experience& e : experiences_) bytes += e.links.capacity() * sizeof(int);
+  bytes += pass_start_.capacity() * sizeof(pass_start_[0]);
   return bytes;
 }
 
 void ExperienceMap::Save(BinaryWriter& w) const {
-  w.Tag("EM01");
+  w.Tag("EM02");  // EM01 with the settled flag
   w.Write<uint64_t>(experiences_.size());
   for (const Experience& e : experiences_) {
     w.Write(e.x_m); w.Write(e.y_m); w.Write(e.th_rad);
@@ -143,10 +161,11 @@ void ExperienceMap::Save(BinaryWriter& w) const {
   }
   w.Write<int32_t>(current_);
   w.Write(dx_m_); w.Write(dy_m_); w.Write(heading_rad_);
+  w.Write<uint8_t>(settled_ ? 1 : 0);
 }
 
 void ExperienceMap::Load(BinaryReader& r) {
-  r.ExpectTag("EM01");
+  r.ExpectTag("EM02");
   settled_ = false;
   experiences_.assign(r.Count(64), Experience{});
   for (Experience& e : experiences_) {
@@ -170,6 +189,9 @@ void ExperienceMap::Load(BinaryReader& r) {
   current_ = r.Read<int32_t>();
   if (current_ < -1 || current_ >= n) throw std::runtime_error("map state corrupt: current experience");
   r.Read(dx_m_); r.Read(dy_m_); r.Read(heading_rad_);
+  const auto settled = r.Read<uint8_t>();
+  if (settled > 1) throw std::runtime_error("map state corrupt: settled flag");
+  settled_ = settled == 1;
 }
 
 }  // namespace ratslam

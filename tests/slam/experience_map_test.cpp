@@ -264,8 +264,9 @@ TEST(ExperienceMap, FixedPointStopKeepsEveryBitAndSkipsSettledPasses) {
   // A square walked with a heading bias, then closed: per frame Relax(10), compared bit for bit
   // with every pass run. An open chain settles (a pass moves nothing) within a few passes of each
   // new experience, and Relax then runs no pass until the next experience or link; a closed loop
-  // keeps moving its poses by an ulp or so, so every pass runs.
+  // keeps moving its poses by an ulp or so, so every pass runs (settle_tolerance 0: bitwise only).
   ExperienceMapParams params;
+  params.settle_tolerance = 0;
   ExperienceMap map(params);
   std::vector<Experience> reference;
   map.Create({}, 0);
@@ -296,6 +297,71 @@ TEST(ExperienceMap, FixedPointStopKeepsEveryBitAndSkipsSettledPasses) {
   const int64_t skipped = map.relax_passes_skipped();
   for (int k = 0; k < 30; ++k) frame();
   EXPECT_EQ(map.relax_passes_skipped(), skipped) << "the closed square is still converging";
+}
+
+TEST(ExperienceMap, SettleToleranceStopsRelaxingUntilTheMapGrows) {
+  // The square with its loop closure, relaxed per frame with settle_tolerance 1e-6 beside the
+  // same map with 0 (bitwise). Until the tolerant map settles every pass is the bitwise map's,
+  // bit for bit; once settled it runs no pass on a frame that adds nothing, however long; an
+  // addition wakes it; and the settled poses are within 1e-4 of the bitwise map's after it has
+  // relaxed 100 frames more.
+  ExperienceMapParams tolerant_params;
+  tolerant_params.settle_tolerance = 1e-6;
+  ExperienceMapParams bitwise_params;
+  bitwise_params.settle_tolerance = 0;
+  ExperienceMap tolerant(tolerant_params), bitwise(bitwise_params);
+  auto both = [&](auto&& f) { f(tolerant); f(bitwise); };
+  both([](ExperienceMap& m) { m.Create({}, 0); });
+  for (int i = 1; i < 16; ++i) {
+    both([i](ExperienceMap& m) {
+      m.Integrate(1.0, i % 4 == 0 ? ratslam::kPi / 2 + 0.05 : 0.01);
+      m.Create({}, i);
+    });
+  }
+  both([](ExperienceMap& m) {
+    m.Integrate(1.0, ratslam::kPi / 2);
+    m.MoveTo(0);  // loop closure
+  });
+  int frames = 0;
+  while (true) {  // until the tolerant map settles: the same passes, the same bits
+    const int64_t skipped = tolerant.relax_passes_skipped();
+    both([](ExperienceMap& m) { m.Relax(10); });
+    ++frames;
+    ASSERT_LT(frames, 10000) << "never settled";
+    if (tolerant.relax_passes_skipped() > skipped) break;
+    for (int e = 0; e < tolerant.size(); ++e) {
+      ASSERT_TRUE(SameBits(tolerant.experience(e).x_m, bitwise.experience(e).x_m)) << "frame " << frames;
+      ASSERT_TRUE(SameBits(tolerant.experience(e).th_rad, bitwise.experience(e).th_rad)) << "frame " << frames;
+    }
+  }
+  const int64_t passes = tolerant.relax_passes();
+  const std::vector<Experience> settled = tolerant.experiences();
+  for (int k = 0; k < 100; ++k) both([](ExperienceMap& m) { m.Relax(10); });
+  EXPECT_EQ(tolerant.relax_passes(), passes) << "a settled map ran passes";
+  for (int e = 0; e < tolerant.size(); ++e) {
+    EXPECT_TRUE(SameBits(tolerant.experience(e).x_m, settled[e].x_m)) << e;
+    EXPECT_NEAR(tolerant.experience(e).x_m, bitwise.experience(e).x_m, 1e-4) << e;
+    EXPECT_NEAR(tolerant.experience(e).y_m, bitwise.experience(e).y_m, 1e-4) << e;
+    EXPECT_NEAR(tolerant.experience(e).th_rad, bitwise.experience(e).th_rad, 1e-4) << e;
+  }
+  // Saved and loaded, it stays settled; a new link wakes both copies alike.
+  std::stringstream buffer;
+  BinaryWriter w(buffer);
+  tolerant.Save(w);
+  ExperienceMap loaded(tolerant_params);
+  BinaryReader r(buffer);
+  loaded.Load(r);
+  loaded.Relax(10);
+  EXPECT_EQ(loaded.relax_passes(), 0) << "the loaded map forgot it had settled";
+  for (ExperienceMap* m : {&tolerant, &loaded}) {
+    m->Integrate(0.5, 0.1);
+    m->MoveTo(5);  // a new link
+    m->Relax(10);
+  }
+  EXPECT_GT(tolerant.relax_passes(), passes);
+  for (int e = 0; e < tolerant.size(); ++e) {
+    EXPECT_TRUE(SameBits(tolerant.experience(e).x_m, loaded.experience(e).x_m)) << e;
+  }
 }
 
 TEST(ExperienceMap, SaveLoadRoundTrip) {

@@ -275,6 +275,9 @@ void RunRecorder::AddCounts(const ratslam::Pipeline& pipeline, const Similarity2
   s["templates"] = pipeline.templates().size();
   s["experiences"] = map.size();
   s["links"] = map.links().size();
+  // Relaxation's work: passes run, and passes skipped on a settled map (experience_map.settle_tolerance).
+  s["relax_passes"] = map.relax_passes();
+  s["relax_passes_skipped"] = map.relax_passes_skipped();
   s["sad_kernel"] = ratslam::SadKernelName();
   if (truth_path_.empty()) return;
   json e;

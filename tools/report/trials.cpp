@@ -31,7 +31,9 @@ std::vector<Trial> ReadTrials(const fs::path& trials_csv) {
     Trial t;
     t.label = v[col["label"]];
     t.group = v[col["group"]];
-    t.td = num("td");
+    // The swept value: a number, or a swept flag's true / false as 1 / 0.
+    const std::string& x = v[col["td"]];
+    t.td = x == "true" ? 1.0 : x == "false" ? 0.0 : num("td");
     t.precision = num("precision");
     t.recall = num("recall");
     t.mean_error_m = num("mean_error_m");

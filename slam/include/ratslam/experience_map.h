@@ -3,6 +3,7 @@
 // poses agree with the link measurements.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -42,7 +43,9 @@ class ExperienceMap {
   // Graph relaxation: `loops` passes over every link, each moving both ends toward agreement.
   // A pass that moves no pose by a single bit is a fixed point: every later pass would repeat it
   // exactly, so Relax stops there, and does nothing at all until an experience or link is added.
-  // The poses are those of all `loops` passes, bit for bit.
+  // The poses are those of all `loops` passes, bit for bit. With params.settle_tolerance above 0,
+  // a pass that moves no pose by more than it settles the map the same way (the poses then
+  // differ from all passes' by about the tolerance).
   void Relax(int loops);
   // Passes Relax has run, and passes it skipped at a fixed point (since construction or Load).
   int64_t relax_passes() const { return relax_passes_; }
@@ -70,7 +73,10 @@ class ExperienceMap {
   std::vector<Experience> experiences_;
   std::vector<Link> links_;
   int current_ = -1;
-  bool settled_ = false;  // the last pass moved nothing and nothing was added since
+  // The last pass moved nothing (or no pose by more than settle_tolerance) and nothing
+  // was added since. Saved with the map, so a resumed run relaxes as the uninterrupted one.
+  bool settled_ = false;
+  std::vector<std::array<double, 3>> pass_start_;  // poses before a pass (settle_tolerance > 0)
   int64_t relax_passes_ = 0, relax_passes_skipped_ = 0;
   // Map-frame displacement and heading since the current experience.
   double dx_m_ = 0, dy_m_ = 0, heading_rad_ = 0;

@@ -144,12 +144,21 @@ struct ExperienceMapParams {
   double delta_pc_threshold = 2.0;  // pose cell distance that makes a new experience, cells
   double correction = 0.5;          // relaxation gain per link
   int loops = 10;                   // relaxation iterations per frame
+  // Above 0: the map counts as settled once a pass moves no pose by more than this (metres for
+  // positions, radians for headings), and relaxation then runs no pass until an experience
+  // or link is added, so a frame on a settled map costs nothing here however large it has grown.
+  // 0: every frame relaxes until a pass moves no pose by a single bit (closed loops never get
+  // there: they end in a cycle of the last bits). 1e-9 keeps every pose within about 0.2 um of
+  // the bitwise map's on the CI scenarios (docs/benchmarks.md, "Relaxation").
+  double settle_tolerance = 1e-9;
 
   template <class V>
   void Visit(V&& v) {
     v("delta_pc_threshold", delta_pc_threshold, "pose cell distance for a new experience");
     v("correction", correction, "graph relaxation correction gain");
     v("loops", loops, "graph relaxation iterations per frame");
+    v("settle_tolerance", settle_tolerance,
+      "largest pose move of a pass (m, rad) at which relaxation stops until the map grows (0: bitwise)");
   }
 };
 
