@@ -12,8 +12,9 @@ One invocation measures every lever off and on on this machine's state:
 - The README's default run (`ratsim run --out DIR`) end to end, --run-repetitions times; a cell is
   the median of timing.json's frames_per_s (world generation included). With --prefetch 0,1 it
   also times the next frame simulated while SLAM works (--prefetch-frames 1), alternated with the
-  default (0). Prefetching is off by default: it crashed inside Mesa in 3 of about 10 default runs on an
-  idle machine (none in 22 under load; docs/STATUS.md), so it is timed only when asked.
+  default (0). Prefetching is off by default: read ahead, the simulation draws both park cameras
+  on one thread (two GL contexts beside SLAM crashed inside Mesa, docs/STATUS.md), which made the
+  default run slower (docs/benchmarks_sim.md), so it is timed only when asked.
 
 Only ratios from one invocation are worth quoting on a shared machine. --write-doc replaces the
 text between the markers in docs/benchmarks_sim.md; without it the table goes to stdout.

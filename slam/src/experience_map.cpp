@@ -1,6 +1,5 @@
 #include "ratslam/experience_map.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>

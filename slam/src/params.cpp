@@ -215,6 +215,8 @@ void Validate(const PipelineParams& params) {
   require(em.correction >= 0 && em.correction <= 0.5, "experience_map.correction",
           "must be in [0, 0.5]");
   require(em.loops >= 0 && em.loops <= 10000, "experience_map.loops", "must be in [0, 10000]");
+  require(em.settle_tolerance >= 0 && em.settle_tolerance <= 1, "experience_map.settle_tolerance",
+          "must be in [0, 1]");
   if (c.error.empty()) {
     try {
       Validate(p.fusion);

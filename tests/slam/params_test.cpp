@@ -112,6 +112,10 @@ TEST(Params, ValidateNamesTheOffendingField) {
       {"pose_cells.cell_size_m", [](PipelineParams& p) { p.pose_cells.cell_size_m = -1; }},
       {"experience_map.correction", [](PipelineParams& p) { p.experience_map.correction = 0.7; }},
       {"experience_map.loops", [](PipelineParams& p) { p.experience_map.loops = -1; }},
+      {"experience_map.settle_tolerance",
+       [](PipelineParams& p) { p.experience_map.settle_tolerance = -1e-9; }},
+      {"experience_map.settle_tolerance",
+       [](PipelineParams& p) { p.experience_map.settle_tolerance = std::nan(""); }},
       // Non-finite values are named with their group like every other field.
       {"templates.default_threshold",
        [](PipelineParams& p) { p.templates.default_threshold = std::nan(""); }},
