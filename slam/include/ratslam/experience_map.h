@@ -45,7 +45,8 @@ class ExperienceMap {
   // exactly, so Relax stops there, and does nothing at all until an experience or link is added.
   // The poses are those of all `loops` passes, bit for bit. With params.settle_tolerance above 0,
   // a pass that moves no pose by more than it settles the map the same way (the poses then
-  // differ from all passes' by about the tolerance).
+  // differ from all passes' by up to a few hundred times the tolerance: 0.17 um at 1e-9 on
+  // lab_short, docs/benchmarks.md).
   void Relax(int loops);
   // Passes Relax has run, and passes it skipped at a fixed point (since construction or Load).
   int64_t relax_passes() const { return relax_passes_; }
