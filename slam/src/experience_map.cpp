@@ -1,5 +1,6 @@
 #include "ratslam/experience_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -34,6 +35,7 @@ int ExperienceMap::Create(const PoseCellPose& pose_cells, int template_id) {
   e.template_id = template_id;
   experiences_.push_back(e);
   settled_ = false;
+  pass_clean_ = false;
   const int id = size() - 1;
   if (current_ >= 0) AddLink(current_, id);
   current_ = id;
@@ -71,6 +73,7 @@ void ExperienceMap::AddLink(int from, int to) {
   l.facing_rad = WrapPi(heading_rad_ - f.th_rad);
   links_.push_back(l);
   settled_ = false;
+  pass_clean_ = false;
   const int id = static_cast<int>(links_.size()) - 1;
   experiences_[from].links.push_back(id);
   experiences_[to].links.push_back(id);
@@ -85,23 +88,58 @@ uint64_t Bits(double v) {
 }
 }  // namespace
 
-void ExperienceMap::Relax(int loops) {
-  const double c = params_.correction;
+void ExperienceMap::BeginPass() {
+  pass_moved_bits_ = 0;
+  pass_clean_ = true;
+  if (params_.settle_tolerance > 0) {
+    pass_start_.resize(experiences_.size());
+    for (size_t i = 0; i < experiences_.size(); ++i) {
+      pass_start_[i] = {experiences_[i].x_m, experiences_[i].y_m, experiences_[i].th_rad};
+    }
+  }
+}
+
+void ExperienceMap::EndPass() {
+  ++relax_passes_;
+  link_cursor_ = 0;
+  // The pass is a function of the poses alone: unchanged poses repeat it exactly. With a
+  // tolerance, the net move of each pose over the pass counts (a loop whose links disagree
+  // keeps correcting every link by the same amount both ways at its balance). A pass the map
+  // grew during (one spanning frames) settles nothing: its start lacks the new poses.
   const double tolerance = params_.settle_tolerance;
-  for (int loop = 0; loop < loops; ++loop) {
+  bool within = pass_clean_ && tolerance > 0;
+  for (size_t i = 0; within && i < experiences_.size(); ++i) {
+    const Experience& e = experiences_[i];
+    const std::array<double, 3>& s0 = pass_start_[i];
+    within = std::abs(e.x_m - s0[0]) <= tolerance && std::abs(e.y_m - s0[1]) <= tolerance &&
+             std::abs(WrapPi(e.th_rad - s0[2])) <= tolerance;
+  }
+  settled_ = pass_clean_ && (pass_moved_bits_ == 0 || within);
+}
+
+void ExperienceMap::Relax(int loops) {
+  if (loops <= 0) return;
+  const int64_t n = static_cast<int64_t>(links_.size());
+  // This frame's work in link corrections: `loops` whole passes, or the budget.
+  int64_t work = loops * std::max<int64_t>(n, 1);
+  const int64_t budget = params_.max_link_updates;
+  if (budget > 0 && work > budget) {
+    work = budget;
+    ++relax_frames_limited_;
+  }
+  const double c = params_.correction;
+  int passes = 0;  // completed this frame
+  while (work > 0) {
     if (settled_) {
-      relax_passes_skipped_ += loops - loop;
+      relax_passes_skipped_ += std::max(0, loops - passes);
       return;
     }
-    ++relax_passes_;
-    uint64_t moved = 0;  // OR of old ^ new bits of every pose value this pass
-    if (tolerance > 0) {
-      pass_start_.resize(experiences_.size());
-      for (size_t i = 0; i < experiences_.size(); ++i) {
-        pass_start_[i] = {experiences_[i].x_m, experiences_[i].y_m, experiences_[i].th_rad};
-      }
-    }
-    for (const Link& l : links_) {
+    if (link_cursor_ == 0) BeginPass();
+    const int64_t end = std::min(n, link_cursor_ + work);
+    work -= std::max<int64_t>(end - link_cursor_, 1);  // a map without links: an empty pass
+    uint64_t moved = pass_moved_bits_;  // OR of old ^ new bits of every pose value this pass
+    for (; link_cursor_ < end; ++link_cursor_) {
+      const Link& l = links_[link_cursor_];
       Experience& a = experiences_[l.from];
       Experience& b = experiences_[l.to];
       // Where the link says b should be, and how far b is from it.
@@ -124,17 +162,11 @@ void ExperienceMap::Relax(int loops) {
       moved |= Bits(bth) ^ Bits(b.th_rad);
       b.th_rad = bth;
     }
-    // The pass is a function of the poses alone: unchanged poses repeat it exactly. With a
-    // tolerance, the net move of each pose over the pass counts (a loop whose links disagree
-    // keeps correcting every link by the same amount both ways at its balance).
-    bool within = tolerance > 0;
-    for (size_t i = 0; within && i < experiences_.size(); ++i) {
-      const Experience& e = experiences_[i];
-      const std::array<double, 3>& s0 = pass_start_[i];
-      within = std::abs(e.x_m - s0[0]) <= tolerance && std::abs(e.y_m - s0[1]) <= tolerance &&
-               std::abs(WrapPi(e.th_rad - s0[2])) <= tolerance;
+    pass_moved_bits_ = moved;
+    if (link_cursor_ == n) {
+      EndPass();
+      ++passes;
     }
-    settled_ = moved == 0 || within;
   }
 }
 
@@ -146,7 +178,7 @@ size_t ExperienceMap::MemoryBytes() const {
 }
 
 void ExperienceMap::Save(BinaryWriter& w) const {
-  w.Tag("EM02");  // EM01 with the settled flag
+  w.Tag("EM03");  // EM02 (EM01 with the settled flag) with the pass in progress
   w.Write<uint64_t>(experiences_.size());
   for (const Experience& e : experiences_) {
     w.Write(e.x_m); w.Write(e.y_m); w.Write(e.th_rad);
@@ -161,10 +193,19 @@ void ExperienceMap::Save(BinaryWriter& w) const {
   w.Write<int32_t>(current_);
   w.Write(dx_m_); w.Write(dy_m_); w.Write(heading_rad_);
   w.Write<uint8_t>(settled_ ? 1 : 0);
+  // A pass the budget cut short (max_link_updates): where it stopped, and what it has seen.
+  w.Write<uint64_t>(static_cast<uint64_t>(link_cursor_));
+  w.Write<uint8_t>(pass_clean_ ? 1 : 0);
+  w.Write<uint64_t>(pass_moved_bits_);
+  const size_t starts = link_cursor_ > 0 ? pass_start_.size() : 0;
+  w.Write<uint64_t>(starts);
+  for (size_t i = 0; i < starts; ++i) {
+    w.Write(pass_start_[i][0]); w.Write(pass_start_[i][1]); w.Write(pass_start_[i][2]);
+  }
 }
 
 void ExperienceMap::Load(BinaryReader& r) {
-  r.ExpectTag("EM02");
+  r.ExpectTag("EM03");
   settled_ = false;
   experiences_.assign(r.Count(64), Experience{});
   for (Experience& e : experiences_) {
@@ -191,6 +232,22 @@ void ExperienceMap::Load(BinaryReader& r) {
   const auto settled = r.Read<uint8_t>();
   if (settled > 1) throw std::runtime_error("map state corrupt: settled flag");
   settled_ = settled == 1;
+  const uint64_t cursor = r.Read<uint64_t>();
+  if (cursor >= links_.size() && cursor != 0) {
+    throw std::runtime_error("map state corrupt: relaxation cursor past the links");
+  }
+  link_cursor_ = static_cast<int64_t>(cursor);
+  const auto clean = r.Read<uint8_t>();
+  if (clean > 1) throw std::runtime_error("map state corrupt: pass flag");
+  pass_clean_ = clean == 1;
+  pass_moved_bits_ = r.Read<uint64_t>();
+  pass_start_.assign(r.Count(24), {});
+  if (pass_start_.size() > experiences_.size() || (link_cursor_ == 0 && !pass_start_.empty())) {
+    throw std::runtime_error("map state corrupt: pass start poses");
+  }
+  for (auto& p : pass_start_) {
+    r.Read(p[0]); r.Read(p[1]); r.Read(p[2]);
+  }
 }
 
 }  // namespace ratslam

@@ -217,6 +217,7 @@ void Validate(const PipelineParams& params) {
   require(em.loops >= 0 && em.loops <= 10000, "experience_map.loops", "must be in [0, 10000]");
   require(em.settle_tolerance >= 0 && em.settle_tolerance <= 1, "experience_map.settle_tolerance",
           "must be in [0, 1]");
+  require(em.max_link_updates >= 0, "experience_map.max_link_updates", "must be >= 0 (0: no limit)");
   if (c.error.empty()) {
     try {
       Validate(p.fusion);

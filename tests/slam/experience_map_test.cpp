@@ -6,6 +6,7 @@
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "ratslam/angles.h"
@@ -362,6 +363,131 @@ TEST(ExperienceMap, SettleToleranceStopsRelaxingUntilTheMapGrows) {
   for (int e = 0; e < tolerant.size(); ++e) {
     EXPECT_TRUE(SameBits(tolerant.experience(e).x_m, loaded.experience(e).x_m)) << e;
   }
+}
+
+// The square walked with a heading bias (16 experiences, 15 links) and closed by a loop closure
+// link back to experience 0: 16 links, far from agreeing.
+void ClosedSquare(ExperienceMap* map) {
+  map->Create({}, 0);
+  for (int i = 1; i < 16; ++i) {
+    map->Integrate(1.0, i % 4 == 0 ? ratslam::kPi / 2 + 0.05 : 0.01);
+    map->Create({}, i);
+  }
+  map->Integrate(1.0, ratslam::kPi / 2);
+  map->MoveTo(0);
+}
+
+void ExpectSamePoses(const ExperienceMap& a, const ExperienceMap& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (int e = 0; e < a.size(); ++e) {
+    ASSERT_TRUE(SameBits(a.experience(e).x_m, b.experience(e).x_m)) << what << ", experience " << e;
+    ASSERT_TRUE(SameBits(a.experience(e).y_m, b.experience(e).y_m)) << what << ", experience " << e;
+    ASSERT_TRUE(SameBits(a.experience(e).th_rad, b.experience(e).th_rad)) << what << ", experience " << e;
+  }
+}
+
+TEST(ExperienceMap, LinkBudgetAtOrAboveThePassesChangesNoBit) {
+  // 10 passes over 16 links need 160 corrections: a budget of 160 or more never cuts a frame.
+  for (int budget : {160, 161, 100000}) {
+    ExperienceMapParams limited_params, free_params;
+    limited_params.max_link_updates = budget;
+    free_params.max_link_updates = 0;
+    ExperienceMap limited(limited_params), free(free_params);
+    ClosedSquare(&limited);
+    ClosedSquare(&free);
+    ASSERT_EQ(limited.links().size(), 16u);
+    for (int k = 0; k < 50; ++k) {
+      limited.Relax(10);
+      free.Relax(10);
+      ExpectSamePoses(limited, free, "budget " + std::to_string(budget) + ", frame " + std::to_string(k));
+    }
+    EXPECT_EQ(limited.relax_frames_limited(), 0) << budget;
+    EXPECT_EQ(limited.relax_passes(), free.relax_passes()) << budget;
+    EXPECT_EQ(limited.relax_passes_skipped(), free.relax_passes_skipped()) << budget;
+  }
+}
+
+TEST(ExperienceMap, LinkBudgetSpreadsTheSamePassesOverFrames) {
+  // A budget of 32 corrections (two passes of 16) against 10 passes a frame: the budgeted map
+  // makes the same corrections in the same order, five frames for each unbudgeted one, and a
+  // pass cut mid-way goes on from the link it stopped at. Budgets that do not divide a pass
+  // (5, 13) reach the same poses once the same number of corrections is made.
+  for (int budget : {32, 5, 13}) {
+    ExperienceMapParams limited_params, free_params;
+    limited_params.max_link_updates = budget;
+    limited_params.settle_tolerance = free_params.settle_tolerance = 0;  // every pass runs
+    free_params.max_link_updates = 0;
+    ExperienceMap limited(limited_params), free(free_params);
+    ClosedSquare(&limited);
+    ClosedSquare(&free);
+    int64_t corrections = 0;
+    for (int k = 1; k <= 20; ++k) {
+      free.Relax(10);  // 160 corrections
+      while (corrections + budget <= 160 * k) {
+        limited.Relax(10);
+        corrections += budget;
+      }
+      if (corrections != 160 * k) continue;  // mid-pass: compared at the next common count
+      ExpectSamePoses(limited, free, "budget " + std::to_string(budget) + ", frame " + std::to_string(k));
+      EXPECT_EQ(limited.relax_passes(), free.relax_passes()) << budget << ", frame " << k;
+    }
+    EXPECT_EQ(limited.relax_frames_limited(), corrections / budget) << budget;
+    EXPECT_EQ(free.relax_frames_limited(), 0);
+  }
+}
+
+TEST(ExperienceMap, PassCutByTheBudgetResumesAfterSaveAndLoad) {
+  // Saved mid-pass (budget 5 of 16 links) and loaded, the map goes on as the one never saved.
+  ExperienceMapParams params;
+  params.max_link_updates = 5;
+  ExperienceMap map(params);
+  ClosedSquare(&map);
+  for (int k = 0; k < 7; ++k) map.Relax(10);  // 35 corrections: 2 passes and 3 links into the 3rd
+  std::stringstream buffer;
+  BinaryWriter w(buffer);
+  map.Save(w);
+  ExperienceMap loaded(params);
+  BinaryReader r(buffer);
+  loaded.Load(r);
+  for (int k = 0; k < 40; ++k) {
+    map.Relax(10);
+    loaded.Relax(10);
+    ExpectSamePoses(map, loaded, "frame " + std::to_string(k));
+  }
+  EXPECT_EQ(loaded.relax_passes(), map.relax_passes() - 2);  // counters start at the load
+}
+
+TEST(ExperienceMap, MapGrownDuringACutPassSettlesOnlyAfterAWholeCleanPass) {
+  // Settle tolerance 1e-6, budget 7: a pass spans three frames. An experience and a loop closure
+  // added while a pass is half done: that pass cannot settle the map (its start lacks the new
+  // poses), and the map settles again later, as the unbudgeted one does.
+  ExperienceMapParams params;
+  params.settle_tolerance = 1e-6;
+  params.max_link_updates = 7;
+  ExperienceMap map(params);
+  ClosedSquare(&map);
+  auto settle = [&map](const char* what) {
+    for (int k = 0; k < 200000; ++k) {
+      const int64_t skipped = map.relax_passes_skipped();
+      map.Relax(10);
+      if (map.relax_passes_skipped() > skipped) return;
+    }
+    FAIL() << "never settled " << what;
+  };
+  settle("after the loop closure");
+  map.Integrate(0.5, 0.1);
+  map.Create({}, 16);  // 17 links
+  map.Relax(10);       // 7 corrections: mid-pass
+  map.Integrate(0.5, 0.1);
+  map.MoveTo(3);       // a second loop closure, 18 links, added mid-pass
+  const int64_t passes = map.relax_passes();
+  map.Relax(10);  // 7 more: 14 of 18
+  map.Relax(10);  // the pass ends (4 corrections), the next begins (3)
+  EXPECT_EQ(map.relax_passes(), passes + 1);
+  const int64_t skipped = map.relax_passes_skipped();
+  map.Relax(10);
+  EXPECT_EQ(map.relax_passes_skipped(), skipped) << "settled on a pass the map grew during";
+  settle("after the second loop closure");
 }
 
 TEST(ExperienceMap, SaveLoadRoundTrip) {

@@ -116,6 +116,8 @@ TEST(Params, ValidateNamesTheOffendingField) {
        [](PipelineParams& p) { p.experience_map.settle_tolerance = -1e-9; }},
       {"experience_map.settle_tolerance",
        [](PipelineParams& p) { p.experience_map.settle_tolerance = std::nan(""); }},
+      {"experience_map.max_link_updates",
+       [](PipelineParams& p) { p.experience_map.max_link_updates = -1; }},
       // Non-finite values are named with their group like every other field.
       {"templates.default_threshold",
        [](PipelineParams& p) { p.templates.default_threshold = std::nan(""); }},

@@ -278,6 +278,8 @@ void RunRecorder::AddCounts(const ratslam::Pipeline& pipeline, const Similarity2
   // Relaxation's work: passes run, and passes skipped on a settled map (experience_map.settle_tolerance).
   s["relax_passes"] = map.relax_passes();
   s["relax_passes_skipped"] = map.relax_passes_skipped();
+  // Frames whose relaxation the link budget cut short (experience_map.max_link_updates).
+  s["relax_frames_limited"] = map.relax_frames_limited();
   s["sad_kernel"] = ratslam::SadKernelName();
   if (truth_path_.empty()) return;
   json e;

@@ -46,11 +46,16 @@ class ExperienceMap {
   // The poses are those of all `loops` passes, bit for bit. With params.settle_tolerance above 0,
   // a pass that moves no pose by more than it settles the map the same way (the poses then
   // differ from all passes' by up to a few hundred times the tolerance: 0.17 um at 1e-9 on
-  // lab_short, docs/benchmarks.md).
+  // lab_short, docs/benchmarks.md). With params.max_link_updates above 0, a call corrects at
+  // most that many links: a pass it cuts short goes on at the next call from the link it
+  // stopped at (the settle test then runs at the end of the whole pass, and a pass the map grew
+  // during settles nothing). Below the budget the poses are those of all `loops` passes.
   void Relax(int loops);
-  // Passes Relax has run, and passes it skipped at a fixed point (since construction or Load).
+  // Passes Relax has completed, passes it skipped at a fixed point, and calls the budget cut
+  // short (since construction or Load).
   int64_t relax_passes() const { return relax_passes_; }
   int64_t relax_passes_skipped() const { return relax_passes_skipped_; }
+  int64_t relax_frames_limited() const { return relax_frames_limited_; }
 
   int current() const { return current_; }
   int size() const { return static_cast<int>(experiences_.size()); }
@@ -69,6 +74,8 @@ class ExperienceMap {
  private:
   bool Linked(int a, int b) const;
   void AddLink(int from, int to);
+  void BeginPass();
+  void EndPass();
 
   ExperienceMapParams params_;
   std::vector<Experience> experiences_;
@@ -78,7 +85,12 @@ class ExperienceMap {
   // was added since. Saved with the map, so a resumed run relaxes as the uninterrupted one.
   bool settled_ = false;
   std::vector<std::array<double, 3>> pass_start_;  // poses before a pass (settle_tolerance > 0)
-  int64_t relax_passes_ = 0, relax_passes_skipped_ = 0;
+  // The pass in progress: the next link it corrects (0 between passes), the OR of the bits it
+  // changed, and whether the map stayed as it was when the pass began. Saved with the map.
+  int64_t link_cursor_ = 0;
+  uint64_t pass_moved_bits_ = 0;
+  bool pass_clean_ = true;
+  int64_t relax_passes_ = 0, relax_passes_skipped_ = 0, relax_frames_limited_ = 0;
   // Map-frame displacement and heading since the current experience.
   double dx_m_ = 0, dy_m_ = 0, heading_rad_ = 0;
 };

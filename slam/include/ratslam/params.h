@@ -151,6 +151,12 @@ struct ExperienceMapParams {
   // there: they end in a cycle of the last bits). 1e-9 keeps every pose within about 0.2 um of
   // the bitwise map's on the CI scenarios (docs/benchmarks.md, "Relaxation").
   double settle_tolerance = 1e-9;
+  // Link corrections a frame at most, over all its passes; 0: no limit. A map whose `loops`
+  // passes need more goes on where the frame stopped (a pass then spans frames), so a frame's
+  // relaxation costs at most this many corrections (~24 ns each) however large the map grows.
+  // 100,000 keeps every pass of every shipped scenario at its documented length (the largest,
+  // suburb_weeks_later after suburb_day1, needs ~78,000); docs/benchmarks.md, "Growth".
+  int max_link_updates = 100000;
 
   template <class V>
   void Visit(V&& v) {
@@ -159,6 +165,8 @@ struct ExperienceMapParams {
     v("loops", loops, "graph relaxation iterations per frame");
     v("settle_tolerance", settle_tolerance,
       "largest pose move of a pass (m, rad) at which relaxation stops until the map grows (0: bitwise)");
+    v("max_link_updates", max_link_updates,
+      "link corrections a frame at most; a longer pass goes on next frame (0: no limit)");
   }
 };
 
