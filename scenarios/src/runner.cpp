@@ -242,18 +242,8 @@ RunResult RunScenario(const Scenario& s, SystemUnderTest& system, const RunnerOp
       if (options.asset_dir.empty() && !temporary) temporary.emplace();
       const std::filesystem::path assets = temporary ? temporary->path() : options.asset_dir;
       const std::filesystem::path dir = assets / phase.scenario.name;
-      // Read ahead, the simulation draws its cameras one after another with one GL context: two
-      // contexts drawing on two threads while the system worked on a third crashed inside
-      // llvmpipe in 3 of about 10 default runs (docs/STATUS.md, session 12). The bytes are the
-      // same with any number of render threads.
-      Scenario scenario = phase.scenario;
-      if (options.prefetch_frames > 0) scenario.simulation.render_threads = 1;
-      auto make = [scenario, dir, &expected]() -> std::unique_ptr<sim::FrameSource> {
-        auto live = std::make_unique<SimulatedSource>(scenario, dir);
-        expected = live->expected_frames();
-        return live;
-      };
-      source = Prefetched(make, options.prefetch_frames);
+      // Read ahead, with one GL context (MakeSimulatedSource says why).
+      source = MakeSimulatedSource(phase.scenario, dir, options.prefetch_frames, &expected);
     } else {
       const std::filesystem::path log = phase.log;
       source = Prefetched([log] { return std::make_unique<LogSource>(log); }, options.prefetch_frames);

@@ -95,6 +95,7 @@ class RatSlamObserver : public scenarios::RunObserver {
     if (profile) recorder_.EnableProfile();
     // The runner keeps every frame's record and decision (RunResult) until the run ends.
     recorder_.set_runner_bytes_per_frame(sizeof(scenarios::FrameRecord) + sizeof(scenarios::PlaceDecision));
+    recorder_.use_runner_records();  // one record a frame: the runner's, scored by the runner
     if (s.slam.params.fusion.enabled) fusion_.emplace(folder, s.slam.params.fusion);
   }
   // The profile's split of a frame's CPU time: simulated until here, SLAM's from here.
@@ -108,11 +109,9 @@ class RatSlamObserver : public scenarios::RunObserver {
     SaveSample(folder_, r.frame, c);
     recorder_.MarkRecorded();
   }
-  // fusion.csv closed and the runner's fusion measures written as fusion.json; the lost frames
-  // for metrics.json's coverage.
+  // fusion.csv closed and the runner's fusion measures written as fusion.json.
   void AddMetrics(const scenarios::RunResult& r, json*) override {
     if (fusion_) fusion_->Finish(r.metrics.fusion.value());
-    recorder_.set_lost_frames(r.lost);
   }
   RunRecorder& recorder() { return recorder_; }
 
@@ -341,7 +340,7 @@ json RunLive(const RunOptions& o, const RunFolder& folder, scenarios::SystemUnde
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const json summary = RunSummary(o, s, r);
-  json out = ratslam_system ? ratslam_observer->recorder().Finish(ratslam_system->pipeline(), summary, true, elapsed)
+  json out = ratslam_system ? ratslam_observer->recorder().Finish(ratslam_system->pipeline(), summary, true, elapsed, &r)
                             : place_observer->recorder().Finish(r.metrics, summary, elapsed);
   if (r.metrics.fusion) {
     out["text"] = out["text"].get<std::string>() + FusionText(scenarios::ToJson(*r.metrics.fusion), s.evaluation.er_distance_m);

@@ -138,8 +138,10 @@ void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
   if (extra.size() != extra_columns_) throw std::logic_error("RunRecorder: extra column count");
   std::optional<scenarios::TruthPose> truth;
   if (gt) truth = scenarios::TruthPose{gt->x_m, gt->y_m, gt->yaw_rad};
-  records_.push_back(scenarios::ToFrameRecord(r, truth, pass));
-  records_.back().scored = scored_;
+  if (keep_records_) {
+    records_.push_back(scenarios::ToFrameRecord(r, truth, pass));
+    records_.back().scored = scored_;
+  }
   if (r.experience_created) {
     if (created_frames_.size() <= static_cast<size_t>(r.experience_id)) {
       created_frames_.resize(static_cast<size_t>(r.experience_id) + 1, -1);
@@ -202,9 +204,10 @@ void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
 // Per-frame classes of the papers' rules, known only once the whole run is seen.
 void RunRecorder::WriteFrameClasses(const scenarios::EvaluationResult& m) const {
   std::string text = "frame,pr_class,er_class,scored\n";
-  for (size_t i = 0; i < records_.size(); ++i) {
-    text += fmt::format("{},{},{},{:d}\n", records_[i].frame, scenarios::ToString(m.precision_recall.frames[i]),
-                        scenarios::ToString(m.error_recall.frames[i]), records_[i].scored);
+  const std::vector<scenarios::FrameRecord>& frames = records();
+  for (size_t i = 0; i < frames.size(); ++i) {
+    text += fmt::format("{},{},{},{:d}\n", frames[i].frame, scenarios::ToString(m.precision_recall.frames[i]),
+                        scenarios::ToString(m.error_recall.frames[i]), frames[i].scored);
   }
   WriteTextFile(folder_ / "frame_classes.csv", text);
 }
@@ -294,10 +297,16 @@ void RunRecorder::AddCounts(const ratslam::Pipeline& pipeline, const Similarity2
 
 // The papers' evaluation against the ground truth (docs/evaluation.md): metrics.json and
 // frame_classes.csv.
-scenarios::EvaluationResult RunRecorder::WriteMetrics(const ratslam::ExperienceMap& map) {
-  scenarios::EvaluationResult metrics =
-      scenarios::Evaluate(records_, scenarios::ToMapRecord(map, created_frames_), evaluation_);
-  metrics.coverage = scenarios::EvaluateCoverage(records_, lost_, metrics);
+scenarios::EvaluationResult RunRecorder::WriteMetrics(const ratslam::ExperienceMap& map,
+                                                     const scenarios::RunResult* runner) {
+  scenarios::EvaluationResult metrics;
+  if (runner) {  // the runner scored the same frames against the same map
+    if (!runner->metrics.evaluation) throw std::logic_error("RunRecorder: the runner has no evaluation");
+    metrics = *runner->metrics.evaluation;
+  } else {
+    metrics = scenarios::Evaluate(records_, scenarios::ToMapRecord(map, created_frames_), evaluation_);
+    metrics.coverage = scenarios::EvaluateCoverage(records_, lost_, metrics);
+  }
   metrics_ = scenarios::ToJson(metrics);
   WriteTextFile(folder_ / "metrics.json", metrics_.dump(2) + "\n");
   WriteFrameClasses(metrics);
@@ -316,7 +325,7 @@ json RunRecorder::WriteProfile(const ratslam::Pipeline& pipeline) const {
     const ProfileRow& p = profile_rows_[i];
     const ratslam::FrameResult::StageCpuMs& st = p.stages;
     csv += fmt::format("{},{:.3f},{:.2f},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.6f}\n",
-                       records_[i].frame, p.wall_ms, p.rss_mb, p.templates, p.experiences, p.links, p.cpu_ms,
+                       records()[i].frame, p.wall_ms, p.rss_mb, p.templates, p.experiences, p.links, p.cpu_ms,
                        p.sim_cpu_ms, p.slam_cpu_ms, st.view_prepare, st.view_match, st.odometry, st.pose_cells,
                        st.map, p.heap_mb);
     peak = std::max(peak, p.rss_mb);
@@ -330,10 +339,11 @@ json RunRecorder::WriteProfile(const ratslam::Pipeline& pipeline) const {
       {"bytes_per_template", templates > 0 ? json(double(template_bytes) / templates) : json(nullptr)},
       {"experience_map_bytes", map_bytes},
       {"bytes_per_experience", map.size() > 0 ? json(double(map_bytes) / map.size()) : json(nullptr)},
-      // What the recorder keeps per frame until Finish(): the frame record, the truth point, the
-      // map anchor and the profile row; and what the caller (the runner) said it keeps.
-      {"recorder_bytes_per_frame",
-       sizeof(scenarios::FrameRecord) + sizeof(std::array<double, 2>) + sizeof(MapAnchor) + sizeof(ProfileRow)},
+      // What the recorder keeps per frame until Finish(): the frame record (unless the runner
+      // keeps it), the truth point, the map anchor and the profile row; and what the caller (the
+      // runner) said it keeps.
+      {"recorder_bytes_per_frame", (keep_records_ ? sizeof(scenarios::FrameRecord) : 0) +
+                                       sizeof(std::array<double, 2>) + sizeof(MapAnchor) + sizeof(ProfileRow)},
       {"runner_bytes_per_frame", runner_bytes_per_frame_}};
 }
 
@@ -364,8 +374,19 @@ std::string RunRecorder::SummaryText(const ratslam::ExperienceMap& map,
   return text;
 }
 
+const std::vector<scenarios::FrameRecord>& RunRecorder::records() const {
+  return runner_records_ ? *runner_records_ : records_;
+}
+
 json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_state,
-                         double elapsed_s) {
+                         double elapsed_s, const scenarios::RunResult* runner) {
+  if (keep_records_ == (runner != nullptr)) {
+    throw std::logic_error("RunRecorder: Finish needs the runner's result exactly after use_runner_records()");
+  }
+  if (runner && static_cast<std::int64_t>(runner->records.size()) != n_) {
+    throw std::logic_error("RunRecorder: the runner's records are not the frames added");
+  }
+  runner_records_ = runner ? &runner->records : nullptr;
   CloseStreams();
   const auto& map = pipeline.experience_map();
   const Similarity2 align = WriteExperienceMap(map);
@@ -373,7 +394,7 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
   if (save_state) SaveState(pipeline);
   AddCounts(pipeline, align, &s);
   std::optional<scenarios::EvaluationResult> metrics;
-  if (!truth_path_.empty()) metrics = WriteMetrics(map);
+  if (!truth_path_.empty()) metrics = WriteMetrics(map, runner);
   const double fps = elapsed_s > 0 ? static_cast<double>(n_) / elapsed_s : 0.0;
   // Timing varies run to run; it is kept apart so every other byte is reproducible.
   json timing = {{"elapsed_s", elapsed_s}, {"frames_per_s", fps}};
@@ -384,6 +405,7 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
   // The frame rate goes to the terminal, not into summary.txt (which is reproducible).
   WriteTextFile(folder_ / "summary.txt", text);
   s["text"] = text + fmt::format("{:.1f} frames/s\n", fps);
+  runner_records_ = nullptr;
   return s;
 }
 

@@ -17,6 +17,7 @@
 #include "common/run_folder.h"
 #include "ratslam/pipeline.h"
 #include "ratsim/scenarios/evaluation.h"
+#include "ratsim/scenarios/runner.h"
 
 namespace ratsim {
 
@@ -56,6 +57,9 @@ class RunRecorder {
   void MarkRecorded();
   // What the caller keeps per frame besides the recorder (timing.json's runner_bytes_per_frame).
   void set_runner_bytes_per_frame(size_t bytes) { runner_bytes_per_frame_ = bytes; }
+  // The caller (the scenario runner) keeps every frame's record and scores them itself: Add()
+  // keeps none, and Finish() is given the runner's records and evaluation.
+  void use_runner_records() { keep_records_ = false; }
   // Frames added from now on count as history only, not scored (scenarios::FrameRecord::scored).
   void set_scored(bool scored) { scored_ = scored; }
   // metrics.json as written by Finish() (null without ground truth).
@@ -67,8 +71,10 @@ class RunRecorder {
   // Closes the streams and writes the map, the state and the summary; `summary` holds the
   // caller's fields (input, command, ...) and gets the counts and evaluation added. Returns it
   // with "text", the human-readable summary, added.
+  // After use_runner_records(), `runner` is the run's result: its records (one per frame Add()
+  // was given, in order) and its evaluation (the same scorer) are what metrics.json reports.
   nlohmann::json Finish(const ratslam::Pipeline& pipeline, nlohmann::json summary, bool save_state,
-                        double elapsed_s);
+                        double elapsed_s, const scenarios::RunResult* runner = nullptr);
 
  private:
   // The steps of Finish(), in order.
@@ -78,7 +84,10 @@ class RunRecorder {
   void SaveState(const ratslam::Pipeline& pipeline) const;
   void AddCounts(const ratslam::Pipeline& pipeline, const geometry::Similarity2& align,
                  nlohmann::json* summary) const;
-  scenarios::EvaluationResult WriteMetrics(const ratslam::ExperienceMap& map);
+  scenarios::EvaluationResult WriteMetrics(const ratslam::ExperienceMap& map,
+                                           const scenarios::RunResult* runner);
+  // Every frame's record: the recorder's own, or the runner's (use_runner_records()).
+  const std::vector<scenarios::FrameRecord>& records() const;
   void WriteFrameClasses(const scenarios::EvaluationResult& metrics) const;
   nlohmann::json WriteProfile(const ratslam::Pipeline& pipeline) const;
   std::string SummaryText(const ratslam::ExperienceMap& map,
@@ -86,7 +95,9 @@ class RunRecorder {
 
   const RunFolder& folder_;
   scenarios::EvaluationConfig evaluation_;
-  std::vector<scenarios::FrameRecord> records_;
+  std::vector<scenarios::FrameRecord> records_;  // empty after use_runner_records()
+  bool keep_records_ = true;
+  const std::vector<scenarios::FrameRecord>* runner_records_ = nullptr;  // during Finish()
   std::vector<scenarios::LostFrame> lost_;
   std::vector<std::int64_t> created_frames_;  // per experience id
   size_t extra_columns_;

@@ -36,4 +36,16 @@ class SimulatedSource : public sim::FrameSource {
   bool done_ = false;
 };
 
+// The scenario's simulation as a stream (SimulatedSource), read ahead `prefetch_frames` frames on
+// a thread of its own (sim::PrefetchSource) when above 0: the same frames, to the byte. Read
+// ahead, the simulation draws its cameras one after another on that thread (render.threads 1),
+// so GL is only ever used by one thread: two contexts drawing on two threads while the system
+// worked on a third crashed inside llvmpipe (docs/STATUS.md, session 12). Wrap a SimulatedSource
+// in a PrefetchSource through this, not by hand. expected_frames, if given, gets
+// SimulatedSource::expected_frames(). Throws as SimulatedSource does.
+std::unique_ptr<sim::FrameSource> MakeSimulatedSource(const Scenario& scenario,
+                                                      const std::filesystem::path& asset_dir,
+                                                      int prefetch_frames = 0,
+                                                      std::int64_t* expected_frames = nullptr);
+
 }  // namespace ratsim::scenarios

@@ -2,7 +2,10 @@
 // caller works on the current one: a live run simulates frame n + 1 while SLAM processes frame n.
 // The inner source is created, read and destroyed on that thread only (a simulation's GL contexts
 // stay on one thread), and it is read in order, so the frames are the ones it gives when read
-// directly, to the byte.
+// directly, to the byte. A simulation that renders on worker threads of its own
+// (SimulationConfig::render_threads > 1) would put GL on two threads beside the caller's, which
+// crashed inside llvmpipe: read ahead, give it render_threads 1 (scenarios::MakeSimulatedSource
+// does).
 #pragma once
 
 #include <condition_variable>
