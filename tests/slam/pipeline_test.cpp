@@ -137,8 +137,12 @@ TEST(Pipeline, SameInputGivesIdenticalOutput) {
 
 TEST(Pipeline, SaveLoadContinuesBitIdentically) {
   const std::vector<FrameInput> inputs = MixedSequence();
-  for (const char* preset : {"aerial", "road"}) {
-    const PipelineParams params = PresetByName(preset);
+  // The road preset a third time with a link budget of 3: relaxation passes span frames (the
+  // budget cuts frames: asserted below), so the state is saved with a pass under way.
+  for (const char* variant : {"aerial", "road", "road, link budget 3"}) {
+    const std::string preset = std::string(variant).substr(0, std::string(variant).find(','));
+    PipelineParams params = PresetByName(preset);
+    if (preset != variant) params.experience_map.max_link_updates = 3;
     Pipeline whole(params);
     std::vector<FrameResult> expected;
     for (const FrameInput& in : inputs) expected.push_back(whole.Process(in));
@@ -149,11 +153,14 @@ TEST(Pipeline, SaveLoadContinuesBitIdentically) {
     const std::string saved = SaveBytes(first);
     std::istringstream in(saved);
     Pipeline resumed = Pipeline::Load(in);
-    EXPECT_EQ(SaveBytes(resumed), saved) << preset;
+    EXPECT_EQ(SaveBytes(resumed), saved) << variant;
     EXPECT_EQ(resumed.frames(), static_cast<int64_t>(split));
     EXPECT_EQ(resumed.params().preset, preset);
     for (size_t i = split; i < inputs.size(); ++i) ExpectSameResult(resumed.Process(inputs[i]), expected[i]);
-    EXPECT_EQ(SaveBytes(resumed), SaveBytes(whole)) << preset;
+    EXPECT_EQ(SaveBytes(resumed), SaveBytes(whole)) << variant;
+    if (preset != variant) {
+      EXPECT_GT(whole.experience_map().relax_frames_limited(), 0) << "the budget never cut a frame";
+    }
   }
 }
 
