@@ -107,7 +107,7 @@ void ExperienceMap::EndPass() {
   // keeps correcting every link by the same amount both ways at its balance). A pass the map
   // grew during (one spanning frames) settles nothing: its start lacks the new poses.
   const double tolerance = params_.settle_tolerance;
-  bool within = pass_clean_ && tolerance > 0;
+  bool within = pass_clean_ && tolerance > 0 && pass_start_.size() == experiences_.size();
   for (size_t i = 0; within && i < experiences_.size(); ++i) {
     const Experience& e = experiences_[i];
     const std::array<double, 3>& s0 = pass_start_[i];
@@ -242,7 +242,11 @@ void ExperienceMap::Load(BinaryReader& r) {
   pass_clean_ = clean == 1;
   pass_moved_bits_ = r.Read<uint64_t>();
   pass_start_.assign(r.Count(24), {});
-  if (pass_start_.size() > experiences_.size() || (link_cursor_ == 0 && !pass_start_.empty())) {
+  // A clean pass under way has every pose's start; one the map grew during, fewer.
+  const bool clean_pass = link_cursor_ > 0 && pass_clean_ && params_.settle_tolerance > 0;
+  const bool sizes_ok = clean_pass ? pass_start_.size() == experiences_.size()
+                                   : pass_start_.size() <= experiences_.size();
+  if (!sizes_ok || (link_cursor_ == 0 && !pass_start_.empty())) {
     throw std::runtime_error("map state corrupt: pass start poses");
   }
   for (auto& p : pass_start_) {
