@@ -1,6 +1,7 @@
 #include "cli/place_recorder.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -38,7 +39,7 @@ PlaceRecorder::PlaceRecorder(const RunFolder& folder, const scenarios::Evaluatio
 void PlaceRecorder::Add(const scenarios::FrameRecord& r, const scenarios::PlaceDecision& d,
                         const std::string& image, const std::vector<std::string>& extra) {
   if (extra.size() != extra_columns_) throw std::logic_error("PlaceRecorder: extra column count");
-  records_.push_back(r);
+  ++frames_added_;
   undecided_ += d.undecided;
   if (!d.undecided) (d.new_place ? new_places_ : recalls_) += 1;
   const auto& p = d.pose;
@@ -54,14 +55,19 @@ void PlaceRecorder::Add(const scenarios::FrameRecord& r, const scenarios::PlaceD
   if (t) truth_ << TumLine(r.timestamp_s, t->x_m, t->y_m, t->yaw_rad);
 }
 
-json PlaceRecorder::Finish(const scenarios::Metrics& m, json s, double elapsed_s) {
+json PlaceRecorder::Finish(const scenarios::RunResult& run, json s, double elapsed_s) {
+  const scenarios::Metrics& m = run.metrics;
+  const std::vector<scenarios::FrameRecord>& records = run.records;
+  if (static_cast<std::int64_t>(records.size()) != frames_added_) {
+    throw std::logic_error("PlaceRecorder: the run's records are not the frames added");
+  }
   frames_.close();
   trajectory_.close();
   truth_.close();
   if (!frames_ || !trajectory_ || !truth_) {
     throw std::runtime_error("cannot write frames.csv / trajectory.txt / groundtruth.txt");
   }
-  const auto n = static_cast<std::int64_t>(records_.size());
+  const auto n = static_cast<std::int64_t>(records.size());
   s["frames"] = n;
   s["new_places"] = new_places_;
   s["frames_recalled"] = recalls_;
@@ -74,10 +80,10 @@ json PlaceRecorder::Finish(const scenarios::Metrics& m, json s, double elapsed_s
   if (m.evaluation) {
     WriteTextFile(folder_ / "metrics.json", m.ToJson(/*with_extra=*/false).dump(2) + "\n");
     std::string classes = "frame,pr_class,er_class,scored\n";
-    for (size_t i = 0; i < records_.size(); ++i) {
-      classes += fmt::format("{},{},{},{:d}\n", records_[i].frame,
+    for (size_t i = 0; i < records.size(); ++i) {
+      classes += fmt::format("{},{},{},{:d}\n", records[i].frame,
                              scenarios::ToString(m.evaluation->precision_recall.frames[i]),
-                             scenarios::ToString(m.evaluation->error_recall.frames[i]), records_[i].scored);
+                             scenarios::ToString(m.evaluation->error_recall.frames[i]), records[i].scored);
     }
     WriteTextFile(folder_ / "frame_classes.csv", classes);
     const auto& pr = m.evaluation->precision_recall.counts;

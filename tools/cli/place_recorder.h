@@ -26,17 +26,17 @@ class PlaceRecorder {
                 std::vector<std::string> extra_columns);
   void Add(const scenarios::FrameRecord& record, const scenarios::PlaceDecision& decision,
            const std::string& image, const std::vector<std::string>& extra);
-  // Closes the streams, writes metrics.json, frame_classes.csv, summary.json/txt and timing.json;
-  // returns the summary with "text" added.
-  nlohmann::json Finish(const scenarios::Metrics& metrics, nlohmann::json summary, double elapsed_s);
+  // Closes the streams, writes metrics.json, frame_classes.csv, summary.json/txt and timing.json
+  // from the run's result (its metrics, and its records: one per frame Add() was given, so the
+  // recorder keeps none of its own); returns the summary with "text" added.
+  nlohmann::json Finish(const scenarios::RunResult& run, nlohmann::json summary, double elapsed_s);
 
  private:
   const RunFolder& folder_;
   scenarios::EvaluationConfig evaluation_;
   size_t extra_columns_;
   std::ofstream frames_, trajectory_, truth_;
-  std::vector<scenarios::FrameRecord> records_;
-  std::int64_t new_places_ = 0, recalls_ = 0, undecided_ = 0;
+  std::int64_t frames_added_ = 0, new_places_ = 0, recalls_ = 0, undecided_ = 0;
 };
 
 }  // namespace ratsim

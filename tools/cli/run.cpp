@@ -341,7 +341,7 @@ json RunLive(const RunOptions& o, const RunFolder& folder, scenarios::SystemUnde
 
   const json summary = RunSummary(o, s, r);
   json out = ratslam_system ? ratslam_observer->recorder().Finish(ratslam_system->pipeline(), summary, true, elapsed, &r)
-                            : place_observer->recorder().Finish(r.metrics, summary, elapsed);
+                            : place_observer->recorder().Finish(r, summary, elapsed);
   if (r.metrics.fusion) {
     out["text"] = out["text"].get<std::string>() + FusionText(scenarios::ToJson(*r.metrics.fusion), s.evaluation.er_distance_m);
   }
