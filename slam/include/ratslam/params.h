@@ -154,8 +154,9 @@ struct ExperienceMapParams {
   // Link corrections a frame at most, over all its passes; 0: no limit. A map whose `loops`
   // passes need more goes on where the frame stopped (a pass then spans frames), so a frame's
   // relaxation costs at most this many corrections (~24 ns each) however large the map grows.
-  // 100,000 keeps every pass of every shipped scenario at its documented length (the largest,
-  // suburb_weeks_later after suburb_day1, needs ~78,000); docs/benchmarks.md, "Growth".
+  // 100,000 keeps every pass of every shipped scenario at its own length (the largest,
+  // suburb_weeks_later after suburb_day1, ends with 4,342 links: 86,840 a frame at 20 passes);
+  // docs/benchmarks.md, "Growth with the work".
   int max_link_updates = 100000;
 
   template <class V>
