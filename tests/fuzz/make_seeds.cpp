@@ -161,8 +161,9 @@ int main(int argc, char** argv) {
   small.pose_cells.inject_min_template_age = 1;
   WriteMapState(small, 30, out / "map_state" / "small.bin");
   ratslam::PipelineParams budget = small;  // saved with a relaxation pass cut mid-way
-  budget.experience_map.max_link_updates = 3;
-  budget.experience_map.loops = 2;
+  budget.experience_map.max_link_updates = 2;
+  budget.experience_map.loops = 3;
+  budget.experience_map.settle_tolerance = 0;  // bitwise: the circling map's loop never settles
   WriteMapState(budget, 30, out / "map_state" / "mid_pass.bin");
   ratslam::PipelineParams fused = small;
   fused.fusion.enabled = true;
