@@ -44,21 +44,16 @@ std::optional<sim::SensorFrame> SimulatedSource::Next() {
 std::unique_ptr<sim::FrameSource> MakeSimulatedSource(const Scenario& scenario,
                                                       const std::filesystem::path& asset_dir,
                                                       int prefetch_frames, std::int64_t* expected_frames) {
-  if (prefetch_frames <= 0) {
-    auto live = std::make_unique<SimulatedSource>(scenario, asset_dir);
+  Scenario live_scenario = scenario;  // the bytes are the same with any number of render threads
+  if (prefetch_frames > 0) live_scenario.simulation.render_threads = 1;
+  auto make = [live_scenario, asset_dir, expected_frames]() -> std::unique_ptr<sim::FrameSource> {
+    auto live = std::make_unique<SimulatedSource>(live_scenario, asset_dir);
     if (expected_frames) *expected_frames = live->expected_frames();
     return live;
-  }
-  Scenario one_context = scenario;  // the bytes are the same with any number of render threads
-  one_context.simulation.render_threads = 1;
+  };
+  if (prefetch_frames <= 0) return make();
   // PrefetchSource returns once make() has run on its thread: expected_frames is set by then.
-  return std::make_unique<sim::PrefetchSource>(
-      [one_context, asset_dir, expected_frames]() -> std::unique_ptr<sim::FrameSource> {
-        auto live = std::make_unique<SimulatedSource>(one_context, asset_dir);
-        if (expected_frames) *expected_frames = live->expected_frames();
-        return live;
-      },
-      prefetch_frames);
+  return std::make_unique<sim::PrefetchSource>(make, prefetch_frames);
 }
 
 }  // namespace ratsim::scenarios

@@ -261,6 +261,27 @@ void ReferenceRelax(std::vector<Experience>* e, const std::vector<Link>& links, 
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+// The square walked with a heading bias (16 experiences, 15 links) and closed by a loop closure
+// link back to experience 0: 16 links, far from agreeing.
+void ClosedSquare(ExperienceMap* map) {
+  map->Create({}, 0);
+  for (int i = 1; i < 16; ++i) {
+    map->Integrate(1.0, i % 4 == 0 ? ratslam::kPi / 2 + 0.05 : 0.01);
+    map->Create({}, i);
+  }
+  map->Integrate(1.0, ratslam::kPi / 2);
+  map->MoveTo(0);
+}
+
+void ExpectSamePoses(const ExperienceMap& a, const ExperienceMap& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (int e = 0; e < a.size(); ++e) {
+    ASSERT_TRUE(SameBits(a.experience(e).x_m, b.experience(e).x_m)) << what << ", experience " << e;
+    ASSERT_TRUE(SameBits(a.experience(e).y_m, b.experience(e).y_m)) << what << ", experience " << e;
+    ASSERT_TRUE(SameBits(a.experience(e).th_rad, b.experience(e).th_rad)) << what << ", experience " << e;
+  }
+}
+
 TEST(ExperienceMap, FixedPointStopKeepsEveryBitAndSkipsSettledPasses) {
   // A square walked with a heading bias, then closed: per frame Relax(10), compared bit for bit
   // with every pass run. An open chain settles (a pass moves nothing) within a few passes of each
@@ -312,17 +333,7 @@ TEST(ExperienceMap, SettleToleranceStopsRelaxingUntilTheMapGrows) {
   bitwise_params.settle_tolerance = 0;
   ExperienceMap tolerant(tolerant_params), bitwise(bitwise_params);
   auto both = [&](auto&& f) { f(tolerant); f(bitwise); };
-  both([](ExperienceMap& m) { m.Create({}, 0); });
-  for (int i = 1; i < 16; ++i) {
-    both([i](ExperienceMap& m) {
-      m.Integrate(1.0, i % 4 == 0 ? ratslam::kPi / 2 + 0.05 : 0.01);
-      m.Create({}, i);
-    });
-  }
-  both([](ExperienceMap& m) {
-    m.Integrate(1.0, ratslam::kPi / 2);
-    m.MoveTo(0);  // loop closure
-  });
+  both([](ExperienceMap& m) { ClosedSquare(&m); });
   int frames = 0;
   while (true) {  // until the tolerant map settles: the same passes, the same bits
     const int64_t skipped = tolerant.relax_passes_skipped();
@@ -362,27 +373,6 @@ TEST(ExperienceMap, SettleToleranceStopsRelaxingUntilTheMapGrows) {
   EXPECT_GT(tolerant.relax_passes(), passes);
   for (int e = 0; e < tolerant.size(); ++e) {
     EXPECT_TRUE(SameBits(tolerant.experience(e).x_m, loaded.experience(e).x_m)) << e;
-  }
-}
-
-// The square walked with a heading bias (16 experiences, 15 links) and closed by a loop closure
-// link back to experience 0: 16 links, far from agreeing.
-void ClosedSquare(ExperienceMap* map) {
-  map->Create({}, 0);
-  for (int i = 1; i < 16; ++i) {
-    map->Integrate(1.0, i % 4 == 0 ? ratslam::kPi / 2 + 0.05 : 0.01);
-    map->Create({}, i);
-  }
-  map->Integrate(1.0, ratslam::kPi / 2);
-  map->MoveTo(0);
-}
-
-void ExpectSamePoses(const ExperienceMap& a, const ExperienceMap& b, const std::string& what) {
-  ASSERT_EQ(a.size(), b.size()) << what;
-  for (int e = 0; e < a.size(); ++e) {
-    ASSERT_TRUE(SameBits(a.experience(e).x_m, b.experience(e).x_m)) << what << ", experience " << e;
-    ASSERT_TRUE(SameBits(a.experience(e).y_m, b.experience(e).y_m)) << what << ", experience " << e;
-    ASSERT_TRUE(SameBits(a.experience(e).th_rad, b.experience(e).th_rad)) << what << ", experience " << e;
   }
 }
 

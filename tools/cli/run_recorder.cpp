@@ -142,7 +142,7 @@ void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
     records_.push_back(scenarios::ToFrameRecord(r, truth, pass));
     records_.back().scored = scored_;
   }
-  if (r.experience_created) {
+  if (keep_records_ && r.experience_created) {  // for the recorder's own evaluation
     if (created_frames_.size() <= static_cast<size_t>(r.experience_id)) {
       created_frames_.resize(static_cast<size_t>(r.experience_id) + 1, -1);
     }
@@ -202,9 +202,9 @@ void RunRecorder::Add(const ratslam::FrameResult& r, const std::string& image,
 }
 
 // Per-frame classes of the papers' rules, known only once the whole run is seen.
-void RunRecorder::WriteFrameClasses(const scenarios::EvaluationResult& m) const {
+void RunRecorder::WriteFrameClasses(const scenarios::EvaluationResult& m,
+                                    const std::vector<scenarios::FrameRecord>& frames) const {
   std::string text = "frame,pr_class,er_class,scored\n";
-  const std::vector<scenarios::FrameRecord>& frames = records();
   for (size_t i = 0; i < frames.size(); ++i) {
     text += fmt::format("{},{},{},{:d}\n", frames[i].frame, scenarios::ToString(m.precision_recall.frames[i]),
                         scenarios::ToString(m.error_recall.frames[i]), frames[i].scored);
@@ -298,7 +298,8 @@ void RunRecorder::AddCounts(const ratslam::Pipeline& pipeline, const Similarity2
 // The papers' evaluation against the ground truth (docs/evaluation.md): metrics.json and
 // frame_classes.csv.
 scenarios::EvaluationResult RunRecorder::WriteMetrics(const ratslam::ExperienceMap& map,
-                                                     const scenarios::RunResult* runner) {
+                                                     const scenarios::RunResult* runner,
+                                                     const std::vector<scenarios::FrameRecord>& frames) {
   scenarios::EvaluationResult metrics;
   if (runner) {  // the runner scored the same frames against the same map
     if (!runner->metrics.evaluation) throw std::logic_error("RunRecorder: the runner has no evaluation");
@@ -309,12 +310,13 @@ scenarios::EvaluationResult RunRecorder::WriteMetrics(const ratslam::ExperienceM
   }
   metrics_ = scenarios::ToJson(metrics);
   WriteTextFile(folder_ / "metrics.json", metrics_.dump(2) + "\n");
-  WriteFrameClasses(metrics);
+  WriteFrameClasses(metrics, frames);
   return metrics;
 }
 
 // profile.csv; returns timing.json's "profile": peak memory and the map's heap bytes.
-json RunRecorder::WriteProfile(const ratslam::Pipeline& pipeline) const {
+json RunRecorder::WriteProfile(const ratslam::Pipeline& pipeline,
+                               const std::vector<scenarios::FrameRecord>& frames) const {
   const auto& map = pipeline.experience_map();
   // The first six columns as before the CPU times were added; every CPU time in ms.
   std::string csv =
@@ -325,7 +327,7 @@ json RunRecorder::WriteProfile(const ratslam::Pipeline& pipeline) const {
     const ProfileRow& p = profile_rows_[i];
     const ratslam::FrameResult::StageCpuMs& st = p.stages;
     csv += fmt::format("{},{:.3f},{:.2f},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.6f}\n",
-                       records()[i].frame, p.wall_ms, p.rss_mb, p.templates, p.experiences, p.links, p.cpu_ms,
+                       frames[i].frame, p.wall_ms, p.rss_mb, p.templates, p.experiences, p.links, p.cpu_ms,
                        p.sim_cpu_ms, p.slam_cpu_ms, st.view_prepare, st.view_match, st.odometry, st.pose_cells,
                        st.map, p.heap_mb);
     peak = std::max(peak, p.rss_mb);
@@ -374,10 +376,6 @@ std::string RunRecorder::SummaryText(const ratslam::ExperienceMap& map,
   return text;
 }
 
-const std::vector<scenarios::FrameRecord>& RunRecorder::records() const {
-  return runner_records_ ? *runner_records_ : records_;
-}
-
 json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_state,
                          double elapsed_s, const scenarios::RunResult* runner) {
   if (keep_records_ == (runner != nullptr)) {
@@ -386,7 +384,7 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
   if (runner && static_cast<std::int64_t>(runner->records.size()) != n_) {
     throw std::logic_error("RunRecorder: the runner's records are not the frames added");
   }
-  runner_records_ = runner ? &runner->records : nullptr;
+  const std::vector<scenarios::FrameRecord>& frames = runner ? runner->records : records_;
   CloseStreams();
   const auto& map = pipeline.experience_map();
   const Similarity2 align = WriteExperienceMap(map);
@@ -394,18 +392,17 @@ json RunRecorder::Finish(const ratslam::Pipeline& pipeline, json s, bool save_st
   if (save_state) SaveState(pipeline);
   AddCounts(pipeline, align, &s);
   std::optional<scenarios::EvaluationResult> metrics;
-  if (!truth_path_.empty()) metrics = WriteMetrics(map, runner);
+  if (!truth_path_.empty()) metrics = WriteMetrics(map, runner, frames);
   const double fps = elapsed_s > 0 ? static_cast<double>(n_) / elapsed_s : 0.0;
   // Timing varies run to run; it is kept apart so every other byte is reproducible.
   json timing = {{"elapsed_s", elapsed_s}, {"frames_per_s", fps}};
-  if (profile_) timing["profile"] = WriteProfile(pipeline);
+  if (profile_) timing["profile"] = WriteProfile(pipeline, frames);
   WriteTextFile(folder_ / "summary.json", s.dump(2) + "\n");
   WriteTextFile(folder_ / "timing.json", timing.dump(2) + "\n");
   const std::string text = SummaryText(map, metrics);
   // The frame rate goes to the terminal, not into summary.txt (which is reproducible).
   WriteTextFile(folder_ / "summary.txt", text);
   s["text"] = text + fmt::format("{:.1f} frames/s\n", fps);
-  runner_records_ = nullptr;
   return s;
 }
 

@@ -84,12 +84,14 @@ class RunRecorder {
   void SaveState(const ratslam::Pipeline& pipeline) const;
   void AddCounts(const ratslam::Pipeline& pipeline, const geometry::Similarity2& align,
                  nlohmann::json* summary) const;
+  // `frames`: every frame's record, the recorder's own or the runner's (use_runner_records()).
   scenarios::EvaluationResult WriteMetrics(const ratslam::ExperienceMap& map,
-                                           const scenarios::RunResult* runner);
-  // Every frame's record: the recorder's own, or the runner's (use_runner_records()).
-  const std::vector<scenarios::FrameRecord>& records() const;
-  void WriteFrameClasses(const scenarios::EvaluationResult& metrics) const;
-  nlohmann::json WriteProfile(const ratslam::Pipeline& pipeline) const;
+                                           const scenarios::RunResult* runner,
+                                           const std::vector<scenarios::FrameRecord>& frames);
+  void WriteFrameClasses(const scenarios::EvaluationResult& metrics,
+                         const std::vector<scenarios::FrameRecord>& frames) const;
+  nlohmann::json WriteProfile(const ratslam::Pipeline& pipeline,
+                              const std::vector<scenarios::FrameRecord>& frames) const;
   std::string SummaryText(const ratslam::ExperienceMap& map,
                           const std::optional<scenarios::EvaluationResult>& metrics) const;
 
@@ -97,9 +99,8 @@ class RunRecorder {
   scenarios::EvaluationConfig evaluation_;
   std::vector<scenarios::FrameRecord> records_;  // empty after use_runner_records()
   bool keep_records_ = true;
-  const std::vector<scenarios::FrameRecord>* runner_records_ = nullptr;  // during Finish()
   std::vector<scenarios::LostFrame> lost_;
-  std::vector<std::int64_t> created_frames_;  // per experience id
+  std::vector<std::int64_t> created_frames_;  // per experience id; empty after use_runner_records()
   size_t extra_columns_;
   std::ofstream frames_, trajectory_, truth_file_;
   std::map<int, std::array<double, 2>> learnt_at_;  // where each template was first learnt
